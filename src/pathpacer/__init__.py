@@ -1,0 +1,16 @@
+"""pathpacer: time-optimal, limit-respecting, densely verified trajectories along a given robot path."""
+
+from . import robots
+from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
+from .limits import Limits
+from .path import JointPath
+from .planner import PlanResult, plan
+from .robot import Robot
+from .trajectory import SampledTrajectory, Trajectory
+from .verify import VerificationReport, verify
+
+__version__ = "0.1.0"
+
+__all__ = ["plan", "PlanResult", "JointPath", "Limits", "Robot", "robots", "Trajectory", "SampledTrajectory",
+           "VerificationReport", "verify", "PathpacerError", "InvalidInput", "Infeasible", "SolverFailed",
+           "VerificationFailed"]

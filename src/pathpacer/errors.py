@@ -1,0 +1,42 @@
+"""Typed exceptions, all under one root so that callers can catch pathpacer's own failures."""
+
+from __future__ import annotations
+
+
+class PathpacerError(Exception):
+    """Root of every error pathpacer raises on purpose."""
+
+
+class InvalidInput(PathpacerError, ValueError):
+    """An argument is malformed: wrong shape, not finite, out of range. The message says which and how to fix it."""
+
+
+class Infeasible(PathpacerError):
+    """No speed profile satisfies the limits along the path.
+
+    ``limit`` (e.g. ``"torque"``), ``joint`` (1-based) and ``s_interval`` (s_from, s_to) say where,
+    when they are known.
+    """
+
+    def __init__(self, message: str, *, limit: str | None = None, joint: int | None = None,
+                 s_interval: tuple[float, float] | None = None):
+        super().__init__(message)
+        self.limit = limit
+        self.joint = joint
+        self.s_interval = s_interval
+
+
+class SolverFailed(PathpacerError):
+    """The numerical backend returned no usable answer (error, iteration or time limit)."""
+
+
+class VerificationFailed(PathpacerError):
+    """The dense check found a limit exceeded beyond tolerance and no repair was allowed or possible.
+
+    ``report`` is the failing verification report; ``result`` the unverified plan, for diagnosis only.
+    """
+
+    def __init__(self, message: str, *, report=None, result=None):
+        super().__init__(message)
+        self.report = report
+        self.result = result

@@ -1,0 +1,1 @@
+"""Pure problem builders: each returns arrays and sparse matrices, none calls a solver."""

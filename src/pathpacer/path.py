@@ -1,0 +1,110 @@
+"""Geometric joint paths q(s) and their derivatives q', q'', q''' at many s at once."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import make_interp_spline
+
+from .errors import InvalidInput
+
+
+@dataclass(frozen=True)
+class PathSamples:
+    """A path evaluated at ``s`` (M,): ``q`` [rad] and its s-derivatives ``dq``, ``ddq``, ``dddq``, each (M, n_joints)."""
+
+    s: np.ndarray
+    q: np.ndarray
+    dq: np.ndarray
+    ddq: np.ndarray
+    dddq: np.ndarray
+
+
+class JointPath:
+    """A joint path q(s) given by any scipy spline that has ``.derivative()`` (CubicSpline, BSpline, PPoly).
+
+    The parameter domain is the spline's own (``s_start`` … ``s_end``); ``from_waypoints`` makes it [0, 1].
+    Jerk needs q''' bounded, so give a spline of degree ≥ 3 (≥ 4 for a continuous jerk).
+    """
+
+    def __init__(self, spline, joint_names: list[str] | None = None):
+        if not hasattr(spline, "derivative"):
+            raise InvalidInput(f"JointPath: expected a scipy spline with .derivative() (CubicSpline, BSpline, "
+                               f"PPoly), got {type(spline).__name__}; for an array of waypoints use "
+                               f"JointPath.from_waypoints(Q).")
+        self._derivatives = [spline]
+        for order in (1, 2, 3):
+            try:
+                self._derivatives.append(self._derivatives[-1].derivative())
+            except ValueError:  # degree below the order: the derivative is zero
+                self._derivatives.append(None)
+        self.s_start, self.s_end = _domain(spline)
+        probe = np.atleast_1d(np.asarray(spline(self.s_start)))
+        self.n_joints = int(probe.shape[-1]) if probe.ndim else 1
+        if joint_names is not None and len(joint_names) != self.n_joints:
+            raise InvalidInput(f"JointPath: {len(joint_names)} joint names for a path of {self.n_joints} joints.")
+        self.joint_names = list(joint_names) if joint_names is not None else None
+        self.spline = spline
+
+    @classmethod
+    def from_waypoints(cls, waypoints, s=None, joint_names: list[str] | None = None) -> "JointPath":
+        """Quintic interpolating spline (C⁴) through ``waypoints`` (m, n_joints) [rad].
+
+        ``s`` (m,) gives the waypoints' parameters; by default the cumulative joint-space chord length,
+        scaled to [0, 1]. The spline's second and third derivatives vanish at both ends.
+        """
+        Q = np.asarray(waypoints, dtype=float)
+        if Q.ndim == 1:
+            Q = Q[:, None]
+        if Q.ndim != 2 or Q.shape[0] < 2:
+            raise InvalidInput(f"JointPath.from_waypoints: waypoints must be an (m, n_joints) array with m ≥ 2 rows, "
+                               f"got shape {np.shape(waypoints)}.")
+        bad = np.argwhere(~np.isfinite(Q))
+        if bad.size:
+            row, col = bad[0]
+            raise InvalidInput(f"JointPath.from_waypoints: waypoint {row + 1}, joint {col + 1} is {Q[row, col]}; "
+                               f"all waypoints must be finite numbers [rad].")
+        if s is None:
+            chord = np.linalg.norm(np.diff(Q, axis=0), axis=1)
+            repeated = np.flatnonzero(chord == 0)
+            if repeated.size:
+                k = repeated[0]
+                raise InvalidInput(f"JointPath.from_waypoints: waypoints {k + 1} and {k + 2} are identical; "
+                                   f"remove the repeated row (a path cannot pass one point twice in a row).")
+            s = np.concatenate([[0.0], np.cumsum(chord)]) / chord.sum()
+        else:
+            s = np.asarray(s, dtype=float)
+            if s.shape != (Q.shape[0],) or not np.all(np.isfinite(s)) or np.any(np.diff(s) <= 0):
+                raise InvalidInput(f"JointPath.from_waypoints: s must be {Q.shape[0]} strictly increasing finite "
+                                   f"values, one per waypoint.")
+        natural = [(2, np.zeros(Q.shape[1])), (3, np.zeros(Q.shape[1]))]
+        spline = make_interp_spline(s, Q, k=5, bc_type=(natural, natural))
+        return cls(spline, joint_names=joint_names)
+
+    @property
+    def length(self) -> float:
+        return self.s_end - self.s_start
+
+    def evaluate(self, s) -> PathSamples:
+        """q, q', q'', q''' at every ``s`` (M,), in one vectorised call per derivative."""
+        s = np.asarray(s, dtype=float)
+        values = []
+        for spline in self._derivatives:
+            if spline is None:
+                values.append(np.zeros((s.size, self.n_joints)))
+            else:
+                values.append(np.asarray(spline(s), dtype=float).reshape(s.size, self.n_joints))
+        return PathSamples(s, *values)
+
+    def __call__(self, s) -> np.ndarray:
+        return self.evaluate(np.atleast_1d(s)).q
+
+
+def _domain(spline) -> tuple[float, float]:
+    if hasattr(spline, "t") and hasattr(spline, "k"):  # BSpline
+        return float(spline.t[spline.k]), float(spline.t[-spline.k - 1])
+    if hasattr(spline, "x"):  # PPoly, CubicSpline
+        return float(spline.x[0]), float(spline.x[-1])
+    raise InvalidInput(f"JointPath: cannot read the parameter domain of {type(spline).__name__}; "
+                       f"use a scipy BSpline, PPoly or CubicSpline.")

@@ -1,0 +1,284 @@
+"""plan(): build the problem, solve it, check the result densely, repair or refuse."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .diagnose import check_boundary_speeds, explain_infeasibility
+from .errors import Infeasible, InvalidInput, SolverFailed, VerificationFailed
+from .formulations.max_speed_lp import build_max_speed_lp
+from .formulations.min_time_socp import build_min_time_socp
+from .formulations.rows import EvaluationPoints, build_rows, velocity_caps
+from .limits import JointBounds, Limits
+from .path import JointPath
+from .profiles import PiecewiseLinearProfile
+from .robot import Robot
+from .solvers.status import SolverOutcome, Status
+from .trajectory import SampledTrajectory, Trajectory
+from .verify import DEFAULT_POINTS_PER_INTERVAL, DEFAULT_TOLERANCE, VerificationReport, verify
+
+METHODS = ("linear", "socp")
+ROW_RULES = ("safe", "midpoint")
+ON_VIOLATION = ("repair", "raise")
+# relative accuracy of a duration from each backend: the SCP stops once its steps are below it
+SOLVER_PRECISION = {"linear": 1e-9, "socp": 2e-5}
+
+
+@dataclass(frozen=True)
+class ScpIterate:
+    """One step of the sequential scheme (viscous friction): objective of its LP/SOCP and the duration [s]."""
+
+    objective: float
+    duration_s: float
+
+
+@dataclass
+class PlanResult:
+    """A verified plan. ``grid`` (N+1,), ``z`` (N+1,) [1/s²], ``path_speed`` ṡ (N+1,) [1/s] at the nodes,
+    ``path_acceleration`` s̈ (N,) [1/s²] per interval; timings in seconds; ``report`` the dense check."""
+
+    method: str
+    row_rule: str
+    status: Status
+    profile: PiecewiseLinearProfile
+    report: VerificationReport
+    trajectory: Trajectory
+    limits: dict[str, JointBounds]
+    build_time_s: float
+    solve_time_s: float
+    verify_time_s: float
+    total_time_s: float
+    solver_iterations: int
+    scp_history: tuple[ScpIterate, ...] = ()
+    notes: tuple[str, ...] = field(default=())
+
+    @property
+    def duration_s(self) -> float:
+        return self.profile.duration_s
+
+    @property
+    def grid(self) -> np.ndarray:
+        return self.profile.grid
+
+    @property
+    def z(self) -> np.ndarray:
+        return self.profile.z
+
+    @property
+    def path_speed(self) -> np.ndarray:
+        return self.profile.speed
+
+    @property
+    def path_acceleration(self) -> np.ndarray:
+        return self.profile.path_acceleration
+
+    def sample(self, dt_s: float) -> SampledTrajectory:
+        """The motion every ``dt_s`` seconds, ending exactly at ``duration_s``."""
+        return self.trajectory.sample(dt_s)
+
+    def summary(self) -> str:
+        return (f"{self.method} ({self.row_rule} rows), N = {self.grid.size - 1}: duration {self.duration_s:.6f} s, "
+                f"plan {1e3 * self.total_time_s:.2f} ms (build {1e3 * self.build_time_s:.2f}, solve "
+                f"{1e3 * self.solve_time_s:.2f}, verify {1e3 * self.verify_time_s:.2f})\n" + self.report.summary())
+
+
+def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = None, method: str = "linear",
+         grid=100, *, start_speed: float = 0.0, end_speed: float = 0.0, row_rule: str = "safe",
+         tolerance: float = DEFAULT_TOLERANCE, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
+         on_violation: str = "repair", max_repairs: int = 6, max_scp_iterations: int = 30,
+         scp_tolerance: float = 1e-7) -> PlanResult:
+    """Time-optimal motion along ``path`` within ``limits``.
+
+    path: a JointPath. limits: Limits; with a robot, any limit left unset comes from ``robot.limits()``.
+    method: "linear" (the paper's max-speed LP, HiGHS) or "socp" (min-time baseline, Clarabel).
+    grid: number of intervals N, or the grid points themselves (increasing, from path start to end).
+    start_speed, end_speed: path speed ṡ [1/s] at the ends (0 = rest).
+    row_rule: "safe" (acceleration and torque rows at both ends of each interval) or "midpoint" (the paper's).
+    tolerance: largest allowed relative excess of any limit on the dense check (1e-3 = 0.1 %).
+    on_violation: "repair" (refine where the dense check fails and solve again, up to ``max_repairs`` times)
+    or "raise" (VerificationFailed at the first failing check, carrying the unverified result).
+    """
+    started = time.perf_counter()
+    grid_s, bounds, notes = _validated(path, limits, robot, method, grid, start_speed, end_speed, row_rule,
+                                       tolerance, points_per_interval, on_violation)
+    check_boundary_speeds(path, bounds, start_speed, end_speed)
+    midpoint = np.full(grid_s.size - 1, row_rule == "midpoint")
+    ends = ~midpoint
+    repairs: list[str] = []
+    build_s = solve_s = verify_s = 0.0
+    iterations = 0
+    for round_index in range(max_repairs + 1):
+        t0 = time.perf_counter()
+        profile, outcome, history, build_round = _solve(path, bounds, robot, method, grid_s, midpoint, ends,
+                                                        start_speed, end_speed, max_scp_iterations, scp_tolerance)
+        build_s += build_round
+        solve_s += sum(o.solve_time_s for o in outcome)
+        iterations += sum(o.iterations for o in outcome)
+        t1 = time.perf_counter()
+        report = verify(path, profile, bounds, robot, points_per_interval, tolerance)
+        verify_s += time.perf_counter() - t1
+        result = PlanResult(method, row_rule, outcome[-1].status, profile, report.with_repairs(repairs),
+                            Trajectory(path, profile, robot), bounds, build_s, solve_s, verify_s,
+                            time.perf_counter() - started, iterations, tuple(history), tuple(notes))
+        if report.passed:
+            return result
+        worst = report.worst.describe()
+        if on_violation == "raise":
+            raise VerificationFailed(f"the dense check failed: {worst} exceeds the tolerance of "
+                                     f"{100 * tolerance:g} %.", report=result.report, result=result)
+        if round_index == max_repairs:
+            break
+        grid_s, midpoint, ends, action = _repair(grid_s, midpoint, ends, report.violating_intervals)
+        repairs.append(f"round {round_index + 1}: {worst}; {action}")
+    raise VerificationFailed(f"the dense check still fails after {max_repairs} repairs: {worst}; try a finer grid "
+                             f"or row_rule='safe'.", report=result.report, result=result)
+
+
+def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_rule, tolerance,
+               points_per_interval, on_violation):
+    if not isinstance(path, JointPath):
+        raise InvalidInput(f"plan: path must be a JointPath (JointPath.from_waypoints(Q) or JointPath(spline)), "
+                           f"got {type(path).__name__}.")
+    for name, value, allowed in (("method", method, METHODS), ("row_rule", row_rule, ROW_RULES),
+                                 ("on_violation", on_violation, ON_VIOLATION)):
+        if value not in allowed:
+            extra = " (jerk-limited B-spline profiles are not in this version)" if value == "bspline" else ""
+            raise InvalidInput(f"plan: {name} must be one of {', '.join(map(repr, allowed))}, got {value!r}{extra}.")
+    if robot is not None and robot.n_joints != path.n_joints:
+        raise InvalidInput(f"plan: the robot {robot.name!r} has {robot.n_joints} joints but the path has "
+                           f"{path.n_joints}; give one path column per robot joint.")
+    notes = []
+    if limits is None and robot is None:
+        raise InvalidInput("plan: give limits (pathpacer.Limits) or a robot whose own limits apply.")
+    user = limits if limits is not None else Limits()
+    if robot is not None:
+        own = robot.limits()
+        if user.jerk is None and own.jerk is not None:
+            own = own.replace(jerk=None, min_jerk=None)
+            notes.append(f"the robot's default jerk limit is not imposed: method {method!r} has a piecewise-"
+                         f"linear z, whose z'' is a train of pulses.")
+        effective = user.merged_over(own)
+    else:
+        effective = user
+    if effective.jerk is not None:
+        raise InvalidInput(f"plan: jerk limits need a smooth speed profile; method {method!r} uses a "
+                           f"piecewise-linear z, whose jerk is not bounded between grid points. Leave jerk out "
+                           f"(a B-spline method for jerk is planned).")
+    if effective.torque is not None and robot is None:
+        raise InvalidInput("plan: torque limits need a robot model; pass robot=Robot.from_urdf(...) or "
+                           "pathpacer.robots.racer3().")
+    bounds = effective.bounds(path.n_joints)
+    if not bounds:
+        raise InvalidInput("plan: no limit is imposed, so the time-optimal motion is infinitely fast; give at "
+                           "least a velocity or acceleration limit.")
+    for name, value in (("start_speed", start_speed), ("end_speed", end_speed)):
+        if not (np.isfinite(value) and value >= 0):
+            raise InvalidInput(f"plan: {name} is the path speed ṡ [1/s] at that end and must be ≥ 0 and "
+                               f"finite, got {value!r}.")
+    if not (np.isfinite(tolerance) and 0 <= tolerance < 1):
+        raise InvalidInput(f"plan: tolerance is a fraction (1e-3 = 0.1 %), got {tolerance!r}.")
+    if int(points_per_interval) < 1:
+        raise InvalidInput(f"plan: points_per_interval must be ≥ 1, got {points_per_interval!r}.")
+    return _grid(path, grid), bounds, notes
+
+
+def _grid(path: JointPath, grid) -> np.ndarray:
+    if np.ndim(grid) == 0:
+        if not float(grid).is_integer() or int(grid) < 2:
+            raise InvalidInput(f"plan: grid must be a number of intervals ≥ 2 or an array of grid points, "
+                               f"got {grid!r}.")
+        return np.linspace(path.s_start, path.s_end, int(grid) + 1)
+    points = np.asarray(grid, dtype=float)
+    if points.ndim != 1 or points.size < 3 or np.any(np.diff(points) <= 0) or not np.all(np.isfinite(points)):
+        raise InvalidInput("plan: grid points must be a 1-D strictly increasing array of at least 3 finite values.")
+    span = max(path.length, 1.0)
+    if abs(points[0] - path.s_start) > 1e-12 * span or abs(points[-1] - path.s_end) > 1e-12 * span:
+        raise InvalidInput(f"plan: grid points must run from the path start {path.s_start:g} to its end "
+                           f"{path.s_end:g}, got {points[0]:g} … {points[-1]:g}.")
+    points[0], points[-1] = path.s_start, path.s_end
+    return points
+
+
+def _solve(path, bounds, robot, method, grid_s, midpoint, ends, start_speed, end_speed, max_iter, scp_tol):
+    """One solve on one grid: a single LP/SOCP, or the sequential scheme when viscous friction is present."""
+    t0 = time.perf_counter()
+    points = EvaluationPoints.from_flags(midpoint, ends)
+    positions = points.positions(grid_s)
+    unique_s, inverse = np.unique(np.concatenate([grid_s, positions]), return_inverse=True)
+    samples = path.evaluate(unique_s)
+    node_index, point_index = inverse[:grid_s.size], inverse[grid_s.size:]
+    at_points = _take(samples, point_index)
+    z_caps = velocity_caps(samples.dq[node_index], bounds.get("velocity"))
+    dynamics = None
+    if robot is not None and "torque" in bounds:
+        dynamics = _take(robot.project(samples), point_index)
+    z_start, z_end = start_speed**2, end_speed**2
+    builder, solver = _backend(method)
+    viscous = dynamics is not None and np.any(dynamics.d)
+    build_s = time.perf_counter() - t0
+    outcomes, history = [], []
+    z_ref = None
+    if viscous:  # the first reference profile ignores the viscous term; every later step is conservative
+        dynamics_no_viscous = type(dynamics)(dynamics.a, dynamics.b, dynamics.c, np.zeros_like(dynamics.d))
+    for step in range(max_iter if viscous else 1):
+        t1 = time.perf_counter()
+        rows = build_rows(grid_s, points, at_points, bounds,
+                          dynamics_no_viscous if viscous and z_ref is None else dynamics, z_ref, z_caps)
+        problem = builder(grid_s, rows, z_caps, z_start, z_end)
+        build_s += time.perf_counter() - t1
+        outcome = solver(problem)
+        outcomes.append(outcome)
+        if outcome.status == Status.INFEASIBLE:
+            raise explain_infeasibility(rows, positions, at_points.q, z_caps, z_start, z_end)
+        if not outcome.status.usable:
+            raise SolverFailed(f"{outcome.backend} could not solve the {method} problem ({outcome.status.value}: "
+                               f"{outcome.message}) on a grid of {grid_s.size - 1} intervals.")
+        z = outcome.x[:grid_s.size]
+        profile = PiecewiseLinearProfile(grid_s, z)
+        if profile.stalled_intervals.size:
+            k = profile.stalled_intervals[0]
+            raise Infeasible(f"the limits force the path speed to zero on s in [{grid_s[k]:.4f}, {grid_s[k + 1]:.4f}], "
+                             f"so the motion cannot pass it; check the torque limits against gravity there.",
+                             s_interval=(float(grid_s[k]), float(grid_s[k + 1])))
+        if viscous:
+            history.append(ScpIterate(outcome.objective, profile.duration_s))
+            settled = max(scp_tol, SOLVER_PRECISION[method])
+            if len(history) > 2 and abs(history[-1].duration_s - history[-2].duration_s) <= settled * history[-1].duration_s:
+                break
+        z_ref = z
+    return profile, outcomes, history[1:], build_s
+
+
+def _backend(method):
+    if method == "linear":
+        from .solvers.highs import solve_lp
+        return build_max_speed_lp, solve_lp
+    from .solvers.clarabel import solve_conic
+    return build_min_time_socp, solve_conic
+
+
+def _take(instance, index):
+    return type(instance)(*(getattr(instance, f)[index] for f in instance.__dataclass_fields__))
+
+
+def _repair(grid_s, midpoint, ends, violating):
+    """Add end-point rows where they are missing near a violation; where they are present, halve the interval."""
+    n_int = grid_s.size - 1
+    near = np.zeros(n_int, dtype=bool)
+    for offset in (-1, 0, 1):
+        near[np.clip(violating + offset, 0, n_int - 1)] = True
+    missing = near & ~ends
+    if missing.any():
+        ends = ends | missing
+        where = ", ".join(f"{grid_s[k]:.3f}" for k in np.flatnonzero(missing)[:6])
+        return grid_s, midpoint, ends, f"added rows at both ends of {missing.sum()} intervals (from s = {where})"
+    split = np.zeros(n_int, dtype=bool)
+    split[violating] = True
+    middles = 0.5 * (grid_s[:-1] + grid_s[1:])[split]
+    new_grid = np.sort(np.concatenate([grid_s, middles]))
+    repeat = np.where(split, 2, 1)
+    return (new_grid, np.repeat(midpoint, repeat), np.repeat(ends, repeat),
+            f"halved {split.sum()} intervals (grid {n_int} → {new_grid.size - 1} intervals)")

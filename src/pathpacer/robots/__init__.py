@@ -1,0 +1,44 @@
+"""Built-in robot models, shipped as URDF files inside the package.
+
+The Racer3's acceleration and jerk limits and friction figures are illustrative defaults chosen by
+pathpacer: Comau publishes none. They are sized so that velocity, acceleration and torque each bind
+somewhere on typical paths; replace them with identified values for real work.
+"""
+
+from __future__ import annotations
+
+from importlib import resources
+
+import numpy as np
+
+from ..robot import Robot
+
+#: Illustrative defaults for the Comau Racer3 (not identified values; Comau publishes none).
+RACER3_ACCELERATION_LIMIT = np.array([35.0, 35.0, 45.0, 60.0, 60.0, 90.0])        # [rad/s²]
+RACER3_JERK_LIMIT = np.array([700.0, 700.0, 900.0, 1200.0, 1200.0, 1800.0])      # [rad/s³]
+RACER3_COULOMB_FRICTION = np.array([3.0, 3.5, 1.5, 0.7, 0.5, 0.3])                 # [N·m]
+RACER3_VISCOUS_FRICTION = np.array([1.5, 1.5, 0.8, 0.3, 0.2, 0.1])                 # [N·m·s/rad]
+
+
+def urdf_path(name: str):
+    """Path of a built-in URDF file (``racer3`` or ``planar2``)."""
+    return resources.files(__name__).joinpath(f"{name}.urdf")
+
+
+def racer3(friction: bool = True) -> Robot:
+    """Comau Racer3 (Racer-3-0.63): 6 axes, URDF velocity and effort limits, illustrative acceleration,
+    jerk and friction defaults (``RACER3_*``). ``friction=False`` leaves friction out."""
+    with resources.as_file(urdf_path("racer3")) as file:
+        return Robot.from_urdf(file, name="racer3",
+                               coulomb_friction=RACER3_COULOMB_FRICTION if friction else 0.0,
+                               viscous_friction=RACER3_VISCOUS_FRICTION if friction else 0.0,
+                               acceleration_limit=RACER3_ACCELERATION_LIMIT, jerk_limit=RACER3_JERK_LIMIT)
+
+
+def planar2() -> Robot:
+    """A 2-DOF arm in the vertical x–z plane (links 0.5 m and 0.4 m, 2 kg and 1.5 kg), for tests and examples."""
+    with resources.as_file(urdf_path("planar2")) as file:
+        return Robot.from_urdf(file, name="planar2", acceleration_limit=[20.0, 30.0])
+
+
+BUILT_IN = {"racer3": racer3, "planar2": planar2}

@@ -1,0 +1,164 @@
+"""The time-parameterised result: query it at times, sample it at a controller's rate, export it."""
+
+from __future__ import annotations
+
+import csv
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InvalidInput
+from .path import JointPath
+from .robot import Robot
+
+FIELDS = ("q", "qd", "qdd", "qddd", "tau")
+
+
+@dataclass(frozen=True)
+class SampledTrajectory:
+    """Samples of a motion: ``t`` (M,) [s], ``s`` (M,) path parameter, and (M, n_joints) arrays ``q`` [rad],
+    ``qd`` [rad/s], ``qdd`` [rad/s²], ``qddd`` [rad/s³], ``tau`` [N·m] (None without a robot)."""
+
+    t: np.ndarray
+    s: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    qddd: np.ndarray
+    tau: np.ndarray | None = None
+    joint_names: tuple[str, ...] | None = None
+
+    @property
+    def n_joints(self) -> int:
+        return self.q.shape[1]
+
+    @property
+    def duration_s(self) -> float:
+        return float(self.t[-1] - self.t[0])
+
+    def columns(self) -> list[str]:
+        n = self.n_joints
+        present = [f for f in FIELDS if getattr(self, f) is not None]
+        return ["t", "s"] + [f"{f}_{j + 1}" for f in present for j in range(n)]
+
+    def table(self) -> np.ndarray:
+        present = [getattr(self, f) for f in FIELDS if getattr(self, f) is not None]
+        return np.column_stack([self.t, self.s, *present])
+
+    def save(self, file) -> Path:
+        """Write by extension: .csv, .json or .npz."""
+        file = Path(file)
+        writer = {".csv": self.to_csv, ".json": self.to_json, ".npz": self.to_npz}.get(file.suffix.lower())
+        if writer is None:
+            raise InvalidInput(f"output file {str(file)!r}: unknown extension {file.suffix!r}; use .csv, .json or .npz.")
+        writer(file)
+        return file
+
+    def to_csv(self, file) -> None:
+        """Header ``t,s,q_1..q_n,qd_1..,qdd_1..,qddd_1..,tau_1..`` (tau only with a robot), one row per sample."""
+        with open(file, "w", newline="") as handle:
+            handle.write(",".join(self.columns()) + "\n")
+            np.savetxt(handle, self.table(), delimiter=",", fmt="%.17g")
+
+    def to_json(self, file) -> None:
+        document = {"joint_names": list(self.joint_names) if self.joint_names else None,
+                    "units": {"t": "s", "q": "rad", "qd": "rad/s", "qdd": "rad/s^2", "qddd": "rad/s^3",
+                              "tau": "N*m"},
+                    "t": self.t.tolist(), "s": self.s.tolist()}
+        for f in FIELDS:
+            value = getattr(self, f)
+            document[f] = None if value is None else value.tolist()
+        Path(file).write_text(json.dumps(document))
+
+    def to_npz(self, file) -> None:
+        arrays = {f: getattr(self, f) for f in ("t", "s") + FIELDS if getattr(self, f) is not None}
+        if self.joint_names:
+            arrays["joint_names"] = np.array(self.joint_names)
+        np.savez(file, **arrays)
+
+    @classmethod
+    def load(cls, file) -> "SampledTrajectory":
+        """Read a trajectory written by ``save`` (.csv, .json or .npz)."""
+        file = Path(file)
+        if not file.is_file():
+            raise InvalidInput(f"trajectory file {str(file)!r} does not exist.")
+        suffix = file.suffix.lower()
+        if suffix == ".npz":
+            data = np.load(file)
+            names = tuple(str(x) for x in data["joint_names"]) if "joint_names" in data else None
+            return cls(**{k: data[k] for k in ("t", "s") + FIELDS if k in data}, joint_names=names)
+        if suffix == ".json":
+            data = json.loads(file.read_text())
+            arrays = {k: None if data.get(k) is None else np.asarray(data[k], dtype=float) for k in ("t", "s") + FIELDS}
+            names = tuple(data["joint_names"]) if data.get("joint_names") else None
+            return cls(**arrays, joint_names=names)
+        if suffix == ".csv":
+            return cls._from_csv(file)
+        raise InvalidInput(f"trajectory file {str(file)!r}: unknown extension {file.suffix!r}; use .csv, .json or .npz.")
+
+    @classmethod
+    def _from_csv(cls, file: Path) -> "SampledTrajectory":
+        with open(file, newline="") as handle:
+            header = next(csv.reader(handle), None)
+        if not header or header[:2] != ["t", "s"]:
+            raise InvalidInput(f"{file}: not a pathpacer trajectory CSV (its header must start with 't,s').")
+        try:
+            table = np.loadtxt(file, delimiter=",", skiprows=1, ndmin=2)
+        except ValueError as err:
+            raise InvalidInput(f"{file}: cannot read the numbers: {err}") from err
+        columns = {name: i for i, name in enumerate(header)}
+        n = sum(1 for name in header if name.startswith("q_"))
+        arrays = {"t": table[:, 0], "s": table[:, 1]}
+        for f in FIELDS:
+            names = [f"{f}_{j + 1}" for j in range(n)]
+            if all(name in columns for name in names):
+                arrays[f] = table[:, [columns[name] for name in names]]
+            elif f != "tau":
+                raise InvalidInput(f"{file}: columns {names[0]}..{names[-1]} are missing.")
+        return cls(**arrays)
+
+
+class Trajectory:
+    """A path followed with a speed profile: query at any time, sample at a rate.
+
+    Within each profile interval s̈ is constant (piecewise-linear z), so the samples are exact.
+    """
+
+    def __init__(self, path: JointPath, profile, robot: Robot | None = None):
+        self.path = path
+        self.profile = profile
+        self.robot = robot
+
+    @property
+    def duration_s(self) -> float:
+        return self.profile.duration_s
+
+    def at_time(self, t) -> SampledTrajectory:
+        """The motion at times ``t`` (M,) [s], clipped to [0, duration]."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        s, sd, sdd, sddd = self.profile.at_time(t)
+        p = self.path.evaluate(s)
+        sd, sdd, sddd = sd[:, None], sdd[:, None], sddd[:, None]
+        qd = p.dq * sd
+        qdd = p.ddq * sd**2 + p.dq * sdd
+        qddd = p.dddq * sd**3 + 3 * p.ddq * sd * sdd + p.dq * sddd
+        tau = self.robot.inverse_dynamics(p.q, qd, qdd) if self.robot is not None else None
+        names = tuple(self.path.joint_names) if self.path.joint_names else (
+            self.robot.joint_names if self.robot is not None else None)
+        return SampledTrajectory(np.clip(t, 0, self.duration_s), s, p.q, qd, qdd, qddd, tau, names)
+
+    def sample(self, dt_s: float) -> SampledTrajectory:
+        """Samples every ``dt_s`` [s] from 0; the last sample lands exactly on the end of the motion."""
+        if not (np.isfinite(dt_s) and dt_s > 0):
+            raise InvalidInput(f"sample: dt_s must be a positive number of seconds, got {dt_s!r} "
+                               f"(e.g. 0.001 for 1 kHz).")
+        duration = self.duration_s
+        count = int(np.floor(duration / dt_s + 1e-9))
+        t = dt_s * np.arange(count + 1)
+        if duration - t[-1] > 1e-9 * max(dt_s, 1.0):
+            t = np.append(t, duration)
+        else:
+            t[-1] = duration
+        return self.at_time(t)
