@@ -98,21 +98,21 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     start_speed, end_speed: path speed ṡ [1/s] at the ends (0 = rest).
     row_rule: "safe" (acceleration and torque rows at both ends of each interval) or "midpoint" (the paper's).
     tolerance: largest allowed relative excess of any limit on the dense check (1e-3 = 0.1 %).
-    on_violation: "repair" (refine where the dense check fails and solve again, up to ``max_repairs`` times)
+    on_violation: "repair" (add rows at the points where the dense check fails and solve again, up to
+    ``max_repairs`` times)
     or "raise" (VerificationFailed at the first failing check, carrying the unverified result).
     """
     started = time.perf_counter()
     grid_s, bounds, notes = _validated(path, limits, robot, method, grid, start_speed, end_speed, row_rule,
                                        tolerance, points_per_interval, on_violation)
     check_boundary_speeds(path, bounds, start_speed, end_speed)
-    midpoint = np.full(grid_s.size - 1, row_rule == "midpoint")
-    ends = ~midpoint
+    points = EvaluationPoints.for_rule(grid_s.size - 1, row_rule)
     repairs: list[str] = []
     build_s = solve_s = verify_s = 0.0
     iterations = 0
     for round_index in range(max_repairs + 1):
         t0 = time.perf_counter()
-        profile, outcome, history, build_round = _solve(path, bounds, robot, method, grid_s, midpoint, ends,
+        profile, outcome, history, build_round = _solve(path, bounds, robot, method, grid_s, points,
                                                         start_speed, end_speed, max_scp_iterations, scp_tolerance)
         build_s += build_round
         solve_s += sum(o.solve_time_s for o in outcome)
@@ -131,10 +131,13 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
                                      f"{100 * tolerance:g} %.", report=result.report, result=result)
         if round_index == max_repairs:
             break
-        grid_s, midpoint, ends, action = _repair(grid_s, midpoint, ends, report.violating_intervals)
-        repairs.append(f"round {round_index + 1}: {worst}; {action}")
-    raise VerificationFailed(f"the dense check still fails after {max_repairs} repairs: {worst}; try a finer grid "
-                             f"or row_rule='safe'.", report=result.report, result=result)
+        # every limit is linear in (z_k, z_k+1) at any point of an interval: impose it where it failed
+        k, theta = report.violating_points
+        points = points.plus(EvaluationPoints(k, theta, np.ones(k.size, dtype=bool)))
+        repairs.append(f"round {round_index + 1}: {worst}; added rows at the {k.size} points where the check "
+                       f"failed (s = {_where(grid_s, k, theta)})")
+    raise VerificationFailed(f"the dense check still fails after {max_repairs} repairs: {worst}; try a finer grid.",
+                             report=result.report, result=result)
 
 
 def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_rule, tolerance,
@@ -202,10 +205,9 @@ def _grid(path: JointPath, grid) -> np.ndarray:
     return points
 
 
-def _solve(path, bounds, robot, method, grid_s, midpoint, ends, start_speed, end_speed, max_iter, scp_tol):
+def _solve(path, bounds, robot, method, grid_s, points, start_speed, end_speed, max_iter, scp_tol):
     """One solve on one grid: a single LP/SOCP, or the sequential scheme when viscous friction is present."""
     t0 = time.perf_counter()
-    points = EvaluationPoints.from_flags(midpoint, ends)
     positions = points.positions(grid_s)
     unique_s, inverse = np.unique(np.concatenate([grid_s, positions]), return_inverse=True)
     samples = path.evaluate(unique_s)
@@ -221,15 +223,13 @@ def _solve(path, bounds, robot, method, grid_s, midpoint, ends, start_speed, end
     build_s = time.perf_counter() - t0
     outcomes, history = [], []
     z_ref = None
-    if viscous:  # the first reference profile ignores the viscous term; every later step is conservative
-        dynamics_no_viscous = type(dynamics)(dynamics.a, dynamics.b, dynamics.c, np.zeros_like(dynamics.d))
     for step in range(max_iter if viscous else 1):
         t1 = time.perf_counter()
-        rows = build_rows(grid_s, points, at_points, bounds,
-                          dynamics_no_viscous if viscous and z_ref is None else dynamics, z_ref, z_caps)
+        # step 0 of the sequential scheme leaves the viscous term out; every later step is conservative
+        rows = build_rows(grid_s, points, at_points, bounds, dynamics, z_ref, z_caps)
         problem = builder(grid_s, rows, z_caps, z_start, z_end)
         build_s += time.perf_counter() - t1
-        outcome = solver(problem)
+        outcome = solver(problem, warm_start=outcomes[-1].warm_start if outcomes else None)
         outcomes.append(outcome)
         if outcome.status == Status.INFEASIBLE:
             raise explain_infeasibility(rows, positions, at_points.q, z_caps, z_start, z_end)
@@ -264,21 +264,7 @@ def _take(instance, index):
     return type(instance)(*(getattr(instance, f)[index] for f in instance.__dataclass_fields__))
 
 
-def _repair(grid_s, midpoint, ends, violating):
-    """Add end-point rows where they are missing near a violation; where they are present, halve the interval."""
-    n_int = grid_s.size - 1
-    near = np.zeros(n_int, dtype=bool)
-    for offset in (-1, 0, 1):
-        near[np.clip(violating + offset, 0, n_int - 1)] = True
-    missing = near & ~ends
-    if missing.any():
-        ends = ends | missing
-        where = ", ".join(f"{grid_s[k]:.3f}" for k in np.flatnonzero(missing)[:6])
-        return grid_s, midpoint, ends, f"added rows at both ends of {missing.sum()} intervals (from s = {where})"
-    split = np.zeros(n_int, dtype=bool)
-    split[violating] = True
-    middles = 0.5 * (grid_s[:-1] + grid_s[1:])[split]
-    new_grid = np.sort(np.concatenate([grid_s, middles]))
-    repeat = np.where(split, 2, 1)
-    return (new_grid, np.repeat(midpoint, repeat), np.repeat(ends, repeat),
-            f"halved {split.sum()} intervals (grid {n_int} → {new_grid.size - 1} intervals)")
+def _where(grid_s, k, theta, most=4) -> str:
+    s = np.unique(np.round(grid_s[k] + theta * np.diff(grid_s)[k], 4))
+    listed = ", ".join(f"{x:.4f}" for x in s[:most])
+    return listed + (f", … {s[-1]:.4f}" if s.size > most else "")

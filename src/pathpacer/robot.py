@@ -14,6 +14,11 @@ from .limits import Limits
 from .path import PathSamples
 
 
+# batches this large run on all cores (at most 4); below it, threads cost more than they save
+_THREADS = max(1, min(4, os.cpu_count() or 1))
+_PARALLEL_FROM = 256
+
+
 @dataclass(frozen=True)
 class ProjectedDynamics:
     """Coefficients of τ(s) = a z' + b z + c + d √z at M path samples, each (M, n_joints).
@@ -76,7 +81,7 @@ class Robot:
                                    f"{array[j]:g}; friction coefficients must be ≥ 0.")
             array.setflags(write=False)
             object.__setattr__(self, attr, array)
-        object.__setattr__(self, "_pool", pinocchio.ModelPool(self.model, 1))
+        object.__setattr__(self, "_pool", pinocchio.ModelPool(self.model, _THREADS))
 
     @classmethod
     def from_urdf(cls, urdf_path, *, coulomb_friction=0.0, viscous_friction=0.0,
@@ -130,12 +135,18 @@ class Robot:
     def rnea(self, q, v, a) -> np.ndarray:
         """M(q) a + C(q, v) v + g(q) for M states at once; arrays (M, n) in, (M, n) [N·m] out. No friction."""
         q, v, a = (np.asfortranarray(np.asarray(x, dtype=float).T) for x in (q, v, a))
-        return np.asarray(pinocchio.rneaInParallel(1, self._pool, q, v, a)).T
+        threads = _THREADS if q.shape[1] >= _PARALLEL_FROM else 1
+        return np.asarray(pinocchio.rneaInParallel(threads, self._pool, q, v, a)).T
 
-    def inverse_dynamics(self, q, qd, qdd) -> np.ndarray:
-        """Joint torque (M, n) [N·m] including Coulomb and viscous friction, for states (M, n)."""
+    def inverse_dynamics(self, q, qd, qdd, motion_direction=None) -> np.ndarray:
+        """Joint torque (M, n) [N·m] including Coulomb and viscous friction, for states (M, n).
+
+        Coulomb friction acts against sign(``motion_direction``), by default sign(qd). Along a path pass q'
+        (the direction of travel), which keeps it defined where the motion starts or stops (q̇ = 0).
+        """
         qd = np.asarray(qd, dtype=float)
-        return self.rnea(q, qd, qdd) + self.coulomb_friction * np.sign(qd) + self.viscous_friction * qd
+        direction = np.sign(qd if motion_direction is None else np.asarray(motion_direction, dtype=float))
+        return self.rnea(q, qd, qdd) + self.coulomb_friction * direction + self.viscous_friction * qd
 
     def project(self, samples: PathSamples) -> ProjectedDynamics:
         """The path-projected dynamics at every sample, from three batched RNEA passes."""

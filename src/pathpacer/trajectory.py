@@ -144,7 +144,7 @@ class Trajectory:
         qd = p.dq * sd
         qdd = p.ddq * sd**2 + p.dq * sdd
         qddd = p.dddq * sd**3 + 3 * p.ddq * sd * sdd + p.dq * sddd
-        tau = self.robot.inverse_dynamics(p.q, qd, qdd) if self.robot is not None else None
+        tau = self.robot.inverse_dynamics(p.q, qd, qdd, p.dq) if self.robot is not None else None
         names = tuple(self.path.joint_names) if self.path.joint_names else (
             self.robot.joint_names if self.robot is not None else None)
         return SampledTrajectory(np.clip(t, 0, self.duration_s), s, p.q, qd, qdd, qddd, tau, names)

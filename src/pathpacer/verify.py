@@ -40,7 +40,7 @@ class VerificationReport:
     tolerance: float
     points_per_interval: int
     n_points: int
-    violating_intervals: np.ndarray = field(repr=False)
+    violating_points: tuple[np.ndarray, np.ndarray] = field(repr=False)  # (interval k, position θ in it)
     repairs: tuple[str, ...] = ()
 
     @property
@@ -115,19 +115,20 @@ def verify(path: JointPath, profile, bounds: dict[str, JointBounds], robot: Robo
         dynamics = ProjectedDynamics(*(x[expand] for x in astuple_shallow(dynamics)))
     values = joint_quantities(samples, dense.z.ravel(), dense.dz.ravel(), dense.d2z.ravel(), need, dynamics)
     checks = []
-    violating = np.zeros(n_int, dtype=bool)
+    violating = np.zeros((n_int, per), dtype=bool)
     s_flat, t_flat = dense.s.ravel(), dense.t.ravel()
     for name in sorted(values, key=list(UNITS).index):
         limit = bounds[name]
         ratio = limit.ratio(values[name])
-        violating |= (ratio > 1.0 + tolerance).reshape(n_int, per, -1).any(axis=(1, 2))
+        violating |= (ratio > 1.0 + tolerance).reshape(n_int, per, -1).any(axis=2)
         worst = np.argmax(ratio, axis=0)
         for j, i in enumerate(worst):
             value = values[name][i, j]
             checks.append(LimitCheck(name, j + 1, float(ratio[i, j]), float(s_flat[i]), float(t_flat[i]),
                                      float(value), float(limit.upper[j] if value >= 0 else limit.lower[j])))
+    k, j = np.nonzero(violating)
     return VerificationReport(tuple(checks), tolerance, points_per_interval, int(unique_s.size),
-                              np.flatnonzero(violating))
+                              (k, np.linspace(0.0, 1.0, per)[j]))
 
 
 def astuple_shallow(instance) -> tuple:

@@ -17,29 +17,47 @@ from ..limits import JointBounds
 from ..path import PathSamples
 from ..robot import ProjectedDynamics
 
-ACCELERATION, TORQUE = 0, 1
-QUANTITY_NAMES = ("acceleration", "torque")
+VELOCITY, ACCELERATION, TORQUE = 0, 1, 2
+QUANTITY_NAMES = ("velocity", "acceleration", "torque")
 
 
 @dataclass(frozen=True)
 class EvaluationPoints:
-    """Where rows are imposed: interval index ``k`` (K,) and position ``theta`` (K,) in [0, 1] inside it."""
+    """Where rows are imposed: interval index ``k`` (K,) and position ``theta`` (K,) in [0, 1] inside it.
+
+    ``velocity`` (K,) marks points that also get a velocity row (nodes have velocity as column bounds;
+    points added by a repair between nodes need it as a row).
+    """
 
     k: np.ndarray
     theta: np.ndarray
+    velocity: np.ndarray
 
     @classmethod
     def for_rule(cls, n_intervals: int, rule: str) -> "EvaluationPoints":
-        return cls.from_flags(np.full(n_intervals, rule == "midpoint"), np.full(n_intervals, rule == "safe"))
+        """θ = ½ on every interval ("midpoint"), or θ = 0 and θ = 1 ("safe")."""
+        k = np.arange(n_intervals)
+        if rule == "midpoint":
+            return cls(k, np.full(n_intervals, 0.5), np.zeros(n_intervals, dtype=bool))
+        return cls(np.concatenate([k, k]), np.repeat([0.0, 1.0], n_intervals), np.zeros(2 * n_intervals, dtype=bool))
 
     @classmethod
-    def from_flags(cls, midpoint: np.ndarray, ends: np.ndarray) -> "EvaluationPoints":
-        """Midpoint rows on intervals where ``midpoint``, rows at both ends where ``ends`` (each (N,) bool)."""
-        mid_k = np.flatnonzero(midpoint)
-        end_k = np.flatnonzero(ends)
-        k = np.concatenate([mid_k, end_k, end_k])
-        theta = np.concatenate([np.full(mid_k.size, 0.5), np.zeros(end_k.size), np.ones(end_k.size)])
-        return cls(k, theta)
+    def empty(cls) -> "EvaluationPoints":
+        return cls(np.empty(0, dtype=int), np.empty(0), np.empty(0, dtype=bool))
+
+    def plus(self, other: "EvaluationPoints") -> "EvaluationPoints":
+        """Both sets, without repeating a point (a repeated point keeps its velocity row if either has one)."""
+        k = np.concatenate([self.k, other.k])
+        theta = np.concatenate([self.theta, other.theta])
+        velocity = np.concatenate([self.velocity, other.velocity])
+        keys, first, inverse = np.unique(np.stack([k, theta]), axis=1, return_index=True, return_inverse=True)
+        merged_velocity = np.zeros(first.size, dtype=bool)
+        np.logical_or.at(merged_velocity, inverse.ravel(), velocity)
+        return EvaluationPoints(k[first], theta[first], merged_velocity)
+
+    @property
+    def count(self) -> int:
+        return self.k.size
 
     def positions(self, grid: np.ndarray) -> np.ndarray:
         return grid[self.k] + self.theta * np.diff(grid)[self.k]
@@ -84,11 +102,14 @@ def build_rows(grid: np.ndarray, points: EvaluationPoints, samples: PathSamples,
     Viscous friction d √z is not linear: where ``dynamics.d`` is non-zero, each torque row is split into an
     upper and a lower row that use a conservative linear bound of √z (the tangent at ``z_reference``, the
     previous iterate, on the side where √z pushes towards the limit; the chord from 0 to ``z_caps`` on the
-    other). Without ``z_reference`` the viscous term must be zero.
+    other). Without ``z_reference`` the viscous term is left out (a first reference profile, not conservative),
+    in rows of the same shape, so that a solver can start the next step from this one's basis.
     """
     n_nodes = grid.size
     delta = np.diff(grid)[points.k]
     parts = []
+    if "velocity" in bounds and points.velocity.any():
+        parts.append(_velocity_rows(samples.dq, bounds["velocity"], points))
     if "acceleration" in bounds:
         parts.append(_rows_of(ACCELERATION, samples.ddq, 0.5 * samples.dq, 0.0, bounds["acceleration"],
                               points, delta))
@@ -97,8 +118,6 @@ def build_rows(grid: np.ndarray, points: EvaluationPoints, samples: PathSamples,
         if not np.any(dynamics.d):
             parts.append(_rows_of(TORQUE, dynamics.b, dynamics.a, dynamics.c, torque, points, delta))
         else:
-            if z_reference is None:
-                raise ValueError("build_rows: viscous friction needs z_reference (the previous iterate)")
             parts.extend(_viscous_torque_rows(dynamics, torque, points, delta, z_reference, z_caps))
     if not parts:
         return LinearRows(sp.csr_matrix((0, n_nodes)), *(np.empty(0) for _ in range(2)),
@@ -125,8 +144,23 @@ def _rows_of(quantity, alpha, beta, gamma, limit: JointBounds, points, delta):
             np.full(K * n, quantity), joint, point, np.maximum(limit.upper, -limit.lower)[joint])
 
 
+def _velocity_rows(dq, limit: JointBounds, points):
+    """(q' √z)² ≤ limit² on the side of q', linear in z: rows only at the points marked ``velocity``."""
+    chosen = np.flatnonzero(points.velocity)
+    dq = dq[chosen]
+    side = np.where(dq >= 0, limit.upper, -limit.lower)
+    n = dq.shape[1]
+    scale = np.maximum(limit.upper, -limit.lower)
+    return (dq.ravel() ** 2, np.zeros(dq.size), np.zeros(dq.size), np.full(dq.size, -np.inf),
+            (side**2).ravel(), np.full(dq.size, VELOCITY), np.tile(np.arange(n), chosen.size),
+            np.repeat(chosen, n), np.tile(scale**2, chosen.size))
+
+
 def _viscous_torque_rows(dynamics, torque, points, delta, z_reference, z_caps):
     """Two one-sided rows per (point, joint): an over-estimate of d √z against the upper limit, an under-estimate against the lower."""
+    if z_reference is None:
+        z_reference = np.zeros(z_caps.size)
+        dynamics = type(dynamics)(dynamics.a, dynamics.b, dynamics.c, np.zeros_like(dynamics.d))
     z_ref = (1.0 - points.theta) * z_reference[points.k] + points.theta * z_reference[points.k + 1]
     # any tangent of the concave √z lies above it; flooring the touch point keeps the slope moderate near z = 0
     root = np.sqrt(np.maximum(z_ref, 1e-4 * max(float(z_reference.max()), 1e-6)))[:, None]

@@ -19,8 +19,12 @@ _STATUS = {
 }
 
 
-def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0) -> SolverOutcome:
-    """Solve with the dual simplex; HiGHS's own infinity stands for unbounded sides."""
+def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0, warm_start=None) -> SolverOutcome:
+    """Solve with the dual simplex; HiGHS's own infinity stands for unbounded sides.
+
+    ``warm_start``: the ``warm_start`` of an earlier outcome on a problem of the same shape (an SCP step):
+    its simplex basis starts this solve.
+    """
     start = time.perf_counter()
     highs = highspy.Highs()
     highs.setOptionValue("output_flag", False)
@@ -46,6 +50,8 @@ def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0) -> SolverOutcome:
     model.a_matrix_.index_ = A.indices.astype(np.int32)
     model.a_matrix_.value_ = A.data.astype(float)
     highs.passModel(model)
+    if warm_start is not None:
+        highs.setBasis(warm_start)
     highs.run()
     model_status = highs.getModelStatus()
     status = _STATUS.get(model_status, Status.SOLVER_ERROR)
@@ -54,4 +60,4 @@ def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0) -> SolverOutcome:
     elapsed = time.perf_counter() - start
     return SolverOutcome(status, x, float(info.objective_function_value) if x is not None else np.nan,
                          elapsed, "HiGHS", highs.modelStatusToString(model_status),
-                         int(info.simplex_iteration_count))
+                         int(info.simplex_iteration_count), highs.getBasis() if x is not None else None)

@@ -1,0 +1,175 @@
+"""Check an exported trajectory on its own samples, independently of the planner.
+
+``check_samples`` looks only at the sampled t, q, qd, qdd (and qddd for jerk) of a file and at the robot
+model: velocity and acceleration against their limits, torque recomputed by inverse dynamics (friction
+included) against the torque limits, jerk (when asked) from the samples, and the consistency of the
+file's columns (qd against the finite-difference derivative of q).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import InvalidInput
+from .limits import UNITS, JointBounds, Limits
+from .robot import Robot
+from .trajectory import SampledTrajectory
+
+DEFAULT_TOLERANCE = 1e-3
+#: Largest allowed mismatch between qd and the finite-difference derivative of q, as a fraction of each
+#: joint's velocity limit. The check compares (q[k+1] - q[k]) / Δt with the trapezoid mean
+#: (qd[k] + qd[k+1]) / 2; for a consistent file the two differ by at most about J·Δt/8 (J the largest
+#: jump of qdd inside a step), i.e. ≈ 0.1 % of the velocity limit for a Racer3 at 1 kHz. 1 % leaves a
+#: margin of ~5× and still catches a qd column scaled by 2 % or more, or columns from another motion.
+DEFAULT_CONSISTENCY_TOLERANCE = 1e-2
+CHECK_ORDER = ("velocity", "acceleration", "jerk", "torque")
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One check's worst case: ``ratio`` (|value| / limit, or mismatch / velocity limit for consistency) on
+    ``joint`` (1-based) at time ``t_s``; ``passed`` if ``ratio`` ≤ ``allowed``; ``checked`` False if skipped."""
+
+    name: str
+    joint: int
+    ratio: float
+    t_s: float
+    value: float
+    bound: float
+    allowed: float
+    detail: str = ""
+    checked: bool = True
+
+    @property
+    def passed(self) -> bool:
+        return (not self.checked) or self.ratio <= self.allowed
+
+    def describe(self) -> str:
+        if not self.checked:
+            return f"{self.name}: not checked ({self.detail})"
+        verdict = "ok" if self.passed else "EXCEEDED"
+        if self.name == "consistency":
+            return (f"consistency: qd differs from the derivative of q by {self.value:.4g} rad/s on joint "
+                    f"{self.joint} at t = {self.t_s:.4f} s, {100 * self.ratio:.3f} % of its velocity scale "
+                    f"{self.bound:.4g} rad/s (allowed {100 * self.allowed:g} %): {verdict}")
+        unit = UNITS[self.name]
+        source = f" ({self.detail})" if self.detail else ""
+        return (f"{self.name}: {100 * self.ratio:.2f} % on joint {self.joint} at t = {self.t_s:.4f} s: "
+                f"{self.value:.6g} {unit} against {self.bound:.6g} {unit}{source}: {verdict}")
+
+
+def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limits | dict | None,
+                  tolerance: float = DEFAULT_TOLERANCE,
+                  consistency_tolerance: float = DEFAULT_CONSISTENCY_TOLERANCE) -> list[Finding]:
+    """Check ``samples`` against ``limits`` (Limits, or a dict of JointBounds) and the ``robot`` model.
+
+    Returns one Finding per imposed limit (its most utilised joint) and one for the file's consistency.
+    A limit passes if its largest ratio is ≤ 1 + ``tolerance``. Torque is recomputed with
+    ``robot.inverse_dynamics(q, qd, qdd)`` (the file's tau column is not trusted); it is skipped without
+    a robot. Jerk, when imposed, is the larger of the file's qddd and the finite difference of qdd between
+    samples (what a controller stepping through the samples sees; a piecewise-linear z profile has jumps
+    of qdd that its qddd column does not show).
+    """
+    _validate(samples, robot)
+    n = samples.n_joints
+    bounds = _bounds(limits, n)
+    t = np.asarray(samples.t, dtype=float)
+    findings = []
+    values = {"velocity": (samples.qd, ""), "acceleration": (samples.qdd, "")}
+    if "jerk" in bounds:
+        values["jerk"] = _jerk(samples, bounds["jerk"])
+    if "torque" in bounds:
+        if robot is None:
+            findings.append(Finding("torque", 0, 0.0, 0.0, 0.0, 0.0, 1 + tolerance,
+                                    "needs a robot model", checked=False))
+        else:
+            values["torque"] = (robot.inverse_dynamics(samples.q, samples.qd, samples.qdd),
+                                "inverse dynamics of q, qd, qdd")
+    for name in CHECK_ORDER:
+        if name not in bounds or name not in values:
+            continue
+        array, detail = values[name]
+        findings.append(_worst(name, np.asarray(array, dtype=float), t, bounds[name], 1 + tolerance, detail))
+    findings.append(_consistency(samples, bounds.get("velocity"), consistency_tolerance))
+    return findings
+
+
+def passed(findings: list[Finding]) -> bool:
+    return all(f.passed for f in findings)
+
+
+def _validate(samples: SampledTrajectory, robot: Robot | None):
+    t = np.asarray(samples.t, dtype=float)
+    if t.ndim != 1 or t.size < 2:
+        raise InvalidInput(f"check: the trajectory needs at least 2 samples, got {t.size}.")
+    for name in ("q", "qd", "qdd"):
+        array = getattr(samples, name)
+        if array is None or np.shape(array) != (t.size, samples.n_joints):
+            raise InvalidInput(f"check: {name} must have one row per sample and one column per joint "
+                               f"({t.size} × {samples.n_joints}), got shape {np.shape(array)}.")
+    for name in ("t", "q", "qd", "qdd"):
+        array = np.asarray(getattr(samples, name), dtype=float)
+        bad = np.argwhere(~np.isfinite(array))
+        if bad.size:
+            raise InvalidInput(f"check: {name} is not finite in sample {bad[0][0] + 1} (of {t.size}).")
+    steps = np.diff(t)
+    if np.any(steps <= 0):
+        k = int(np.flatnonzero(steps <= 0)[0])
+        raise InvalidInput(f"check: the times must increase from sample to sample; t = {t[k]:.6g} s at sample "
+                           f"{k + 1} is followed by t = {t[k + 1]:.6g} s.")
+    if robot is not None and robot.n_joints != samples.n_joints:
+        raise InvalidInput(f"check: the trajectory has {samples.n_joints} joints but the robot {robot.name!r} "
+                           f"has {robot.n_joints}.")
+
+
+def _bounds(limits, n: int) -> dict[str, JointBounds]:
+    if limits is None:
+        return {}
+    if isinstance(limits, Limits):
+        return limits.bounds(n)
+    return dict(limits)
+
+
+def _worst(name, values, t, bound: JointBounds, allowed, detail) -> Finding:
+    ratio = bound.ratio(values)
+    i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+    value = float(values[i, j])
+    limit = float(bound.upper[j] if value >= 0 else bound.lower[j])
+    return Finding(name, int(j) + 1, float(ratio[i, j]), float(t[i]), value, limit, allowed, detail)
+
+
+def _jerk(samples: SampledTrajectory, bound: JointBounds):
+    """Per-sample jerk: the worse of the qddd column and the forward difference of qdd (steps shorter than
+    half the typical step, such as a short last step, are left out of the difference: they would turn a
+    rounding-level change of qdd into a huge jerk)."""
+    t = np.asarray(samples.t, dtype=float)
+    steps = np.diff(t)
+    difference = np.zeros_like(samples.qdd)
+    regular = steps >= 0.5 * np.median(steps)
+    difference[:-1][regular] = np.diff(samples.qdd, axis=0)[regular] / steps[regular, None]
+    if samples.qddd is None:
+        return difference, "finite difference of qdd"
+    column = np.asarray(samples.qddd, dtype=float)
+    use_column = bound.ratio(column) >= bound.ratio(difference)
+    if use_column.all():
+        return column, "qddd column"
+    return np.where(use_column, column, difference), "finite difference of qdd (the worse of it and qddd)"
+
+
+def _consistency(samples: SampledTrajectory, velocity: JointBounds | None, allowed: float) -> Finding:
+    t = np.asarray(samples.t, dtype=float)
+    q, qd = np.asarray(samples.q, dtype=float), np.asarray(samples.qd, dtype=float)
+    derivative = np.diff(q, axis=0) / np.diff(t)[:, None]
+    mismatch = derivative - 0.5 * (qd[1:] + qd[:-1])
+    if velocity is not None:
+        scale = np.minimum(velocity.upper, -velocity.lower)
+        label = "velocity limit"
+    else:
+        scale = np.maximum(np.max(np.abs(qd), axis=0), 1e-9)
+        label = "largest |qd| (no velocity limit)"
+    ratio = np.abs(mismatch) / scale
+    i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+    return Finding("consistency", int(j) + 1, float(ratio[i, j]), float(0.5 * (t[i] + t[i + 1])),
+                   float(mismatch[i, j]), float(scale[j]), allowed, label)

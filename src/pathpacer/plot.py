@@ -1,0 +1,157 @@
+"""PNG plots of a plan or a sampled trajectory (matplotlib, Agg backend: no display needed).
+
+``plot_result``: z(s) against the velocity-limit curve, then joint velocity, acceleration and torque over
+time, each divided by its limit so that all joints share one axis with ±1 lines; shaded where some joint
+is above 99 % of its limit. ``plot_samples``: the time panels alone, for an exported trajectory.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InvalidInput
+from .limits import UNITS, JointBounds, Limits
+
+BINDING = 0.99          # shade where some joint is above this fraction of its limit
+_PANELS = (("velocity", "qd", "joint velocity"), ("acceleration", "qdd", "joint acceleration"),
+           ("torque", "tau", "joint torque"))
+_FORMATS = (".png", ".pdf", ".svg")
+
+
+def _pyplot():
+    import matplotlib
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def check_plot_file(file) -> Path:
+    """The output path, if its extension is one matplotlib writes here (.png, .pdf, .svg)."""
+    file = Path(file)
+    if file.suffix.lower() not in _FORMATS:
+        raise InvalidInput(f"plot file {str(file)!r}: unknown extension {file.suffix!r}; use "
+                           f"{', '.join(_FORMATS)}.")
+    return file
+
+
+def velocity_limit_curve(path, s, velocity: JointBounds) -> np.ndarray:
+    """The largest z = ṡ² each joint's velocity limit allows, minimised over joints, at ``s`` (M,).
+
+    For q'(s) > 0 the bound is (upper / q')², for q'(s) < 0 (lower / q')²; a joint at q' = 0 allows any z."""
+    dq = path.evaluate(np.asarray(s, dtype=float)).dq
+    bound = np.where(dq >= 0, velocity.upper, velocity.lower)
+    with np.errstate(divide="ignore"):
+        per_joint = np.where(np.abs(dq) > 0, (bound / np.where(dq == 0, 1.0, dq)) ** 2, np.inf)
+    return per_joint.min(axis=1)
+
+
+def plot_result(result, file, dt_s: float | None = None, title: str | None = None) -> Path:
+    """Write the plot of a PlanResult to ``file`` (.png, .pdf or .svg); returns the path.
+
+    ``dt_s``: sampling step of the time panels (default: 1 ms or finer, at least 1000 samples)."""
+    file = check_plot_file(file)
+    plt = _pyplot()
+    dt = dt_s if dt_s is not None else min(1e-3, result.duration_s / 1000)
+    samples = result.sample(dt)
+    bounds = result.limits
+    panels = _present_panels(samples)
+    fig, axes = plt.subplots(1 + len(panels), 1, figsize=(10, 3.0 * (1 + len(panels))),
+                             gridspec_kw={"height_ratios": [1.2] + [1] * len(panels)})
+    ax = axes[0]
+    s_dense = np.linspace(result.grid[0], result.grid[-1], 2000)
+    z_max = float(np.max(result.z))
+    if "velocity" in bounds:
+        curve = velocity_limit_curve(result.trajectory.path, s_dense, bounds["velocity"])
+        ax.plot(s_dense, curve, color="0.35", lw=1.5, ls="--", label="velocity-limit curve (min over joints)")
+        z_max = max(z_max, float(np.min(curve)))
+    ax.plot(result.grid, result.z, color="C3", lw=1.8, marker=".", ms=3, label=f"planned z ({result.grid.size - 1}"
+            f" intervals)")
+    ax.set_ylim(0, 1.25 * z_max if z_max > 0 else 1.0)
+    ax.set_xlim(result.grid[0], result.grid[-1])
+    ax.set_xlabel("path parameter s [-]")
+    ax.set_ylabel("z = ṡ² [1/s²]")
+    ax.set_title("squared path speed along the path", fontsize=10)
+    ax.legend(loc="upper right", fontsize=8)
+    ax.grid(alpha=0.3)
+    _time_panels(axes[1:], samples, bounds, panels)
+    heading = title or (f"{result.method} ({result.row_rule} rows): duration {result.duration_s:.4f} s, "
+                        f"dense check {'passed' if result.report.passed else 'FAILED'}")
+    _finish(fig, axes, samples, heading, file)
+    plt.close(fig)
+    return file
+
+
+def plot_samples(samples, limits, file, title: str | None = None) -> Path:
+    """Write the time panels of a SampledTrajectory to ``file``; ``limits`` (Limits, a dict of JointBounds
+    or None) normalises each quantity, a quantity without a limit is drawn in its own unit."""
+    file = check_plot_file(file)
+    plt = _pyplot()
+    if limits is None:
+        bounds = {}
+    elif isinstance(limits, Limits):
+        bounds = limits.bounds(samples.n_joints)
+    else:
+        bounds = dict(limits)
+    panels = _present_panels(samples)
+    fig, axes = plt.subplots(len(panels), 1, figsize=(10, 3.0 * len(panels)), squeeze=False)
+    axes = axes[:, 0]
+    _time_panels(axes, samples, bounds, panels)
+    _finish(fig, axes, samples, title or f"trajectory: duration {samples.duration_s:.4f} s, "
+                                         f"{samples.t.size} samples", file)
+    plt.close(fig)
+    return file
+
+
+def _present_panels(samples):
+    return [p for p in _PANELS if getattr(samples, p[1]) is not None]
+
+
+def _normalised(values: np.ndarray, bound: JointBounds) -> np.ndarray:
+    """value / limit on the side of its sign: +1 is the upper limit, −1 the lower one."""
+    return np.where(values >= 0, values / bound.upper, values / -bound.lower)
+
+
+def _time_panels(axes, samples, bounds, panels):
+    t = samples.t
+    names = samples.joint_names or tuple(f"joint {j + 1}" for j in range(samples.n_joints))
+    for ax, (quantity, attribute, label) in zip(axes, panels):
+        values = np.asarray(getattr(samples, attribute), dtype=float)
+        bound = bounds.get(quantity)
+        if bound is not None:
+            shown = _normalised(values, bound)
+            binding = np.any(np.abs(shown) > BINDING, axis=1)
+            ax.fill_between(t, 0, 1, where=binding, color="C1", alpha=0.18, lw=0,
+                            transform=ax.get_xaxis_transform(),
+                            label=f"some joint > {100 * BINDING:g} % of its limit")
+            for level in (1.0, -1.0):
+                ax.axhline(level, color="k", lw=1.0, ls="--")
+            ax.set_ylabel(f"{quantity} / limit [-]")
+            ax.set_ylim(-1.15, 1.15)
+            worst = float(np.max(np.abs(shown)))
+            ax.set_title(f"{label}, divided by its limit (largest {100 * worst:.1f} %)", fontsize=10)
+        else:
+            shown = values
+            ax.set_ylabel(f"{quantity} [{UNITS[quantity]}]")
+            ax.set_title(f"{label} (no limit imposed)", fontsize=10)
+        for j in range(samples.n_joints):
+            ax.plot(t, shown[:, j], lw=1.2, color=f"C{j % 10}", label=names[j])
+        ax.set_xlim(t[0], t[-1])
+        ax.grid(alpha=0.3)
+        ax.set_xlabel("time t [s]")
+
+
+def _finish(fig, axes, samples, title, file):
+    # one legend for the joints (and the shading), above the time panels
+    handles, labels = [], []
+    for ax in axes[-len(_present_panels(samples)):] if len(axes) else []:
+        for handle, label in zip(*ax.get_legend_handles_labels()):
+            if label not in labels:
+                handles.append(handle)
+                labels.append(label)
+    fig.suptitle(title, fontsize=12)
+    fig.tight_layout(rect=(0, 0.04, 1, 0.97))
+    if handles:
+        fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 7), fontsize=9, frameon=False)
+    fig.savefig(file, dpi=110)

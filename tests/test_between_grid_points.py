@@ -1,0 +1,73 @@
+"""The dense check: limits between grid points, the midpoint rule's end spike, and repair."""
+
+import numpy as np
+import pytest
+from paths import RACER3_WAYPOINTS, rest_to_rest_path
+
+import pathpacer as pp
+
+LIMITS = pp.Limits(velocity=[7.0, 7.0, 8.0, 10.0, 10.0, 15.0], acceleration=[30.0, 30.0, 40.0, 50.0, 50.0, 80.0])
+
+
+def test_midpoint_rule_end_spike_is_caught_by_the_dense_check():
+    path = rest_to_rest_path(RACER3_WAYPOINTS)
+    with pytest.raises(pp.VerificationFailed) as caught:
+        pp.plan(path, LIMITS, grid=100, row_rule="midpoint", on_violation="raise")
+    worst = caught.value.report.worst
+    assert worst.limit == "acceleration"
+    assert worst.ratio > 1.5
+    assert worst.s < 0.05 or worst.s > 0.95, "the spike sits next to the path ends"
+    z = caught.value.result.z
+    assert max(z[1] / z[2], z[-2] / z[-3]) > 3.0, "the unverified profile spikes at the first or last interior node"
+
+
+def test_safe_rule_has_no_end_spike_and_passes_the_dense_check_on_the_same_path():
+    path = rest_to_rest_path(RACER3_WAYPOINTS)
+    with pytest.raises(pp.VerificationFailed) as caught:  # tolerance 0: see the raw residual
+        pp.plan(path, LIMITS, grid=100, on_violation="raise", tolerance=0.0)
+    assert caught.value.report.worst.ratio < 1.005, "only the O(Δ²) curvature residual between the nodes is left"
+    result = pp.plan(path, LIMITS, grid=100)
+    assert result.report.passed
+    assert result.report.worst.ratio <= 1.001
+    assert result.report.utilisation()["acceleration"].ratio > 0.99
+
+
+def test_default_repair_fixes_the_midpoint_rule_and_says_what_it_did():
+    result = pp.plan(rest_to_rest_path(RACER3_WAYPOINTS), LIMITS, grid=100, row_rule="midpoint")
+    assert result.report.passed and result.report.repairs
+    assert "added rows at the" in result.report.repairs[0]
+
+
+def test_a_coarse_grid_gets_rows_where_the_check_failed_until_the_limits_hold_between_its_points():
+    path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS)
+    with pytest.raises(pp.VerificationFailed) as caught:
+        pp.plan(path, LIMITS, grid=8, on_violation="raise")
+    assert caught.value.report.worst.ratio > 1.01
+    repaired = pp.plan(path, LIMITS, grid=8)
+    assert repaired.report.passed and repaired.report.repairs
+    assert repaired.grid.size == 9
+    dense = pp.verify(path, repaired.profile, LIMITS.bounds(6), points_per_interval=200)
+    assert dense.worst.ratio <= 1.0 + 2 * repaired.report.tolerance, "and holds on a 20× denser check too"
+
+
+def test_dense_check_scales_exactly_with_a_scaled_profile():
+    # velocity ∝ √z and acceleration ∝ z when the whole profile is scaled: two routes to one ratio
+    path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS)
+    result = pp.plan(path, LIMITS, grid=80)
+    bounds = LIMITS.bounds(6)
+    faster = pp.profiles.PiecewiseLinearProfile(result.grid, 1.21 * result.z)
+    report = pp.verify(path, faster, bounds)
+    base = {c.limit: c.ratio for c in result.report.utilisation().values()}
+    scaled = {c.limit: c.ratio for c in report.utilisation().values()}
+    assert scaled["velocity"] == pytest.approx(1.1 * base["velocity"], rel=1e-12)
+    assert scaled["acceleration"] == pytest.approx(1.21 * base["acceleration"], rel=1e-12)
+    assert not report.passed
+
+
+def test_sampled_trajectory_respects_every_limit_at_1khz():
+    robot = pp.robots.racer3()
+    result = pp.plan(pp.JointPath.from_waypoints(RACER3_WAYPOINTS), robot=robot, grid=100)
+    samples = result.sample(1e-3)
+    for name, values in (("velocity", samples.qd), ("acceleration", samples.qdd), ("torque", samples.tau)):
+        ratio = result.limits[name].ratio(values)
+        assert ratio.max() <= 1.0 + result.report.tolerance, name
