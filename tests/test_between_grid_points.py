@@ -1,6 +1,5 @@
 """The dense check: limits between grid points, the midpoint rule's end spike, and repair."""
 
-import numpy as np
 import pytest
 from paths import RACER3_WAYPOINTS, rest_to_rest_path
 

@@ -7,7 +7,7 @@ from .path import JointPath
 from .planner import PlanResult, plan
 from .robot import Robot
 from .trajectory import SampledTrajectory, Trajectory
-from . import profiles
+from . import profiles  # noqa: F401  (pp.profiles.PiecewiseLinearProfile)
 from .verify import VerificationReport, verify
 
 __version__ = "0.1.0"

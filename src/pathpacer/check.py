@@ -22,7 +22,8 @@ DEFAULT_TOLERANCE = 1e-3
 #: joint's velocity limit. The check compares (q[k+1] - q[k]) / Δt with the trapezoid mean
 #: (qd[k] + qd[k+1]) / 2; for a consistent file the two differ by at most about J·Δt/8 (J the largest
 #: jump of qdd inside a step), i.e. ≈ 0.1 % of the velocity limit for a Racer3 at 1 kHz. 1 % leaves a
-#: margin of ~5× and still catches a qd column scaled by 2 % or more, or columns from another motion.
+#: margin of ~5× and still catches a qd column off by more than 1 % of the limit anywhere (scaled by 2 %
+#: where a joint runs at 50 % of its limit, or taken from another motion).
 DEFAULT_CONSISTENCY_TOLERANCE = 1e-2
 CHECK_ORDER = ("velocity", "acceleration", "jerk", "torque")
 

@@ -11,7 +11,6 @@ from .check import check_samples, passed
 from .path import JointPath
 from .planner import plan
 from .plot import plot_result
-from .trajectory import SampledTrajectory
 
 #: A Racer3 joint path [rad], one row per waypoint: every joint moves substantially (joint 1 by 2.3 rad)
 #: and the interpolating spline stays well inside the joint ranges of racer3.urdf.
@@ -40,7 +39,7 @@ def write_waypoints(file, waypoints, joint_names=None) -> Path:
 def run_demo(out_dir="pathpacer-demo", tolerance: float = 1e-3, echo=print) -> int:
     """Plan DEMO_WAYPOINTS on the Racer3 with its own limits, write trajectory.csv, waypoints.csv and
     plot.png into ``out_dir``, check the CSV as ``pathpacer check`` does; 0 if the check passes, else 1."""
-    from .cli import format_findings  # the same printout as `pathpacer check`
+    from .cli import format_findings, load_trajectory  # the same printout as `pathpacer check`
 
     folder = Path(out_dir)
     folder.mkdir(parents=True, exist_ok=True)
@@ -57,7 +56,7 @@ def run_demo(out_dir="pathpacer-demo", tolerance: float = 1e-3, echo=print) -> i
         echo(f"note: {note}")
     echo(f"wrote waypoints.csv, trajectory.csv ({1e3 * DEMO_DT_S:g} ms samples) and plot.png to "
          f"{folder.resolve()}")
-    samples = SampledTrajectory.load(trajectory_file)
+    samples = load_trajectory(trajectory_file)
     limits = robot.limits().replace(jerk=None, min_jerk=None)
     findings = check_samples(samples, robot, limits, tolerance)
     echo(f"independent check of {trajectory_file} (as `pathpacer check {trajectory_file} --robot racer3`):")

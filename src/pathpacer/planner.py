@@ -16,7 +16,7 @@ from .limits import JointBounds, Limits
 from .path import JointPath
 from .profiles import PiecewiseLinearProfile
 from .robot import Robot
-from .solvers.status import SolverOutcome, Status
+from .solvers.status import Status
 from .trajectory import SampledTrajectory, Trajectory
 from .verify import DEFAULT_POINTS_PER_INTERVAL, DEFAULT_TOLERANCE, VerificationReport, verify
 
@@ -111,7 +111,6 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     build_s = solve_s = verify_s = 0.0
     iterations = 0
     for round_index in range(max_repairs + 1):
-        t0 = time.perf_counter()
         profile, outcome, history, build_round = _solve(path, bounds, robot, method, grid_s, points,
                                                         start_speed, end_speed, max_scp_iterations, scp_tolerance)
         build_s += build_round

@@ -68,7 +68,7 @@ def plot_result(result, file, dt_s: float | None = None, title: str | None = Non
         z_max = max(z_max, float(np.min(curve)))
     ax.plot(result.grid, result.z, color="C3", lw=1.8, marker=".", ms=3, label=f"planned z ({result.grid.size - 1}"
             f" intervals)")
-    ax.set_ylim(0, 1.25 * z_max if z_max > 0 else 1.0)
+    ax.set_ylim(0, 1.5 * z_max if z_max > 0 else 1.0)
     ax.set_xlim(result.grid[0], result.grid[-1])
     ax.set_xlabel("path parameter s [-]")
     ax.set_ylabel("z = ṡ² [1/s²]")

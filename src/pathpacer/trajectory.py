@@ -84,6 +84,13 @@ class SampledTrajectory:
         file = Path(file)
         if not file.is_file():
             raise InvalidInput(f"trajectory file {str(file)!r} does not exist.")
+        try:
+            return cls._load(file)
+        except (ValueError, KeyError, IndexError, TypeError, AttributeError, OSError) as err:
+            raise InvalidInput(f"trajectory file {str(file)!r} cannot be read as a pathpacer trajectory: {err}") from err
+
+    @classmethod
+    def _load(cls, file: Path) -> "SampledTrajectory":
         suffix = file.suffix.lower()
         if suffix == ".npz":
             data = np.load(file)
@@ -92,6 +99,9 @@ class SampledTrajectory:
         if suffix == ".json":
             data = json.loads(file.read_text())
             arrays = {k: None if data.get(k) is None else np.asarray(data[k], dtype=float) for k in ("t", "s") + FIELDS}
+            missing = [k for k in ("t", "s", "q", "qd", "qdd", "qddd") if arrays[k] is None]
+            if missing:
+                raise KeyError(f"no {', '.join(missing)} in the file")
             names = tuple(data["joint_names"]) if data.get("joint_names") else None
             return cls(**arrays, joint_names=names)
         if suffix == ".csv":
@@ -108,6 +118,8 @@ class SampledTrajectory:
             table = np.loadtxt(file, delimiter=",", skiprows=1, ndmin=2)
         except ValueError as err:
             raise InvalidInput(f"{file}: cannot read the numbers: {err}") from err
+        if table.shape[0] == 0:
+            raise InvalidInput(f"{file}: the file has a header but no samples.")
         columns = {name: i for i, name in enumerate(header)}
         n = sum(1 for name in header if name.startswith("q_"))
         arrays = {"t": table[:, 0], "s": table[:, 1]}

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+import sys
 import time
 
 import highspy
@@ -9,6 +11,26 @@ import numpy as np
 
 from ..formulations.max_speed_lp import LinearProgram
 from .status import SolverOutcome, Status
+
+def _silence_banner() -> None:
+    """HiGHS prints a banner on file descriptor 1 when a process makes its first Highs object, before any
+    option can stop it; make that first object here, with descriptor 1 pointed at /dev/null."""
+    try:
+        sys.stdout.flush()
+        saved = os.dup(1)
+    except (OSError, ValueError):
+        return
+    null = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(null, 1)
+        highspy.Highs()
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(null)
+
+
+_silence_banner()
 
 _STATUS = {
     highspy.HighsModelStatus.kOptimal: Status.OPTIMAL,

@@ -1,0 +1,236 @@
+"""The pathpacer command line, called in-process through ``main([...])``."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+import pathpacer
+from pathpacer.check import check_samples, passed
+from pathpacer.cli import main, read_waypoints
+from pathpacer.demo import DEMO_WAYPOINTS, write_waypoints
+
+PLANAR2_WAYPOINTS = np.array([[0.2, -0.5], [0.8, 0.3], [1.4, 0.9]])
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.fixture(scope="module")
+def racer3_files(tmp_path_factory):
+    """Waypoints of the demo path and the trajectory `pathpacer plan` exports for them on the Racer3."""
+    folder = tmp_path_factory.mktemp("racer3")
+    waypoints = write_waypoints(folder / "waypoints.csv", DEMO_WAYPOINTS,
+                                [f"joint_{j + 1}" for j in range(6)])
+    trajectory = folder / "trajectory.csv"
+    code = main(["plan", "--robot", "racer3", "--waypoints", str(waypoints), "--out", str(trajectory)])
+    assert code == 0
+    return waypoints, trajectory
+
+
+@pytest.fixture(scope="module")
+def planar2_waypoints(tmp_path_factory):
+    return write_waypoints(tmp_path_factory.mktemp("planar2") / "waypoints.csv", PLANAR2_WAYPOINTS)
+
+
+def run(capsys, *argv):
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    assert "Traceback" not in out + err
+    return code, out, err
+
+
+# ------------------------------------------------------------------------------------------- round trips
+
+def test_racer3_plan_exports_a_trajectory_that_check_passes(racer3_files, capsys):
+    _, trajectory = racer3_files
+    code, out, _ = run(capsys, "check", trajectory, "--robot", "racer3")
+    assert code == 0, out
+    for name in ("velocity", "acceleration", "torque", "consistency"):
+        assert name in out
+    assert "check passed" in out
+
+
+def test_plan_prints_duration_solve_time_and_utilisation_of_each_limit(racer3_files, tmp_path, capsys):
+    waypoints, _ = racer3_files
+    code, out, _ = run(capsys, "plan", "--robot", "racer3", "--waypoints", waypoints, "--grid", 60,
+                       "--out", tmp_path / "t.npz")
+    assert code == 0
+    assert "duration:" in out and "solve" in out
+    for name in ("velocity", "acceleration", "torque"):
+        assert any(line.strip().startswith(name) and "%" in line for line in out.splitlines()), name
+    assert (tmp_path / "t.npz").is_file()
+
+
+def test_planar2_with_given_limits_round_trip_passes_and_binds_the_given_limits(planar2_waypoints, tmp_path,
+                                                                               capsys):
+    trajectory = tmp_path / "planar2.json"
+    code, out, _ = run(capsys, "plan", "--robot", "planar2", "--waypoints", planar2_waypoints,
+                       "--max-velocity", "2,3", "--max-acceleration", 10, "--max-torque", "50,20",
+                       "--out", trajectory)
+    assert code == 0, out
+    samples = pathpacer.SampledTrajectory.load(trajectory)
+    assert np.max(np.abs(samples.qd[:, 0])) == pytest.approx(2.0, rel=2e-3)   # the given limits bind
+    assert np.max(np.abs(samples.qd[:, 1])) <= 3.0 * 1.001
+    code, out, _ = run(capsys, "check", trajectory, "--robot", "planar2", "--max-velocity", "2,3",
+                       "--max-acceleration", 10, "--max-torque", "50,20")
+    assert code == 0, out
+
+
+def test_header_line_is_detected_and_gives_the_same_waypoints(tmp_path):
+    with_header = write_waypoints(tmp_path / "a.csv", PLANAR2_WAYPOINTS, ["joint_1", "joint_2"])
+    without = write_waypoints(tmp_path / "b.csv", PLANAR2_WAYPOINTS)
+    q_header, names = read_waypoints(with_header)
+    q_plain, no_names = read_waypoints(without)
+    assert names == ["joint_1", "joint_2"] and no_names is None
+    np.testing.assert_array_equal(q_header, q_plain)
+
+
+def test_header_naming_the_robot_joints_in_another_order_reorders_the_columns(tmp_path, capsys):
+    swapped = write_waypoints(tmp_path / "swapped.csv", PLANAR2_WAYPOINTS[:, ::-1], ["joint_2", "joint_1"])
+    code, _, err = run(capsys, "plan", "--robot", "planar2", "--waypoints", swapped, "--out", tmp_path / "t.csv")
+    assert code == 0 and "reordered" in err
+    samples = pathpacer.SampledTrajectory.load(tmp_path / "t.csv")
+    np.testing.assert_allclose(samples.q[0], PLANAR2_WAYPOINTS[0], atol=1e-12)
+
+
+# ------------------------------------------------------------------------------------------- check failures
+
+def test_check_fails_when_qdd_is_edited_above_the_acceleration_limit(racer3_files, tmp_path, capsys):
+    _, trajectory = racer3_files
+    samples = pathpacer.SampledTrajectory.load(trajectory)
+    qdd = samples.qdd.copy()
+    qdd[300, 2] = 1.2 * 45.0                     # joint 3's acceleration limit is 45 rad/s²
+    edited = tmp_path / "edited.csv"
+    dataclasses.replace(samples, qdd=qdd).save(edited)
+    code, out, _ = run(capsys, "check", edited, "--robot", "racer3")
+    assert code == 1
+    line = next(line for line in out.splitlines() if line.strip().startswith("acceleration"))
+    assert "EXCEEDED" in line and "joint 3" in line and "120.00 %" in line
+    assert "check FAILED" in out
+
+
+def test_check_fails_the_consistency_check_when_qd_columns_are_scaled(racer3_files, tmp_path, capsys):
+    _, trajectory = racer3_files
+    samples = pathpacer.SampledTrajectory.load(trajectory)
+    corrupted = dataclasses.replace(samples, qd=1.05 * samples.qd)   # still within the velocity limits
+    robot = pathpacer.robots.racer3()
+    limits = robot.limits().replace(jerk=None)
+    findings = {f.name: f for f in check_samples(corrupted, robot, limits, 1e-3)}
+    assert not findings["consistency"].passed
+    assert all(f.passed for name, f in findings.items() if name != "consistency")
+    assert passed(check_samples(samples, robot, limits, 1e-3))       # the original file is consistent
+    corrupted.save(tmp_path / "corrupted.csv")
+    code, out, _ = run(capsys, "check", tmp_path / "corrupted.csv", "--robot", "racer3")
+    assert code == 1 and "consistency" in out.split("check FAILED")[1]
+
+
+def test_check_with_a_jerk_limit_reports_the_jumps_of_qdd(racer3_files, capsys):
+    _, trajectory = racer3_files
+    code, out, _ = run(capsys, "check", trajectory, "--robot", "racer3", "--max-jerk", 700)
+    assert code == 1
+    assert "jerk" in out.split("check FAILED")[1]
+
+
+# ------------------------------------------------------------------------------------------- invalid input
+
+def test_missing_waypoint_file_is_invalid_input(tmp_path, capsys):
+    missing = tmp_path / "nowhere.csv"
+    code, _, err = run(capsys, "plan", "--robot", "planar2", "--waypoints", missing, "--out", tmp_path / "t.csv")
+    assert code == 2
+    assert err.startswith("error:") and "nowhere.csv" in err and "does not exist" in err
+
+
+def test_non_numeric_max_velocity_item_names_the_flag_the_item_and_the_form(planar2_waypoints, tmp_path, capsys):
+    code, _, err = run(capsys, "plan", "--robot", "planar2", "--waypoints", planar2_waypoints,
+                       "--max-velocity", "2,fast", "--out", tmp_path / "t.csv")
+    assert code == 2
+    assert "--max-velocity" in err and "'fast'" in err and "comma-separated" in err
+
+
+def test_wrong_number_of_per_joint_values_names_the_count(planar2_waypoints, tmp_path, capsys):
+    code, _, err = run(capsys, "plan", "--robot", "planar2", "--waypoints", planar2_waypoints,
+                       "--max-torque", "50,20,10", "--out", tmp_path / "t.csv")
+    assert code == 2
+    assert "--max-torque" in err and "3 values" in err and "2 joints" in err
+
+
+def test_unknown_robot_name_is_invalid_input(planar2_waypoints, tmp_path, capsys):
+    code, _, err = run(capsys, "plan", "--robot", "ur5e", "--waypoints", planar2_waypoints,
+                       "--out", tmp_path / "t.csv")
+    assert code == 2
+    assert "unknown robot 'ur5e'" in err and "racer3" in err
+
+
+def test_non_numeric_waypoint_names_line_and_column(tmp_path, capsys):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("joint_1,joint_2\n0.1,0.2\n0.3,abc\n")
+    code, _, err = run(capsys, "plan", "--robot", "planar2", "--waypoints", bad, "--out", tmp_path / "t.csv")
+    assert code == 2 and "line 3, column 2" in err and "'abc'" in err
+
+
+def test_waypoints_with_the_wrong_number_of_columns_for_the_robot_are_invalid(planar2_waypoints, tmp_path,
+                                                                              capsys):
+    code, _, err = run(capsys, "plan", "--robot", "racer3", "--waypoints", planar2_waypoints,
+                       "--out", tmp_path / "t.csv")
+    assert code == 2 and "2 joint columns" in err and "6 joints" in err
+
+
+@pytest.mark.parametrize("name, content", [("garbage.npz", "not a zip"), ("broken.json", "{"),
+                                           ("header_only.csv", "t,s,q_1,q_2\n"), ("other.csv", "a,b\n1,2\n")])
+def test_unreadable_trajectory_file_is_invalid_input(tmp_path, capsys, name, content):
+    (tmp_path / name).write_text(content)
+    code, _, err = run(capsys, "check", tmp_path / name, "--robot", "planar2")
+    assert code == 2 and err.startswith("error:") and name in err
+
+
+def test_argparse_errors_exit_with_2(capsys):
+    code, _, err = run(capsys, "plan", "--robot", "planar2")
+    assert code == 2 and "--waypoints" in err
+
+
+# ------------------------------------------------------------------------------------------- infeasible
+
+def test_torque_below_gravity_is_infeasible_and_names_torque_and_a_joint(planar2_waypoints, tmp_path, capsys):
+    code, _, err = run(capsys, "plan", "--robot", "planar2", "--waypoints", planar2_waypoints,
+                       "--max-torque", 1, "--out", tmp_path / "t.csv")
+    assert code == 3
+    assert err.startswith("error:") and "torque" in err and "joint 1" in err
+    assert not (tmp_path / "t.csv").exists()
+
+
+# ------------------------------------------------------------------------------------------- demo and plot
+
+def test_demo_writes_its_three_files_and_its_check_passes(tmp_path, capsys):
+    folder = tmp_path / "demo"
+    code, out, _ = run(capsys, "demo", "--out-dir", folder)
+    assert code == 0, out
+    for name in ("trajectory.csv", "waypoints.csv", "plot.png"):
+        assert (folder / name).is_file(), name
+    assert (folder / "plot.png").read_bytes()[:8] == PNG_SIGNATURE
+    assert "duration" in out and str(folder.resolve()) in out and "check passed" in out
+    waypoints, names = read_waypoints(folder / "waypoints.csv")
+    np.testing.assert_allclose(waypoints, DEMO_WAYPOINTS)
+
+
+def test_demo_waypoints_stay_inside_the_racer3_joint_ranges():
+    robot = pathpacer.robots.racer3()
+    q = pathpacer.JointPath.from_waypoints(DEMO_WAYPOINTS)(np.linspace(0, 1, 501))
+    margin = 0.1 * (robot.position_upper - robot.position_lower)
+    assert np.all(q >= robot.position_lower + margin) and np.all(q <= robot.position_upper - margin)
+    assert np.ptp(DEMO_WAYPOINTS[:, 0]) >= 1.0
+
+
+def test_plot_command_writes_a_png(racer3_files, tmp_path, capsys):
+    _, trajectory = racer3_files
+    out_file = tmp_path / "traj.png"
+    code, out, _ = run(capsys, "plot", trajectory, "--robot", "racer3", "--out", out_file)
+    assert code == 0 and str(out_file) in out
+    assert out_file.read_bytes()[:8] == PNG_SIGNATURE
+
+
+def test_plan_with_plot_writes_a_png(planar2_waypoints, tmp_path, capsys):
+    code, _, _ = run(capsys, "plan", "--robot", "planar2", "--waypoints", planar2_waypoints,
+                     "--out", tmp_path / "t.csv", "--plot", tmp_path / "plan.png")
+    assert code == 0
+    assert (tmp_path / "plan.png").read_bytes()[:8] == PNG_SIGNATURE
