@@ -112,7 +112,8 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     iterations = 0
     for round_index in range(max_repairs + 1):
         profile, outcome, history, build_round = _solve(path, bounds, robot, method, grid_s, points,
-                                                        start_speed, end_speed, max_scp_iterations, scp_tolerance)
+                                                        start_speed, end_speed, max_scp_iterations, scp_tolerance,
+                                                        z_reference=profile.z if round_index else None)
         build_s += build_round
         solve_s += sum(o.solve_time_s for o in outcome)
         iterations += sum(o.iterations for o in outcome)
@@ -204,8 +205,13 @@ def _grid(path: JointPath, grid) -> np.ndarray:
     return points
 
 
-def _solve(path, bounds, robot, method, grid_s, points, start_speed, end_speed, max_iter, scp_tol):
-    """One solve on one grid: a single LP/SOCP, or the sequential scheme when viscous friction is present."""
+def _solve(path, bounds, robot, method, grid_s, points, start_speed, end_speed, max_iter, scp_tol,
+           z_reference=None):
+    """One solve on one grid: a single LP/SOCP, or the sequential scheme when viscous friction is present.
+
+    ``z_reference``: a profile on this grid to linearise the viscous term around first (a repair round
+    passes the previous round's); without it, the scheme starts from a solve that leaves the term out.
+    """
     t0 = time.perf_counter()
     positions = points.positions(grid_s)
     unique_s, inverse = np.unique(np.concatenate([grid_s, positions]), return_inverse=True)
@@ -221,10 +227,10 @@ def _solve(path, bounds, robot, method, grid_s, points, start_speed, end_speed, 
     viscous = dynamics is not None and np.any(dynamics.d)
     build_s = time.perf_counter() - t0
     outcomes, history = [], []
-    z_ref = None
-    for step in range(max_iter if viscous else 1):
+    z_ref = z_reference if viscous else None
+    for step in range(max_iter + 1 if viscous else 1):
         t1 = time.perf_counter()
-        # step 0 of the sequential scheme leaves the viscous term out; every later step is conservative
+        # without a reference the viscous term is left out; with one, the rows are conservative
         rows = build_rows(grid_s, points, at_points, bounds, dynamics, z_ref, z_caps)
         problem = builder(grid_s, rows, z_caps, z_start, z_end)
         build_s += time.perf_counter() - t1
@@ -242,13 +248,13 @@ def _solve(path, bounds, robot, method, grid_s, points, start_speed, end_speed, 
             raise Infeasible(f"the limits force the path speed to zero on s in [{grid_s[k]:.4f}, {grid_s[k + 1]:.4f}], "
                              f"so the motion cannot pass it; check the torque limits against gravity there.",
                              s_interval=(float(grid_s[k]), float(grid_s[k + 1])))
-        if viscous:
+        if viscous and z_ref is not None:
             history.append(ScpIterate(outcome.objective, profile.duration_s))
             settled = max(scp_tol, SOLVER_PRECISION[method])
-            if len(history) > 2 and abs(history[-1].duration_s - history[-2].duration_s) <= settled * history[-1].duration_s:
+            if len(history) >= 2 and abs(history[-1].duration_s - history[-2].duration_s) <= settled * history[-1].duration_s:
                 break
         z_ref = z
-    return profile, outcomes, history[1:], build_s
+    return profile, outcomes, history, build_s
 
 
 def _backend(method):
