@@ -6,7 +6,7 @@ size N both methods run interleaved (linear, socp, linear with friction, linear,
 warm-up each, so that machine noise hits them alike. Also: peak traced memory of one ``linear`` plan
 against N, and the peak resident memory of the same plan in a fresh process.
 
-    cd /work/main && .venv/bin/python benchmarks/plan_speed.py [--repeats 7] [--grids 100,200,1000]
+    make bench        # or: .venv/bin/python benchmarks/plan_speed.py [--repeats 7] [--grids 100,200,1000]
         [--out docs/benchmarks.md] [--json results.json]
 
 Prints a Markdown report and writes it to ``--out``.
@@ -228,12 +228,11 @@ def util_cell(u, name):
 
 
 def report(args, info, limits_text, path_info, results, mem, started, elapsed):
-    cmd = "cd /work/main && .venv/bin/python benchmarks/plan_speed.py" + "".join(
-        " " + shlex.quote(a) for a in sys.argv[1:])
+    cmd = ".venv/bin/python benchmarks/plan_speed.py" + "".join(" " + shlex.quote(a) for a in sys.argv[1:])
     m = info
     L = []
     L.append("# Planning speed: max-speed LP (`linear`) vs min-time SOCP (`socp`)\n")
-    L.append(f"Reproduce: `{cmd}`  ")
+    L.append(f"Reproduce: `{cmd}` (`make bench` runs it with the defaults)  ")
     L.append(f"Date: {started.isoformat(timespec='seconds')} (run took {elapsed:.0f} s)  ")
     L.append(f"Machine: {m['platform']}, Python {m['python']}, {m['cpu']}, {m['cpu_count']} CPUs "
              f"(load average at start {', '.join(f'{x:.2f}' for x in m['load_average'] or ())})  ")
