@@ -37,23 +37,26 @@ def check_boundary_speeds(path: JointPath, bounds: dict[str, JointBounds], start
 
 
 def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: np.ndarray,
-                          z_caps: np.ndarray, z_start: float, z_end: float) -> Infeasible:
-    """The Infeasible error naming the limit and joint that need the largest stretch, and where."""
-    R, n_nodes = rows.A.shape
+                          col_caps: np.ndarray, z_start: float, z_end: float) -> Infeasible:
+    """The Infeasible error naming the limit and joint that need the largest stretch, and where.
+
+    ``positions`` (M,) and ``q_at_points`` (M, n) describe the rows' points; ``col_caps`` the variables' upper bounds.
+    """
+    R, n_var = rows.A.shape
     stretch = sp.diags(rows.scale)
     A = sp.vstack([sp.hstack([rows.A, -stretch]), sp.hstack([rows.A, stretch])]).tocsr()
     inf = np.inf
     row_lower = np.concatenate([np.full(R, -inf), rows.lower])
     row_upper = np.concatenate([rows.upper, np.full(R, inf)])
-    col_lower, col_upper = node_bounds(z_caps, z_start, z_end)
-    lp = LinearProgram(np.concatenate([np.zeros(n_nodes), np.ones(R)]), A, row_lower, row_upper,
+    col_lower, col_upper = node_bounds(col_caps, z_start, z_end)
+    lp = LinearProgram(np.concatenate([np.zeros(n_var), np.ones(R)]), A, row_lower, row_upper,
                        np.concatenate([col_lower, np.zeros(R)]), np.concatenate([col_upper, np.full(R, inf)]),
                        maximize=False)
     outcome = solve_lp(lp)
     if outcome.x is None:
         return Infeasible("no speed profile satisfies the limits, and the elastic diagnosis found no single "
                           f"cause ({outcome.backend}: {outcome.message}).")
-    slack = outcome.x[n_nodes:]
+    slack = outcome.x[n_var:]
     culprit = int(np.argmax(slack))
     stretched = slack > 1e-7
     same = stretched & (rows.quantity == rows.quantity[culprit]) & (rows.joint == rows.joint[culprit])
@@ -66,7 +69,9 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
     unit = UNITS[name]
     hint = {"torque": "raise the torque limit, slow the boundary speeds, or change the path away from this "
                       "pose (gravity or the boundary speed alone may exceed the joint's torque there)",
-            "acceleration": "raise the acceleration limit or lower the boundary speeds"}[name]
+            "acceleration": "raise the acceleration limit or lower the boundary speeds",
+            "velocity": "raise the velocity limit or lower the boundary speeds",
+            "jerk": "raise the jerk limit or lower the boundary speeds"}[name]
     return Infeasible(f"no speed profile satisfies the {name} limit of joint {joint + 1} for s in "
                       f"[{where.min():.4f}, {where.max():.4f}]: it must be exceeded by at least {amount:.4g} {unit} "
                       f"({100 * slack[culprit]:.3g} % of the limit) at s = {s_worst:.4f}, pose q = {pose} rad; "

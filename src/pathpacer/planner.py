@@ -9,30 +9,32 @@ import numpy as np
 
 from .diagnose import check_boundary_speeds, explain_infeasibility
 from .errors import Infeasible, InvalidInput, SolverFailed, VerificationFailed
-from .formulations.max_speed_lp import build_max_speed_lp
-from .formulations.min_time_socp import build_min_time_socp
-from .formulations.rows import EvaluationPoints, build_rows, velocity_caps
+from .families import BSplineFamily, PiecewiseLinearFamily, default_control_points
+from .formulations.points import EvaluationPoints
+from .formulations.rows import build_rows, velocity_caps
 from .limits import JointBounds, Limits
 from .path import JointPath
-from .profiles import PiecewiseLinearProfile
+from .profiles import BSplineProfile, PiecewiseLinearProfile
 from .robot import Robot
 from .solvers.status import Status
 from .trajectory import SampledTrajectory, Trajectory
 from .verify import DEFAULT_POINTS_PER_INTERVAL, DEFAULT_TOLERANCE, VerificationReport, verify
 
-METHODS = ("linear", "socp")
+METHODS = ("linear", "socp", "bspline")
 ROW_RULES = ("safe", "midpoint")
 ON_VIOLATION = ("repair", "raise")
 # relative accuracy of a duration from each backend: the SCP stops once its steps are below it
-SOLVER_PRECISION = {"linear": 1e-9, "socp": 2e-5}
+SOLVER_PRECISION = {"linear": 1e-9, "socp": 2e-5, "bspline": 1e-9}
 
 
 @dataclass(frozen=True)
 class ScpIterate:
-    """One step of the sequential scheme (viscous friction): objective of its LP/SOCP and the duration [s]."""
+    """One step of the sequential scheme (jerk, viscous friction): objective of its LP/SOCP, the duration [s]
+    and, with a jerk limit, the largest |jerk|/limit on the constraint points' dense check (filled by plan)."""
 
     objective: float
     duration_s: float
+    jerk_ratio: float | None = None
 
 
 @dataclass
@@ -43,7 +45,7 @@ class PlanResult:
     method: str
     row_rule: str
     status: Status
-    profile: PiecewiseLinearProfile
+    profile: PiecewiseLinearProfile | BSplineProfile
     report: VerificationReport
     trajectory: Trajectory
     limits: dict[str, JointBounds]
@@ -89,11 +91,12 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
          grid=100, *, start_speed: float = 0.0, end_speed: float = 0.0, row_rule: str = "safe",
          tolerance: float = DEFAULT_TOLERANCE, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
          on_violation: str = "repair", max_repairs: int = 6, max_scp_iterations: int = 30,
-         scp_tolerance: float = 1e-7) -> PlanResult:
+         scp_tolerance: float = 1e-7, control_points: int | None = None, degree: int = 3) -> PlanResult:
     """Time-optimal motion along ``path`` within ``limits``.
 
     path: a JointPath. limits: Limits; with a robot, any limit left unset comes from ``robot.limits()``.
-    method: "linear" (the paper's max-speed LP, HiGHS) or "socp" (min-time baseline, Clarabel).
+    method: "linear" (the paper's max-speed LP, HiGHS), "socp" (min-time baseline, Clarabel), or "bspline"
+    (max-speed LP over a B-spline z: smooth, the method for jerk limits).
     grid: number of intervals N, or the grid points themselves (increasing, from path start to end).
     start_speed, end_speed: path speed ṡ [1/s] at the ends (0 = rest).
     row_rule: "safe" (acceleration and torque rows at both ends of each interval) or "midpoint" (the paper's).
@@ -101,19 +104,24 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     on_violation: "repair" (add rows at the points where the dense check fails and solve again, up to
     ``max_repairs`` times)
     or "raise" (VerificationFailed at the first failing check, carrying the unverified result).
+    control_points, degree: the B-spline z of method "bspline" (default: 0.6 N + 1 control points, the
+    paper's 61 for N = 100; degree 3). Rows sit at the grid points.
+    max_scp_iterations, scp_tolerance: the sequential scheme for jerk and viscous friction stops when the
+    duration changes by less than ``scp_tolerance`` (relative) or after ``max_scp_iterations`` steps.
     """
     started = time.perf_counter()
     grid_s, bounds, notes = _validated(path, limits, robot, method, grid, start_speed, end_speed, row_rule,
                                        tolerance, points_per_interval, on_violation)
     check_boundary_speeds(path, bounds, start_speed, end_speed)
-    points = EvaluationPoints.for_rule(grid_s.size - 1, row_rule)
+    family = _family(method, grid_s, control_points, degree)
+    points = family.initial_points(row_rule)
+    x = None
     repairs: list[str] = []
     build_s = solve_s = verify_s = 0.0
     iterations = 0
     for round_index in range(max_repairs + 1):
-        profile, outcome, history, build_round = _solve(path, bounds, robot, method, grid_s, points,
-                                                        start_speed, end_speed, max_scp_iterations, scp_tolerance,
-                                                        z_reference=profile.z if round_index else None)
+        profile, x, outcome, history, build_round = _solve(path, bounds, robot, family, points, start_speed,
+                                                           end_speed, max_scp_iterations, scp_tolerance, x)
         build_s += build_round
         solve_s += sum(o.solve_time_s for o in outcome)
         iterations += sum(o.iterations for o in outcome)
@@ -148,28 +156,31 @@ def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_ru
     for name, value, allowed in (("method", method, METHODS), ("row_rule", row_rule, ROW_RULES),
                                  ("on_violation", on_violation, ON_VIOLATION)):
         if value not in allowed:
-            extra = " (jerk-limited B-spline profiles are not in this version)" if value == "bspline" else ""
-            raise InvalidInput(f"plan: {name} must be one of {', '.join(map(repr, allowed))}, got {value!r}{extra}.")
+            raise InvalidInput(f"plan: {name} must be one of {', '.join(map(repr, allowed))}, got {value!r}.")
     if robot is not None and robot.n_joints != path.n_joints:
         raise InvalidInput(f"plan: the robot {robot.name!r} has {robot.n_joints} joints but the path has "
                            f"{path.n_joints}; give one path column per robot joint.")
     notes = []
     if limits is None and robot is None:
         raise InvalidInput("plan: give limits (pathpacer.Limits) or a robot whose own limits apply.")
+    if method == "bspline" and row_rule == "midpoint":
+        raise InvalidInput("plan: row_rule 'midpoint' belongs to the piecewise-linear methods; the B-spline "
+                           "method imposes its rows at the grid points (leave row_rule at 'safe').")
     user = limits if limits is not None else Limits()
+    smooth = method == "bspline"
     if robot is not None:
         own = robot.limits()
-        if user.jerk is None and own.jerk is not None:
+        if user.jerk is None and own.jerk is not None and not smooth:
             own = own.replace(jerk=None, min_jerk=None)
             notes.append(f"the robot's default jerk limit is not imposed: method {method!r} has a piecewise-"
-                         f"linear z, whose z'' is a train of pulses.")
+                         f"linear z, whose z'' is a train of pulses (use method 'bspline' for jerk).")
         effective = user.merged_over(own)
     else:
         effective = user
-    if effective.jerk is not None:
+    if effective.jerk is not None and not smooth:
         raise InvalidInput(f"plan: jerk limits need a smooth speed profile; method {method!r} uses a "
-                           f"piecewise-linear z, whose jerk is not bounded between grid points. Leave jerk out "
-                           f"(a B-spline method for jerk is planned).")
+                           f"piecewise-linear z, whose jerk is not bounded between grid points. Use "
+                           f"method='bspline' (CLI: --method bspline).")
     if effective.torque is not None and robot is None:
         raise InvalidInput("plan: torque limits need a robot model; pass robot=Robot.from_urdf(...) or "
                            "pathpacer.robots.racer3().")
@@ -205,64 +216,79 @@ def _grid(path: JointPath, grid) -> np.ndarray:
     return points
 
 
-def _solve(path, bounds, robot, method, grid_s, points, start_speed, end_speed, max_iter, scp_tol,
-           z_reference=None):
-    """One solve on one grid: a single LP/SOCP, or the sequential scheme when viscous friction is present.
+def _solve(path, bounds, robot, family, points, start_speed, end_speed, max_iter, scp_tol, x_reference=None):
+    """One solve: a single LP/SOCP, or the sequential scheme when jerk limits or viscous friction are present.
 
-    ``z_reference``: a profile on this grid to linearise the viscous term around first (a repair round
-    passes the previous round's); without it, the scheme starts from a solve that leaves the term out.
+    ``x_reference``: a solution of the same family to linearise around first (a repair round passes the
+    previous round's); without it, the scheme starts from a solve that leaves jerk and viscous terms out.
     """
     t0 = time.perf_counter()
+    grid_s = family.grid
     positions = points.positions(grid_s)
     unique_s, inverse = np.unique(np.concatenate([grid_s, positions]), return_inverse=True)
     samples = path.evaluate(unique_s)
     node_index, point_index = inverse[:grid_s.size], inverse[grid_s.size:]
     at_points = _take(samples, point_index)
-    z_caps = velocity_caps(samples.dq[node_index], bounds.get("velocity"))
+    node_caps = velocity_caps(samples.dq[node_index], bounds.get("velocity"))
     dynamics = None
     if robot is not None and "torque" in bounds:
         dynamics = _take(robot.project(samples), point_index)
+    maps = family.point_maps(points)
+    col_caps = family.column_caps(node_caps)
+    point_caps = family.caps_at_points(maps, node_caps, at_points, bounds)
     z_start, z_end = start_speed**2, end_speed**2
-    builder, solver = _backend(method)
-    viscous = dynamics is not None and np.any(dynamics.d)
+    sequential = "jerk" in bounds or (dynamics is not None and np.any(dynamics.d))
     build_s = time.perf_counter() - t0
     outcomes, history = [], []
-    z_ref = z_reference if viscous else None
-    for step in range(max_iter + 1 if viscous else 1):
+    x_ref = x_reference if sequential else None
+    for _ in range(max_iter + 1 if sequential else 1):
         t1 = time.perf_counter()
-        # without a reference the viscous term is left out; with one, the rows are conservative
-        rows = build_rows(grid_s, points, at_points, bounds, dynamics, z_ref, z_caps)
-        problem = builder(grid_s, rows, z_caps, z_start, z_end)
+        z_ref = None if x_ref is None else maps.value @ x_ref
+        rows = build_rows(maps, at_points, bounds, dynamics, velocity_rows=points.velocity, z_reference=z_ref,
+                          z_caps=point_caps)
+        problem = family.problem(rows, col_caps, z_start, z_end)
         build_s += time.perf_counter() - t1
-        outcome = solver(problem, warm_start=outcomes[-1].warm_start if outcomes else None)
+        outcome = family.solver(problem, warm_start=outcomes[-1].warm_start if outcomes else None)
         outcomes.append(outcome)
         if outcome.status == Status.INFEASIBLE:
-            raise explain_infeasibility(rows, positions, at_points.q, z_caps, z_start, z_end)
+            raise explain_infeasibility(rows, positions, at_points.q, col_caps, z_start, z_end)
         if not outcome.status.usable:
-            raise SolverFailed(f"{outcome.backend} could not solve the {method} problem ({outcome.status.value}: "
-                               f"{outcome.message}) on a grid of {grid_s.size - 1} intervals.")
-        z = outcome.x[:grid_s.size]
-        profile = PiecewiseLinearProfile(grid_s, z)
+            raise SolverFailed(f"{outcome.backend} could not solve the {family.method} problem "
+                               f"({outcome.status.value}: {outcome.message}) on a grid of {grid_s.size - 1} intervals.")
+        x = outcome.x[:family.n_var]
+        profile = family.profile(x)
         if profile.stalled_intervals.size:
-            k = profile.stalled_intervals[0]
-            raise Infeasible(f"the limits force the path speed to zero on s in [{grid_s[k]:.4f}, {grid_s[k + 1]:.4f}], "
-                             f"so the motion cannot pass it; check the torque limits against gravity there.",
-                             s_interval=(float(grid_s[k]), float(grid_s[k + 1])))
-        if viscous and z_ref is not None:
+            raise _stalled(profile)
+        if sequential and x_ref is not None:
             history.append(ScpIterate(outcome.objective, profile.duration_s))
-            settled = max(scp_tol, SOLVER_PRECISION[method])
+            settled = max(scp_tol, SOLVER_PRECISION[family.method])
             if len(history) >= 2 and abs(history[-1].duration_s - history[-2].duration_s) <= settled * history[-1].duration_s:
                 break
-        z_ref = z
-    return profile, outcomes, history, build_s
+        x_ref = x
+    return profile, x, outcomes, history, build_s
 
 
-def _backend(method):
-    if method == "linear":
-        from .solvers.highs import solve_lp
-        return build_max_speed_lp, solve_lp
-    from .solvers.clarabel import solve_conic
-    return build_min_time_socp, solve_conic
+def _family(method, grid_s, control_points, degree):
+    if method != "bspline":
+        return PiecewiseLinearFamily(grid_s, method)
+    if not (float(degree).is_integer() and 1 <= degree <= 7):
+        raise InvalidInput(f"plan: degree of the B-spline z must be a whole number from 1 to 7, got {degree!r} "
+                           f"(3 gives a continuous jerk).")
+    n_control = default_control_points(grid_s.size - 1, int(degree)) if control_points is None else control_points
+    if not (float(n_control).is_integer() and int(degree) + 1 <= n_control <= 4 * grid_s.size):
+        raise InvalidInput(f"plan: control_points must be a whole number from {int(degree) + 1} (degree + 1) to "
+                           f"{4 * grid_s.size}, got {control_points!r}; more control points than grid points "
+                           f"leave z unconstrained between them.")
+    return BSplineFamily(grid_s, int(n_control), int(degree))
+
+
+def _stalled(profile):
+    grid_s = profile.grid
+    k = int(np.searchsorted(grid_s, profile.stalled_position(), side="right") - 1)
+    k = min(max(k, 0), grid_s.size - 2)
+    return Infeasible(f"the limits force the path speed to zero on s in [{grid_s[k]:.4f}, {grid_s[k + 1]:.4f}], "
+                      f"so the motion cannot pass it; check the torque limits against gravity there.",
+                      s_interval=(float(grid_s[k]), float(grid_s[k + 1])))
 
 
 def _take(instance, index):

@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
+from scipy.interpolate import BSpline
 
 
 @dataclass(frozen=True)
@@ -50,6 +52,9 @@ class PiecewiseLinearProfile:
         """Intervals where z is zero at both ends: the motion would never get across them."""
         return np.flatnonzero(~np.isfinite(self.interval_durations))
 
+    def stalled_position(self) -> float:
+        return float(self.grid[self.stalled_intervals[0]])
+
     def dense(self, points_per_interval: int) -> DensePoints:
         """Both ends of every interval plus ``points_per_interval`` evenly spaced inside it."""
         u = np.linspace(0.0, 1.0, points_per_interval + 2)
@@ -70,3 +75,171 @@ class PiecewiseLinearProfile:
         speed = self.speed[k] + acc * u
         s = np.minimum(self.grid[k] + self.speed[k] * u + 0.5 * acc * u**2, self.grid[k + 1])
         return s, np.maximum(speed, 0.0), acc, np.zeros_like(t)
+
+
+def linear_point_maps(grid: np.ndarray, k: np.ndarray, theta: np.ndarray):
+    """PointMaps of a piecewise-linear z at points θ ∈ [0, 1] of intervals k: two nonzeros per row, z'' = 0."""
+    from .formulations.rows import PointMaps
+    n = grid.size
+    width = np.diff(grid)[k]
+    rows = np.arange(k.size)
+    both = (np.concatenate([rows, rows]), np.concatenate([k, k + 1]))
+    value = sp.csr_matrix((np.concatenate([1.0 - theta, theta]), both), shape=(k.size, n))
+    slope = sp.csr_matrix((np.concatenate([-1.0 / width, 1.0 / width]), both), shape=(k.size, n))
+    return PointMaps(value, slope, sp.csr_matrix((k.size, n)))
+
+
+class BSplineBasis:
+    """Clamped B-spline basis of ``degree`` with ``n_control`` control points on [s_start, s_end], uniform knots.
+
+    z(s) = Σ p_i B_i(s); p_i ≥ 0 keeps z ≥ 0 everywhere; z(s_start) = p_0 and z(s_end) = p_last.
+    """
+
+    def __init__(self, s_start: float, s_end: float, n_control: int, degree: int = 3):
+        if degree < 1 or n_control < degree + 1:
+            raise ValueError(f"a degree-{degree} B-spline needs at least {degree + 1} control points")
+        interior = np.linspace(s_start, s_end, n_control - degree + 1)
+        self.knots = np.concatenate([np.full(degree, s_start), interior, np.full(degree, s_end)])
+        self.degree = degree
+        self.n_control = n_control
+
+    def integrals(self) -> np.ndarray:
+        """∫ B_i ds = (t_{i+d+1} − t_i) / (d + 1), so that ∫ z ds = integrals · p."""
+        t, d = self.knots, self.degree
+        return (t[d + 1:] - t[:-d - 1]) / (d + 1)
+
+    def point_maps(self, s: np.ndarray):
+        """PointMaps at ``s``: design matrices of the basis and of its first two derivatives (sparse)."""
+        from .formulations.rows import PointMaps
+        maps = []
+        for order in range(3):
+            maps.append(self._derivative_design(np.asarray(s, dtype=float), order))
+        return PointMaps(*maps)
+
+    def _derivative_design(self, s, order):
+        # the derivative of Σ p_i B_i^d is Σ (D p)_i B_i^{d-1} on the inner knots: design(d-1) @ D
+        t, d = self.knots, self.degree
+        D = sp.identity(self.n_control, format="csr")
+        for m in range(order):
+            k = d - m
+            tt = t[m:t.size - m]
+            span = tt[k + 1:-1] - tt[1:-k - 1]
+            n_coef = D.shape[0]
+            diff = sp.diags([-1.0, 1.0], [0, 1], shape=(n_coef - 1, n_coef), format="csr")
+            with np.errstate(divide="ignore", invalid="ignore"):
+                factor = np.where(span > 0, k / span, 0.0)
+            D = sp.diags(factor) @ diff @ D
+        k = d - order
+        tt = t[order:t.size - order]
+        if k == 0:
+            design = _degree0_design(s, tt)
+        else:
+            design = BSpline.design_matrix(np.clip(s, tt[k], tt[-k - 1]), tt, k)
+        return sp.csr_matrix(design @ D)
+
+    def spline(self, p: np.ndarray) -> BSpline:
+        return BSpline(self.knots, np.asarray(p, dtype=float), self.degree)
+
+
+def _degree0_design(s, t):
+    """Piecewise-constant basis: B_i = 1 on [t_i, t_{i+1}) (the last span closed)."""
+    n = t.size - 1
+    idx = np.clip(np.searchsorted(t, s, side="right") - 1, 0, n - 1)
+    while np.any((t[idx + 1] - t[idx]) == 0):  # skip empty spans
+        empty = (t[idx + 1] - t[idx]) == 0
+        idx = np.where(empty, idx - 1, idx)
+    return sp.csr_matrix((np.ones(s.size), (np.arange(s.size), idx)), shape=(s.size, n))
+
+
+class BSplineProfile:
+    """z(s) a B-spline: z, z', z'' continuous for degree ≥ 3, so q⃛ is continuous on a C³ path.
+
+    The time law t(s) = ∫ ds/√z is integrated with Gauss–Legendre after the substitution
+    s = a + (b − a)(3ξ² − 2ξ³) on each span, whose vanishing derivative at both ends cancels the
+    1/√ singularity where the motion starts or stops (z ≈ c·s): the time there is finite and exact
+    to quadrature accuracy.
+    """
+
+    kind = "bspline"
+    _GAUSS = np.polynomial.legendre.leggauss(12)
+
+    def __init__(self, basis: BSplineBasis, p: np.ndarray, grid: np.ndarray, spans_per_interval: int = 4):
+        self.basis = basis
+        self.p = np.maximum(np.asarray(p, dtype=float), 0.0)  # solver tolerance: −1e-12 is zero
+        self.grid = np.asarray(grid, dtype=float)
+        self._z = basis.spline(self.p)
+        self._dz = self._z.derivative(1)
+        self._d2z = self._z.derivative(2) if basis.degree >= 2 else None
+        fine = np.linspace(0.0, 1.0, spans_per_interval + 1)[:-1]
+        self._breaks = np.concatenate([(self.grid[:-1, None] + np.diff(self.grid)[:, None] * fine).ravel(),
+                                       self.grid[-1:]])
+        self._break_times = np.concatenate([[0.0], np.cumsum(self._span_time(self._breaks[:-1], self._breaks[1:]))])
+        self.z = self.z_at(self.grid)
+        self.speed = np.sqrt(self.z)
+
+    def z_at(self, s):
+        return np.maximum(self._z(s), 0.0)
+
+    def dz_at(self, s):
+        return self._dz(s)
+
+    def d2z_at(self, s):
+        return self._d2z(s) if self._d2z is not None else np.zeros_like(np.asarray(s, dtype=float))
+
+    @property
+    def duration_s(self) -> float:
+        return float(self._break_times[-1])
+
+    @property
+    def stalled_intervals(self) -> np.ndarray:
+        return np.flatnonzero(~np.isfinite(np.diff(self._break_times)))
+
+    def stalled_position(self) -> float:
+        return float(self._breaks[self.stalled_intervals[0]])
+
+    @property
+    def path_acceleration(self) -> np.ndarray:
+        """s̈ = z'/2 at the grid points [1/s²]."""
+        return 0.5 * self.dz_at(self.grid)
+
+    def _span_time(self, a, b):
+        nodes, weights = self._GAUSS
+        xi = 0.5 * (nodes + 1.0)
+        w = 0.5 * weights
+        a, b = np.asarray(a, dtype=float)[..., None], np.asarray(b, dtype=float)[..., None]
+        s = a + (b - a) * xi**2 * (3.0 - 2.0 * xi)
+        jac = (b - a) * 6.0 * xi * (1.0 - xi)
+        with np.errstate(divide="ignore"):
+            return np.sum(w * jac / np.sqrt(self.z_at(s)), axis=-1)
+
+    def time_at(self, s) -> np.ndarray:
+        """t(s) [s] for path parameters ``s``."""
+        s = np.clip(np.asarray(s, dtype=float), self._breaks[0], self._breaks[-1])
+        j = np.clip(np.searchsorted(self._breaks, s, side="right") - 1, 0, self._breaks.size - 2)
+        return self._break_times[j] + self._span_time(self._breaks[j], s)
+
+    def dense(self, points_per_interval: int) -> DensePoints:
+        u = np.linspace(0.0, 1.0, points_per_interval + 2)
+        s = self.grid[:-1, None] + np.diff(self.grid)[:, None] * u
+        return DensePoints(s, self.z_at(s), self.dz_at(s), self.d2z_at(s), self.time_at(s))
+
+    def at_time(self, t):
+        """s, ṡ, s̈, s⃛ at times ``t`` [s]: s(t) by safeguarded Newton steps on t(s) within its span."""
+        t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration_s)
+        j = np.clip(np.searchsorted(self._break_times, t, side="right") - 1, 0, self._breaks.size - 2)
+        low, high = self._breaks[j].copy(), self._breaks[j + 1].copy()
+        s = 0.5 * (low + high)
+        for _ in range(60):
+            error = self.time_at(s) - t
+            low = np.where(error < 0, s, low)
+            high = np.where(error >= 0, s, high)
+            newton = s - error * np.sqrt(self.z_at(s))
+            inside = (newton > low) & (newton < high)
+            s_new = np.where(inside, newton, 0.5 * (low + high))
+            if np.all(np.abs(s_new - s) <= 1e-15 * (1.0 + np.abs(s))):
+                s = s_new
+                break
+            s = s_new
+        z = self.z_at(s)
+        root = np.sqrt(z)
+        return s, root, 0.5 * self.dz_at(s), 0.5 * self.d2z_at(s) * root

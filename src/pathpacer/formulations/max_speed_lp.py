@@ -1,4 +1,8 @@
-"""The paper's problem (eq. MaxZ_OPF1): maximise ∫ z ds for a piecewise-linear z, as an LP in z_0 … z_N."""
+"""The paper's problem: maximise ∫ z ds (eq. MaxZ_OPF1 for piecewise-linear z, MaxZ_OPF2 for B-spline z).
+
+∫ z ds is linear in the profile's variables (trapezoid weights of the nodes, or the integrals of the
+basis functions), and so are the rows; the problem is an LP.
+"""
 
 from __future__ import annotations
 
@@ -33,7 +37,10 @@ def trapezoid_weights(grid: np.ndarray) -> np.ndarray:
 
 
 def node_bounds(z_caps: np.ndarray, z_start: float, z_end: float) -> tuple[np.ndarray, np.ndarray]:
-    """0 ≤ z_k ≤ cap_k, with z_0 and z_N fixed to the squared boundary path speeds [1/s²]."""
+    """0 ≤ x_i ≤ cap_i, with the first and last fixed to the squared boundary path speeds [1/s²].
+
+    (For a clamped B-spline the first and last control points are z at the ends, so this serves both.)
+    """
     lower = np.zeros(z_caps.size)
     upper = z_caps.copy()
     lower[0] = upper[0] = z_start
@@ -41,7 +48,8 @@ def node_bounds(z_caps: np.ndarray, z_start: float, z_end: float) -> tuple[np.nd
     return lower, upper
 
 
-def build_max_speed_lp(grid: np.ndarray, rows: LinearRows, z_caps: np.ndarray,
+def build_max_speed_lp(weights: np.ndarray, rows: LinearRows, col_caps: np.ndarray,
                        z_start: float, z_end: float) -> LinearProgram:
-    col_lower, col_upper = node_bounds(z_caps, z_start, z_end)
-    return LinearProgram(trapezoid_weights(grid), rows.A, rows.lower, rows.upper, col_lower, col_upper)
+    """``weights`` give ∫ z ds = weights · x; ``col_caps`` upper bounds of x (inf where none)."""
+    col_lower, col_upper = node_bounds(col_caps, z_start, z_end)
+    return LinearProgram(weights, rows.A, rows.lower, rows.upper, col_lower, col_upper)

@@ -1,9 +1,18 @@
-"""Constraint rows of the piecewise-linear profile, linear in the node values z_0 … z_N.
+"""Constraint rows, linear in a profile's variables x (node values z_k, or B-spline control points p_i).
 
-Key: grid s_0 < … < s_N, Δ_k = s_{k+1} − s_k. A row is imposed at an evaluation point of interval k,
-s_e = s_k + θ Δ_k, where z(s_e) = (1 − θ) z_k + θ z_{k+1} and z' = (z_{k+1} − z_k) / Δ_k.
-θ = ½ is the paper's midpoint rule; θ = 0 and θ = 1 (both interval ends) is the safe rule.
-Velocity limits are not rows but column bounds on z_k (see ``velocity_caps``).
+Every limit at a point s is a function of z, z', z'' there (and √z for velocity, jerk and viscous
+friction). A profile family supplies ``PointMaps``: sparse maps from x to z, z', z'' at M points, so one
+builder serves every family. Key: q', q'', q''' are the path's s-derivatives at the points; a, b, c, d
+the projected dynamics τ = a z' + b z + c + d √z.
+
+- velocity   (q' √z)² ≤ v²            → q'² z ≤ v² (on the side of q')
+- acceleration  q'' z + ½ q' z'        within [lower, upper]
+- torque        a z' + b z + c (+ d √z) within [lower, upper]
+- jerk          |L| √z ≤ J, L = q''' z + 3/2 q'' z' + ½ q' z''  →  ±L ≤ J/√z, with J/√z replaced by its
+  tangent at the reference z̄ (convex, so the tangent lies below: conservative)
+
+√z in viscous friction is concave: its tangent at z̄ lies above it, the chord from 0 to the velocity cap
+below it; each side of the torque limit takes the bound that is conservative for it.
 """
 
 from __future__ import annotations
@@ -17,58 +26,29 @@ from ..limits import JointBounds
 from ..path import PathSamples
 from ..robot import ProjectedDynamics
 
-VELOCITY, ACCELERATION, TORQUE = 0, 1, 2
-QUANTITY_NAMES = ("velocity", "acceleration", "torque")
+VELOCITY, ACCELERATION, TORQUE, JERK = 0, 1, 2, 3
+QUANTITY_NAMES = ("velocity", "acceleration", "torque", "jerk")
 
 
 @dataclass(frozen=True)
-class EvaluationPoints:
-    """Where rows are imposed: interval index ``k`` (K,) and position ``theta`` (K,) in [0, 1] inside it.
+class PointMaps:
+    """Sparse (M, n_var) maps from the variables to z, z', z'' at M points."""
 
-    ``velocity`` (K,) marks points that also get a velocity row (nodes have velocity as column bounds;
-    points added by a repair between nodes need it as a row).
-    """
-
-    k: np.ndarray
-    theta: np.ndarray
-    velocity: np.ndarray
-
-    @classmethod
-    def for_rule(cls, n_intervals: int, rule: str) -> "EvaluationPoints":
-        """θ = ½ on every interval ("midpoint"), or θ = 0 and θ = 1 ("safe")."""
-        k = np.arange(n_intervals)
-        if rule == "midpoint":
-            return cls(k, np.full(n_intervals, 0.5), np.zeros(n_intervals, dtype=bool))
-        return cls(np.concatenate([k, k]), np.repeat([0.0, 1.0], n_intervals), np.zeros(2 * n_intervals, dtype=bool))
-
-    @classmethod
-    def empty(cls) -> "EvaluationPoints":
-        return cls(np.empty(0, dtype=int), np.empty(0), np.empty(0, dtype=bool))
-
-    def plus(self, other: "EvaluationPoints") -> "EvaluationPoints":
-        """Both sets, without repeating a point (a repeated point keeps its velocity row if either has one)."""
-        k = np.concatenate([self.k, other.k])
-        theta = np.concatenate([self.theta, other.theta])
-        velocity = np.concatenate([self.velocity, other.velocity])
-        keys, first, inverse = np.unique(np.stack([k, theta]), axis=1, return_index=True, return_inverse=True)
-        merged_velocity = np.zeros(first.size, dtype=bool)
-        np.logical_or.at(merged_velocity, inverse.ravel(), velocity)
-        return EvaluationPoints(k[first], theta[first], merged_velocity)
+    value: sp.csr_matrix
+    slope: sp.csr_matrix
+    curvature: sp.csr_matrix
 
     @property
-    def count(self) -> int:
-        return self.k.size
-
-    def positions(self, grid: np.ndarray) -> np.ndarray:
-        return grid[self.k] + self.theta * np.diff(grid)[self.k]
+    def n_var(self) -> int:
+        return self.value.shape[1]
 
 
 @dataclass(frozen=True)
 class LinearRows:
-    """Rows lower ≤ A z ≤ upper with A (R, N+1) sparse, and what each row stands for.
+    """Rows lower ≤ A x ≤ upper with A (R, n_var) sparse, and what each row stands for.
 
-    ``quantity`` (R,) is ACCELERATION or TORQUE, ``joint`` (R,) 0-based, ``point`` (R,) the index into the
-    evaluation points, ``scale`` (R,) the limit's magnitude (for scaled slack in diagnosis).
+    ``quantity`` (R,) one of VELOCITY … JERK, ``joint`` (R,) 0-based, ``point`` (R,) the index of the point,
+    ``scale`` (R,) the row's own unit (the limit's magnitude, in the row's units) for scaled slack.
     """
 
     A: sp.csr_matrix
@@ -84,105 +64,135 @@ class LinearRows:
         return self.A.shape[0]
 
 
-def velocity_caps(dq_nodes: np.ndarray, velocity: JointBounds | None) -> np.ndarray:
-    """Largest z_k (N+1,) that keeps every joint's q' √z within its velocity limit at the nodes."""
+@dataclass
+class _Part:
+    """Rows alpha z + beta z' + eta z'' + gamma within [lower, upper], one per (point, joint), point-major."""
+
+    quantity: int
+    alpha: np.ndarray
+    beta: np.ndarray
+    eta: np.ndarray
+    gamma: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    scale: np.ndarray
+    points: np.ndarray   # (M',) which points the rows belong to
+
+
+def velocity_caps(dq: np.ndarray, velocity: JointBounds | None) -> np.ndarray:
+    """Largest z (M,) that keeps every joint's q' √z within its velocity limit, at M points with q' (M, n)."""
     if velocity is None:
-        return np.full(dq_nodes.shape[0], np.inf)
-    limit = np.where(dq_nodes >= 0, velocity.upper, -velocity.lower)
+        return np.full(dq.shape[0], np.inf)
+    limit = np.where(dq >= 0, velocity.upper, -velocity.lower)
     with np.errstate(divide="ignore"):
-        caps = (limit / np.abs(dq_nodes)) ** 2
+        caps = (limit / np.abs(dq)) ** 2
     return caps.min(axis=1)
 
 
-def build_rows(grid: np.ndarray, points: EvaluationPoints, samples: PathSamples,
-               bounds: dict[str, JointBounds], dynamics: ProjectedDynamics | None,
+def build_rows(maps: PointMaps, samples: PathSamples, bounds: dict[str, JointBounds],
+               dynamics: ProjectedDynamics | None = None, *, velocity_rows: np.ndarray | None = None,
                z_reference: np.ndarray | None = None, z_caps: np.ndarray | None = None) -> LinearRows:
-    """Acceleration and torque rows at ``points`` (``samples`` and ``dynamics`` evaluated there).
+    """All rows at the M points of ``maps`` (``samples``, ``dynamics`` evaluated there).
 
-    Viscous friction d √z is not linear: where ``dynamics.d`` is non-zero, each torque row is split into an
-    upper and a lower row that use a conservative linear bound of √z (the tangent at ``z_reference``, the
-    previous iterate, on the side where √z pushes towards the limit; the chord from 0 to ``z_caps`` on the
-    other). Without ``z_reference`` the viscous term is left out (a first reference profile, not conservative),
-    in rows of the same shape, so that a solver can start the next step from this one's basis.
+    velocity_rows (M,) bool: where velocity gets a row (where it is not already a column bound).
+    z_reference (M,): the previous iterate's z at the points, for the jerk and viscous linearisations;
+    without it jerk rows are left out and the viscous term is dropped (a first, non-conservative step
+    whose rows have the same shape as the later ones, so that a solver can warm-start from it).
+    z_caps (M,): velocity caps at the points (the chord of √z for viscous friction).
     """
-    n_nodes = grid.size
-    delta = np.diff(grid)[points.k]
-    parts = []
-    if "velocity" in bounds and points.velocity.any():
-        parts.append(_velocity_rows(samples.dq, bounds["velocity"], points))
+    M = maps.value.shape[0]
+    zeros = np.zeros_like(samples.dq)
+    all_points = np.arange(M)
+    parts: list[_Part] = []
+    if "velocity" in bounds and velocity_rows is not None and velocity_rows.any():
+        parts.append(_velocity_part(samples.dq, bounds["velocity"], np.flatnonzero(velocity_rows)))
     if "acceleration" in bounds:
-        parts.append(_rows_of(ACCELERATION, samples.ddq, 0.5 * samples.dq, 0.0, bounds["acceleration"],
-                              points, delta))
+        parts.append(_part(ACCELERATION, samples.ddq, 0.5 * samples.dq, zeros, 0.0, bounds["acceleration"],
+                           all_points))
     if "torque" in bounds and dynamics is not None:
-        torque = bounds["torque"]
-        if not np.any(dynamics.d):
-            parts.append(_rows_of(TORQUE, dynamics.b, dynamics.a, dynamics.c, torque, points, delta))
-        else:
-            parts.extend(_viscous_torque_rows(dynamics, torque, points, delta, z_reference, z_caps))
-    if not parts:
-        return LinearRows(sp.csr_matrix((0, n_nodes)), *(np.empty(0) for _ in range(2)),
-                          *(np.empty(0, dtype=int) for _ in range(3)), np.empty(0))
-    alpha, beta, gamma, lower, upper, quantity, joint, point, scale = (np.concatenate(x) for x in zip(*parts))
-    k = points.k[point]
-    theta = points.theta[point]
-    width = np.diff(grid)[k]
-    left = alpha * (1.0 - theta) - beta / width
-    right = alpha * theta + beta / width
-    rows = np.arange(alpha.size)
-    A = sp.csr_matrix((np.concatenate([left, right]), (np.concatenate([rows, rows]), np.concatenate([k, k + 1]))),
-                      shape=(alpha.size, n_nodes))
-    return LinearRows(A, lower - gamma, upper - gamma, quantity, joint, point, scale)
+        parts.extend(_torque_parts(dynamics, bounds["torque"], z_reference, z_caps, all_points))
+    if "jerk" in bounds and z_reference is not None:
+        parts.extend(_jerk_parts(samples, bounds["jerk"], z_reference, all_points))
+    return _assemble(maps, parts)
 
 
-def _rows_of(quantity, alpha, beta, gamma, limit: JointBounds, points, delta):
-    """Rows value = alpha z(s_e) + beta z' + gamma within [lower, upper], flattened point-major."""
-    K, n = alpha.shape
-    point = np.repeat(np.arange(K), n)
-    joint = np.tile(np.arange(n), K)
-    gamma = np.broadcast_to(gamma, (K, n)).ravel()
-    return (alpha.ravel(), beta.ravel(), gamma, limit.lower[joint], limit.upper[joint],
-            np.full(K * n, quantity), joint, point, np.maximum(limit.upper, -limit.lower)[joint])
+def _part(quantity, alpha, beta, eta, gamma, limit: JointBounds, points, lower=None, upper=None, scale=None):
+    n = alpha.shape[1]
+    shape = alpha.shape
+    return _Part(quantity, alpha, beta, eta, np.broadcast_to(gamma, shape),
+                 np.broadcast_to(limit.lower if lower is None else lower, shape),
+                 np.broadcast_to(limit.upper if upper is None else upper, shape),
+                 np.broadcast_to(np.maximum(limit.upper, -limit.lower) if scale is None else scale, shape),
+                 points) if n else None
 
 
-def _velocity_rows(dq, limit: JointBounds, points):
-    """(q' √z)² ≤ limit² on the side of q', linear in z: rows only at the points marked ``velocity``."""
-    chosen = np.flatnonzero(points.velocity)
+def _velocity_part(dq, limit: JointBounds, chosen):
     dq = dq[chosen]
     side = np.where(dq >= 0, limit.upper, -limit.lower)
-    n = dq.shape[1]
-    scale = np.maximum(limit.upper, -limit.lower)
-    return (dq.ravel() ** 2, np.zeros(dq.size), np.zeros(dq.size), np.full(dq.size, -np.inf),
-            (side**2).ravel(), np.full(dq.size, VELOCITY), np.tile(np.arange(n), chosen.size),
-            np.repeat(chosen, n), np.tile(scale**2, chosen.size))
+    zero = np.zeros_like(dq)
+    return _part(VELOCITY, dq**2, zero, zero, 0.0, limit, chosen, lower=-np.inf, upper=side**2,
+                 scale=np.maximum(limit.upper, -limit.lower) ** 2)
 
 
-def _viscous_torque_rows(dynamics, torque, points, delta, z_reference, z_caps):
-    """Two one-sided rows per (point, joint): an over-estimate of d √z against the upper limit, an under-estimate against the lower."""
+def _torque_parts(dyn: ProjectedDynamics, torque: JointBounds, z_reference, z_caps, points):
+    zero = np.zeros_like(dyn.a)
+    if not np.any(dyn.d):
+        return [_part(TORQUE, dyn.b, dyn.a, zero, dyn.c, torque, points)]
     if z_reference is None:
-        z_reference = np.zeros(z_caps.size)
-        dynamics = type(dynamics)(dynamics.a, dynamics.b, dynamics.c, np.zeros_like(dynamics.d))
-    z_ref = (1.0 - points.theta) * z_reference[points.k] + points.theta * z_reference[points.k + 1]
-    # any tangent of the concave √z lies above it; flooring the touch point keeps the slope moderate near z = 0
-    root = np.sqrt(np.maximum(z_ref, 1e-4 * max(float(z_reference.max()), 1e-6)))[:, None]
-    caps = (1.0 - points.theta) * z_caps[points.k] + points.theta * z_caps[points.k + 1]
-    chord_slope = np.where(np.isfinite(caps), 1.0 / np.sqrt(np.maximum(caps, 1e-300)), 0.0)[:, None]
-    d = dynamics.d
-    # tangent: √z ≤ root/2 + z/(2 root);  chord: √z ≥ z · chord_slope on [0, cap]
-    tangent_slope, tangent_offset = d / (2.0 * root), d * root / 2.0
-    chord = d * chord_slope
-    over_slope = np.where(d >= 0, tangent_slope, chord)
-    over_offset = np.where(d >= 0, tangent_offset, 0.0)
-    under_slope = np.where(d >= 0, chord, tangent_slope)
-    under_offset = np.where(d >= 0, 0.0, tangent_offset)
-    inf = np.full(torque.upper.shape, np.inf)
-    upper_rows = _rows_of(TORQUE, dynamics.b + over_slope, dynamics.a, dynamics.c + over_offset,
-                          JointBounds("torque", -inf, torque.upper), points, delta)
-    lower_rows = _rows_of(TORQUE, dynamics.b + under_slope, dynamics.a, dynamics.c + under_offset,
-                          JointBounds("torque", torque.lower, inf), points, delta)
-    scale = np.maximum(torque.upper, -torque.lower)
-    return [_with_scale(upper_rows, scale), _with_scale(lower_rows, scale)]
+        over_slope = under_slope = over_offset = under_offset = zero
+    else:
+        # any tangent of √z lies above it; flooring the touch point keeps the slope moderate near z = 0
+        root = np.sqrt(np.maximum(z_reference, _floor(z_reference)))[:, None]
+        chord = np.where(np.isfinite(z_caps), 1.0 / np.sqrt(np.maximum(z_caps, 1e-300)), 0.0)[:, None]
+        d = dyn.d
+        tangent_slope, tangent_offset = d / (2.0 * root), d * root / 2.0
+        over_slope = np.where(d >= 0, tangent_slope, d * chord)
+        over_offset = np.where(d >= 0, tangent_offset, 0.0)
+        under_slope = np.where(d >= 0, d * chord, tangent_slope)
+        under_offset = np.where(d >= 0, 0.0, tangent_offset)
+    return [_part(TORQUE, dyn.b + over_slope, dyn.a, zero, dyn.c + over_offset, torque, points, lower=-np.inf),
+            _part(TORQUE, dyn.b + under_slope, dyn.a, zero, dyn.c + under_offset, torque, points, upper=np.inf)]
 
 
-def _with_scale(rows, scale):
-    *head, joint, point, _ = rows
-    return (*head, joint, point, scale[joint])
+def _jerk_parts(samples: PathSamples, jerk: JointBounds, z_reference, points):
+    """±L ≤ tangent of J/√z at z̄, each row scaled by z̄^{3/2}/J: ±(z̄^{3/2}/J) L + ½ z ≤ 3/2 z̄."""
+    z_bar = np.maximum(z_reference, _floor(z_reference))[:, None]
+    weight = z_bar**1.5
+    alpha, beta, eta = samples.dddq, 1.5 * samples.ddq, 0.5 * samples.dq
+    rows = []
+    for sign, limit in ((1.0, jerk.upper), (-1.0, -jerk.lower)):
+        w = sign * weight / limit
+        rows.append(_part(JERK, w * alpha + 0.5, w * beta, w * eta, 0.0, jerk, points, lower=-np.inf,
+                          upper=1.5 * z_bar, scale=z_bar))
+    return rows
+
+
+def _floor(z_reference):
+    return 1e-4 * max(float(np.max(z_reference, initial=0.0)), 1e-6)
+
+
+def _assemble(maps: PointMaps, parts) -> LinearRows:
+    parts = [p for p in parts if p is not None]
+    n_var = maps.n_var
+    if not parts:
+        empty_i = np.empty(0, dtype=int)
+        return LinearRows(sp.csr_matrix((0, n_var)), np.empty(0), np.empty(0), empty_i, empty_i, empty_i,
+                          np.empty(0))
+    blocks, lower, upper, quantity, joint, point, scale = [], [], [], [], [], [], []
+    for p in parts:
+        n = p.alpha.shape[1]
+        V, S, C = (m[p.points] for m in (maps.value, maps.slope, maps.curvature))
+        for j in range(n):
+            block = sp.diags(p.alpha[:, j]) @ V + sp.diags(p.beta[:, j]) @ S
+            if np.any(p.eta[:, j]):
+                block = block + sp.diags(p.eta[:, j]) @ C
+            blocks.append(block)
+        # rows come out joint-major within a part
+        lower.append((p.lower - p.gamma).T.ravel())
+        upper.append((p.upper - p.gamma).T.ravel())
+        quantity.append(np.full(p.alpha.size, p.quantity))
+        joint.append(np.repeat(np.arange(n), p.points.size))
+        point.append(np.tile(p.points, n))
+        scale.append(p.scale.T.ravel())
+    A = sp.vstack(blocks, format="csr")
+    return LinearRows(A, *(np.concatenate(x) for x in (lower, upper, quantity, joint, point, scale)))

@@ -1,0 +1,89 @@
+"""Profile families: how a method's variables map to z(s), which problem it builds, which backend solves it.
+
+- ``linear``: piecewise-linear z on the grid, the max-speed LP (HiGHS); velocity as column bounds.
+- ``socp``: the same z, the min-time SOCP baseline (Clarabel).
+- ``bspline``: z a clamped B-spline of the given degree and number of control points, the max-speed LP
+  (HiGHS); velocity rows at the constraint points, since control points are not values of z.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .formulations.max_speed_lp import build_max_speed_lp, trapezoid_weights
+from .formulations.min_time_socp import build_min_time_socp
+from .formulations.points import EvaluationPoints
+from .formulations.rows import velocity_caps
+from .profiles import BSplineBasis, BSplineProfile, PiecewiseLinearProfile, linear_point_maps
+
+
+class PiecewiseLinearFamily:
+    def __init__(self, grid: np.ndarray, method: str):
+        self.grid = grid
+        self.method = method
+        self.n_var = grid.size
+        if method == "socp":
+            from .solvers.clarabel import solve_conic
+            self.solver = solve_conic
+        else:
+            from .solvers.highs import solve_lp
+            self.solver = solve_lp
+
+    def initial_points(self, row_rule: str) -> EvaluationPoints:
+        return EvaluationPoints.for_rule(self.grid.size - 1, row_rule)
+
+    def point_maps(self, points: EvaluationPoints):
+        return linear_point_maps(self.grid, points.k, points.theta)
+
+    def column_caps(self, node_caps):
+        return node_caps
+
+    def caps_at_points(self, maps, node_caps, samples, bounds):
+        # z at a point is the interpolation of node values, each below its cap
+        finite = np.where(np.isfinite(node_caps), node_caps, 0.0)
+        caps = maps.value @ finite
+        unbounded = (maps.value @ (~np.isfinite(node_caps)).astype(float)) > 0
+        return np.where(unbounded, np.inf, caps)
+
+    def problem(self, rows, col_caps, z_start, z_end):
+        if self.method == "socp":
+            return build_min_time_socp(self.grid, rows, col_caps, z_start, z_end)
+        return build_max_speed_lp(trapezoid_weights(self.grid), rows, col_caps, z_start, z_end)
+
+    def profile(self, x):
+        return PiecewiseLinearProfile(self.grid, x)
+
+
+class BSplineFamily:
+    method = "bspline"
+
+    def __init__(self, grid: np.ndarray, n_control: int, degree: int):
+        from .solvers.highs import solve_lp
+        self.grid = grid
+        self.basis = BSplineBasis(grid[0], grid[-1], n_control, degree)
+        self.n_var = n_control
+        self.solver = solve_lp
+
+    def initial_points(self, row_rule: str) -> EvaluationPoints:
+        return EvaluationPoints.for_rule(self.grid.size - 1, "nodes", velocity=True)
+
+    def point_maps(self, points: EvaluationPoints):
+        return self.basis.point_maps(points.positions(self.grid))
+
+    def column_caps(self, node_caps):
+        return np.full(self.n_var, np.inf)
+
+    def caps_at_points(self, maps, node_caps, samples, bounds):
+        # every B-spline point has its velocity row, so its own cap bounds z there
+        return velocity_caps(samples.dq, bounds.get("velocity"))
+
+    def problem(self, rows, col_caps, z_start, z_end):
+        return build_max_speed_lp(self.basis.integrals(), rows, col_caps, z_start, z_end)
+
+    def profile(self, x):
+        return BSplineProfile(self.basis, x, self.grid)
+
+
+def default_control_points(n_intervals: int, degree: int) -> int:
+    """The paper's ratio: 61 control points for N = 100 grid intervals."""
+    return max(degree + 1, int(round(0.6 * n_intervals)) + 1)
