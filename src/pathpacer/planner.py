@@ -18,7 +18,7 @@ from .profiles import BSplineProfile, PiecewiseLinearProfile
 from .robot import Robot
 from .solvers.status import Status
 from .trajectory import SampledTrajectory, Trajectory
-from .verify import DEFAULT_POINTS_PER_INTERVAL, DEFAULT_TOLERANCE, VerificationReport, verify
+from .verify import DEFAULT_POINTS_PER_INTERVAL, DEFAULT_TOLERANCE, VerificationReport, joint_quantities, verify
 
 METHODS = ("linear", "socp", "bspline")
 ROW_RULES = ("safe", "midpoint")
@@ -260,7 +260,7 @@ def _solve(path, bounds, robot, family, points, start_speed, end_speed, max_iter
         if profile.stalled_intervals.size:
             raise _stalled(profile)
         if sequential and x_ref is not None:
-            history.append(ScpIterate(outcome.objective, profile.duration_s))
+            history.append(ScpIterate(outcome.objective, profile.duration_s, _jerk_ratio(maps, x, at_points, bounds)))
             settled = max(scp_tol, SOLVER_PRECISION[family.method])
             if len(history) >= 2 and abs(history[-1].duration_s - history[-2].duration_s) <= settled * history[-1].duration_s:
                 break
@@ -280,6 +280,15 @@ def _family(method, grid_s, control_points, degree):
                            f"{4 * grid_s.size}, got {control_points!r}; more control points than grid points "
                            f"leave z unconstrained between them.")
     return BSplineFamily(grid_s, int(n_control), int(degree))
+
+
+def _jerk_ratio(maps, x, samples, bounds):
+    """Largest |jerk|/limit at the rows' points for the variables x (None without a jerk limit)."""
+    if "jerk" not in bounds:
+        return None
+    z, dz, d2z = maps.value @ x, maps.slope @ x, maps.curvature @ x
+    jerk = joint_quantities(samples, z, dz, d2z, {"jerk"})["jerk"]
+    return float(bounds["jerk"].ratio(jerk).max())
 
 
 def _stalled(profile):

@@ -209,14 +209,21 @@ class BSplineProfile:
         a, b = np.asarray(a, dtype=float)[..., None], np.asarray(b, dtype=float)[..., None]
         s = a + (b - a) * xi**2 * (3.0 - 2.0 * xi)
         jac = (b - a) * 6.0 * xi * (1.0 - xi)
-        with np.errstate(divide="ignore"):
-            return np.sum(w * jac / np.sqrt(self.z_at(s)), axis=-1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            integrand = np.where(jac > 0, jac / np.sqrt(self.z_at(s)), 0.0)  # a span of zero length takes no time
+        return np.sum(w * integrand, axis=-1)
 
     def time_at(self, s) -> np.ndarray:
         """t(s) [s] for path parameters ``s``."""
         s = np.clip(np.asarray(s, dtype=float), self._breaks[0], self._breaks[-1])
         j = np.clip(np.searchsorted(self._breaks, s, side="right") - 1, 0, self._breaks.size - 2)
-        return self._break_times[j] + self._span_time(self._breaks[j], s)
+        a, b = self._breaks[j], self._breaks[j + 1]
+        # integrate from the span end with the smaller z: if z vanishes there, the substitution's end
+        # point sits on the singularity and cancels it, instead of leaving it just outside the range
+        from_end = self.z_at(b) < self.z_at(a)
+        forward = self._break_times[j] + self._span_time(a, np.where(from_end, a, s))
+        backward = self._break_times[j + 1] - self._span_time(np.where(from_end, s, b), b)
+        return np.where(from_end, backward, forward)
 
     def dense(self, points_per_interval: int) -> DensePoints:
         u = np.linspace(0.0, 1.0, points_per_interval + 2)
@@ -229,17 +236,19 @@ class BSplineProfile:
         j = np.clip(np.searchsorted(self._break_times, t, side="right") - 1, 0, self._breaks.size - 2)
         low, high = self._breaks[j].copy(), self._breaks[j + 1].copy()
         s = 0.5 * (low + high)
-        for _ in range(60):
+        last_step = high - low
+        for _ in range(200):
             error = self.time_at(s) - t
             low = np.where(error < 0, s, low)
             high = np.where(error >= 0, s, high)
             newton = s - error * np.sqrt(self.z_at(s))
-            inside = (newton > low) & (newton < high)
-            s_new = np.where(inside, newton, 0.5 * (low + high))
-            if np.all(np.abs(s_new - s) <= 1e-15 * (1.0 + np.abs(s))):
-                s = s_new
-                break
+            # Newton where it stays in the bracket and converges fast; near z = 0 it crawls: bisect there
+            fast = (newton > low) & (newton < high) & (np.abs(newton - s) < 0.5 * last_step)
+            s_new = np.where(fast, newton, 0.5 * (low + high))
+            last_step = np.abs(s_new - s)
             s = s_new
+            if np.all((last_step <= 4e-16 * (1.0 + np.abs(s))) | (high - low <= 4e-16 * (1.0 + np.abs(s)))):
+                break
         z = self.z_at(s)
         root = np.sqrt(z)
         return s, root, 0.5 * self.dz_at(s), 0.5 * self.d2z_at(s) * root

@@ -42,6 +42,26 @@ class PointMaps:
     def n_var(self) -> int:
         return self.value.shape[1]
 
+    def banded(self) -> tuple[np.ndarray, np.ndarray]:
+        """Each point's few columns: ``columns`` (M, w) and the three maps' values there, (3, M, w).
+
+        A row of a profile touches only a few variables (2 for piecewise-linear z, d + 1 for a B-spline), so
+        every row can be assembled at once from these padded arrays instead of one sparse product per joint.
+        """
+        union = (abs(self.value) + abs(self.slope) + abs(self.curvature)).tocsr()
+        union.sort_indices()
+        counts = np.diff(union.indptr)
+        width = max(int(counts.max(initial=1)), 1)
+        M = union.shape[0]
+        slot = np.arange(width)[None, :]
+        take = np.minimum(union.indptr[:-1, None] + slot, np.maximum(union.indptr[1:, None] - 1, 0))
+        columns = union.indices[take] if union.nnz else np.zeros((M, width), dtype=int)
+        rows = np.repeat(np.arange(M), width)
+        values = np.stack([np.asarray(m[rows, columns.ravel()]).reshape(M, width) for m in
+                           (self.value, self.slope, self.curvature)])
+        values[:, slot.repeat(M, axis=0) >= counts[:, None]] = 0.0  # padding repeats the last column: no weight
+        return columns, values
+
 
 @dataclass(frozen=True)
 class LinearRows:
@@ -178,21 +198,29 @@ def _assemble(maps: PointMaps, parts) -> LinearRows:
         empty_i = np.empty(0, dtype=int)
         return LinearRows(sp.csr_matrix((0, n_var)), np.empty(0), np.empty(0), empty_i, empty_i, empty_i,
                           np.empty(0))
-    blocks, lower, upper, quantity, joint, point, scale = [], [], [], [], [], [], []
+    columns, values = maps.banded()
+
+    def joint_major(x):  # (M', n) → rows ordered joint by joint, point by point
+        return np.ascontiguousarray(x.T).ravel()
+
+    alpha, beta, eta, lower, upper, scale, quantity, joint, point = ([] for _ in range(9))
     for p in parts:
         n = p.alpha.shape[1]
-        V, S, C = (m[p.points] for m in (maps.value, maps.slope, maps.curvature))
-        for j in range(n):
-            block = sp.diags(p.alpha[:, j]) @ V + sp.diags(p.beta[:, j]) @ S
-            if np.any(p.eta[:, j]):
-                block = block + sp.diags(p.eta[:, j]) @ C
-            blocks.append(block)
-        # rows come out joint-major within a part
-        lower.append((p.lower - p.gamma).T.ravel())
-        upper.append((p.upper - p.gamma).T.ravel())
+        alpha.append(joint_major(p.alpha))
+        beta.append(joint_major(p.beta))
+        eta.append(joint_major(p.eta))
+        lower.append(joint_major(p.lower - p.gamma))
+        upper.append(joint_major(p.upper - p.gamma))
+        scale.append(joint_major(p.scale))
         quantity.append(np.full(p.alpha.size, p.quantity))
         joint.append(np.repeat(np.arange(n), p.points.size))
         point.append(np.tile(p.points, n))
-        scale.append(p.scale.T.ravel())
-    A = sp.vstack(blocks, format="csr")
-    return LinearRows(A, *(np.concatenate(x) for x in (lower, upper, quantity, joint, point, scale)))
+    alpha, beta, eta, lower, upper, scale, quantity, joint, point = (
+        np.concatenate(x) for x in (alpha, beta, eta, lower, upper, scale, quantity, joint, point))
+    data = (alpha[:, None] * values[0, point] + beta[:, None] * values[1, point]
+            + eta[:, None] * values[2, point])
+    width = columns.shape[1]
+    A = sp.csr_matrix((data.ravel(), columns[point].ravel(), np.arange(point.size + 1) * width),
+                      shape=(point.size, n_var))
+    A.sum_duplicates()
+    return LinearRows(A, lower, upper, quantity, joint, point, scale)
