@@ -115,13 +115,15 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     check_boundary_speeds(path, bounds, start_speed, end_speed)
     family = _family(method, grid_s, control_points, degree)
     points = family.initial_points(row_rule)
-    x = None
+    x, history = None, []
     repairs: list[str] = []
     build_s = solve_s = verify_s = 0.0
     iterations = 0
     for round_index in range(max_repairs + 1):
+        # a repair round linearises around the last round's profile, if that came from the sequential scheme
+        reference = x if history else None
         profile, x, outcome, history, build_round = _solve(path, bounds, robot, family, points, start_speed,
-                                                           end_speed, max_scp_iterations, scp_tolerance, x)
+                                                           end_speed, max_scp_iterations, scp_tolerance, reference)
         build_s += build_round
         solve_s += sum(o.solve_time_s for o in outcome)
         iterations += sum(o.iterations for o in outcome)
@@ -237,7 +239,8 @@ def _solve(path, bounds, robot, family, points, start_speed, end_speed, max_iter
     col_caps = family.column_caps(node_caps)
     point_caps = family.caps_at_points(maps, node_caps, at_points, bounds)
     z_start, z_end = start_speed**2, end_speed**2
-    sequential = "jerk" in bounds or (dynamics is not None and np.any(dynamics.d))
+    viscous = dynamics is not None and np.any(dynamics.d)
+    sequential = "jerk" in bounds or viscous
     build_s = time.perf_counter() - t0
     outcomes, history = [], []
     x_ref = x_reference if sequential else None
@@ -259,6 +262,8 @@ def _solve(path, bounds, robot, family, points, start_speed, end_speed, max_iter
         profile = family.profile(x)
         if profile.stalled_intervals.size:
             raise _stalled(profile)
+        if sequential and x_ref is None and not viscous and _jerk_ratio(maps, x, at_points, bounds) <= 1.0 + 1e-9:
+            break  # the jerk-free optimum keeps the jerk limit: it is optimal for the jerk-limited LP too
         if sequential and x_ref is not None:
             history.append(ScpIterate(outcome.objective, profile.duration_s, _jerk_ratio(maps, x, at_points, bounds)))
             settled = max(scp_tol, SOLVER_PRECISION[family.method])

@@ -97,6 +97,7 @@ class _Part:
     upper: np.ndarray
     scale: np.ndarray
     points: np.ndarray   # (M',) which points the rows belong to
+    keep: np.ndarray | None = None   # (M', n) rows to build; all when None
 
 
 def velocity_caps(dq: np.ndarray, velocity: JointBounds | None) -> np.ndarray:
@@ -147,11 +148,22 @@ def _part(quantity, alpha, beta, eta, gamma, limit: JointBounds, points, lower=N
 
 
 def _velocity_part(dq, limit: JointBounds, chosen):
+    """At each point every joint's row reads z ≤ (v_j / q'_j)²: only the joint with the smallest cap binds."""
     dq = dq[chosen]
     side = np.where(dq >= 0, limit.upper, -limit.lower)
+    with np.errstate(divide="ignore"):
+        caps = (side / np.abs(dq)) ** 2
+    j = np.argmin(caps, axis=1)
+    keep = np.isfinite(caps[np.arange(chosen.size), j])
+    chosen, j, dq, side = chosen[keep], j[keep], dq[keep], side[keep]
+    mask = np.zeros_like(dq, dtype=bool)
+    mask[np.arange(chosen.size), j] = True
+    alpha = np.where(mask, dq**2, 0.0)   # rows of the other joints stay empty: they are dropped below
     zero = np.zeros_like(dq)
-    return _part(VELOCITY, dq**2, zero, zero, 0.0, limit, chosen, lower=-np.inf, upper=side**2,
+    part = _part(VELOCITY, alpha, zero, zero, 0.0, limit, chosen, lower=-np.inf, upper=np.where(mask, side**2, np.inf),
                  scale=np.maximum(limit.upper, -limit.lower) ** 2)
+    part.keep = mask
+    return part
 
 
 def _torque_parts(dyn: ProjectedDynamics, torque: JointBounds, z_reference, z_caps, points):
@@ -206,15 +218,16 @@ def _assemble(maps: PointMaps, parts) -> LinearRows:
     alpha, beta, eta, lower, upper, scale, quantity, joint, point = ([] for _ in range(9))
     for p in parts:
         n = p.alpha.shape[1]
-        alpha.append(joint_major(p.alpha))
-        beta.append(joint_major(p.beta))
-        eta.append(joint_major(p.eta))
-        lower.append(joint_major(p.lower - p.gamma))
-        upper.append(joint_major(p.upper - p.gamma))
-        scale.append(joint_major(p.scale))
-        quantity.append(np.full(p.alpha.size, p.quantity))
-        joint.append(np.repeat(np.arange(n), p.points.size))
-        point.append(np.tile(p.points, n))
+        keep = np.ones(p.alpha.size, dtype=bool) if p.keep is None else joint_major(p.keep)
+        alpha.append(joint_major(p.alpha)[keep])
+        beta.append(joint_major(p.beta)[keep])
+        eta.append(joint_major(p.eta)[keep])
+        lower.append(joint_major(p.lower - p.gamma)[keep])
+        upper.append(joint_major(p.upper - p.gamma)[keep])
+        scale.append(joint_major(p.scale)[keep])
+        quantity.append(np.full(int(keep.sum()), p.quantity))
+        joint.append(np.repeat(np.arange(n), p.points.size)[keep])
+        point.append(np.tile(p.points, n)[keep])
     alpha, beta, eta, lower, upper, scale, quantity, joint, point = (
         np.concatenate(x) for x in (alpha, beta, eta, lower, upper, scale, quantity, joint, point))
     data = (alpha[:, None] * values[0, point] + beta[:, None] * values[1, point]
