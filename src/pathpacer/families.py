@@ -65,7 +65,10 @@ class BSplineFamily:
         self.solver = solve_lp
 
     def initial_points(self, row_rule: str) -> EvaluationPoints:
-        return EvaluationPoints.for_rule(self.grid.size - 1, "nodes", velocity=True)
+        # a B-spline z bends between its rows: rows at the interval midpoints too save most repair rounds
+        n = self.grid.size - 1
+        nodes = EvaluationPoints.for_rule(n, "nodes", velocity=True)
+        return nodes.plus(EvaluationPoints(np.arange(n), np.full(n, 0.5), np.ones(n, dtype=bool)))
 
     def point_maps(self, points: EvaluationPoints):
         return self.basis.point_maps(points.positions(self.grid))

@@ -5,9 +5,11 @@ from __future__ import annotations
 import os
 import sys
 import time
+from dataclasses import dataclass
 
 import highspy
 import numpy as np
+import scipy.sparse as sp
 
 from ..formulations.max_speed_lp import LinearProgram
 from .status import SolverOutcome, Status
@@ -41,13 +43,72 @@ _STATUS = {
 }
 
 
-def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0, warm_start=None) -> SolverOutcome:
+@dataclass(frozen=True)
+class RowSetStart:
+    """Where a solve ended: the rows its model held and their basis, to start the next one from."""
+
+    rows: np.ndarray
+    basis: object
+
+
+def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0, warm_start: RowSetStart | None = None,
+             lazy: bool | None = None) -> SolverOutcome:
     """Solve with the dual simplex; HiGHS's own infinity stands for unbounded sides.
 
-    ``warm_start``: the ``warm_start`` of an earlier outcome on a problem of the same shape (an SCP step):
-    its simplex basis starts this solve.
+    ``warm_start``: the ``warm_start`` of an earlier outcome on a problem with the same rows (an SCP step).
+    Row generation (``lazy``; by default when rows outnumber columns 40 to 1, as for B-spline z, whose few
+    control points meet thousands of rows): HiGHS first holds only ``lp.seed_rows`` (or the rows of
+    ``warm_start``, with its basis), then the rows the current solution violates, most violated first,
+    until none is; rows added to a model keep its basis. A subset's optimum that satisfies every row is
+    the optimum of the whole LP.
     """
     start = time.perf_counter()
+    n_row, n_col = lp.A.shape
+    if lazy is None:
+        lazy = n_row > 40 * n_col
+    if not lazy:
+        return _solve_whole(lp, time_limit_s, start, warm_start)
+    A = lp.A.tocsr()
+    held = np.zeros(n_row, dtype=bool)
+    held[warm_start.rows if warm_start is not None else lp.seed_rows] = True
+    order = np.flatnonzero(held) if warm_start is None else np.asarray(warm_start.rows)
+    highs = _new_highs(time_limit_s)
+    highs.passModel(_model(lp, A[order], lp.row_lower[order], lp.row_upper[order]))
+    if warm_start is not None:
+        highs.setBasis(warm_start.basis)
+    iterations = 0
+    batch = max(2 * n_col, 64)
+    for _ in range(200):
+        highs.run()
+        model_status = highs.getModelStatus()
+        info = highs.getInfo()
+        iterations += int(info.simplex_iteration_count)
+        if model_status in (highspy.HighsModelStatus.kUnbounded, highspy.HighsModelStatus.kUnboundedOrInfeasible):
+            return _solve_whole(lp, time_limit_s, start, None)  # too few rows held to bound the objective
+        status = _STATUS.get(model_status, Status.SOLVER_ERROR)
+        if not status.usable:  # infeasible for a subset of the rows is infeasible for all
+            return SolverOutcome(status, None, np.nan, time.perf_counter() - start, "HiGHS",
+                                 highs.modelStatusToString(model_status), iterations)
+        x = np.array(highs.getSolution().col_value)
+        Ax = A @ x
+        excess = np.maximum(Ax - lp.row_upper, lp.row_lower - Ax)
+        tolerance = 1e-9 * np.maximum(1.0, np.minimum(np.abs(lp.row_lower), np.abs(lp.row_upper)))
+        violated = np.flatnonzero((excess > tolerance) & ~held)
+        if violated.size == 0:
+            return SolverOutcome(status, x, float(info.objective_function_value), time.perf_counter() - start,
+                                 "HiGHS", highs.modelStatusToString(model_status), iterations,
+                                 RowSetStart(order, highs.getBasis()))
+        new = violated[np.argsort(-excess[violated] / tolerance[violated])[:batch]]
+        held[new] = True
+        order = np.concatenate([order, new])
+        block = A[new]
+        highs.addRows(new.size, _finite(lp.row_lower[new]), _finite(lp.row_upper[new]), block.nnz,
+                      block.indptr[:-1].astype(np.int32), block.indices.astype(np.int32), block.data.astype(float))
+    return SolverOutcome(Status.LIMIT_REACHED, None, np.nan, time.perf_counter() - start, "HiGHS",
+                         "row generation did not settle in 200 rounds", iterations)
+
+
+def _new_highs(time_limit_s):
     highs = highspy.Highs()
     highs.setOptionValue("output_flag", False)
     highs.setOptionValue("time_limit", float(time_limit_s))
@@ -55,31 +116,42 @@ def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0, warm_start=None) -> 
     # a third of the time; Devex pricing halves the dual simplex time against the default at N = 1000
     highs.setOptionValue("presolve", "off")
     highs.setOptionValue("simplex_dual_edge_weight_strategy", 1)
-    inf = highspy.kHighsInf
+    return highs
+
+
+def _finite(values):
+    return np.clip(np.asarray(values, dtype=float), -highspy.kHighsInf, highspy.kHighsInf)
+
+
+def _model(lp: LinearProgram, A, row_lower, row_upper):
     model = highspy.HighsLp()
-    n_col = lp.c.size
-    A = lp.A.tocsc()
-    model.num_col_ = n_col
+    A = sp.csc_matrix(A)
+    model.num_col_ = lp.c.size
     model.num_row_ = A.shape[0]
     model.col_cost_ = np.asarray(lp.c, dtype=float)
-    model.col_lower_ = np.clip(lp.col_lower, -inf, inf)
-    model.col_upper_ = np.clip(lp.col_upper, -inf, inf)
-    model.row_lower_ = np.clip(lp.row_lower, -inf, inf)
-    model.row_upper_ = np.clip(lp.row_upper, -inf, inf)
+    model.col_lower_ = _finite(lp.col_lower)
+    model.col_upper_ = _finite(lp.col_upper)
+    model.row_lower_ = _finite(row_lower)
+    model.row_upper_ = _finite(row_upper)
     model.sense_ = highspy.ObjSense.kMaximize if lp.maximize else highspy.ObjSense.kMinimize
     model.a_matrix_.format_ = highspy.MatrixFormat.kColwise
     model.a_matrix_.start_ = A.indptr.astype(np.int32)
     model.a_matrix_.index_ = A.indices.astype(np.int32)
     model.a_matrix_.value_ = A.data.astype(float)
-    highs.passModel(model)
-    if warm_start is not None:
-        highs.setBasis(warm_start)
+    return model
+
+
+def _solve_whole(lp: LinearProgram, time_limit_s: float, start: float, warm_start) -> SolverOutcome:
+    highs = _new_highs(time_limit_s)
+    highs.passModel(_model(lp, lp.A, lp.row_lower, lp.row_upper))
+    if warm_start is not None and len(warm_start.rows) == lp.A.shape[0]:
+        highs.setBasis(warm_start.basis)
     highs.run()
     model_status = highs.getModelStatus()
     status = _STATUS.get(model_status, Status.SOLVER_ERROR)
     x = np.array(highs.getSolution().col_value) if status.usable else None
     info = highs.getInfo()
-    elapsed = time.perf_counter() - start
     return SolverOutcome(status, x, float(info.objective_function_value) if x is not None else np.nan,
-                         elapsed, "HiGHS", highs.modelStatusToString(model_status),
-                         int(info.simplex_iteration_count), highs.getBasis() if x is not None else None)
+                         time.perf_counter() - start, "HiGHS", highs.modelStatusToString(model_status),
+                         int(info.simplex_iteration_count),
+                         RowSetStart(np.arange(lp.A.shape[0]), highs.getBasis()) if x is not None else None)
