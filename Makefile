@@ -25,6 +25,7 @@ test-slow: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/plan_speed.py
+	$(BIN)/python benchmarks/smooth_speed.py
 
 clean:
 	rm -rf $(VENV) pathpacer-demo

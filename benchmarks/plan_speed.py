@@ -30,6 +30,7 @@ import tracemalloc
 from pathlib import Path
 
 import numpy as np
+from report_sections import write_section
 
 import pathpacer
 
@@ -394,9 +395,7 @@ def main(argv=None):
 
     text = report(args, info, limits_text, path_info, results, mem, started, elapsed)
     print(text)
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(text + "\n", encoding="utf-8")
+    write_section(Path(args.out), "plan_speed", text)
     if args.json:
         payload = {"command": sys.argv, "date": started.isoformat(), "machine": info, "limits": limits_text,
                    "torque_utilisation_full_effort": torque_full, "path": path_info,

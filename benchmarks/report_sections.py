@@ -1,0 +1,19 @@
+"""Each benchmark script owns one marked section of docs/benchmarks.md and rewrites only that section."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+
+def write_section(file: Path, name: str, markdown: str) -> None:
+    begin, end = f"<!-- {name}:begin -->", f"<!-- {name}:end -->"
+    block = f"{begin}\n{markdown.rstrip()}\n{end}\n"
+    text = file.read_text(encoding="utf-8") if file.exists() else ""
+    if begin in text and end in text:
+        head, rest = text.split(begin, 1)
+        tail = rest.split(end, 1)[1].lstrip("\n")
+        text = head + block + ("\n" + tail if tail else "")
+    else:
+        text = (text.rstrip() + "\n\n" if text.strip() else "") + block
+    file.parent.mkdir(parents=True, exist_ok=True)
+    file.write_text(text, encoding="utf-8")
