@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import pathlib
 
 import numpy as np
 import pytest
@@ -205,12 +206,17 @@ def test_demo_writes_its_three_files_and_its_check_passes(tmp_path, capsys):
     folder = tmp_path / "demo"
     code, out, _ = run(capsys, "demo", "--out-dir", folder)
     assert code == 0, out
-    for name in ("trajectory.csv", "waypoints.csv", "plot.png"):
+    for name in ("trajectory.csv", "trajectory.yaml", "waypoints.csv", "plot.png", "job.yaml"):
         assert (folder / name).is_file(), name
     assert (folder / "plot.png").read_bytes()[:8] == PNG_SIGNATURE
     assert "duration" in out and str(folder.resolve()) in out and "check passed" in out
     waypoints, names = read_waypoints(folder / "waypoints.csv")
     np.testing.assert_allclose(waypoints, DEMO_WAYPOINTS)
+    # the job file replays the demo from anywhere, to the same trajectory
+    original = pathpacer.SampledTrajectory.load(folder / "trajectory.csv")
+    (folder / "trajectory.csv").unlink()
+    assert pathpacer.Job.load(folder / "job.yaml").run().duration_s == pytest.approx(original.duration_s, rel=1e-12)
+    np.testing.assert_array_equal(pathpacer.SampledTrajectory.load(folder / "trajectory.csv").q, original.q)
 
 
 def test_demo_waypoints_stay_inside_the_racer3_joint_ranges():
@@ -234,3 +240,133 @@ def test_plan_with_plot_writes_a_png(planar2_waypoints, tmp_path, capsys):
                      "--out", tmp_path / "t.csv", "--plot", tmp_path / "plan.png")
     assert code == 0
     assert (tmp_path / "plan.png").read_bytes()[:8] == PNG_SIGNATURE
+
+
+# ------------------------------------------------------------------------------------------- job files
+
+def write_job(folder, name="job.yaml", **output):
+    """A planar2 job with inline waypoints; ``output`` keys go under output:."""
+    import yaml
+    data = {"robot": "planar2", "path": {"waypoints": PLANAR2_WAYPOINTS.tolist()}, "grid": 30,
+            "output": {"trajectory": "t.csv", **output}}
+    file = folder / name
+    file.write_text(yaml.safe_dump(data))
+    return file
+
+
+def test_plan_runs_a_job_file_and_writes_its_outputs_next_to_it(tmp_path, capsys, monkeypatch):
+    job = write_job(tmp_path, rate_hz=250, plot="plot.png")
+    monkeypatch.chdir(tmp_path.parent)
+    code, out, err = run(capsys, "plan", job)
+    assert code == 0, err
+    assert "grid 30" in out and "duration:" in out
+    samples = pathpacer.SampledTrajectory.load(tmp_path / "t.csv")
+    assert np.diff(samples.t)[0] == pytest.approx(0.004)
+    assert (tmp_path / "plot.png").read_bytes()[:8] == PNG_SIGNATURE
+
+
+def test_flags_override_the_keys_of_the_job_file(tmp_path, capsys, monkeypatch):
+    job = write_job(tmp_path)
+    monkeypatch.chdir(tmp_path)
+    code, out, _ = run(capsys, "plan", job, "--grid", 12, "--dt", 0.01, "--out", "flag.yaml", "--frame-id", "world",
+                       "--max-velocity", "50%")
+    assert code == 0
+    assert "grid 12" in out and not (tmp_path / "t.csv").exists()
+    samples = pathpacer.SampledTrajectory.load(tmp_path / "flag.yaml")
+    assert np.diff(samples.t)[0] == pytest.approx(0.01)
+    half = 0.5 * pathpacer.robots.planar2().velocity_limit
+    assert np.max(np.abs(samples.qd), axis=0) == pytest.approx(half, rel=2e-3)   # binds 50 % of the URDF's
+    assert "frame_id: world" in (tmp_path / "flag.yaml").read_text()
+
+
+def test_every_plan_flag_has_its_job_key():
+    from pathpacer.cli import FLAG_KEYS, build_parser
+    plan_parser = build_parser()._subparsers._group_actions[0].choices["plan"]
+    flags = {option for action in plan_parser._actions for option in action.option_strings
+             if option.startswith("--")}
+    messages = {"--help", "--verbose", "--quiet", "--progress"}
+    assert flags - messages == set(FLAG_KEYS)
+    docs = (pathlib.Path(__file__).parents[1] / "docs" / "job-file.md").read_text()
+    for flag, key in FLAG_KEYS.items():
+        assert f"`{flag}" in docs and f"`{key}`" in docs, flag
+
+
+def test_max_jerk_is_passed_to_plan_and_refused_by_a_piecewise_linear_method_with_exit_2(tmp_path, capsys):
+    code, _, err = run(capsys, "plan", write_job(tmp_path), "--max-jerk", 500)
+    assert code == 2 and "jerk" in err and err.startswith("error:")
+
+
+def test_quiet_prints_nothing_and_verbose_prints_the_solver_details(tmp_path, capsys):
+    job = write_job(tmp_path)
+    code, out, err = run(capsys, "plan", job, "--quiet")
+    assert code == 0 and out == "" and err == ""
+    assert (tmp_path / "t.csv").is_file()
+    code, out, _ = run(capsys, "plan", job, "--verbose")
+    assert code == 0 and "solver details" in out and "solver iterations" in out and "dense check:" in out
+
+
+def test_a_single_fast_plan_shows_no_progress_bar_but_many_jobs_can(tmp_path, capsys):
+    one = write_job(tmp_path, "one.yaml", trajectory="one.csv")
+    two = write_job(tmp_path, "two.yaml", trajectory="two.csv")
+    code, _, err = run(capsys, "plan", one)
+    assert code == 0 and "[" not in err
+    code, out, err = run(capsys, "plan", one, two, "--progress")
+    assert code == 0 and "2 of 2 jobs planned" in out
+    assert "2/2 (100 %)" in err
+    assert (tmp_path / "one.csv").is_file() and (tmp_path / "two.csv").is_file()
+
+
+def test_many_jobs_go_on_after_an_infeasible_one_and_exit_with_its_code(tmp_path, capsys):
+    import yaml
+    good = write_job(tmp_path, "good.yaml", trajectory="good.csv")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump({"robot": "planar2", "path": {"waypoints": PLANAR2_WAYPOINTS.tolist()},
+                                   "limits": {"torque": 1.0}}))
+    code, out, err = run(capsys, "plan", bad, good)
+    assert code == 3
+    assert "torque" in err and "joint 1" in err and "failed: " in out
+    assert (tmp_path / "good.csv").is_file()
+
+
+def test_one_out_flag_for_many_jobs_is_refused(tmp_path, capsys):
+    code, _, err = run(capsys, "plan", write_job(tmp_path, "a.yaml"), write_job(tmp_path, "b.yaml"),
+                       "--out", tmp_path / "x.csv")
+    assert code == 2 and "--out" in err and "same file" in err
+
+
+def test_a_job_file_error_names_the_file_and_the_key(tmp_path, capsys):
+    job = tmp_path / "job.yaml"
+    job.write_text("robot: planar2\npath: {waypoints: [[0, 0], [1, 1]]}\nlimits: {velocity: [1, -2]}\n")
+    code, _, err = run(capsys, "plan", job)
+    assert code == 2 and "job.yaml: limits.velocity[1]: expected a positive number [rad/s]" in err
+
+
+def test_plot_command_draws_a_jerk_panel_when_given_a_jerk_limit(racer3_files, tmp_path, capsys):
+    _, trajectory = racer3_files
+    plain, jerk = tmp_path / "plain.png", tmp_path / "jerk.png"
+    assert run(capsys, "plot", trajectory, "--robot", "racer3", "--out", plain)[0] == 0
+    assert run(capsys, "plot", trajectory, "--robot", "racer3", "--max-jerk", 700, "--out", jerk)[0] == 0
+    assert png_height(jerk) - png_height(plain) == 330       # one more panel of 3 in at 110 dpi
+
+
+def png_height(file) -> int:
+    return int.from_bytes(pathlib.Path(file).read_bytes()[20:24], "big")
+
+
+# ------------------------------------------------------------------------------------------- progress bar
+
+def test_progress_bar_waits_for_its_delay_and_counts_the_steps():
+    import io
+
+    from pathpacer.progress import Progress, progress_iter
+    quiet = io.StringIO()
+    with Progress(3, "jobs", stream=quiet, enabled=True, delay_s=60.0) as bar:
+        for _ in range(3):
+            bar.advance()
+    assert quiet.getvalue() == ""                              # a short run draws nothing
+    log = io.StringIO()
+    assert list(progress_iter("abc", "jobs", stream=log, enabled=True, delay_s=0.0)) == ["a", "b", "c"]
+    lines = log.getvalue().splitlines()                        # not a terminal: one line per step
+    assert [line.split("] ")[1].split(" (")[0] for line in lines] == ["1/3", "2/3", "3/3"]
+    assert lines[-1].startswith("jobs [" + "#" * 28 + "]") and lines[-1].endswith(" c")
+    assert Progress(3, stream=io.StringIO()).enabled is False  # auto: only on a terminal

@@ -2,6 +2,7 @@
 
 from . import robots
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
+from .job import Job
 from .limits import Limits
 from .path import JointPath
 from .planner import PlanResult, plan
@@ -12,6 +13,6 @@ from .verify import VerificationReport, verify
 
 __version__ = "0.1.0"
 
-__all__ = ["plan", "PlanResult", "JointPath", "Limits", "Robot", "robots", "Trajectory", "SampledTrajectory",
+__all__ = ["plan", "Job", "PlanResult", "JointPath", "Limits", "Robot", "robots", "Trajectory", "SampledTrajectory",
            "VerificationReport", "verify", "PathpacerError", "InvalidInput", "Infeasible", "SolverFailed",
            "VerificationFailed"]

@@ -1,5 +1,8 @@
 """The ``pathpacer`` command: plan, check, plot, demo.
 
+``pathpacer plan [JOB.yaml ...] [flags]`` runs job files (docs/job-file.md); every flag sets one key of
+the job and overrides the file. Without a job file the flags alone describe the job.
+
 Exit codes: 0 success, 1 check failed, 2 invalid input (bad arguments, missing or unreadable files),
 3 infeasible (no motion satisfies the limits), 4 solver or verification failure.
 """
@@ -9,6 +12,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import time
 import warnings
 import zipfile
 from dataclasses import replace
@@ -19,16 +23,28 @@ import numpy as np
 from . import __version__, robots
 from .check import DEFAULT_CONSISTENCY_TOLERANCE, DEFAULT_TOLERANCE, Finding, check_samples
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
+from .export import ROS_FORMATS, TRAJECTORY_FORMATS  # noqa: F401  (cli.TRAJECTORY_FORMATS, as before)
+from .job import Job, load_robot, read_waypoints
 from .limits import UNITS, Limits
-from .path import JointPath
-from .planner import METHODS, ROW_RULES, plan
+from .planner import METHODS, ROW_RULES
+from .progress import Progress
 from .robot import Robot
 from .trajectory import SampledTrajectory
 
-__all__ = ["main", "check_samples", "read_waypoints", "load_robot", "load_trajectory", "format_findings"]
+__all__ = ["main", "check_samples", "read_waypoints", "load_robot", "load_trajectory", "format_findings",
+           "FLAG_KEYS"]
 
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_INVALID, EXIT_INFEASIBLE, EXIT_SOLVER = 0, 1, 2, 3, 4
-TRAJECTORY_FORMATS = (".csv", ".json", ".npz")
+#: The job-file key each `pathpacer plan` flag sets (docs/job-file.md lists them too).
+FLAG_KEYS = {"--robot": "robot.model", "--waypoints": "path.waypoints_file", "--paper-path": "path.paper",
+             "--method": "method", "--grid": "grid", "--row-rule": "row_rule", "--tolerance": "tolerance",
+             "--start-speed": "start_speed", "--end-speed": "end_speed", "--max-velocity": "limits.velocity",
+             "--max-acceleration": "limits.acceleration", "--max-torque": "limits.torque",
+             "--max-jerk": "limits.jerk", "--dt": "output.dt_s", "--rate-hz": "output.rate_hz",
+             "--out": "output.trajectory", "--plot": "output.plot", "--frame-id": "output.frame_id"}
+METHOD_HELP = {"linear": "the paper's max-speed LP, piecewise-linear z (HiGHS)",
+               "socp": "the min-time SOCP baseline (Clarabel)",
+               "bspline": "B-spline z, smooth: the method for jerk limits"}
 LIMIT_FLAGS = {"velocity": "--max-velocity", "acceleration": "--max-acceleration", "torque": "--max-torque",
                "jerk": "--max-jerk"}
 
@@ -36,22 +52,31 @@ LIMIT_FLAGS = {"velocity": "--max-velocity", "acceleration": "--max-acceleration
 # ---------------------------------------------------------------------------------------------- inputs
 
 def parse_limit(text: str):
-    """A positive number or a comma-separated per-joint list of them (argparse type of the --max-* flags)."""
+    """A positive number, a comma-separated per-joint list of them, or a percentage of the robot's own limit
+    ("80%", or "80%,90%,..." per joint; returned as {"scale": ...}) (argparse type of the --max-* flags)."""
     items = [item.strip() for item in str(text).split(",")]
+    percent = [item.endswith("%") for item in items]
+    if any(percent) and not all(percent):
+        raise argparse.ArgumentTypeError(
+            f"{text!r} mixes percentages and values; give values for all joints (e.g. 3,3.5) or percentages of "
+            f"the robot's own limits for all (e.g. 80% or 80%,90%)")
     values = []
     for item in items:
+        number = item[:-1].strip() if item.endswith("%") else item
         try:
-            value = float(item)
+            value = float(number)
         except ValueError:
             raise argparse.ArgumentTypeError(
                 f"{item!r} is not a number; expected a positive number for all joints or a comma-separated "
-                f"list of one per joint, e.g. 3 or 3,3.5,4") from None
+                f"list of one per joint, e.g. 3 or 3,3.5,4 (or a percentage of the robot's own limit, e.g. "
+                f"80%)") from None
         if not (np.isfinite(value) and value > 0):
             raise argparse.ArgumentTypeError(
                 f"{item!r} must be a positive finite number (a limit applies as ± that value); expected a "
                 f"positive number or a comma-separated list of one per joint, e.g. 3 or 3,3.5,4")
-        values.append(value)
-    return values[0] if len(values) == 1 else values
+        values.append(value / 100.0 if item.endswith("%") else value)
+    value = values[0] if len(values) == 1 else values
+    return {"scale": value} if all(percent) else value
 
 
 def _positive(kind):
@@ -78,121 +103,38 @@ def _non_negative(text):
     return value
 
 
-def load_robot(spec: str) -> Robot:
-    """A built-in robot by name (``pathpacer.robots.BUILT_IN``) or a URDF file by path."""
-    name = str(spec).strip()
-    if name.lower() in robots.BUILT_IN:
-        return robots.BUILT_IN[name.lower()]()
-    if Path(name).is_file():
-        return Robot.from_urdf(name)
-    known = ", ".join(robots.BUILT_IN)
-    if name.lower().endswith(".urdf") or os.sep in name or "/" in name:
-        raise InvalidInput(f"--robot: no URDF file at {name!r}; give the path of a URDF file or a built-in robot "
-                           f"name ({known}).")
-    raise InvalidInput(f"--robot: unknown robot {name!r}; give a built-in name ({known}) or the path of a "
-                       f"URDF file.")
-
-
-def _split(line: str) -> list[str]:
-    separator = "," if "," in line else ";" if ";" in line else None
-    cells = [cell.strip() for cell in (line.split(separator) if separator else line.split())]
-    if len(cells) > 1 and cells[-1] == "":     # a trailing separator
-        cells = cells[:-1]
-    return cells
-
-
-def _is_number(cell: str) -> bool:
-    try:
-        float(cell)
-    except ValueError:
-        return False
-    return True
-
-
-def read_waypoints(file) -> tuple[np.ndarray, list[str] | None]:
-    """Waypoints (m, n) [rad] from a CSV file, one row per waypoint and one column per joint, and the joint
-    names of its header line (a first line that does not parse as numbers), or None without a header.
-
-    Blank lines and lines starting with '#' are skipped; cells are separated by commas (or semicolons,
-    or white space)."""
-    file = Path(file)
-    if not file.is_file():
-        problem = "is not a file" if file.exists() else "does not exist"
-        raise InvalidInput(f"--waypoints: the waypoint file {str(file)!r} {problem}.")
-    try:
-        text = file.read_text()
-    except UnicodeDecodeError as err:
-        raise InvalidInput(f"{file}: not a text (CSV) file: {err}") from None
-    lines = [(number, line) for number, line in enumerate(text.splitlines(), start=1)
-             if line.strip() and not line.lstrip().startswith("#")]
-    if not lines:
-        raise InvalidInput(f"{file}: the waypoint file is empty; give one row per waypoint and one column per "
-                           f"joint [rad].")
-    names = None
-    first = _split(lines[0][1])
-    if not all(_is_number(cell) for cell in first):
-        names = first
-        lines = lines[1:]
-        if any(not name for name in names):
-            raise InvalidInput(f"{file}: the header line has an empty joint name: {','.join(names)}.")
-    rows = []
-    width = len(names) if names else None
-    for number, line in lines:
-        cells = _split(line)
-        if width is None:
-            width = len(cells)
-        if len(cells) != width:
-            what = "the header has" if names else "the first row has"
-            raise InvalidInput(f"{file}, line {number}: {len(cells)} values, but {what} {width}; give one "
-                               f"column per joint on every line.")
-        row = []
-        for column, cell in enumerate(cells, start=1):
-            try:
-                row.append(float(cell))
-            except ValueError:
-                raise InvalidInput(f"{file}, line {number}, column {column}: {cell!r} is not a number; "
-                                   f"waypoints are joint angles in rad.") from None
-        rows.append(row)
-    if len(rows) < 2:
-        raise InvalidInput(f"{file}: {len(rows)} waypoint row(s); a path needs at least 2.")
-    return np.array(rows, dtype=float), names
-
-
-def _match_columns(waypoints, names, robot: Robot, file, warn):
-    """Reorder the columns to the robot's joint order when the header names the robot's joints."""
-    n = robot.n_joints
-    if waypoints.shape[1] != n:
-        raise InvalidInput(f"{file}: {waypoints.shape[1]} joint columns, but the robot {robot.name!r} has {n} "
-                           f"joints ({', '.join(robot.joint_names)}); give one column per joint.")
-    if names is None or list(names) == list(robot.joint_names):
-        return waypoints
-    if sorted(names) == sorted(robot.joint_names):
-        order = [names.index(name) for name in robot.joint_names]
-        warn(f"note: the header of {file} lists the robot's joints in another order; columns reordered to "
-             f"{', '.join(robot.joint_names)}.")
-        return waypoints[:, order]
-    warn(f"warning: the header names of {file} ({', '.join(names)}) are not the joint names of "
-         f"{robot.name!r} ({', '.join(robot.joint_names)}); columns are taken in order.")
-    return waypoints
-
-
-def user_limits(args, n_joints: int, names=("velocity", "acceleration", "torque")) -> Limits | None:
-    """Limits with only the flags that were given, each checked against the number of joints."""
+def user_limits(args, n_joints: int, names=("velocity", "acceleration", "torque"), robot: Robot | None = None) \
+        -> Limits | None:
+    """Limits with only the flags that were given, each checked against the number of joints; a percentage
+    ({"scale": f}) is that fraction of the robot's own limit."""
     given = {}
+    own = robot.limits() if robot is not None else None
     for name in names:
         value = getattr(args, f"max_{name}", None)
         if value is None:
             continue
-        if isinstance(value, list) and len(value) != n_joints:
-            raise InvalidInput(f"{LIMIT_FLAGS[name]}: {len(value)} values given, but the robot has {n_joints} "
+        scale = value["scale"] if isinstance(value, dict) else None
+        count = scale if scale is not None else value
+        if isinstance(count, list) and len(count) != n_joints:
+            raise InvalidInput(f"{LIMIT_FLAGS[name]}: {len(count)} values given, but the robot has {n_joints} "
                                f"joints; give one value per joint (comma-separated) or a single number for all.")
-        given[name] = value
+        if scale is not None:
+            if own is None or getattr(own, name) is None:
+                whose = f"the robot {robot.name!r} has no {name} limit of its own" if robot is not None else \
+                    "no robot is given"
+                raise InvalidInput(f"{LIMIT_FLAGS[name]}: a percentage scales the robot's own {name} limit, but "
+                                   f"{whose}; give the limit in {UNITS[name]}.")
+            given[name] = np.asarray(getattr(own, name)) * np.asarray(scale)
+            if getattr(own, f"min_{name}") is not None:
+                given[f"min_{name}"] = np.asarray(getattr(own, f"min_{name}")) * np.asarray(scale)
+        else:
+            given[name] = value
     return Limits(**given) if given else None
 
 
 def _check_limits(args, robot: Robot, n_joints: int) -> Limits:
     """The limits `check` and `plot` use: the robot's own (without its jerk) under the user's flags."""
-    user = user_limits(args, n_joints, ("velocity", "acceleration", "torque", "jerk"))
+    user = user_limits(args, n_joints, ("velocity", "acceleration", "torque", "jerk"), robot)
     if robot is None:
         return user
     own = robot.limits().replace(jerk=None, min_jerk=None)
@@ -217,15 +159,6 @@ def load_trajectory(file) -> SampledTrajectory:
         raise InvalidInput(f"{file}: not a pathpacer trajectory: it needs at least 2 samples with one row of q, qd, "
                            f"qdd per time t (t has shape {t.shape}, q {np.shape(samples.q)}).")
     return samples
-
-
-def _output_file(file, formats, flag) -> Path:
-    file = Path(file)
-    if file.suffix.lower() not in formats:
-        raise InvalidInput(f"{flag}: {str(file)!r} has the extension {file.suffix!r}; use {', '.join(formats)}.")
-    if file.parent and not file.parent.is_dir():
-        raise InvalidInput(f"{flag}: the folder {str(file.parent)!r} of {str(file)!r} does not exist.")
-    return file
 
 
 # ---------------------------------------------------------------------------------------------- output
@@ -274,44 +207,128 @@ def _stderr(message):
 
 # ---------------------------------------------------------------------------------------------- commands
 
-def cmd_plan(args) -> int:
-    robot = load_robot(args.robot)
-    out = _output_file(args.out, TRAJECTORY_FORMATS, "--out")
+def plan_overrides(args) -> tuple[dict, dict]:
+    """The job keys the `plan` flags set (file names made absolute from the working directory), and the
+    flag that set each key (named in validation errors)."""
+    overrides, flags = {}, {}
+
+    def put(key, value, flag):
+        overrides[key] = value
+        flags[key] = flag
+
+    if args.robot is not None:
+        put("robot.model", _absolute_unless_builtin(args.robot), "--robot")
+    if args.waypoints is not None:
+        put("path", {"waypoints_file": os.path.abspath(args.waypoints)}, "--waypoints")
+    if args.paper_path is not None:
+        put("path", {"paper": args.paper_path}, "--paper-path")
+    for flag in ("--method", "--grid", "--row-rule", "--tolerance", "--start-speed", "--end-speed", "--frame-id"):
+        value = getattr(args, flag[2:].replace("-", "_"))
+        if value is not None:
+            put(FLAG_KEYS[flag], value, flag)
+    for name, flag in LIMIT_FLAGS.items():
+        value = getattr(args, f"max_{name}", None)
+        if value is not None:
+            put(f"limits.{name}", value, flag)
+    if args.dt is not None:
+        put("output.dt_s", args.dt, "--dt")
+        overrides["output.rate_hz"] = None
+    if args.rate_hz is not None:
+        put("output.rate_hz", args.rate_hz, "--rate-hz")
+        overrides["output.dt_s"] = None
+    if args.out:
+        put("output.trajectory", [os.path.abspath(f) for f in args.out], "--out")
     if args.plot is not None:
-        from .plot import check_plot_file
-        check_plot_file(args.plot)
-    waypoints, names = read_waypoints(args.waypoints)
-    waypoints = _match_columns(waypoints, names, robot, args.waypoints, _stderr)
-    limits = user_limits(args, robot.n_joints)
-    path = JointPath.from_waypoints(waypoints, joint_names=list(robot.joint_names))
-    result = plan(path, limits, robot=robot, method=args.method, grid=args.grid, start_speed=args.start_speed,
-                  end_speed=args.end_speed, row_rule=args.row_rule)
-    samples = result.sample(args.dt)
-    samples.save(out)
-    grid_text = f"grid {result.grid.size - 1}"
-    print(f"{robot.name}: {waypoints.shape[0]} waypoints from {args.waypoints}, {result.method} method "
-          f"({result.row_rule} rows), {grid_text}")
-    print(f"duration: {result.duration_s:.6f} s")
-    print(f"plan time: {1e3 * result.total_time_s:.2f} ms (solve {1e3 * result.solve_time_s:.2f} ms)")
+        put("output.plot", os.path.abspath(args.plot), "--plot")
+    return overrides, flags
+
+
+def _absolute_unless_builtin(name: str) -> str:
+    """A URDF file name made absolute (the job file's folder must not change its meaning); a name kept."""
+    return os.path.abspath(name) if Path(name).is_file() or name.lower().endswith(".urdf") or "/" in name \
+        or os.sep in name else name
+
+
+def cmd_plan(args) -> int:
+    if args.quiet and args.verbose:
+        raise InvalidInput("--quiet and --verbose contradict each other; give one of them.")
+    overrides, flags = plan_overrides(args)
+    files = list(args.jobs)
+    if len(files) > 1:
+        shared = [flags[key] for key in ("output.trajectory", "output.plot") if key in flags]
+        if shared:
+            raise InvalidInput(f"{' and '.join(shared)} with {len(files)} job files would write every job to the "
+                               f"same file; give the outputs in each job file (output.trajectory, output.plot).")
+    echo = (lambda *_: None) if args.quiet else print
+    warn = (lambda *_: None) if args.quiet else _stderr
+    if len(files) <= 1:
+        job = Job.load(files[0], overrides, flags) if files else Job.from_dict({}, overrides=overrides,
+                                                                               flag_names=flags)
+        return _run_job(job, args, echo, warn)
+    # many jobs: each runs on its own; a failing job is reported and the others still run
+    codes = []
+    enabled = False if args.quiet else (True if args.progress else None)
+    with Progress(len(files), "planning", enabled=enabled, delay_s=0.0 if args.progress else 0.5) as bar:
+        for file in files:
+            echo(f"== {file}")
+            try:
+                codes.append(_run_job(Job.load(file, overrides, flags), args, echo, warn))
+            except PathpacerError as err:
+                code, message = _exit_code(err)
+                _stderr(f"error: {message}")
+                codes.append(code)
+            bar.advance(Path(file).name)
+    failed = [(file, code) for file, code in zip(files, codes) if code != EXIT_OK]
+    echo(f"{len(files) - len(failed)} of {len(files)} jobs planned"
+         + (f"; failed: {', '.join(f'{f} (exit {c})' for f, c in failed)}" if failed else ""))
+    return failed[0][1] if failed else EXIT_OK
+
+
+def _run_job(job: Job, args, echo, warn) -> int:
+    started = time.perf_counter()
+    result = job.plan(warn)
+    robot = result.trajectory.robot
+    robot_text = robot.name if robot is not None else "no robot"
+    echo(f"{robot_text}: {job.path.describe()}, {result.method} method ({result.row_rule} rows), grid "
+         f"{result.grid.size - 1}")
+    echo(f"duration: {result.duration_s:.6f} s")
+    echo(f"plan time: {1e3 * result.total_time_s:.2f} ms (solve {1e3 * result.solve_time_s:.2f} ms)")
     report = result.report
-    print(f"largest utilisation of each limit (dense check, tolerance {100 * report.tolerance:g} %: "
-          f"{'passed' if report.passed else 'FAILED'}):")
+    echo(f"largest utilisation of each limit (dense check, tolerance {100 * report.tolerance:g} %: "
+         f"{'passed' if report.passed else 'FAILED'}):")
     for name, check in report.utilisation().items():
         unit = UNITS[name]
-        print(f"  {name:<13}{100 * check.ratio:8.2f} %  {_joint_label(robot, check.joint)} at t = {check.t_s:.4f} s, "
-              f"s = {check.s:.4f}: {check.value:.6g} {unit} against {check.bound:.6g} {unit}")
+        echo(f"  {name:<13}{100 * check.ratio:8.2f} %  {_joint_label(robot, check.joint)} at t = {check.t_s:.4f} s, "
+             f"s = {check.s:.4f}: {check.value:.6g} {unit} against {check.bound:.6g} {unit}")
     for repair in report.repairs:
-        print(f"repair: {repair}")
+        echo(f"repair: {repair}")
     for note in result.notes:
-        print(f"note: {note}")
+        echo(f"note: {note}")
     if args.verbose:
-        print(result.summary())
-    _range_warnings(samples, robot, _stderr)
-    fields = "t, s, q, qd, qdd, qddd" + (", tau" if samples.tau is not None else "")
-    print(f"wrote {out}: {samples.t.size} samples every {args.dt:g} s ({fields} of {samples.n_joints} joints)")
-    if args.plot is not None:
-        from .plot import plot_result
-        print(f"wrote {plot_result(result, args.plot, dt_s=min(args.dt, result.duration_s / 1000))}")
+        echo("solver details:")
+        echo(f"  status {result.status.value}, {result.solver_iterations} solver iterations, build "
+             f"{1e3 * result.build_time_s:.2f} ms, solve {1e3 * result.solve_time_s:.2f} ms, verify "
+             f"{1e3 * result.verify_time_s:.2f} ms")
+        for step, iterate in enumerate(result.scp_history, start=1):
+            echo(f"  SCP step {step}: objective {iterate.objective:.9g}, duration {iterate.duration_s:.9f} s")
+        echo(result.summary())
+    samples = job.sample(result) if job.output.trajectory or robot is not None else None
+    if robot is not None:
+        _range_warnings(samples, robot, warn)
+    for file in job.write_outputs(result, samples):
+        if file.suffix.lower() in ROS_FORMATS:
+            echo(f"wrote {file}: ROS 2 trajectory_msgs/JointTrajectory, {samples.t.size} points every "
+                 f"{job.output.dt_s:g} s (frame_id {job.output.frame_id!r})")
+        elif samples is not None and file in job.output.trajectory:
+            fields = "t, s, q, qd, qdd, qddd" + (", tau" if samples.tau is not None else "")
+            echo(f"wrote {file}: {samples.t.size} samples every {job.output.dt_s:g} s ({fields} of "
+                 f"{samples.n_joints} joints)")
+        else:
+            echo(f"wrote {file}")
+    if not job.output.trajectory:
+        echo("no trajectory file written (give --out FILE or output.trajectory in the job file)")
+    if args.verbose:
+        echo(f"job done in {time.perf_counter() - started:.3f} s")
     return EXIT_OK
 
 
@@ -365,15 +382,25 @@ def cmd_demo(args) -> int:
 
 # ---------------------------------------------------------------------------------------------- parser
 
-def _add_limit_flags(parser, jerk=False):
-    group = parser.add_argument_group("limits (a number for all joints, or a comma-separated per-joint list)")
+def _add_limit_flags(parser, jerk=False, keys=False):
+    group = parser.add_argument_group("limits (a number for all joints, a comma-separated per-joint list, or a "
+                                      "percentage of the robot's own limit such as 80%)")
+
+    def key(name):
+        return f" [limits.{name}]" if keys else ""
+
     group.add_argument("--max-velocity", type=parse_limit, metavar="V",
-                       help="joint velocity limit [rad/s] (default: the robot's URDF velocity limits)")
+                       help=f"joint velocity limit [rad/s] (default: the robot's URDF velocity limits){key('velocity')}")
     group.add_argument("--max-acceleration", type=parse_limit, metavar="A",
-                       help="joint acceleration limit [rad/s²] (default: the robot's documented defaults, if any)")
+                       help=f"joint acceleration limit [rad/s²] (default: the robot's documented defaults, if "
+                            f"any){key('acceleration')}")
     group.add_argument("--max-torque", type=parse_limit, metavar="T",
-                       help="joint torque limit [N·m] (default: the robot's URDF effort limits)")
-    if jerk:
+                       help=f"joint torque limit [N·m] (default: the robot's URDF effort limits){key('torque')}")
+    if jerk and keys:
+        group.add_argument("--max-jerk", type=parse_limit, metavar="J",
+                           help="joint jerk limit [rad/s³]; needs a method with a smooth speed profile (linear "
+                                "and socp refuse it, exit 2) [limits.jerk]")
+    elif jerk:
         group.add_argument("--max-jerk", type=parse_limit, metavar="J",
                            help="joint jerk limit [rad/s³] (default: not checked); the jerk is the worse of the "
                                 "file's qddd and the finite difference of qdd between samples")
@@ -388,29 +415,55 @@ def build_parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     robot_help = f"a built-in robot ({', '.join(robots.BUILT_IN)}) or the path of a URDF file"
 
-    p = commands.add_parser("plan", help="plan the time-optimal motion through CSV waypoints and export it",
-                            description="Plan the time-optimal motion along the quintic spline through the "
-                                        "waypoints, check it densely and export it sampled every --dt seconds.")
-    p.add_argument("--robot", required=True, help=robot_help)
-    p.add_argument("--waypoints", required=True, metavar="FILE.csv",
-                   help="one row per waypoint, one column per joint [rad]; optional header line of joint names")
-    p.add_argument("--method", choices=METHODS, default="linear",
-                   help="linear: the max-speed LP (HiGHS); socp: the min-time SOCP (Clarabel) (default: linear)")
-    p.add_argument("--grid", type=_positive(int), default=100, metavar="N",
-                   help="number of grid intervals along the path (default: 100)")
-    _add_limit_flags(p)
-    p.add_argument("--start-speed", type=_non_negative, default=0.0, metavar="S0",
-                   help="path speed ṡ at the start [1/s]; the path parameter runs from 0 to 1 (default: 0, rest)")
-    p.add_argument("--end-speed", type=_non_negative, default=0.0, metavar="ST",
-                   help="path speed ṡ at the end [1/s] (default: 0, rest)")
-    p.add_argument("--row-rule", choices=ROW_RULES, default="safe",
+    p = commands.add_parser(
+        "plan", help="plan the time-optimal motion of job files or of CSV waypoints, and export it",
+        description="Plan the time-optimal motion along a path, check it densely and export it sampled every "
+                    "--dt seconds. The job is a job file (YAML or JSON, docs/job-file.md) and/or these flags; "
+                    "each flag sets one key of the job and overrides the file (the key is given in brackets).",
+        epilog="exit codes: 0 success, 2 invalid input, 3 infeasible, 4 solver or verification failure; with "
+               "several job files, the code of the first job that failed")
+    p.add_argument("jobs", nargs="*", metavar="JOB", help="job files (.yaml, .yml, .json); several run one by one "
+                                                          "with a progress bar on a terminal")
+    p.add_argument("--robot", help=f"{robot_help} [robot.model]")
+    source = p.add_mutually_exclusive_group()
+    source.add_argument("--waypoints", metavar="FILE.csv",
+                        help="one row per waypoint, one column per joint [rad]; optional header line of joint "
+                             "names [path.waypoints_file]")
+    source.add_argument("--paper-path", metavar="NAME", help="a named path of pathpacer.paths [path.paper]")
+    p.add_argument("--method", choices=METHODS,
+                   help="; ".join(f"{m}: {METHOD_HELP.get(m, 'see docs/methods.md')}" for m in METHODS)
+                        + " (default: linear) [method]")
+    p.add_argument("--grid", type=_positive(int), metavar="N",
+                   help="number of grid intervals along the path (default: 100) [grid]")
+    _add_limit_flags(p, jerk=True, keys=True)
+    p.add_argument("--start-speed", type=_non_negative, metavar="S0",
+                   help="path speed ṡ at the start [1/s]; the path parameter runs from 0 to 1 (default: 0, rest) "
+                        "[start_speed]")
+    p.add_argument("--end-speed", type=_non_negative, metavar="ST",
+                   help="path speed ṡ at the end [1/s] (default: 0, rest) [end_speed]")
+    p.add_argument("--row-rule", choices=ROW_RULES,
                    help="safe: acceleration and torque rows at both ends of each interval; midpoint: the "
-                        "paper's rule (default: safe)")
-    p.add_argument("--dt", type=_positive(float), default=1e-3, metavar="DT",
-                   help="sampling step of the exported trajectory [s] (default: 0.001)")
-    p.add_argument("--out", required=True, metavar="FILE", help="exported trajectory: .csv, .json or .npz")
-    p.add_argument("--plot", metavar="FILE.png", help="also write a plot of the plan")
-    p.add_argument("--verbose", "-v", action="store_true", help="also print the planner's full summary")
+                        "paper's rule (default: safe) [row_rule]")
+    p.add_argument("--tolerance", type=_non_negative, metavar="TOL",
+                   help="largest relative excess of a limit on the dense check (default: 0.001 = 0.1 %%) "
+                        "[tolerance]")
+    rate = p.add_mutually_exclusive_group()
+    rate.add_argument("--dt", type=_positive(float), metavar="DT",
+                      help="sampling step of the exported trajectory [s] (default: 0.001) [output.dt_s]")
+    rate.add_argument("--rate-hz", type=_positive(float), metavar="HZ",
+                      help="sampling rate of the exported trajectory [Hz], e.g. 250 [output.rate_hz]")
+    p.add_argument("--out", action="append", metavar="FILE",
+                   help="exported trajectory by extension: .csv, .json, .npz, or .yaml (ROS 2 "
+                        "trajectory_msgs/JointTrajectory); repeat for several [output.trajectory]")
+    p.add_argument("--frame-id", metavar="FRAME", help="header frame_id of the ROS document (default: '') "
+                                                       "[output.frame_id]")
+    p.add_argument("--plot", metavar="FILE.png", help="also write a plot of the plan [output.plot]")
+    messages = p.add_argument_group("messages (not job keys: they change what is printed, not the job)")
+    messages.add_argument("--verbose", "-v", action="store_true",
+                          help="also print the solver details and the planner's full summary")
+    messages.add_argument("--quiet", "-q", action="store_true", help="print nothing but errors")
+    messages.add_argument("--progress", action="store_true",
+                          help="show the progress bar over several job files even when stderr is not a terminal")
     p.set_defaults(run=cmd_plan)
 
     c = commands.add_parser(
@@ -438,7 +491,7 @@ def build_parser() -> argparse.ArgumentParser:
     g = commands.add_parser("plot", help="plot an exported trajectory (velocity, acceleration, torque over time)")
     g.add_argument("file", metavar="FILE", help="trajectory written by `pathpacer plan` (.csv, .json, .npz)")
     g.add_argument("--robot", help=f"{robot_help}: its limits normalise the plot and its model gives the torque")
-    _add_limit_flags(g, jerk=False)
+    _add_limit_flags(g, jerk=True)
     g.add_argument("--out", metavar="FILE.png", help="plot file (default: FILE with the extension .png)")
     g.set_defaults(run=cmd_plot)
 
@@ -457,14 +510,8 @@ def main(argv=None) -> int:
         return exit_.code if isinstance(exit_.code, int) else EXIT_INVALID
     try:
         return args.run(args)
-    except InvalidInput as err:
-        code, message = EXIT_INVALID, str(err)
-    except Infeasible as err:
-        code, message = EXIT_INFEASIBLE, str(err)
-    except (SolverFailed, VerificationFailed) as err:
-        code, message = EXIT_SOLVER, str(err)
     except PathpacerError as err:
-        code, message = EXIT_INVALID, str(err)
+        code, message = _exit_code(err)
     except OSError as err:
         code = EXIT_INVALID
         message = f"{err.filename}: {err.strerror or err}" if err.filename is not None else str(err)
@@ -473,6 +520,16 @@ def main(argv=None) -> int:
         return 130
     _stderr(f"error: {message}")
     return code
+
+
+def _exit_code(err: PathpacerError) -> tuple[int, str]:
+    """The exit code of a pathpacer error: 2 invalid input, 3 infeasible, 4 solver or verification failure."""
+    if isinstance(err, Infeasible):
+        return EXIT_INFEASIBLE, str(err)
+    if isinstance(err, (SolverFailed, VerificationFailed)):
+        return EXIT_SOLVER, str(err)
+    return EXIT_INVALID, str(err)
+
 
 if __name__ == "__main__":
     sys.exit(main())

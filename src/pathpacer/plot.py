@@ -1,8 +1,9 @@
 """PNG plots of a plan or a sampled trajectory (matplotlib, Agg backend: no display needed).
 
-``plot_result``: z(s) against the velocity-limit curve, then joint velocity, acceleration and torque over
-time, each divided by its limit so that all joints share one axis with ±1 lines; shaded where some joint
-is above 99 % of its limit. ``plot_samples``: the time panels alone, for an exported trajectory.
+``plot_result``: z(s) against the velocity-limit curve, with a bar per limit along s where it binds; then
+joint velocity, acceleration, jerk (when a jerk limit is imposed) and torque over time, each divided by its
+limit so that all joints share one axis with ±1 lines, shaded where some joint is above 99 % of its limit.
+``plot_samples``: the time panels alone, for an exported trajectory.
 """
 
 from __future__ import annotations
@@ -15,8 +16,12 @@ from .errors import InvalidInput
 from .limits import UNITS, JointBounds, Limits
 
 BINDING = 0.99          # shade where some joint is above this fraction of its limit
+#: binding stretches closer than this fraction of the plotted span are drawn as one (a piecewise-linear z
+#: touches a limit at both ends of each interval and dips between them)
+MERGE_GAP = 0.02
 _PANELS = (("velocity", "qd", "joint velocity"), ("acceleration", "qdd", "joint acceleration"),
-           ("torque", "tau", "joint torque"))
+           ("jerk", "qddd", "joint jerk"), ("torque", "tau", "joint torque"))
+_COLOURS = {"velocity": "C0", "acceleration": "C2", "jerk": "C6", "torque": "C4"}
 _FORMATS = (".png", ".pdf", ".svg")
 
 
@@ -47,6 +52,35 @@ def velocity_limit_curve(path, s, velocity: JointBounds) -> np.ndarray:
     return per_joint.min(axis=1)
 
 
+def binding_masks(samples, bounds, level: float = BINDING) -> dict[str, np.ndarray]:
+    """Per imposed limit, the samples (M,) where some joint is above ``level`` of it (|value| / limit)."""
+    masks = {}
+    for quantity, attribute, _ in _PANELS:
+        values = getattr(samples, attribute)
+        if quantity in bounds and values is not None:
+            masks[quantity] = np.any(np.abs(_normalised(np.asarray(values, dtype=float), bounds[quantity])) > level,
+                                     axis=1)
+    return masks
+
+
+def binding_spans(x, mask, merge_gap: float = 0.0) -> list[tuple[float, float]]:
+    """The stretches [x_from, x_to] of increasing ``x`` (M,) where ``mask`` (M,) holds; stretches apart by less
+    than ``merge_gap`` (in units of x) are joined. A lone sample gives a stretch of zero width."""
+    x = np.asarray(x, dtype=float)
+    mask = np.asarray(mask, dtype=bool)
+    if not mask.any():
+        return []
+    edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
+    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1
+    spans = [[x[starts[0]], x[ends[0]]]]
+    for a, b in zip(starts[1:], ends[1:]):
+        if x[a] - spans[-1][1] < merge_gap:
+            spans[-1][1] = x[b]
+        else:
+            spans.append([x[a], x[b]])
+    return [(float(a), float(b)) for a, b in spans]
+
+
 def plot_result(result, file, dt_s: float | None = None, title: str | None = None) -> Path:
     """Write the plot of a PlanResult to ``file`` (.png, .pdf or .svg); returns the path.
 
@@ -56,7 +90,7 @@ def plot_result(result, file, dt_s: float | None = None, title: str | None = Non
     dt = dt_s if dt_s is not None else min(1e-3, result.duration_s / 1000)
     samples = result.sample(dt)
     bounds = result.limits
-    panels = _present_panels(samples)
+    panels = _present_panels(samples, bounds)
     fig, axes = plt.subplots(1 + len(panels), 1, figsize=(10, 3.0 * (1 + len(panels))),
                              gridspec_kw={"height_ratios": [1.2] + [1] * len(panels)})
     ax = axes[0]
@@ -68,17 +102,27 @@ def plot_result(result, file, dt_s: float | None = None, title: str | None = Non
         z_max = max(z_max, float(np.min(curve)))
     ax.plot(result.grid, result.z, color="C3", lw=1.8, marker=".", ms=3, label=f"planned z ({result.grid.size - 1}"
             f" intervals)")
+    # one bar per limit along s, where some joint is above 99 % of it
+    span = float(result.grid[-1] - result.grid[0])
+    for row, (quantity, mask) in enumerate(binding_masks(samples, bounds).items()):
+        bottom = 0.012 + 0.05 * row
+        spans = binding_spans(samples.s, mask, MERGE_GAP * span)
+        for start, stop in spans:
+            ax.axvspan(start, max(stop, start + 1e-3 * span), bottom, bottom + 0.04, color=_COLOURS[quantity],
+                       alpha=0.75, lw=0)
+        label = f"{quantity} binds (> {100 * BINDING:g} %)" if spans else f"{quantity} never above {100 * BINDING:g} %"
+        ax.plot([], [], color=_COLOURS[quantity], lw=6, alpha=0.75 if spans else 0.2, label=label)
     ax.set_ylim(0, 1.5 * z_max if z_max > 0 else 1.0)
     ax.set_xlim(result.grid[0], result.grid[-1])
     ax.set_xlabel("path parameter s [-]")
     ax.set_ylabel("z = ṡ² [1/s²]")
-    ax.set_title("squared path speed along the path", fontsize=10)
+    ax.set_title("squared path speed along the path; bars: where each limit binds", fontsize=10)
     ax.legend(loc="upper right", fontsize=8)
     ax.grid(alpha=0.3)
     _time_panels(axes[1:], samples, bounds, panels)
     heading = title or (f"{result.method} ({result.row_rule} rows): duration {result.duration_s:.4f} s, "
                         f"dense check {'passed' if result.report.passed else 'FAILED'}")
-    _finish(fig, axes, samples, heading, file)
+    _finish(fig, axes, len(panels), heading, file)
     plt.close(fig)
     return file
 
@@ -94,18 +138,24 @@ def plot_samples(samples, limits, file, title: str | None = None) -> Path:
         bounds = limits.bounds(samples.n_joints)
     else:
         bounds = dict(limits)
-    panels = _present_panels(samples)
+    panels = _present_panels(samples, bounds)
     fig, axes = plt.subplots(len(panels), 1, figsize=(10, 3.0 * len(panels)), squeeze=False)
     axes = axes[:, 0]
     _time_panels(axes, samples, bounds, panels)
-    _finish(fig, axes, samples, title or f"trajectory: duration {samples.duration_s:.4f} s, "
+    _finish(fig, axes, len(panels), title or f"trajectory: duration {samples.duration_s:.4f} s, "
                                          f"{samples.t.size} samples", file)
     plt.close(fig)
     return file
 
 
-def _present_panels(samples):
-    return [p for p in _PANELS if getattr(samples, p[1]) is not None]
+def panel_quantities(samples, bounds) -> list[str]:
+    """The quantities drawn over time: velocity, acceleration, jerk (only with a jerk limit), torque (only with
+    torques in the samples)."""
+    return [quantity for quantity, _, _ in _present_panels(samples, bounds)]
+
+
+def _present_panels(samples, bounds):
+    return [p for p in _PANELS if getattr(samples, p[1]) is not None and (p[0] != "jerk" or "jerk" in bounds)]
 
 
 def _normalised(values: np.ndarray, bound: JointBounds) -> np.ndarray:
@@ -122,9 +172,9 @@ def _time_panels(axes, samples, bounds, panels):
         if bound is not None:
             shown = _normalised(values, bound)
             binding = np.any(np.abs(shown) > BINDING, axis=1)
-            ax.fill_between(t, 0, 1, where=binding, color="C1", alpha=0.18, lw=0,
-                            transform=ax.get_xaxis_transform(),
-                            label=f"some joint > {100 * BINDING:g} % of its limit")
+            for number, (start, stop) in enumerate(binding_spans(t, binding, MERGE_GAP * (t[-1] - t[0]))):
+                ax.axvspan(start, max(stop, start + 1e-3 * (t[-1] - t[0])), color="C1", alpha=0.18, lw=0,
+                           label=f"some joint > {100 * BINDING:g} % of its limit" if number == 0 else None)
             for level in (1.0, -1.0):
                 ax.axhline(level, color="k", lw=1.0, ls="--")
             ax.set_ylabel(f"{quantity} / limit [-]")
@@ -142,10 +192,10 @@ def _time_panels(axes, samples, bounds, panels):
         ax.set_xlabel("time t [s]")
 
 
-def _finish(fig, axes, samples, title, file):
-    # one legend for the joints (and the shading), above the time panels
+def _finish(fig, axes, n_time_panels, title, file):
+    # one legend for the joints (and the shading), below the time panels
     handles, labels = [], []
-    for ax in axes[-len(_present_panels(samples)):] if len(axes) else []:
+    for ax in axes[-n_time_panels:] if n_time_panels else []:
         for handle, label in zip(*ax.get_legend_handles_labels()):
             if label not in labels:
                 handles.append(handle)

@@ -47,14 +47,26 @@ class SampledTrajectory:
         present = [getattr(self, f) for f in FIELDS if getattr(self, f) is not None]
         return np.column_stack([self.t, self.s, *present])
 
-    def save(self, file) -> Path:
-        """Write by extension: .csv, .json or .npz."""
+    def save(self, file, *, frame_id: str = "") -> Path:
+        """Write by extension: .csv, .json, .npz, or .yaml/.yml (a ROS 2 trajectory_msgs/JointTrajectory
+        document, whose header carries ``frame_id``; see pathpacer.export)."""
+        from .export import ROS_FORMATS, TRAJECTORY_FORMATS, write_joint_trajectory
+
         file = Path(file)
-        writer = {".csv": self.to_csv, ".json": self.to_json, ".npz": self.to_npz}.get(file.suffix.lower())
+        suffix = file.suffix.lower()
+        if suffix in ROS_FORMATS:
+            return write_joint_trajectory(self, file, frame_id=frame_id)
+        writer = {".csv": self.to_csv, ".json": self.to_json, ".npz": self.to_npz}.get(suffix)
         if writer is None:
-            raise InvalidInput(f"output file {str(file)!r}: unknown extension {file.suffix!r}; use .csv, .json or .npz.")
+            raise InvalidInput(f"output file {str(file)!r}: unknown extension {file.suffix!r}; use "
+                               f"{', '.join(TRAJECTORY_FORMATS)}.")
         writer(file)
         return file
+
+    def to_ros_yaml(self, file, frame_id: str = "") -> None:
+        """The ROS 2 JointTrajectory document (pathpacer.export.write_joint_trajectory)."""
+        from .export import write_joint_trajectory
+        write_joint_trajectory(self, file, frame_id=frame_id)
 
     def to_csv(self, file) -> None:
         """Header ``t,s,q_1..q_n,qd_1..,qdd_1..,qddd_1..,tau_1..`` (tau only with a robot), one row per sample."""
@@ -80,7 +92,7 @@ class SampledTrajectory:
 
     @classmethod
     def load(cls, file) -> "SampledTrajectory":
-        """Read a trajectory written by ``save`` (.csv, .json or .npz)."""
+        """Read a trajectory written by ``save`` (.csv, .json, .npz, or a ROS JointTrajectory .yaml/.yml)."""
         file = Path(file)
         if not file.is_file():
             raise InvalidInput(f"trajectory file {str(file)!r} does not exist.")
@@ -99,14 +111,18 @@ class SampledTrajectory:
         if suffix == ".json":
             data = json.loads(file.read_text())
             arrays = {k: None if data.get(k) is None else np.asarray(data[k], dtype=float) for k in ("t", "s") + FIELDS}
-            missing = [k for k in ("t", "s", "q", "qd", "qdd", "qddd") if arrays[k] is None]
+            missing = [k for k in ("t", "s", "q", "qd", "qdd") if arrays[k] is None]
             if missing:
                 raise KeyError(f"no {', '.join(missing)} in the file")
             names = tuple(data["joint_names"]) if data.get("joint_names") else None
             return cls(**arrays, joint_names=names)
         if suffix == ".csv":
             return cls._from_csv(file)
-        raise InvalidInput(f"trajectory file {str(file)!r}: unknown extension {file.suffix!r}; use .csv, .json or .npz.")
+        from .export import ROS_FORMATS, TRAJECTORY_FORMATS, read_joint_trajectory
+        if suffix in ROS_FORMATS:
+            return read_joint_trajectory(file)
+        raise InvalidInput(f"trajectory file {str(file)!r}: unknown extension {file.suffix!r}; use "
+                           f"{', '.join(TRAJECTORY_FORMATS)}.")
 
     @classmethod
     def _from_csv(cls, file: Path) -> "SampledTrajectory":
@@ -127,7 +143,7 @@ class SampledTrajectory:
             names = [f"{f}_{j + 1}" for j in range(n)]
             if all(name in columns for name in names):
                 arrays[f] = table[:, [columns[name] for name in names]]
-            elif f != "tau":
+            elif f not in ("qddd", "tau"):     # qddd is absent from files read from ROS documents
                 raise InvalidInput(f"{file}: columns {names[0]}..{names[-1]} are missing.")
         return cls(**arrays)
 

@@ -1,0 +1,90 @@
+"""The ROS 2 trajectory_msgs/JointTrajectory export (.yaml) next to CSV, JSON and NPZ."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import yaml
+
+import pathpacer as pp
+from pathpacer.cli import main
+from pathpacer.export import joint_trajectory_message, split_time
+
+WAYPOINTS = np.array([[0.2, -0.5], [0.8, 0.3], [1.4, 0.9]])
+POINT_FIELDS = ["positions", "velocities", "accelerations", "effort", "time_from_start"]
+
+
+@pytest.fixture(scope="module")
+def result():
+    robot = pp.robots.planar2()
+    path = pp.JointPath.from_waypoints(WAYPOINTS, joint_names=list(robot.joint_names))
+    return pp.plan(path, robot=robot, grid=40)
+
+
+@pytest.fixture(scope="module")
+def samples(result):
+    return result.sample(1 / 250)                # 250 Hz: the duration is no multiple of 4 ms
+
+
+def test_split_time_gives_whole_seconds_and_nanoseconds_rounded_to_1_ns():
+    sec, nanosec = split_time([0.0, 1.5, 2.0000000004, 0.0009999999996, 3.999999999999])
+    assert sec.tolist() == [0, 1, 2, 0, 4]
+    assert nanosec.tolist() == [0, 500_000_000, 0, 1_000_000, 0]
+
+
+def test_ros_document_round_trips_through_safe_load_with_exactly_the_message_fields(samples, tmp_path):
+    file = samples.save(tmp_path / "trajectory.yaml", frame_id="base_link")
+    document = yaml.safe_load(file.read_text())
+    assert list(document) == ["header", "joint_names", "points"]
+    assert document["header"] == {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": "base_link"}
+    assert document["joint_names"] == list(samples.joint_names) == ["joint_1", "joint_2"]
+    assert len(document["points"]) == samples.t.size
+    assert all(list(point) == POINT_FIELDS for point in document["points"])
+    for field, array in (("positions", samples.q), ("velocities", samples.qd), ("accelerations", samples.qdd),
+                         ("effort", samples.tau)):
+        np.testing.assert_array_equal(np.array([p[field] for p in document["points"]]), array)  # full precision
+
+
+def test_time_from_start_reproduces_t_to_1_ns_and_the_last_point_is_exactly_the_duration(result, samples,
+                                                                                        tmp_path):
+    document = yaml.safe_load(samples.save(tmp_path / "t.yaml").read_text())
+    times = [p["time_from_start"] for p in document["points"]]
+    assert all(isinstance(t["sec"], int) and isinstance(t["nanosec"], int) and 0 <= t["nanosec"] < 10**9
+               for t in times)
+    nanoseconds = np.array([t["sec"] * 10**9 + t["nanosec"] for t in times])
+    np.testing.assert_array_less(np.abs(nanoseconds - samples.t * 1e9), 0.5 + 1e-6)
+    assert nanoseconds[-1] == round(result.duration_s * 1e9)
+    assert samples.t[-1] == result.duration_s
+    np.testing.assert_array_equal(nanoseconds[:-1], 4_000_000 * np.arange(nanoseconds.size - 1))  # every 4 ms
+
+
+def test_a_ros_document_loads_back_as_samples_that_check_passes(samples, tmp_path, capsys):
+    file = samples.save(tmp_path / "t.yaml")
+    loaded = pp.SampledTrajectory.load(file)
+    np.testing.assert_array_equal(loaded.q, samples.q)
+    np.testing.assert_array_equal(loaded.tau, samples.tau)
+    np.testing.assert_allclose(loaded.t, samples.t, rtol=0, atol=1e-9)
+    assert loaded.qddd is None and np.isnan(loaded.s).all()          # not in the message
+    assert main(["check", str(file), "--robot", "planar2"]) == 0
+    assert "check passed" in capsys.readouterr().out
+
+
+def test_without_a_robot_effort_is_empty_and_joint_names_default_to_joint_i():
+    path = pp.JointPath.from_waypoints(WAYPOINTS)
+    samples = pp.plan(path, pp.Limits(velocity=2.0, acceleration=10.0), grid=20).sample(0.01)
+    message = joint_trajectory_message(samples)
+    assert message["joint_names"] == ["joint_1", "joint_2"]
+    assert all(point["effort"] == [] for point in message["points"])
+    assert message["header"]["frame_id"] == ""
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".json", ".npz", ".yaml"])
+def test_every_format_keeps_positions_and_the_end_time(samples, tmp_path, suffix):
+    loaded = pp.SampledTrajectory.load(samples.save(tmp_path / f"t{suffix}"))
+    np.testing.assert_array_equal(loaded.q, samples.q)
+    assert loaded.t[-1] == pytest.approx(samples.t[-1], abs=1e-9)
+
+
+def test_an_unknown_extension_names_the_formats(samples, tmp_path):
+    with pytest.raises(pp.InvalidInput, match=r"\.csv, \.json, \.npz, \.yaml"):
+        samples.save(tmp_path / "t.txt")

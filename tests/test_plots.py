@@ -1,0 +1,81 @@
+"""Plots: the velocity-limit curve, where each limit binds, and which panels are drawn."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import pathpacer as pp
+from pathpacer.limits import JointBounds
+from pathpacer.plot import (binding_masks, binding_spans, panel_quantities, plot_result, plot_samples,
+                            velocity_limit_curve)
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+# a straight line in joint space, q = s (1, 0.2), s in [0, 1]: joint 1 sets the pace
+LINE = [[0.0, 0.0], [1.0, 0.2]]
+LINE_LIMITS = pp.Limits(velocity=[1.0, 10.0], acceleration=[2.0, 100.0])
+
+
+def png_size(file) -> tuple[int, int]:
+    data = Path(file).read_bytes()
+    assert data[:8] == PNG_SIGNATURE
+    return int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")
+
+
+@pytest.fixture(scope="module")
+def bang_coast_bang():
+    """Joint 1 accelerates at 2 rad/s² for 0.5 s to 1 rad/s, cruises 0.5 s, brakes 0.5 s: T = 1.5 s."""
+    return pp.plan(pp.JointPath.from_waypoints(LINE), LINE_LIMITS, grid=40)
+
+
+def test_velocity_limit_curve_is_the_smallest_squared_speed_over_the_joints():
+    path = pp.JointPath.from_waypoints(LINE)
+    bounds = JointBounds("velocity", np.array([-1.0, -0.1]), np.array([1.0, 0.1]))
+    curve = velocity_limit_curve(path, np.linspace(0, 1, 5), bounds)
+    np.testing.assert_allclose(curve, 0.25)              # joint 2: (0.1 / 0.2)² = 0.25 < joint 1: 1
+
+
+def test_binding_spans_join_stretches_closer_than_the_gap():
+    x = np.arange(10.0)
+    mask = np.array([0, 1, 1, 0, 1, 0, 0, 0, 1, 1], dtype=bool)
+    assert binding_spans(x, mask) == [(1.0, 2.0), (4.0, 4.0), (8.0, 9.0)]
+    assert binding_spans(x, mask, merge_gap=2.5) == [(1.0, 4.0), (8.0, 9.0)]
+    assert binding_spans(x, np.zeros(10, dtype=bool)) == []
+
+
+def test_binding_masks_of_bang_coast_bang_show_acceleration_then_velocity_then_acceleration(bang_coast_bang):
+    assert bang_coast_bang.duration_s == pytest.approx(1.5, rel=1e-6)
+    samples = bang_coast_bang.sample(1e-3)
+    masks = binding_masks(samples, bang_coast_bang.limits)
+    t = samples.t
+    cruise = (t > 0.51) & (t < 0.99)
+    ramps = (t < 0.49) | (t > 1.01)
+    assert masks["velocity"][cruise].all() and not masks["velocity"][ramps].any()
+    assert masks["acceleration"][ramps].all() and not masks["acceleration"][cruise].any()
+    (start, stop), = binding_spans(samples.s, masks["velocity"])
+    assert start == pytest.approx(0.25, abs=0.01) and stop == pytest.approx(0.75, abs=0.01)
+
+
+def test_a_jerk_limit_adds_a_jerk_panel_between_acceleration_and_torque(tmp_path):
+    robot = pp.robots.planar2()
+    result = pp.plan(pp.JointPath.from_waypoints([[0.2, -0.5], [0.8, 0.3], [1.4, 0.9]]), robot=robot, grid=30)
+    samples = result.sample(1e-3)
+    assert panel_quantities(samples, result.limits) == ["velocity", "acceleration", "torque"]
+    jerk = JointBounds("jerk", np.full(2, -400.0), np.full(2, 400.0))
+    with_jerk = dataclasses.replace(result, limits={**result.limits, "jerk": jerk})
+    assert panel_quantities(samples, with_jerk.limits) == ["velocity", "acceleration", "jerk", "torque"]
+    plain = plot_result(result, tmp_path / "plain.png")
+    jerky = plot_result(with_jerk, tmp_path / "jerk.png")
+    (w1, h1), (w2, h2) = png_size(plain), png_size(jerky)
+    assert w1 == w2 and h2 - h1 == 330                  # one more panel: 3 in at 110 dpi
+
+
+def test_plot_samples_draws_a_ros_document_without_s_or_qddd(bang_coast_bang, tmp_path):
+    file = bang_coast_bang.sample(0.004).save(tmp_path / "t.yaml")
+    loaded = pp.SampledTrajectory.load(file)
+    out = plot_samples(loaded, LINE_LIMITS, tmp_path / "t.png")
+    width, height = png_size(out)
+    assert (width, height) == (1100, 660)               # velocity and acceleration: 2 panels of 3 in
