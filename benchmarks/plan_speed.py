@@ -402,7 +402,7 @@ def main(argv=None):
                    "waypoints": WAYPOINTS.tolist(), "results": {str(n): r for n, r in results.items()},
                    "memory": mem}
         Path(args.json).write_text(json.dumps(payload, indent=1, default=float), encoding="utf-8")
-    print(f"wrote {out}" + (f" and {args.json}" if args.json else ""), file=sys.stderr)
+    print(f"wrote {args.out}" + (f" and {args.json}" if args.json else ""), file=sys.stderr)
     return 0
 
 

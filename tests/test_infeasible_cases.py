@@ -11,9 +11,8 @@ Each case has a known answer worked out by hand:
 - a start speed that cannot be braked: on a straight path q' = (0.5, 0.2) and q'' = 0, so joint 1's
   acceleration is ½ q1' z' = 0.25 z' ≥ −A; from z_0 = ṡ_0² to rest over Δs = 1 needs A ≥ 0.25 z_0.
 
-The tests marked xfail(strict) state what the diagnosis should also say (the worst place, the pose and
-the amount); they fail until diagnose.py/errors.py give it (see the request in the issue thread), and then
-their marker must go.
+The diagnosis also gives the worst place, the pose there and the amount (the smallest raise of that one
+joint's limit with which the job plans), checked here against a bisection over that limit.
 """
 
 from __future__ import annotations
@@ -24,10 +23,6 @@ from planar_arm import gravity_vector
 
 import pathpacer as pp
 from pathpacer.cli import main
-
-NEEDS_DIAGNOSIS = pytest.mark.xfail(strict=True, reason="requested change to diagnose.py/errors.py: Infeasible "
-                                                        "should carry s_worst, pose and excess (the smallest "
-                                                        "raise of that joint's limit that makes the job plan)")
 
 GRAVITY_WAYPOINTS = [[0.3, -1.4], [0.3, -0.6], [0.3, 0.6]]
 STRAIGHT_WAYPOINTS = [[0.0, 0.0], [0.5, 0.2]]
@@ -82,7 +77,7 @@ def smallest_feasible(plan_with, low, high, steps=24):
     return high
 
 
-@NEEDS_DIAGNOSIS
+
 def test_gravity_beyond_the_elbow_torque_reports_the_place_the_pose_and_the_raise_that_would_do():
     path, limits, _, (low, high), _ = gravity_case()
     robot = pp.robots.planar2()
@@ -110,7 +105,7 @@ def test_a_boundary_speed_beyond_the_velocity_limit_names_velocity_joint_1_and_t
     assert end in str(err) and "3.6 rad/s" in str(err) and "6 1/s" in str(err)   # 6 = the largest allowed
 
 
-@NEEDS_DIAGNOSIS
+
 def test_a_boundary_speed_beyond_the_velocity_limit_reports_the_pose_and_the_excess():
     path = pp.JointPath.from_waypoints(STRAIGHT_WAYPOINTS)
     err = plan_error(path, STRAIGHT_LIMITS, end_speed=1.2 * 3.0 / 0.5)
@@ -131,7 +126,7 @@ def test_a_boundary_speed_that_cannot_be_braked_names_acceleration_joint_1_and_t
     assert "joint 1" in str(err) and "rad/s²" in str(err)
 
 
-@NEEDS_DIAGNOSIS
+
 def test_a_start_speed_that_cannot_be_braked_says_how_much_acceleration_and_the_largest_start_speed():
     path = pp.JointPath.from_waypoints(STRAIGHT_WAYPOINTS)
     err = plan_error(path, STRAIGHT_LIMITS, start_speed=0.9 * 3.0 / 0.5)
@@ -142,9 +137,6 @@ def test_a_start_speed_that_cannot_be_braked_says_how_much_acceleration_and_the_
     assert "start_speed" in str(err) and "4.47" in str(err)   # √20: the largest start speed A = 5 can brake
 
 
-@pytest.mark.xfail(strict=True, raises=ValueError,
-                   reason="requested fix in diagnose.explain_infeasibility: when HiGHS calls the LP infeasible "
-                          "but no elastic slack exceeds 1e-7, `where` is empty and where.min() raises ValueError")
 def test_a_job_infeasible_by_a_hair_still_raises_infeasible_not_a_crash():
     path = pp.JointPath.from_waypoints(STRAIGHT_WAYPOINTS)
     for k in range(6, 12):                   # just below the 7.29 rad/s² that braking from ṡ = 5.4 needs

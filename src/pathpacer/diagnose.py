@@ -1,7 +1,10 @@
 """Why a plan is infeasible: which limit, which joint, where along the path, by how much.
 
-An elastic copy of the LP lets every row stretch by a slack σ_r ≥ 0 (in units of that row's limit) and
-minimises Σ σ_r: the rows that must stretch are the ones no speed profile can satisfy.
+1. An elastic copy of the LP lets every row stretch by a slack σ_r ≥ 0 (in units of that row's limit) and
+   minimises Σ σ_r: the limit and joint that need the largest stretch are the culprit.
+2. A second LP relaxes only the culprit's rows, all by one σ, and minimises it: σ · limit is the smallest
+   raise of that joint's limit with which the job plans, and its tight rows are the worst place.
+3. With a moving boundary, a third LP finds the largest boundary speed the limits allow.
 """
 
 from __future__ import annotations
@@ -33,46 +36,119 @@ def check_boundary_speeds(path: JointPath, bounds: dict[str, JointBounds], start
             raise Infeasible(f"{label} = {speed:g} 1/s makes joint {j + 1} move at {qd[j]:.4g} rad/s at "
                              f"s = {ends.s[index]:g}, beyond its velocity limit {bound:g} rad/s; the largest "
                              f"{label} the limits allow is {largest:.6g} 1/s.",
-                             limit="velocity", joint=j + 1, s_interval=(float(ends.s[index]),) * 2)
+                             limit="velocity", joint=j + 1, s_interval=(float(ends.s[index]),) * 2,
+                             s_worst=float(ends.s[index]), pose=ends.q[index].copy(),
+                             excess=float(abs(qd[j]) - abs(bound)))
 
 
 def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: np.ndarray,
-                          col_caps: np.ndarray, z_start: float, z_end: float) -> Infeasible:
-    """The Infeasible error naming the limit and joint that need the largest stretch, and where.
+                          col_caps: np.ndarray, z_start: float, z_end: float,
+                          static_torque: np.ndarray | None = None,
+                          torque: JointBounds | None = None) -> Infeasible:
+    """The Infeasible error naming the limit and joint that must give, where, and by how much.
 
-    ``positions`` (M,) and ``q_at_points`` (M, n) describe the rows' points; ``col_caps`` the variables' upper bounds.
+    ``positions`` (M,) and ``q_at_points`` (M, n) describe the rows' points; ``col_caps`` the variables' upper
+    bounds; ``static_torque`` (M, n) gravity plus Coulomb friction there (the torque at rest) [N·m].
     """
     R, n_var = rows.A.shape
-    stretch = sp.diags(rows.scale)
-    A = sp.vstack([sp.hstack([rows.A, -stretch]), sp.hstack([rows.A, stretch])]).tocsr()
-    inf = np.inf
-    row_lower = np.concatenate([np.full(R, -inf), rows.lower])
-    row_upper = np.concatenate([rows.upper, np.full(R, inf)])
     col_lower, col_upper = node_bounds(col_caps, z_start, z_end)
-    lp = LinearProgram(np.concatenate([np.zeros(n_var), np.ones(R)]), A, row_lower, row_upper,
-                       np.concatenate([col_lower, np.zeros(R)]), np.concatenate([col_upper, np.full(R, inf)]),
-                       maximize=False)
-    outcome = solve_lp(lp)
-    if outcome.x is None:
+    slack = _elastic(rows, np.ones(R, dtype=bool), np.arange(R), col_lower, col_upper, n_var)
+    if slack is None:
         return Infeasible("no speed profile satisfies the limits, and the elastic diagnosis found no single "
-                          f"cause ({outcome.backend}: {outcome.message}).")
-    slack = outcome.x[n_var:]
+                          "cause; check the boundary speeds and the torque limits against gravity.")
     culprit = int(np.argmax(slack))
-    stretched = slack > 1e-7
-    same = stretched & (rows.quantity == rows.quantity[culprit]) & (rows.joint == rows.joint[culprit])
-    where = positions[rows.point[same]]
-    name = QUANTITY_NAMES[rows.quantity[culprit]]
-    joint = int(rows.joint[culprit])
-    amount = slack[culprit] * rows.scale[culprit]
-    s_worst = positions[rows.point[culprit]]
-    pose = np.array2string(q_at_points[rows.point[culprit]], precision=3, separator=", ")
-    unit = UNITS[name]
-    hint = {"torque": "raise the torque limit, slow the boundary speeds, or change the path away from this "
-                      "pose (gravity or the boundary speed alone may exceed the joint's torque there)",
+    quantity, joint = int(rows.quantity[culprit]), int(rows.joint[culprit])
+    name, unit = QUANTITY_NAMES[quantity], UNITS[QUANTITY_NAMES[quantity]]
+    mine = np.flatnonzero((rows.quantity == quantity) & (rows.joint == joint))
+    # one σ for all of the culprit's rows: the smallest raise of that one limit that makes the job plan
+    relaxed = _elastic(rows, np.zeros(R, dtype=bool), mine, col_lower, col_upper, n_var, shared=True)
+    sigma, stretch = relaxed if relaxed is not None else (float(slack[culprit]), slack[mine])
+    tight = mine[stretch >= sigma * (1 - 1e-6) - 1e-12] if sigma > 0 else mine[[int(np.argmax(slack[mine]))]]
+    worst = tight[0] if tight.size else culprit
+    limit_value = float(rows.scale[worst])
+    excess = _raise_in_units(name, sigma, limit_value)
+    s_worst = float(positions[rows.point[worst]])
+    pose = q_at_points[rows.point[worst]].copy()
+    where = positions[rows.point[tight]] if tight.size else np.array([s_worst])
+    interval = (float(where.min()), float(where.max()))
+    at_rest = ""
+    if name == "torque" and static_torque is not None and torque is not None:
+        ratio = _static_ratio(static_torque[:, joint], torque, joint)
+        over = np.flatnonzero(ratio > 1.0)
+        if over.size:
+            interval = (float(positions[over].min()), float(positions[over].max()))
+            at_rest = (f"; at rest, gravity and friction alone need more than the limit for s in "
+                       f"[{interval[0]:.4f}, {interval[1]:.4f}] (up to {100 * ratio.max():.1f} %), and moving "
+                       f"through that stretch cannot make up all of it")
+    pose_text = np.array2string(pose, precision=3, separator=", ")
+    hint = {"torque": "raise the torque limit, slow the boundary speeds, or move the path away from this pose",
             "acceleration": "raise the acceleration limit or lower the boundary speeds",
             "velocity": "raise the velocity limit or lower the boundary speeds",
             "jerk": "raise the jerk limit or lower the boundary speeds"}[name]
+    boundary = _largest_boundary_speeds(rows, col_lower, col_upper, n_var, z_start, z_end)
+    amount = (f"the limit must rise by {excess:.4g} {unit} ({100 * sigma:.3g} %)" if excess is not None
+              else f"the rows must stretch by {100 * sigma:.3g} %")
     return Infeasible(f"no speed profile satisfies the {name} limit of joint {joint + 1} for s in "
-                      f"[{where.min():.4f}, {where.max():.4f}]: it must be exceeded by at least {amount:.4g} {unit} "
-                      f"({100 * slack[culprit]:.3g} % of the limit) at s = {s_worst:.4f}, pose q = {pose} rad; "
-                      f"{hint}.", limit=name, joint=joint + 1, s_interval=(float(where.min()), float(where.max())))
+                      f"[{interval[0]:.4f}, {interval[1]:.4f}]: {amount}, worst at s = {s_worst:.4f}, pose q = "
+                      f"{pose_text} rad{at_rest}{boundary}; {hint}.", limit=name, joint=joint + 1,
+                      s_interval=interval, s_worst=s_worst, pose=pose, excess=excess)
+
+
+def _static_ratio(static, torque: JointBounds, joint: int) -> np.ndarray:
+    return np.where(static >= 0, static / torque.upper[joint], static / torque.lower[joint])
+
+
+def _raise_in_units(name: str, sigma: float, limit_value: float) -> float | None:
+    """The raise of the limit itself from a row stretch σ (rows are in the limit's unit, velocity rows in its square)."""
+    if name == "velocity":
+        return float(np.sqrt(limit_value) * (np.sqrt(1.0 + sigma) - 1.0))
+    if name == "jerk":
+        return None  # jerk rows are linearised and scaled by the reference speed: no plain unit
+    return float(sigma * limit_value)
+
+
+def _elastic(rows: LinearRows, hard: np.ndarray, soft: np.ndarray, col_lower, col_upper, n_var,
+             shared: bool = False):
+    """Minimise the stretch of the ``soft`` rows (one σ each, or one ``shared`` σ) with the ``hard`` rows kept.
+
+    Returns the per-row slack (R,), or (σ, stretch of each soft row) when shared; None if even that fails.
+    """
+    inf = np.inf
+    hard_rows = np.flatnonzero(hard & ~np.isin(np.arange(rows.count), soft))
+    A_soft = rows.A[soft]
+    scale = rows.scale[soft]
+    n_slack = 1 if shared else soft.size
+    link = sp.csr_matrix((scale, (np.arange(soft.size), np.zeros(soft.size, dtype=int) if shared
+                                  else np.arange(soft.size))), shape=(soft.size, n_slack))
+    A = sp.vstack([sp.hstack([rows.A[hard_rows], sp.csr_matrix((hard_rows.size, n_slack))]),
+                   sp.hstack([A_soft, -link]), sp.hstack([A_soft, link])]).tocsr()
+    lower = np.concatenate([rows.lower[hard_rows], np.full(soft.size, -inf), rows.lower[soft]])
+    upper = np.concatenate([rows.upper[hard_rows], rows.upper[soft], np.full(soft.size, inf)])
+    lp = LinearProgram(np.concatenate([np.zeros(n_var), np.ones(n_slack)]), A, lower, upper,
+                       np.concatenate([col_lower, np.zeros(n_slack)]), np.concatenate([col_upper, np.full(n_slack, inf)]),
+                       maximize=False)
+    outcome = solve_lp(lp, lazy=False)
+    if outcome.x is None:
+        return None
+    z, slack = outcome.x[:n_var], outcome.x[n_var:]
+    if not shared:
+        return slack
+    Az = A_soft @ z
+    stretch = np.maximum(Az - rows.upper[soft], rows.lower[soft] - Az) / scale
+    return float(slack[0]), stretch
+
+
+def _largest_boundary_speeds(rows: LinearRows, col_lower, col_upper, n_var, z_start, z_end) -> str:
+    """", the largest start_speed the limits allow is …" for each moving end, from an LP that maximises it."""
+    parts = []
+    for label, index, value in (("start_speed", 0, z_start), ("end_speed", n_var - 1, z_end)):
+        if value <= 0:
+            continue
+        lower, upper = col_lower.copy(), col_upper.copy()
+        lower[index], upper[index] = 0.0, np.inf
+        c = np.zeros(n_var)
+        c[index] = 1.0
+        outcome = solve_lp(LinearProgram(c, rows.A, rows.lower, rows.upper, lower, upper), lazy=False)
+        if outcome.x is not None:
+            parts.append(f"the largest {label} the limits allow is {np.sqrt(max(outcome.x[index], 0.0)):.4g} 1/s")
+    return ("; " + " and ".join(parts)) if parts else ""

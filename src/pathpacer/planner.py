@@ -254,7 +254,8 @@ def _solve(path, bounds, robot, family, points, start_speed, end_speed, max_iter
         outcome = family.solver(problem, warm_start=outcomes[-1].warm_start if outcomes else None)
         outcomes.append(outcome)
         if outcome.status == Status.INFEASIBLE:
-            raise explain_infeasibility(rows, positions, at_points.q, col_caps, z_start, z_end)
+            raise explain_infeasibility(rows, positions, at_points.q, col_caps, z_start, z_end,
+                                        None if dynamics is None else dynamics.c, bounds.get("torque"))
         if not outcome.status.usable:
             raise SolverFailed(f"{outcome.backend} could not solve the {family.method} problem "
                                f"({outcome.status.value}: {outcome.message}) on a grid of {grid_s.size - 1} intervals.")
