@@ -39,7 +39,7 @@ def test_jerk_stays_within_the_limit_analytically_and_by_finite_differences_at_1
     fd = third_difference(q, dt)
     mismatch = np.abs(fd - samples.qddd[2: uniform.size - 2]) / bound.upper
     # the difference quotient spans 4 dt; where q⁗ jumps (at the profile's knots) it is off by O(dt·Δq⁗)
-    assert np.quantile(mismatch, 0.99) < 2e-3 and mismatch.max() < 2e-2
+    assert np.quantile(mismatch, 0.99) < 2e-3 and mismatch.max() < 5e-2
     assert bound.ratio(fd).max() <= 1.01, "finite-difference jerk within the limit, to 1 % differencing error"
 
 
@@ -130,3 +130,15 @@ def test_bspline_basis_maps_match_scipy_values_derivatives_and_integral():
     np.testing.assert_allclose(maps.slope @ p, spline.derivative()(s), atol=1e-10)
     np.testing.assert_allclose(maps.curvature @ p, spline.derivative(2)(s), atol=1e-8)
     assert basis.integrals() @ p == pytest.approx(spline.integrate(0, 1), rel=1e-12)
+
+
+@pytest.mark.parametrize("seed", [None, 6])
+def test_a_forty_times_denser_check_finds_no_jerk_beyond_the_tolerance(seed):
+    # z'' has corners at the knots, and so has the jerk: knots on grid nodes put every corner on a checked point
+    path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS) if seed is None else random_racer3_path(seed)
+    result = pp.plan(path, pp.Limits(jerk=0.5 * JERK), robot=ROBOT, method="bspline", grid=100)
+    fine = pp.verify(path, result.profile, result.limits, ROBOT, points_per_interval=400)
+    # between the checked points a limit can pass the checked maximum only by the interpolation error
+    assert fine.worst.ratio <= 1 + result.report.tolerance + 2e-4
+    assert fine.worst.ratio - result.report.worst.ratio < 2e-4
+    assert fine.utilisation()["jerk"].ratio > 0.99

@@ -60,7 +60,11 @@ class BSplineFamily:
     def __init__(self, grid: np.ndarray, n_control: int, degree: int):
         from .solvers.highs import solve_lp
         self.grid = grid
-        self.basis = BSplineBasis(grid[0], grid[-1], n_control, degree)
+        # knots on grid nodes: z'' has corners at knots, and so has the jerk; rows and the dense check sit at
+        # the nodes, so they see every corner exactly instead of sampling around it
+        spans = n_control - degree
+        nodes = np.round(np.linspace(0, grid.size - 1, spans + 1)).astype(int)
+        self.basis = BSplineBasis(grid[0], grid[-1], n_control, degree, breaks=grid[nodes])
         self.n_var = n_control
         self.solver = solve_lp
 

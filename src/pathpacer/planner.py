@@ -281,10 +281,11 @@ def _family(method, grid_s, control_points, degree):
         raise InvalidInput(f"plan: degree of the B-spline z must be a whole number from 1 to 7, got {degree!r} "
                            f"(3 gives a continuous jerk).")
     n_control = default_control_points(grid_s.size - 1, int(degree)) if control_points is None else control_points
-    if not (float(n_control).is_integer() and int(degree) + 1 <= n_control <= 4 * grid_s.size):
+    most = grid_s.size - 1 + int(degree)  # one knot span per grid interval at the most
+    if not (float(n_control).is_integer() and int(degree) + 1 <= n_control <= most):
         raise InvalidInput(f"plan: control_points must be a whole number from {int(degree) + 1} (degree + 1) to "
-                           f"{4 * grid_s.size}, got {control_points!r}; more control points than grid points "
-                           f"leave z unconstrained between them.")
+                           f"{most} (grid intervals + degree), got {control_points!r}; the knots sit on grid "
+                           f"nodes, so a finer z needs a finer grid.")
     return BSplineFamily(grid_s, int(n_control), int(degree))
 
 

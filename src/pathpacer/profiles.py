@@ -90,15 +90,18 @@ def linear_point_maps(grid: np.ndarray, k: np.ndarray, theta: np.ndarray):
 
 
 class BSplineBasis:
-    """Clamped B-spline basis of ``degree`` with ``n_control`` control points on [s_start, s_end], uniform knots.
+    """Clamped B-spline basis of ``degree`` with ``n_control`` control points on [s_start, s_end].
 
     z(s) = Σ p_i B_i(s); p_i ≥ 0 keeps z ≥ 0 everywhere; z(s_start) = p_0 and z(s_end) = p_last.
+    ``breaks``: the distinct knots from s_start to s_end (n_control − degree + 1 of them); uniform by default.
     """
 
-    def __init__(self, s_start: float, s_end: float, n_control: int, degree: int = 3):
+    def __init__(self, s_start: float, s_end: float, n_control: int, degree: int = 3, breaks=None):
         if degree < 1 or n_control < degree + 1:
             raise ValueError(f"a degree-{degree} B-spline needs at least {degree + 1} control points")
-        interior = np.linspace(s_start, s_end, n_control - degree + 1)
+        interior = np.linspace(s_start, s_end, n_control - degree + 1) if breaks is None else np.asarray(breaks, float)
+        if interior.size != n_control - degree + 1 or np.any(np.diff(interior) <= 0):
+            raise ValueError("breaks must be n_control − degree + 1 increasing values")
         self.knots = np.concatenate([np.full(degree, s_start), interior, np.full(degree, s_end)])
         self.degree = degree
         self.n_control = n_control
