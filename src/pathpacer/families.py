@@ -32,6 +32,9 @@ class PiecewiseLinearFamily:
     def initial_points(self, row_rule: str) -> EvaluationPoints:
         return EvaluationPoints.for_rule(self.grid.size - 1, row_rule)
 
+    def row_rule(self, row_rule: str) -> str:
+        return row_rule
+
     def point_maps(self, points: EvaluationPoints):
         return linear_point_maps(self.grid, points.k, points.theta)
 
@@ -67,6 +70,9 @@ class BSplineFamily:
         self.basis = BSplineBasis(grid[0], grid[-1], n_control, degree, breaks=grid[nodes])
         self.n_var = n_control
         self.solver = solve_lp
+
+    def row_rule(self, row_rule: str) -> str:
+        return "nodes and midpoints"
 
     def initial_points(self, row_rule: str) -> EvaluationPoints:
         # a B-spline z bends between its rows: rows at the interval midpoints too save most repair rounds

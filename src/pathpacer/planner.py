@@ -102,10 +102,11 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     row_rule: "safe" (acceleration and torque rows at both ends of each interval) or "midpoint" (the paper's).
     tolerance: largest allowed relative excess of any limit on the dense check (1e-3 = 0.1 %).
     on_violation: "repair" (add rows at the points where the dense check fails and solve again, up to
-    ``max_repairs`` times)
-    or "raise" (VerificationFailed at the first failing check, carrying the unverified result).
+    ``max_repairs`` times) or "raise" (VerificationFailed at the first failing check, carrying the
+    unverified result).
     control_points, degree: the B-spline z of method "bspline" (default: 0.6 N + 1 control points, the
-    paper's 61 for N = 100; degree 3). Rows sit at the grid points.
+    paper's 61 for N = 100; degree 3). Its rows sit at the grid points and interval midpoints, whatever
+    ``row_rule``; its knots on grid nodes.
     max_scp_iterations, scp_tolerance: the sequential scheme for jerk and viscous friction stops when the
     duration changes by less than ``scp_tolerance`` (relative) or after ``max_scp_iterations`` steps.
     """
@@ -130,7 +131,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         t1 = time.perf_counter()
         report = verify(path, profile, bounds, robot, points_per_interval, tolerance)
         verify_s += time.perf_counter() - t1
-        result = PlanResult(method, row_rule, outcome[-1].status, profile, report.with_repairs(repairs),
+        result = PlanResult(method, family.row_rule(row_rule), outcome[-1].status, profile, report.with_repairs(repairs),
                             Trajectory(path, profile, robot), bounds, build_s, solve_s, verify_s,
                             time.perf_counter() - started, iterations, tuple(history), tuple(notes))
         if report.passed:
@@ -141,7 +142,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
                                      f"{100 * tolerance:g} %.", report=result.report, result=result)
         if round_index == max_repairs:
             break
-        # every limit is linear in (z_k, z_k+1) at any point of an interval: impose it where it failed
+        # every limit is linear in the profile's variables at any point: impose it where it failed
         k, theta = report.violating_points
         points = points.plus(EvaluationPoints(k, theta, np.ones(k.size, dtype=bool)))
         repairs.append(f"round {round_index + 1}: {worst}; added rows at the {k.size} points where the check "
