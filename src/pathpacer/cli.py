@@ -36,7 +36,8 @@ __all__ = ["main", "check_samples", "read_waypoints", "load_robot", "load_trajec
 
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_INVALID, EXIT_INFEASIBLE, EXIT_SOLVER = 0, 1, 2, 3, 4
 #: The job-file key each `pathpacer plan` flag sets (docs/job-file.md lists them too).
-FLAG_KEYS = {"--robot": "robot.model", "--waypoints": "path.waypoints_file", "--paper-path": "path.paper",
+FLAG_KEYS = {"--robot": "robot.model", "--waypoints": "path.waypoints_file", "--path": "path.paper",
+             "--paper-path": "path.paper",
              "--method": "method", "--grid": "grid", "--row-rule": "row_rule", "--tolerance": "tolerance",
              "--start-speed": "start_speed", "--end-speed": "end_speed", "--max-velocity": "limits.velocity",
              "--max-acceleration": "limits.acceleration", "--max-torque": "limits.torque",
@@ -380,6 +381,22 @@ def cmd_demo(args) -> int:
     return run_demo(args.out_dir)
 
 
+def cmd_bench(args) -> int:
+    from .paper_bench import write
+    grids = tuple(int(g) for g in args.grids.split(",") if g.strip())
+    if not grids or min(grids) < 2 or args.repeats < 1:
+        raise InvalidInput(f"bench paper: --grids must list grid sizes ≥ 2 (e.g. 100,200), got {args.grids!r}; "
+                           f"--repeats ≥ 1, got {args.repeats}.")
+    command = "pathpacer bench paper" + (f" --grids {args.grids}" if args.grids != "100,200" else "") + \
+        (f" --repeats {args.repeats}" if args.repeats != 5 else "")
+    markdown, data = write(args.out, args.json, args.figure, grids, args.repeats, command,
+                           progress=None if args.quiet else lambda step: _stderr(f"  done: {step}"))
+    if not args.quiet:
+        print(Path(markdown).read_text(encoding="utf-8"))
+        print(f"wrote {markdown}" + (f", {data}" if data else "") + (f", {args.figure}" if args.figure else ""))
+    return EXIT_OK
+
+
 # ---------------------------------------------------------------------------------------------- parser
 
 def _add_limit_flags(parser, jerk=False, keys=False):
@@ -429,7 +446,8 @@ def build_parser() -> argparse.ArgumentParser:
     source.add_argument("--waypoints", metavar="FILE.csv",
                         help="one row per waypoint, one column per joint [rad]; optional header line of joint "
                              "names [path.waypoints_file]")
-    source.add_argument("--paper-path", metavar="NAME", help="a named path of pathpacer.paths [path.paper]")
+    source.add_argument("--path", "--paper-path", dest="paper_path", metavar="NAME",
+                        help="one of the paper's paths A, B, C, D (pathpacer.paths.paper) instead of --waypoints [path.paper]")
     p.add_argument("--method", choices=METHODS,
                    help="; ".join(f"{m}: {METHOD_HELP.get(m, 'see docs/methods.md')}" for m in METHODS)
                         + " (default: linear) [method]")
@@ -494,6 +512,21 @@ def build_parser() -> argparse.ArgumentParser:
     _add_limit_flags(g, jerk=True)
     g.add_argument("--out", metavar="FILE.png", help="plot file (default: FILE with the extension .png)")
     g.set_defaults(run=cmd_plot)
+
+    b = commands.add_parser("bench", help="regenerate the paper's Table 1 and Fig. 2 on this machine",
+                            description="pathpacer bench paper: for the paper's paths A–D and each grid size, the "
+                                        "conventional min-time SOCP and the presented max-speed LP with both row "
+                                        "rules (median plan times, travel times, dense-check utilisation), and the "
+                                        "smooth-trajectory experiment on path A with its figure.")
+    b.add_argument("which", choices=["paper"], help="the benchmark to run")
+    b.add_argument("--grids", default="100,200", help="comma-separated grid sizes N (default: 100,200)")
+    b.add_argument("--repeats", type=int, default=5, help="runs per case; the median is reported (default: 5)")
+    b.add_argument("--out", default="docs/paper-table.md", help="Markdown report (default: docs/paper-table.md)")
+    b.add_argument("--json", default="docs/paper-table.json", help="raw figures (default: docs/paper-table.json)")
+    b.add_argument("--figure", default="docs/figures/paper-fig2.png",
+                   help="Fig. 2 redrawn (default: docs/figures/paper-fig2.png)")
+    b.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    b.set_defaults(run=cmd_bench)
 
     d = commands.add_parser("demo", help="plan, export, plot and check a default Racer3 path")
     d.add_argument("--out-dir", default="pathpacer-demo", metavar="DIR",
