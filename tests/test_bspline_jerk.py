@@ -27,20 +27,22 @@ def test_with_a_jerk_limit_that_never_binds_bspline_comes_within_half_a_percent_
 @pytest.mark.parametrize("seed", [3, 4])
 def test_jerk_stays_within_the_limit_analytically_and_by_finite_differences_at_1khz(seed):
     path = random_racer3_path(seed)
-    limits = pp.Limits(jerk=0.5 * JERK)
-    result = pp.plan(path, limits, robot=ROBOT, method="bspline", grid=100)
+    result = pp.plan(path, pp.Limits(jerk=0.5 * JERK), robot=ROBOT, method="bspline", grid=100)
     assert result.report.utilisation()["jerk"].ratio > 0.99, "the jerk limit binds"
-    dt = 1e-3
-    samples = result.sample(dt)
     bound = result.limits["jerk"]
-    assert bound.ratio(samples.qddd).max() <= 1 + result.report.tolerance
-    uniform = samples.t[:-1]  # the last step is shorter than dt
-    q = samples.q[: uniform.size]
-    fd = third_difference(q, dt)
-    mismatch = np.abs(fd - samples.qddd[2: uniform.size - 2]) / bound.upper
-    # the difference quotient spans 4 dt; where q⁗ jumps (at the profile's knots) it is off by O(dt·Δq⁗)
-    assert np.quantile(mismatch, 0.99) < 2e-3 and mismatch.max() < 5e-2
-    assert bound.ratio(fd).max() <= 1.01, "finite-difference jerk within the limit, to 1 % differencing error"
+    mismatch = []
+    for dt in (1e-3, 5e-4):
+        samples = result.sample(dt)
+        n = samples.t.size - 1  # the last step is shorter than dt
+        fd = third_difference(samples.q[:n], dt)
+        assert bound.ratio(samples.qddd).max() <= 1 + result.report.tolerance
+        assert bound.ratio(fd).max() <= 1 + result.report.tolerance
+        mismatch.append(np.abs(fd - samples.qddd[2:n - 2]) / bound.upper)
+    # two routes to one jerk: the difference quotient converges to the analytic jerk, as dt² where q⁗ is
+    # smooth, as dt at the profile's knots (where the third derivative of z jumps)
+    assert np.quantile(mismatch[0], 0.99) < 1e-2 and mismatch[0].max() < 5e-2
+    assert np.quantile(mismatch[1], 0.99) < 0.4 * np.quantile(mismatch[0], 0.99)
+    assert mismatch[1].max() < 0.6 * mismatch[0].max()
 
 
 def test_the_jerk_signal_is_continuous_for_a_cubic_profile_on_a_quintic_path():
@@ -56,7 +58,7 @@ def test_the_jerk_signal_is_continuous_for_a_cubic_profile_on_a_quintic_path():
 def test_tightening_the_jerk_limit_never_shortens_the_motion():
     path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS)
     durations = [pp.plan(path, pp.Limits(jerk=f * JERK), robot=ROBOT, method="bspline", grid=80).duration_s
-                 for f in (2.0, 1.0, 0.5, 0.25)]
+                 for f in (0.5, 0.25, 0.125, 0.0625)]
     assert all(b >= a * (1 - 1e-9) for a, b in zip(durations, durations[1:]))
     assert durations[-1] > 1.05 * durations[0]
 

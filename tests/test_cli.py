@@ -101,7 +101,7 @@ def test_check_fails_when_qdd_is_edited_above_the_acceleration_limit(racer3_file
     _, trajectory = racer3_files
     samples = pathpacer.SampledTrajectory.load(trajectory)
     qdd = samples.qdd.copy()
-    qdd[300, 2] = 1.2 * 45.0                     # joint 3's acceleration limit is 45 rad/s²
+    qdd[300, 2] = 1.2 * pathpacer.robots.RACER3_ACCELERATION_LIMIT[2]   # 120 % of joint 3's limit
     edited = tmp_path / "edited.csv"
     dataclasses.replace(samples, qdd=qdd).save(edited)
     code, out, _ = run(capsys, "check", edited, "--robot", "racer3")
@@ -114,12 +114,14 @@ def test_check_fails_when_qdd_is_edited_above_the_acceleration_limit(racer3_file
 def test_check_fails_the_consistency_check_when_qd_columns_are_scaled(racer3_files, tmp_path, capsys):
     _, trajectory = racer3_files
     samples = pathpacer.SampledTrajectory.load(trajectory)
-    corrupted = dataclasses.replace(samples, qd=1.05 * samples.qd)   # still within the velocity limits
+    # qd 20 samples late: the same values, so within the velocity limits, but not the derivative of q
+    corrupted = dataclasses.replace(samples, qd=np.roll(samples.qd, 20, axis=0))
     robot = pathpacer.robots.racer3()
     limits = robot.limits().replace(jerk=None)
     findings = {f.name: f for f in check_samples(corrupted, robot, limits, 1e-3)}
     assert not findings["consistency"].passed
-    assert all(f.passed for name, f in findings.items() if name != "consistency")
+    # its velocity and acceleration columns are within the limits (torque, recomputed from the wrong qd, may not be)
+    assert findings["velocity"].passed and findings["acceleration"].passed
     assert passed(check_samples(samples, robot, limits, 1e-3))       # the original file is consistent
     corrupted.save(tmp_path / "corrupted.csv")
     code, out, _ = run(capsys, "check", tmp_path / "corrupted.csv", "--robot", "racer3")

@@ -46,6 +46,7 @@ class JointPath:
             raise InvalidInput(f"JointPath: {len(joint_names)} joint names for a path of {self.n_joints} joints.")
         self.joint_names = list(joint_names) if joint_names is not None else None
         self.spline = spline
+        self._direction_changes = None
 
     @classmethod
     def from_waypoints(cls, waypoints, s=None, joint_names: list[str] | None = None) -> "JointPath":
@@ -96,6 +97,33 @@ class JointPath:
             else:
                 values.append(np.asarray(spline(s), dtype=float).reshape(s.size, self.n_joints))
         return PathSamples(s, *values)
+
+    def direction_changes(self, joint: int, samples: int = 4096) -> np.ndarray:
+        """Parameters s (sorted) inside the path where joint ``joint`` (0-based) reverses: q'_j changes sign.
+
+        There Coulomb friction flips, and the joint torque jumps by twice its coefficient. Found from sign
+        changes of q' on ``samples`` points, refined by bisection to 1e-13 of the path length.
+        """
+        if self._direction_changes is None:
+            self._direction_changes = self._find_direction_changes(samples)
+        return self._direction_changes[joint]
+
+    def _find_direction_changes(self, samples):
+        s = np.linspace(self.s_start, self.s_end, samples)
+        dq = self.evaluate(s).dq
+        found = []
+        for j in range(self.n_joints):
+            i = np.flatnonzero(np.sign(dq[:-1, j]) * np.sign(dq[1:, j]) < 0)
+            low, high = s[i], s[i + 1]
+            sign_low = np.sign(dq[i, j])
+            for _ in range(60):
+                if low.size == 0 or np.all(high - low <= 1e-13 * self.length):
+                    break
+                middle = 0.5 * (low + high)
+                same = np.sign(self.evaluate(middle).dq[:, j]) == sign_low
+                low, high = np.where(same, middle, low), np.where(same, high, middle)
+            found.append(0.5 * (low + high))
+        return found
 
     def __call__(self, s) -> np.ndarray:
         return self.evaluate(np.atleast_1d(s)).q

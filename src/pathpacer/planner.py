@@ -23,6 +23,9 @@ from .verify import DEFAULT_POINTS_PER_INTERVAL, DEFAULT_TOLERANCE, Verification
 METHODS = ("linear", "socp", "bspline")
 ROW_RULES = ("safe", "midpoint")
 ON_VIOLATION = ("repair", "raise")
+# repairs aim below the tolerance: between the checked points a limit can pass the checked maximum by
+# the interpolation error (measured up to 0.02 % at N = 100), and the margin keeps that inside the tolerance
+REPAIR_AIM = 0.5
 # relative accuracy of a duration from each backend: the SCP stops once its steps are below it
 SOLVER_PRECISION = {"linear": 1e-9, "socp": 2e-5, "bspline": 1e-9}
 
@@ -129,15 +132,16 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         solve_s += sum(o.solve_time_s for o in outcome)
         iterations += sum(o.iterations for o in outcome)
         t1 = time.perf_counter()
-        report = verify(path, profile, bounds, robot, points_per_interval, tolerance)
+        report = verify(path, profile, bounds, robot, points_per_interval, tolerance, REPAIR_AIM * tolerance)
         verify_s += time.perf_counter() - t1
         result = PlanResult(method, family.row_rule(row_rule), outcome[-1].status, profile, report.with_repairs(repairs),
                             Trajectory(path, profile, robot), bounds, build_s, solve_s, verify_s,
                             time.perf_counter() - started, iterations, tuple(history), tuple(notes))
-        if report.passed:
+        settled = report.worst is None or report.worst.ratio <= 1.0 + REPAIR_AIM * tolerance
+        if settled or (report.passed and (on_violation == "raise" or round_index == max_repairs)):
             return result
         worst = report.worst.describe()
-        if on_violation == "raise":
+        if on_violation == "raise" and not report.passed:
             raise VerificationFailed(f"the dense check failed: {worst} exceeds the tolerance of "
                                      f"{100 * tolerance:g} %.", report=result.report, result=result)
         if round_index == max_repairs:
@@ -145,8 +149,8 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         # every limit is linear in the profile's variables at any point: impose it where it failed
         k, theta = report.violating_points
         points = points.plus(EvaluationPoints(k, theta, np.ones(k.size, dtype=bool)))
-        repairs.append(f"round {round_index + 1}: {worst}; added rows at the {k.size} points where the check "
-                       f"failed (s = {_where(grid_s, k, theta)})")
+        repairs.append(f"round {round_index + 1}: {worst}; added rows at the {k.size} points above "
+                       f"{100 * (1 + REPAIR_AIM * tolerance):.3g} % (s = {_where(grid_s, k, theta)})")
     raise VerificationFailed(f"the dense check still fails after {max_repairs} repairs: {worst}; try a finer grid.",
                              report=result.report, result=result)
 

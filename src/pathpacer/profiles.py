@@ -11,7 +11,7 @@ from scipy.interpolate import BSpline
 
 @dataclass(frozen=True)
 class DensePoints:
-    """A profile evaluated at P points inside each of N intervals, ends included: arrays (N, P).
+    """A profile evaluated at points: arrays (N, P) for P points in each of N intervals, or flat (M,).
 
     ``s`` path parameter, ``z`` squared path speed [1/s²], ``dz`` = z', ``d2z`` = z'' (one-sided at the ends,
     the interval's own), ``t`` time [s] at each point.
@@ -22,6 +22,14 @@ class DensePoints:
     dz: np.ndarray
     d2z: np.ndarray
     t: np.ndarray
+
+
+def regular_points(profile, points_per_interval: int) -> DensePoints:
+    n = profile.grid.size - 1
+    u = np.linspace(0.0, 1.0, points_per_interval + 2)
+    k = np.repeat(np.arange(n), u.size)
+    flat = profile.at_points(k, np.tile(u, n))
+    return DensePoints(*(x.reshape(n, u.size) for x in (flat.s, flat.z, flat.dz, flat.d2z, flat.t)))
 
 
 class PiecewiseLinearProfile:
@@ -56,14 +64,18 @@ class PiecewiseLinearProfile:
         return float(self.grid[self.stalled_intervals[0]])
 
     def dense(self, points_per_interval: int) -> DensePoints:
-        """Both ends of every interval plus ``points_per_interval`` evenly spaced inside it."""
-        u = np.linspace(0.0, 1.0, points_per_interval + 2)
-        s = self.grid[:-1, None] + self.delta[:, None] * u
-        z = self.z[:-1, None] + np.diff(self.z)[:, None] * u
-        dz = np.broadcast_to((np.diff(self.z) / self.delta)[:, None], s.shape)
-        with np.errstate(invalid="ignore", divide="ignore"):  # 0/0 at a start from rest, set just below
-            t = self.node_times[:-1, None] + 2 * (s - self.grid[:-1, None]) / (self.speed[:-1, None] + np.sqrt(z))
-        t[:, 0] = self.node_times[:-1]
+        """Both ends of every interval plus ``points_per_interval`` evenly spaced inside it: arrays (N, P)."""
+        return regular_points(self, points_per_interval)
+
+    def at_points(self, k: np.ndarray, theta: np.ndarray) -> DensePoints:
+        """The profile at θ ∈ [0, 1] of intervals k (z' and z'' those of interval k): flat arrays."""
+        k, theta = np.asarray(k), np.asarray(theta, dtype=float)
+        s = self.grid[k] + self.delta[k] * theta
+        z = self.z[k] + (self.z[k + 1] - self.z[k]) * theta
+        dz = (self.z[k + 1] - self.z[k]) / self.delta[k]
+        with np.errstate(invalid="ignore", divide="ignore"):  # 0/0 at a start from rest: t = t_k there
+            t = self.node_times[k] + 2 * (s - self.grid[k]) / (self.speed[k] + np.sqrt(z))
+        t = np.where(theta == 0, self.node_times[k], t)
         return DensePoints(s, z, dz, np.zeros_like(s), t)
 
     def at_time(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -229,8 +241,12 @@ class BSplineProfile:
         return np.where(from_end, backward, forward)
 
     def dense(self, points_per_interval: int) -> DensePoints:
-        u = np.linspace(0.0, 1.0, points_per_interval + 2)
-        s = self.grid[:-1, None] + np.diff(self.grid)[:, None] * u
+        """Both ends of every interval plus ``points_per_interval`` evenly spaced inside it: arrays (N, P)."""
+        return regular_points(self, points_per_interval)
+
+    def at_points(self, k: np.ndarray, theta: np.ndarray) -> DensePoints:
+        """The profile at θ ∈ [0, 1] of grid intervals k: flat arrays."""
+        s = self.grid[np.asarray(k)] + np.diff(self.grid)[np.asarray(k)] * np.asarray(theta, dtype=float)
         return DensePoints(s, self.z_at(s), self.dz_at(s), self.d2z_at(s), self.time_at(s))
 
     def at_time(self, t):

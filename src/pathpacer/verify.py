@@ -95,40 +95,56 @@ def joint_quantities(samples, z, dz, d2z, need: set[str],
 
 def verify(path: JointPath, profile, bounds: dict[str, JointBounds], robot: Robot | None = None,
            points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
-           tolerance: float = DEFAULT_TOLERANCE) -> VerificationReport:
-    """Evaluate every limit in ``bounds`` at both ends of each interval and ``points_per_interval`` points inside.
+           tolerance: float = DEFAULT_TOLERANCE, repair_above: float | None = None) -> VerificationReport:
+    """Evaluate every limit in ``bounds`` at both ends of each interval and ``points_per_interval`` points inside,
+    and on both sides of every point where a joint with Coulomb friction reverses (its torque jumps there).
 
     Uses the path's own derivatives and the profile's own z, z', z''; the dynamics for all points come
-    from one batched pass. Torque is checked only when a robot is given.
+    from one batched pass. Torque is checked only when a robot is given. ``violating_points`` lists the
+    points (interval k, position θ) whose ratio exceeds 1 + ``repair_above`` (default: the tolerance).
     """
-    dense = profile.dense(points_per_interval)
-    n_int, per = dense.s.shape
-    # neighbouring intervals share their end node: evaluate the path there once
-    unique_s = np.concatenate([dense.s[:, :-1].ravel(), dense.s[-1:, -1]])
-    index = np.arange(n_int)[:, None] * (per - 1) + np.arange(per)
-    samples = path.evaluate(unique_s)
+    repair_above = tolerance if repair_above is None else repair_above
     need = set(bounds) - ({"torque"} if robot is None else set())
+    k, theta = check_points(path, profile.grid, points_per_interval, robot if "torque" in need else None)
+    at = profile.at_points(k, theta)
+    # neighbouring intervals share their end node: evaluate the path (and its dynamics) there once
+    unique_s, inverse = np.unique(at.s, return_inverse=True)
+    samples = path.evaluate(unique_s)
     dynamics = robot.project(samples) if "torque" in need else None
-    expand = index.ravel()
-    samples = PathSamples(*(x[expand] for x in astuple_shallow(samples)))
+    samples = PathSamples(*(x[inverse] for x in astuple_shallow(samples)))
     if dynamics is not None:
-        dynamics = ProjectedDynamics(*(x[expand] for x in astuple_shallow(dynamics)))
-    values = joint_quantities(samples, dense.z.ravel(), dense.dz.ravel(), dense.d2z.ravel(), need, dynamics)
+        dynamics = ProjectedDynamics(*(x[inverse] for x in astuple_shallow(dynamics)))
+    values = joint_quantities(samples, at.z, at.dz, at.d2z, need, dynamics)
     checks = []
-    violating = np.zeros((n_int, per), dtype=bool)
-    s_flat, t_flat = dense.s.ravel(), dense.t.ravel()
+    violating = np.zeros(k.size, dtype=bool)
     for name in sorted(values, key=list(UNITS).index):
         limit = bounds[name]
         ratio = limit.ratio(values[name])
-        violating |= (ratio > 1.0 + tolerance).reshape(n_int, per, -1).any(axis=2)
+        violating |= (ratio > 1.0 + repair_above).any(axis=1)
         worst = np.argmax(ratio, axis=0)
         for j, i in enumerate(worst):
             value = values[name][i, j]
-            checks.append(LimitCheck(name, j + 1, float(ratio[i, j]), float(s_flat[i]), float(t_flat[i]),
+            checks.append(LimitCheck(name, j + 1, float(ratio[i, j]), float(at.s[i]), float(at.t[i]),
                                      float(value), float(limit.upper[j] if value >= 0 else limit.lower[j])))
-    k, j = np.nonzero(violating)
     return VerificationReport(tuple(checks), tolerance, points_per_interval, int(unique_s.size),
-                              (k, np.linspace(0.0, 1.0, per)[j]))
+                              (k[violating], theta[violating]))
+
+
+def check_points(path: JointPath, grid: np.ndarray, points_per_interval: int, robot: Robot | None = None):
+    """(k, θ) of the dense check: both ends and ``points_per_interval`` points inside each interval, and with a
+    robot, both sides of each reversal of a joint with Coulomb friction (1e-9 of the path length apart)."""
+    n = grid.size - 1
+    u = np.linspace(0.0, 1.0, points_per_interval + 2)
+    k, theta = np.repeat(np.arange(n), u.size), np.tile(u, n)
+    if robot is None or not np.any(robot.coulomb_friction):
+        return k, theta
+    reversals = [path.direction_changes(j) for j in np.flatnonzero(robot.coulomb_friction)]
+    s = np.concatenate(reversals) if reversals else np.empty(0)
+    gap = 1e-9 * path.length
+    s = np.clip(np.concatenate([s - gap, s + gap]), grid[0], grid[-1])
+    k_extra = np.clip(np.searchsorted(grid, s, side="right") - 1, 0, n - 1)
+    theta_extra = (s - grid[k_extra]) / np.diff(grid)[k_extra]
+    return np.concatenate([k, k_extra]), np.concatenate([theta, theta_extra])
 
 
 def astuple_shallow(instance) -> tuple:

@@ -14,8 +14,10 @@ import numpy as np
 from ..robot import Robot
 
 #: Illustrative defaults for the Comau Racer3 (not identified values; Comau publishes none).
-RACER3_ACCELERATION_LIMIT = np.array([35.0, 35.0, 45.0, 60.0, 60.0, 90.0])        # [rad/s²]
-RACER3_JERK_LIMIT = np.array([700.0, 700.0, 900.0, 1200.0, 1200.0, 1800.0])      # [rad/s³]
+# sized (docs/paths.md) so that velocity, acceleration and torque each bind somewhere on each of the
+# paper's paths A–D, as in the paper, and jerk too in the smooth experiment
+RACER3_ACCELERATION_LIMIT = np.array([100.0, 100.0, 90.0, 120.0, 120.0, 180.0])        # [rad/s²]
+RACER3_JERK_LIMIT = np.array([8000.0, 8000.0, 7200.0, 9600.0, 9600.0, 14400.0])        # [rad/s³]
 RACER3_COULOMB_FRICTION = np.array([3.0, 3.5, 1.5, 0.7, 0.5, 0.3])                 # [N·m]
 RACER3_VISCOUS_FRICTION = np.array([1.5, 1.5, 0.8, 0.3, 0.2, 0.1])                 # [N·m·s/rad]
 
