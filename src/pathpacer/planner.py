@@ -18,7 +18,7 @@ from .profiles import BSplineProfile, PiecewiseLinearProfile
 from .robot import Robot
 from .solvers.status import Status
 from .trajectory import SampledTrajectory, Trajectory
-from .verify import DEFAULT_POINTS_PER_INTERVAL, DEFAULT_TOLERANCE, VerificationReport, joint_quantities, verify
+from .verify import DEFAULT_POINTS_PER_INTERVAL, DEFAULT_TOLERANCE, DenseCheck, VerificationReport, joint_quantities
 
 METHODS = ("linear", "socp", "bspline")
 ROW_RULES = ("safe", "midpoint")
@@ -119,20 +119,24 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     check_boundary_speeds(path, bounds, start_speed, end_speed)
     family = _family(method, grid_s, control_points, degree)
     points = family.initial_points(row_rule)
-    x, history = None, []
+    x, history, dense_check = None, [], None
+    evaluations = _Evaluations(path, robot, robot is not None and "torque" in bounds)
     repairs: list[str] = []
     build_s = solve_s = verify_s = 0.0
     iterations = 0
     for round_index in range(max_repairs + 1):
         # a repair round linearises around the last round's profile, if that came from the sequential scheme
         reference = x if history else None
-        profile, x, outcome, history, build_round = _solve(path, bounds, robot, family, points, start_speed,
-                                                           end_speed, max_scp_iterations, scp_tolerance, reference)
+        profile, x, outcome, history, build_round = _solve(path, bounds, robot, family, points, evaluations,
+                                                           start_speed, end_speed, max_scp_iterations,
+                                                           scp_tolerance, reference)
         build_s += build_round
         solve_s += sum(o.solve_time_s for o in outcome)
         iterations += sum(o.iterations for o in outcome)
         t1 = time.perf_counter()
-        report = verify(path, profile, bounds, robot, points_per_interval, tolerance, REPAIR_AIM * tolerance)
+        if dense_check is None:
+            dense_check = DenseCheck(path, grid_s, bounds, robot, points_per_interval)
+        report = dense_check(profile, tolerance, REPAIR_AIM * tolerance)
         verify_s += time.perf_counter() - t1
         result = PlanResult(method, family.row_rule(row_rule), outcome[-1].status, profile, report.with_repairs(repairs),
                             Trajectory(path, profile, robot), bounds, build_s, solve_s, verify_s,
@@ -223,7 +227,39 @@ def _grid(path: JointPath, grid) -> np.ndarray:
     return points
 
 
-def _solve(path, bounds, robot, family, points, start_speed, end_speed, max_iter, scp_tol, x_reference=None):
+class _Evaluations:
+    """The path, and its projected dynamics if torque is limited, at every s asked for so far: a repair round
+    evaluates only the points it adds."""
+
+    def __init__(self, path: JointPath, robot: Robot | None, with_dynamics: bool):
+        self.path, self.robot = path, robot if with_dynamics else None
+        self.s = np.empty(0)
+        self.samples = self.dynamics = None
+
+    def at(self, s: np.ndarray):
+        """(PathSamples, ProjectedDynamics or None) at ``s`` (M,)."""
+        new = np.setdiff1d(s, self.s)
+        if new.size:
+            samples = self.path.evaluate(new)
+            dynamics = self.robot.project(samples) if self.robot is not None else None
+            order = np.argsort(np.concatenate([self.s, new]), kind="stable")
+            self.s = np.concatenate([self.s, new])[order]
+            self.samples = _joined(self.samples, samples, order)
+            self.dynamics = _joined(self.dynamics, dynamics, order)
+        index = np.searchsorted(self.s, s)
+        return _take(self.samples, index), None if self.dynamics is None else _take(self.dynamics, index)
+
+
+def _joined(old, new, order):
+    if new is None:
+        return None
+    if old is None:
+        return _take(new, order)
+    return type(new)(*(np.concatenate([getattr(old, f), getattr(new, f)])[order] for f in new.__dataclass_fields__))
+
+
+def _solve(path, bounds, robot, family, points, evaluations, start_speed, end_speed, max_iter, scp_tol,
+           x_reference=None):
     """One solve: a single LP/SOCP, or the sequential scheme when jerk limits or viscous friction are present.
 
     ``x_reference``: a solution of the same family to linearise around first (a repair round passes the
@@ -232,14 +268,9 @@ def _solve(path, bounds, robot, family, points, start_speed, end_speed, max_iter
     t0 = time.perf_counter()
     grid_s = family.grid
     positions = points.positions(grid_s)
-    unique_s, inverse = np.unique(np.concatenate([grid_s, positions]), return_inverse=True)
-    samples = path.evaluate(unique_s)
-    node_index, point_index = inverse[:grid_s.size], inverse[grid_s.size:]
-    at_points = _take(samples, point_index)
-    node_caps = velocity_caps(samples.dq[node_index], bounds.get("velocity"))
-    dynamics = None
-    if robot is not None and "torque" in bounds:
-        dynamics = _take(robot.project(samples), point_index)
+    node_samples, _ = evaluations.at(grid_s)
+    at_points, dynamics = evaluations.at(positions)
+    node_caps = velocity_caps(node_samples.dq, bounds.get("velocity"))
     maps = family.point_maps(points)
     col_caps = family.column_caps(node_caps)
     point_caps = family.caps_at_points(maps, node_caps, at_points, bounds)

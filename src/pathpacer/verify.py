@@ -103,31 +103,46 @@ def verify(path: JointPath, profile, bounds: dict[str, JointBounds], robot: Robo
     from one batched pass. Torque is checked only when a robot is given. ``violating_points`` lists the
     points (interval k, position θ) whose ratio exceeds 1 + ``repair_above`` (default: the tolerance).
     """
-    repair_above = tolerance if repair_above is None else repair_above
-    need = set(bounds) - ({"torque"} if robot is None else set())
-    k, theta = check_points(path, profile.grid, points_per_interval, robot if "torque" in need else None)
-    at = profile.at_points(k, theta)
-    # neighbouring intervals share their end node: evaluate the path (and its dynamics) there once
-    unique_s, inverse = np.unique(at.s, return_inverse=True)
-    samples = path.evaluate(unique_s)
-    dynamics = robot.project(samples) if "torque" in need else None
-    samples = PathSamples(*(x[inverse] for x in astuple_shallow(samples)))
-    if dynamics is not None:
-        dynamics = ProjectedDynamics(*(x[inverse] for x in astuple_shallow(dynamics)))
-    values = joint_quantities(samples, at.z, at.dz, at.d2z, need, dynamics)
-    checks = []
-    violating = np.zeros(k.size, dtype=bool)
-    for name in sorted(values, key=list(UNITS).index):
-        limit = bounds[name]
-        ratio = limit.ratio(values[name])
-        violating |= (ratio > 1.0 + repair_above).any(axis=1)
-        worst = np.argmax(ratio, axis=0)
-        for j, i in enumerate(worst):
-            value = values[name][i, j]
-            checks.append(LimitCheck(name, j + 1, float(ratio[i, j]), float(at.s[i]), float(at.t[i]),
-                                     float(value), float(limit.upper[j] if value >= 0 else limit.lower[j])))
-    return VerificationReport(tuple(checks), tolerance, points_per_interval, int(unique_s.size),
-                              (k[violating], theta[violating]))
+    return DenseCheck(path, profile.grid, bounds, robot, points_per_interval)(profile, tolerance, repair_above)
+
+
+class DenseCheck:
+    """The dense check of one path on one grid: the path and its dynamics at the check points are evaluated
+    once, so that checking another profile on the same grid (a repair round) costs only the arithmetic."""
+
+    def __init__(self, path: JointPath, grid: np.ndarray, bounds: dict[str, JointBounds],
+                 robot: Robot | None = None, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL):
+        self.bounds = bounds
+        self.points_per_interval = points_per_interval
+        self.need = set(bounds) - ({"torque"} if robot is None else set())
+        self.k, self.theta = check_points(path, grid, points_per_interval, robot if "torque" in self.need else None)
+        s = grid[self.k] + np.diff(grid)[self.k] * self.theta
+        # neighbouring intervals share their end node: evaluate the path (and its dynamics) there once
+        unique_s, inverse = np.unique(s, return_inverse=True)
+        self.n_points = int(unique_s.size)
+        samples = path.evaluate(unique_s)
+        dynamics = robot.project(samples) if "torque" in self.need else None
+        self.samples = PathSamples(*(x[inverse] for x in astuple_shallow(samples)))
+        self.dynamics = None if dynamics is None else ProjectedDynamics(*(x[inverse] for x in astuple_shallow(dynamics)))
+
+    def __call__(self, profile, tolerance: float = DEFAULT_TOLERANCE,
+                 repair_above: float | None = None) -> VerificationReport:
+        repair_above = tolerance if repair_above is None else repair_above
+        at = profile.at_points(self.k, self.theta)
+        values = joint_quantities(self.samples, at.z, at.dz, at.d2z, self.need, self.dynamics)
+        checks = []
+        violating = np.zeros(self.k.size, dtype=bool)
+        for name in sorted(values, key=list(UNITS).index):
+            limit = self.bounds[name]
+            ratio = limit.ratio(values[name])
+            violating |= (ratio > 1.0 + repair_above).any(axis=1)
+            worst = np.argmax(ratio, axis=0)
+            for j, i in enumerate(worst):
+                value = values[name][i, j]
+                checks.append(LimitCheck(name, j + 1, float(ratio[i, j]), float(at.s[i]), float(at.t[i]),
+                                         float(value), float(limit.upper[j] if value >= 0 else limit.lower[j])))
+        return VerificationReport(tuple(checks), tolerance, self.points_per_interval, self.n_points,
+                                  (self.k[violating], self.theta[violating]))
 
 
 def check_points(path: JointPath, grid: np.ndarray, points_per_interval: int, robot: Robot | None = None):
