@@ -11,7 +11,7 @@ from .diagnose import check_boundary_speeds, explain_infeasibility
 from .errors import Infeasible, InvalidInput, SolverFailed, VerificationFailed
 from .families import BSplineFamily, PiecewiseLinearFamily, default_control_points
 from .formulations.points import EvaluationPoints
-from .formulations.rows import build_rows, velocity_caps
+from .formulations.rows import build_rows, stacked, velocity_caps
 from .limits import JointBounds, Limits
 from .path import JointPath
 from .profiles import BSplineProfile, PiecewiseLinearProfile
@@ -119,7 +119,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     check_boundary_speeds(path, bounds, start_speed, end_speed)
     family = _family(method, grid_s, control_points, degree)
     points = family.initial_points(row_rule)
-    x, history, dense_check = None, [], None
+    x, history, dense_check, outcome = None, [], None, []
     evaluations = _Evaluations(path, robot, robot is not None and "torque" in bounds)
     repairs: list[str] = []
     build_s = solve_s = verify_s = 0.0
@@ -129,7 +129,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         reference = x if history else None
         profile, x, outcome, history, build_round = _solve(path, bounds, robot, family, points, evaluations,
                                                            start_speed, end_speed, max_scp_iterations,
-                                                           scp_tolerance, reference)
+                                                           scp_tolerance, reference, outcome[-1] if outcome else None)
         build_s += build_round
         solve_s += sum(o.solve_time_s for o in outcome)
         iterations += sum(o.iterations for o in outcome)
@@ -259,11 +259,12 @@ def _joined(old, new, order):
 
 
 def _solve(path, bounds, robot, family, points, evaluations, start_speed, end_speed, max_iter, scp_tol,
-           x_reference=None):
+           x_reference=None, warm_start=None):
     """One solve: a single LP/SOCP, or the sequential scheme when jerk limits or viscous friction are present.
 
     ``x_reference``: a solution of the same family to linearise around first (a repair round passes the
     previous round's); without it, the scheme starts from a solve that leaves jerk and viscous terms out.
+    ``warm_start``: the last outcome of the previous round, whose rows the first rows of this one repeat.
     """
     t0 = time.perf_counter()
     grid_s = family.grid
@@ -278,13 +279,13 @@ def _solve(path, bounds, robot, family, points, evaluations, start_speed, end_sp
     viscous = dynamics is not None and np.any(dynamics.d)
     sequential = "jerk" in bounds or viscous
     build_s = time.perf_counter() - t0
-    outcomes, history = [], []
+    history = []
     x_ref = x_reference if sequential else None
+    outcomes = [warm_start] if warm_start is not None else []
     for _ in range(max_iter + 1 if sequential else 1):
         t1 = time.perf_counter()
         z_ref = None if x_ref is None else maps.value @ x_ref
-        rows = build_rows(maps, at_points, bounds, dynamics, velocity_rows=points.velocity, z_reference=z_ref,
-                          z_caps=point_caps)
+        rows = _rows_by_batch(points, maps, at_points, bounds, dynamics, z_ref, point_caps)
         problem = family.problem(rows, col_caps, z_start, z_end)
         build_s += time.perf_counter() - t1
         outcome = family.solver(problem, warm_start=outcomes[-1].warm_start if outcomes else None)
@@ -307,7 +308,20 @@ def _solve(path, bounds, robot, family, points, evaluations, start_speed, end_sp
             if len(history) >= 2 and abs(history[-1].duration_s - history[-2].duration_s) <= settled * history[-1].duration_s:
                 break
         x_ref = x
-    return profile, x, outcomes, history, build_s
+    return profile, x, outcomes[1:] if warm_start is not None else outcomes, history, build_s
+
+
+def _rows_by_batch(points, maps, samples, bounds, dynamics, z_ref, caps):
+    """The rows of each batch of points, batch after batch: a repair round's rows extend the last round's."""
+    parts, offsets = [], []
+    for batch in np.unique(points.batch):
+        index = np.flatnonzero(points.batch == batch)
+        parts.append(build_rows(maps.rows(index), _take(samples, index), bounds,
+                                None if dynamics is None else _take(dynamics, index),
+                                velocity_rows=points.velocity[index],
+                                z_reference=None if z_ref is None else z_ref[index], z_caps=caps[index]))
+        offsets.append(index[0])
+    return parts[0] if len(parts) == 1 else stacked(parts, offsets)
 
 
 def _family(method, grid_s, control_points, degree):

@@ -16,6 +16,11 @@ class EvaluationPoints:
     k: np.ndarray
     theta: np.ndarray
     velocity: np.ndarray
+    batch: np.ndarray | None = None   # (K,) which addition each point came with: 0 first, 1 the first repair …
+
+    def __post_init__(self):
+        if self.batch is None:
+            object.__setattr__(self, "batch", np.zeros(np.asarray(self.k).size, dtype=int))
 
     @classmethod
     def for_rule(cls, n_intervals: int, rule: str, velocity: bool = False) -> "EvaluationPoints":
@@ -29,15 +34,25 @@ class EvaluationPoints:
             k, theta = np.append(k, n_intervals - 1), np.append(np.zeros(n_intervals), 1.0)
         return cls(k, theta, np.full(k.size, velocity))
 
+    def select(self, mask: np.ndarray) -> "EvaluationPoints":
+        return EvaluationPoints(self.k[mask], self.theta[mask], self.velocity[mask], self.batch[mask])
+
     def plus(self, other: "EvaluationPoints") -> "EvaluationPoints":
-        """Both sets, without repeating a point (a repeated point keeps its velocity row if either has one)."""
-        k = np.concatenate([self.k, other.k])
-        theta = np.concatenate([self.theta, other.theta])
-        velocity = np.concatenate([self.velocity, other.velocity])
-        _, first, inverse = np.unique(np.stack([k, theta]), axis=1, return_index=True, return_inverse=True)
-        merged_velocity = np.zeros(first.size, dtype=bool)
-        np.logical_or.at(merged_velocity, inverse.ravel(), velocity)
-        return EvaluationPoints(k[first], theta[first], merged_velocity)
+        """These points, then those of ``other`` not already here (with at least its velocity row), as a new
+        batch: the rows of the points already here keep their places, so a solver can start from their basis."""
+        mine = {(int(k), float(t)): bool(v) for k, t, v in zip(self.k, self.theta, self.velocity)}
+        seen, keep = set(), []
+        for i, (k, t, v) in enumerate(zip(other.k, other.theta, other.velocity)):
+            key = (int(k), float(t))
+            if key in seen or (key in mine and (mine[key] or not v)):
+                continue
+            seen.add(key)
+            keep.append(i)
+        keep = np.array(keep, dtype=int)
+        batch = int(self.batch.max(initial=-1)) + 1
+        return EvaluationPoints(np.concatenate([self.k, other.k[keep]]), np.concatenate([self.theta, other.theta[keep]]),
+                                np.concatenate([self.velocity, other.velocity[keep]]),
+                                np.concatenate([self.batch, np.full(keep.size, batch)]))
 
     @property
     def count(self) -> int:

@@ -42,6 +42,9 @@ class PointMaps:
     def n_var(self) -> int:
         return self.value.shape[1]
 
+    def rows(self, index) -> "PointMaps":
+        return PointMaps(self.value[index], self.slope[index], self.curvature[index])
+
     def banded(self) -> tuple[np.ndarray, np.ndarray]:
         """Each point's few columns: ``columns`` (M, w) and the three maps' values there, (3, M, w).
 
@@ -98,6 +101,14 @@ class _Part:
     scale: np.ndarray
     points: np.ndarray   # (M',) which points the rows belong to
     keep: np.ndarray | None = None   # (M', n) rows to build; all when None
+
+
+def stacked(parts: list[LinearRows], point_offsets) -> LinearRows:
+    """Rows of several point batches, one after the other; each batch's ``point`` shifted by its offset."""
+    return LinearRows(sp.vstack([p.A for p in parts], format="csr"),
+                      *(np.concatenate([getattr(p, f) for p in parts]) for f in ("lower", "upper", "quantity", "joint")),
+                      np.concatenate([p.point + offset for p, offset in zip(parts, point_offsets)]),
+                      np.concatenate([p.scale for p in parts]))
 
 
 def velocity_caps(dq: np.ndarray, velocity: JointBounds | None) -> np.ndarray:

@@ -75,7 +75,7 @@ def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0, warm_start: RowSetSt
     highs = _new_highs(time_limit_s)
     highs.passModel(_model(lp, A[order], lp.row_lower[order], lp.row_upper[order]))
     if warm_start is not None:
-        highs.setBasis(warm_start.basis)
+        _set_basis(highs, warm_start.basis, order.size)
     iterations = 0
     batch = max(2 * n_col, 64)
     for _ in range(200):
@@ -106,6 +106,14 @@ def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0, warm_start: RowSetSt
                       block.indptr[:-1].astype(np.int32), block.indices.astype(np.int32), block.data.astype(float))
     return SolverOutcome(Status.LIMIT_REACHED, None, np.nan, time.perf_counter() - start, "HiGHS",
                          "row generation did not settle in 200 rounds", iterations)
+
+
+def _set_basis(highs, basis, n_row: int) -> None:
+    """Start from ``basis``; rows beyond it (appended by a repair) enter as basic, i.e. slack."""
+    missing = n_row - len(basis.row_status)
+    if missing > 0:
+        basis.row_status = list(basis.row_status) + [highspy.HighsBasisStatus.kBasic] * missing
+    highs.setBasis(basis)
 
 
 def _new_highs(time_limit_s):
@@ -144,8 +152,8 @@ def _model(lp: LinearProgram, A, row_lower, row_upper):
 def _solve_whole(lp: LinearProgram, time_limit_s: float, start: float, warm_start) -> SolverOutcome:
     highs = _new_highs(time_limit_s)
     highs.passModel(_model(lp, lp.A, lp.row_lower, lp.row_upper))
-    if warm_start is not None and len(warm_start.rows) == lp.A.shape[0]:
-        highs.setBasis(warm_start.basis)
+    if warm_start is not None and len(warm_start.rows) <= lp.A.shape[0]:
+        _set_basis(highs, warm_start.basis, lp.A.shape[0])
     highs.run()
     model_status = highs.getModelStatus()
     status = _STATUS.get(model_status, Status.SOLVER_ERROR)
