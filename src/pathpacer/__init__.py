@@ -1,6 +1,6 @@
 """pathpacer: time-optimal, limit-respecting, densely verified trajectories along a given robot path."""
 
-from . import robots
+from . import paths, profiles, robots
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
 from .job import Job
 from .limits import Limits
@@ -8,11 +8,10 @@ from .path import JointPath
 from .planner import PlanResult, plan
 from .robot import Robot
 from .trajectory import SampledTrajectory, Trajectory
-from . import profiles  # noqa: F401  (pp.profiles.PiecewiseLinearProfile)
 from .verify import VerificationReport, verify
 
 __version__ = "0.1.0"
 
-__all__ = ["plan", "Job", "PlanResult", "JointPath", "Limits", "Robot", "robots", "Trajectory", "SampledTrajectory",
-           "VerificationReport", "verify", "PathpacerError", "InvalidInput", "Infeasible", "SolverFailed",
-           "VerificationFailed"]
+__all__ = ["plan", "Job", "PlanResult", "JointPath", "Limits", "Robot", "robots", "paths", "profiles", "Trajectory",
+           "SampledTrajectory", "VerificationReport", "verify", "PathpacerError", "InvalidInput", "Infeasible",
+           "SolverFailed", "VerificationFailed"]
