@@ -201,6 +201,7 @@ def markdown(table: list[TableRow], smooth: list[SmoothRow], repeats: int, comma
                              f"{1e3 * conv.compute_time_s:.1f} | {1e3 * pres.compute_time_s:.1f} | {p_c:.1f} | "
                              f"{_check(conv)} | {_check(pres)} |")
         lines.append("")
+    lines += ["## Findings", ""] + _findings(table) + [""]
     lines += ["## Smooth trajectories on path A (N = 100, B-spline d = 3, 61 control points)", "",
               "| profile | jerk limit | t_T [s] | t_comp [ms] | SCP steps | jerk use |", "|---|---|---:|---:|---:|---:|"]
     for r in smooth:
@@ -212,6 +213,29 @@ def markdown(table: list[TableRow], smooth: list[SmoothRow], repeats: int, comma
     if figure:
         lines += ["", f"![Fig. 2 redrawn]({figure})"]
     return "\n".join(lines) + "\n"
+
+
+def _findings(table: list[TableRow]) -> list[str]:
+    out = []
+    for rule in RULES:
+        pairs = {}
+        for r in table:
+            if r.rule == rule:
+                pairs.setdefault((r.path, r.grid), {})[r.approach] = r
+        p_t = [abs(v["conventional"].duration_s - v["presented"].duration_s) / v["conventional"].duration_s
+               for v in pairs.values()]
+        p_c = [1 - v["presented"].compute_time_s / v["conventional"].compute_time_s for v in pairs.values()]
+        worst = max(pairs.items(), key=lambda kv: abs(kv[1]["conventional"].duration_s - kv[1]["presented"].duration_s)
+                    / kv[1]["conventional"].duration_s)[0]
+        broken = sum(not r.passed for r in table if r.rule == rule)
+        out.append(f"- {rule} rule: travel times agree to {100 * max(p_t):.3g} % at worst (path {worst[0]}, "
+                   f"N = {worst[1]}); the presented approach takes {100 * min(p_c):.0f}–{100 * max(p_c):.0f} % less "
+                   f"computation time; {broken} of {2 * len(pairs)} results break a limit between their rows "
+                   f"on the dense check.")
+    out.append("- The max-speed LP and the min-time SOCP are different problems that share their optimum when the "
+               "feasible set has a pointwise-largest profile; on coarse grids with the midpoint rule they can differ "
+               "(the paper notes there is no proof that they coincide). The safe rule's repaired results agree closely.")
+    return out
 
 
 def _check(row: TableRow) -> str:
