@@ -232,7 +232,7 @@ def report(args, info, limits_text, path_info, results, mem, started, elapsed):
     cmd = ".venv/bin/python benchmarks/plan_speed.py" + "".join(" " + shlex.quote(a) for a in sys.argv[1:])
     m = info
     L = []
-    L.append("# Planning speed: max-speed LP (`linear`) vs min-time SOCP (`socp`)\n")
+    L.append("## Planning speed: max-speed LP (`linear`) vs min-time SOCP (`socp`)\n")
     L.append(f"Reproduce: `{cmd}` (`make bench` runs it with the defaults)  ")
     L.append(f"Date: {started.isoformat(timespec='seconds')} (run took {elapsed:.0f} s)  ")
     L.append(f"Machine: {m['platform']}, Python {m['python']}, {m['cpu']}, {m['cpu_count']} CPUs "
@@ -241,7 +241,7 @@ def report(args, info, limits_text, path_info, results, mem, started, elapsed):
     L.append("> **The machine is shared and noisy** (other jobs run alongside). Read the **medians** and the "
              "**side-by-side ratios** (the methods run interleaved, so noise hits both alike); single "
              "timings and minima are indicative only.\n")
-    L.append("## Set-up\n")
+    L.append("### Set-up\n")
     L.append(f"- Robot: Racer3, `pathpacer.robots.racer3(friction=False)`; limits: {limits_text}. The robot's "
              "default jerk limit is dropped by `plan` for these methods (piecewise-linear z).")
     L.append(f"- Path: `JointPath.from_waypoints` of the {WAYPOINTS.shape[0]}×6 array `WAYPOINTS` in this script "
@@ -253,7 +253,7 @@ def report(args, info, limits_text, path_info, results, mem, started, elapsed):
              "(linear, socp, linear with friction). Times are `PlanResult.*_time_s`; *other* = total − build − "
              "solve − verify (input checks, result assembly).\n")
 
-    L.append("## Side by side (medians)\n")
+    L.append("### Side by side (medians)\n")
     L.append("| N | linear total [ms] | socp total [ms] | **ratio linear/socp** | solve ratio | linear duration [s] | "
              "socp duration [s] | rel. diff. | linear repairs | socp repairs |")
     L.append("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
@@ -266,7 +266,7 @@ def report(args, info, limits_text, path_info, results, mem, started, elapsed):
                  f"{len(b['repairs'])} |")
     L.append("")
 
-    L.append("## Per method: median (min) [ms]\n")
+    L.append("### Per method: median (min) [ms]\n")
     L.append("| N | case | total | build | solve | verify | other | solver iterations | SCP steps |")
     L.append("|---:|---|---:|---:|---:|---:|---:|---:|---:|")
     for n, r in results.items():
@@ -280,7 +280,7 @@ def report(args, info, limits_text, path_info, results, mem, started, elapsed):
              "final round (the sequential scheme for viscous friction; its first, friction-free step is not listed "
              "there).\n")
 
-    L.append("## Largest utilisation of each limit (dense check; joint in brackets)\n")
+    L.append("### Largest utilisation of each limit (dense check; joint in brackets)\n")
     names = ("velocity", "acceleration", "torque")
     L.append("| N | case | " + " | ".join(names) + " | duration [s] |")
     L.append("|---:|---|" + "---:|" * (len(names) + 1))
@@ -290,7 +290,7 @@ def report(args, info, limits_text, path_info, results, mem, started, elapsed):
                      + f" | {s['duration_s']:.6f} |")
     L.append("")
 
-    L.append("## Viscous friction (`racer3()` default friction, `linear`, sequential scheme)\n")
+    L.append("### Viscous friction (`racer3()` default friction, `linear`, sequential scheme)\n")
     L.append("| N | total median [ms] | × frictionless linear | SCP steps | solver iterations | duration [s] | "
              "vs frictionless | repairs |")
     L.append("|---:|---:|---:|---:|---:|---:|---:|---:|")
@@ -301,7 +301,7 @@ def report(args, info, limits_text, path_info, results, mem, started, elapsed):
                  f"{len(f['repairs'])} |")
     L.append("")
 
-    L.append("## Memory of one `linear` plan against N\n")
+    L.append("### Memory of one `linear` plan against N\n")
     L.append("| N | peak traced [MiB] | traced per grid point [KiB] | peak RSS growth, fresh process [MiB] | "
              "RSS growth per grid point [KiB] |")
     L.append("|---:|---:|---:|---:|---:|")
@@ -319,10 +319,10 @@ def report(args, info, limits_text, path_info, results, mem, started, elapsed):
              "(VmHWM) is reset through `/proc/self/clear_refs` and its growth over one plan at N is read; memory "
              "the allocator already holds from the warm-up is reused without showing.\n")
 
-    L.append("## Reference figures (not measured here)\n")
+    L.append("### Reference figures (not measured here)\n")
     L.append(REFERENCE)
 
-    L.append("## Observations (automatic)\n")
+    L.append("### Observations (automatic)\n")
     L.extend(f"- {o}" for o in observations(results, mem, linear_ok))
     L.append("")
     return "\n".join(L)
