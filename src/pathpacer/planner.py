@@ -6,12 +6,13 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.sparse as sp
 
 from .diagnose import check_boundary_speeds, explain_infeasibility
 from .errors import Infeasible, InvalidInput, SolverFailed, VerificationFailed
 from .families import BSplineFamily, PiecewiseLinearFamily, default_control_points
 from .formulations.points import EvaluationPoints
-from .formulations.rows import build_rows, stacked, velocity_caps
+from .formulations.rows import PointMaps, build_rows, stacked, velocity_caps
 from .limits import JointBounds, Limits
 from .path import JointPath
 from .profiles import BSplineProfile, PiecewiseLinearProfile
@@ -121,6 +122,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     points = family.initial_points(row_rule)
     x, history, dense_check, outcome = None, [], None, []
     evaluations = _Evaluations(path, robot, robot is not None and "torque" in bounds)
+    batch_cache = _BatchCache()
     repairs: list[str] = []
     build_s = solve_s = verify_s = 0.0
     iterations = 0
@@ -128,7 +130,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         # a repair round linearises around the last round's profile, if that came from the sequential scheme
         reference = x if history else None
         profile, x, outcome, history, build_round = _solve(path, bounds, robot, family, points, evaluations,
-                                                           start_speed, end_speed, max_scp_iterations,
+                                                           batch_cache, start_speed, end_speed, max_scp_iterations,
                                                            scp_tolerance, reference, outcome[-1] if outcome else None)
         build_s += build_round
         solve_s += sum(o.solve_time_s for o in outcome)
@@ -258,8 +260,8 @@ def _joined(old, new, order):
     return type(new)(*(np.concatenate([getattr(old, f), getattr(new, f)])[order] for f in new.__dataclass_fields__))
 
 
-def _solve(path, bounds, robot, family, points, evaluations, start_speed, end_speed, max_iter, scp_tol,
-           x_reference=None, warm_start=None):
+def _solve(path, bounds, robot, family, points, evaluations, batch_cache, start_speed, end_speed, max_iter,
+           scp_tol, x_reference=None, warm_start=None):
     """One solve: a single LP/SOCP, or the sequential scheme when jerk limits or viscous friction are present.
 
     ``x_reference``: a solution of the same family to linearise around first (a repair round passes the
@@ -272,9 +274,11 @@ def _solve(path, bounds, robot, family, points, evaluations, start_speed, end_sp
     node_samples, _ = evaluations.at(grid_s)
     at_points, dynamics = evaluations.at(positions)
     node_caps = velocity_caps(node_samples.dq, bounds.get("velocity"))
-    maps = family.point_maps(points)
+    batches = [batch_cache.get(points, b, family, node_caps, at_points, dynamics, bounds)
+               for b in np.unique(points.batch)]
+    maps = PointMaps(*(sp.vstack([getattr(b.maps, f) for b in batches], format="csr")
+                       for f in ("value", "slope", "curvature")))
     col_caps = family.column_caps(node_caps)
-    point_caps = family.caps_at_points(maps, node_caps, at_points, bounds)
     z_start, z_end = start_speed**2, end_speed**2
     viscous = dynamics is not None and np.any(dynamics.d)
     sequential = "jerk" in bounds or viscous
@@ -285,7 +289,7 @@ def _solve(path, bounds, robot, family, points, evaluations, start_speed, end_sp
     for _ in range(max_iter + 1 if sequential else 1):
         t1 = time.perf_counter()
         z_ref = None if x_ref is None else maps.value @ x_ref
-        rows = _rows_by_batch(points, maps, at_points, bounds, dynamics, z_ref, point_caps)
+        rows = _rows_by_batch(batches, bounds, z_ref)
         problem = family.problem(rows, col_caps, z_start, z_end)
         build_s += time.perf_counter() - t1
         outcome = family.solver(problem, warm_start=outcomes[-1].warm_start if outcomes else None)
@@ -311,17 +315,40 @@ def _solve(path, bounds, robot, family, points, evaluations, start_speed, end_sp
     return profile, x, outcomes[1:] if warm_start is not None else outcomes, history, build_s
 
 
-def _rows_by_batch(points, maps, samples, bounds, dynamics, z_ref, caps):
+@dataclass(frozen=True)
+class _Batch:
+    """One batch of points (the first, or one repair's) with all it needs for its rows, kept across steps."""
+
+    index: np.ndarray            # where its points stand among all points
+    maps: PointMaps
+    samples: object
+    dynamics: object
+    caps: np.ndarray
+    velocity: np.ndarray
+
+
+class _BatchCache:
+    """Batches by their number: the rows of a batch change only with the reference profile (jerk, viscous)."""
+
+    def __init__(self):
+        self._batches: dict[int, _Batch] = {}
+
+    def get(self, points, batch, family, node_caps, samples, dynamics, bounds) -> _Batch:
+        if batch not in self._batches:
+            index = np.flatnonzero(points.batch == batch)
+            chosen = points.select(index)
+            maps = family.point_maps(chosen)
+            samples_b = _take(samples, index)
+            self._batches[batch] = _Batch(index, maps, samples_b, None if dynamics is None else _take(dynamics, index),
+                                          family.caps_at_points(maps, node_caps, samples_b, bounds), chosen.velocity)
+        return self._batches[batch]
+
+
+def _rows_by_batch(batches, bounds, z_ref):
     """The rows of each batch of points, batch after batch: a repair round's rows extend the last round's."""
-    parts, offsets = [], []
-    for batch in np.unique(points.batch):
-        index = np.flatnonzero(points.batch == batch)
-        parts.append(build_rows(maps.rows(index), _take(samples, index), bounds,
-                                None if dynamics is None else _take(dynamics, index),
-                                velocity_rows=points.velocity[index],
-                                z_reference=None if z_ref is None else z_ref[index], z_caps=caps[index]))
-        offsets.append(index[0])
-    return parts[0] if len(parts) == 1 else stacked(parts, offsets)
+    parts = [build_rows(b.maps, b.samples, bounds, b.dynamics, velocity_rows=b.velocity,
+                        z_reference=None if z_ref is None else z_ref[b.index], z_caps=b.caps) for b in batches]
+    return parts[0] if len(parts) == 1 else stacked(parts, [b.index[0] for b in batches])
 
 
 def _family(method, grid_s, control_points, degree):

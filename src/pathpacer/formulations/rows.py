@@ -17,7 +17,7 @@ below it; each side of the torque limit takes the bound that is conservative for
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
@@ -30,13 +30,14 @@ VELOCITY, ACCELERATION, TORQUE, JERK = 0, 1, 2, 3
 QUANTITY_NAMES = ("velocity", "acceleration", "torque", "jerk")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class PointMaps:
     """Sparse (M, n_var) maps from the variables to z, z', z'' at M points."""
 
     value: sp.csr_matrix
     slope: sp.csr_matrix
     curvature: sp.csr_matrix
+    _banded: tuple | None = field(default=None, repr=False)
 
     @property
     def n_var(self) -> int:
@@ -51,6 +52,8 @@ class PointMaps:
         A row of a profile touches only a few variables (2 for piecewise-linear z, d + 1 for a B-spline), so
         every row can be assembled at once from these padded arrays instead of one sparse product per joint.
         """
+        if self._banded is not None:
+            return self._banded
         union = (abs(self.value) + abs(self.slope) + abs(self.curvature)).tocsr()
         union.sort_indices()
         counts = np.diff(union.indptr)
@@ -63,6 +66,7 @@ class PointMaps:
         values = np.stack([np.asarray(m[rows, columns.ravel()]).reshape(M, width) for m in
                            (self.value, self.slope, self.curvature)])
         values[:, slot.repeat(M, axis=0) >= counts[:, None]] = 0.0  # padding repeats the last column: no weight
+        object.__setattr__(self, "_banded", (columns, values))  # the maps never change: compute this once
         return columns, values
 
 
@@ -143,7 +147,7 @@ def build_rows(maps: PointMaps, samples: PathSamples, bounds: dict[str, JointBou
                            all_points))
     if "torque" in bounds and dynamics is not None:
         parts.extend(_torque_parts(dynamics, bounds["torque"], z_reference, z_caps, all_points))
-    if "jerk" in bounds and z_reference is not None:
+    if "jerk" in bounds:
         parts.extend(_jerk_parts(samples, bounds["jerk"], z_reference, all_points))
     return _assemble(maps, parts)
 
@@ -198,15 +202,18 @@ def _torque_parts(dyn: ProjectedDynamics, torque: JointBounds, z_reference, z_ca
 
 
 def _jerk_parts(samples: PathSamples, jerk: JointBounds, z_reference, points):
-    """±L ≤ tangent of J/√z at z̄, each row scaled by z̄^{3/2}/J: ±(z̄^{3/2}/J) L + ½ z ≤ 3/2 z̄."""
-    z_bar = np.maximum(z_reference, _floor(z_reference))[:, None]
+    """±L ≤ tangent of J/√z at z̄, each row scaled by z̄^{3/2}/J: ±(z̄^{3/2}/J) L + ½ z ≤ 3/2 z̄.
+
+    Without a reference the rows are there but free (no bound), so that every step has rows of one shape."""
+    free = z_reference is None
+    z_bar = np.ones((samples.dq.shape[0], 1)) if free else np.maximum(z_reference, _floor(z_reference))[:, None]
     weight = z_bar**1.5
     alpha, beta, eta = samples.dddq, 1.5 * samples.ddq, 0.5 * samples.dq
     rows = []
     for sign, limit in ((1.0, jerk.upper), (-1.0, -jerk.lower)):
         w = sign * weight / limit
         rows.append(_part(JERK, w * alpha + 0.5, w * beta, w * eta, 0.0, jerk, points, lower=-np.inf,
-                          upper=1.5 * z_bar, scale=z_bar))
+                          upper=np.inf if free else 1.5 * z_bar, scale=z_bar))
     return rows
 
 
