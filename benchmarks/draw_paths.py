@@ -41,7 +41,7 @@ MERGE_GAP = 0.02
 QUANTITIES = ("velocity", "acceleration", "torque")
 COLOURS = {"velocity": "C0", "acceleration": "C2", "jerk": "C6", "torque": "C4"}
 PAPER_T_T = {"A": 0.429, "B": 0.858, "C": 1.936, "D": 0.892}   # paper, Table 1, N = 100 (its own limits)
-PROPOSED_ACCELERATION = "100,100,90,120,120,180"
+PROPOSED_ACCELERATION = "none"  # the proposed set became the default; give one to compare another
 PROPOSED_JERK = "8000,8000,7200,9600,9600,14400"
 
 

@@ -55,7 +55,7 @@ except ImportError:  # pragma: no cover - the message is the point
     sys.exit("toppra is not installed: .venv/bin/pip install -e '.[bench]'  (or: pip install toppra)")
 
 QUANTITIES = ("velocity", "acceleration", "torque")
-DEFAULT_SETS = ("default", "100,100,90,120,120,180")
+DEFAULT_SETS = ("default",)  # the Racer3 defaults are the set sized so that every limit binds (docs/paths.md)
 
 
 class ScipySplinePath(toppra.interpolator.AbstractGeometricPath):
