@@ -32,6 +32,12 @@ def test_bad_limits_name_the_limit_joint_and_value(limits, words):
     ({"grid": np.array([0.0, 0.5, 0.9])}, ["path start", "end"]),
     ({"start_speed": -1.0}, ["start_speed", "-1"]),
     ({"row_rule": "edges"}, ["row_rule"]),
+    ({"tolerance": 0.0}, ["tolerance", "1e-06"]),
+    ({"points_per_interval": 1.5}, ["points_per_interval", "1.5"]),
+    ({"max_repairs": -1}, ["max_repairs", "-1"]),
+    ({"start_speed": "0.1"}, ["start_speed", "'0.1'"]),
+    ({"method": "bspline", "degree": 1}, ["degree", "linear"]),
+    ({"method": "bspline", "control_points": 500}, ["control_points", "500"]),
 ])
 def test_bad_plan_options_are_named(options, words):
     with pytest.raises(pp.InvalidInput) as caught:

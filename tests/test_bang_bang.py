@@ -39,3 +39,17 @@ def test_socp_gives_the_same_bang_bang_duration():
     lp = pp.plan(path, limits, grid=50)
     socp = pp.plan(path, limits, method="socp", grid=50)
     assert socp.duration_s == pytest.approx(lp.duration_s, rel=1e-5)
+
+
+def test_asymmetric_acceleration_limits_give_the_closed_form_duration():
+    # distance 2, v 1.5, accelerate at +3, brake at −1: T = d/v + v/(2 a_up) + v/(2 a_down)
+    path = pp.JointPath.from_waypoints([[0.0], [2.0]])
+    limits = pp.Limits(velocity=1.5, acceleration=3.0, min_acceleration=-1.0)
+    exact = 2.0 / 1.5 + 1.5 / 6.0 + 1.5 / 2.0
+    for method in ("linear", "socp", "bspline"):
+        result = pp.plan(path, limits, grid=400, method=method)
+        assert result.duration_s == pytest.approx(exact, rel=2e-3), method
+        samples = result.sample(1e-3)
+        assert samples.qdd.max() <= 3.0 * 1.001 and samples.qdd.min() >= -1.0 * 1.001
+    reverse = pp.plan(pp.JointPath.from_waypoints([[2.0], [0.0]]), limits, grid=400)
+    assert reverse.duration_s == pytest.approx(exact, rel=2e-3), "moving the other way, the sides swap"

@@ -22,9 +22,9 @@ def test_midpoint_rule_end_spike_is_caught_by_the_dense_check():
 
 def test_safe_rule_has_no_end_spike_and_passes_the_dense_check_on_the_same_path():
     path = rest_to_rest_path(RACER3_WAYPOINTS)
-    with pytest.raises(pp.VerificationFailed) as caught:  # tolerance 0: see the raw residual
-        pp.plan(path, LIMITS, grid=100, on_violation="raise", tolerance=0.0)
-    assert caught.value.report.worst.ratio < 1.005, "only the O(Δ²) curvature residual between the nodes is left"
+    raw = pp.plan(path, LIMITS, grid=100, max_repairs=0, tolerance=0.5)  # the unrepaired optimum
+    assert not raw.report.repairs
+    assert 1.0 < raw.report.worst.ratio < 1.005, "only the O(Δ²) curvature residual between the nodes is left"
     result = pp.plan(path, LIMITS, grid=100)
     assert result.report.passed
     assert result.report.worst.ratio <= 1.001

@@ -372,3 +372,17 @@ def test_progress_bar_waits_for_its_delay_and_counts_the_steps():
     assert [line.split("] ")[1].split(" (")[0] for line in lines] == ["1/3", "2/3", "3/3"]
     assert lines[-1].startswith("jobs [" + "#" * 28 + "]") and lines[-1].endswith(" c")
     assert Progress(3, stream=io.StringIO()).enabled is False  # auto: only on a terminal
+
+
+def test_an_internal_error_exits_4_with_a_message_and_no_traceback(monkeypatch, tmp_path, capsys):
+    import pathpacer.planner as planner_module
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("simulated bug")
+
+    monkeypatch.setattr(planner_module, "plan", broken)
+    waypoints = write_waypoints(tmp_path / "w.csv", [[0.0, 0.0], [0.5, 0.2]])
+    code = main(["plan", "--robot", "planar2", "--waypoints", str(waypoints), "--out", str(tmp_path / "t.csv")])
+    err = capsys.readouterr().err
+    assert code == 4
+    assert err.startswith("error: internal error (RuntimeError: simulated bug)") and "Traceback" not in err

@@ -25,3 +25,26 @@ def test_duration_converges_as_the_grid_is_refined():
     steps = np.abs(np.diff(d))
     assert steps[-1] < steps[0]
     assert steps[-1] < 1e-3 * d[-1]
+
+
+@pytest.mark.parametrize("length", [1e-3, 1000.0])
+def test_a_spline_on_any_parameter_domain_plans_like_one_on_zero_to_one(length):
+    from scipy.interpolate import CubicSpline
+    robot = pp.robots.planar2()
+    Q = np.array([[0.2, -0.4], [1.0, 0.3], [0.1, 1.2], [-0.6, 0.5]])
+    unit = pp.JointPath(CubicSpline(np.linspace(0, 1, 4), Q, bc_type="clamped"))
+    scaled = pp.JointPath(CubicSpline(np.linspace(0, length, 4), Q, bc_type="clamped"))
+    np.testing.assert_allclose(scaled.evaluate(np.array([0.3])).ddq, unit.evaluate(np.array([0.3])).ddq, rtol=1e-9)
+    for method in ("linear", "socp"):
+        reference = pp.plan(unit, robot=robot, method=method)
+        result = pp.plan(scaled, robot=robot, method=method)
+        assert result.status == pp.solvers.Status.OPTIMAL
+        assert result.duration_s == pytest.approx(reference.duration_s, rel=1e-5)
+
+
+def test_a_path_that_stops_at_a_node_with_only_velocity_limits_plans_within_them():
+    # q' = 0 at s = 0.5: no velocity limit caps z at that node; its neighbours' midpoints do
+    path = pp.JointPath.from_waypoints([[0.0], [1.0], [0.0]])
+    result = pp.plan(path, pp.Limits(velocity=1.0), grid=10)
+    assert result.report.passed
+    assert np.abs(result.sample(1e-3).qd).max() <= 1.001

@@ -139,12 +139,18 @@ def test_a_start_speed_that_cannot_be_braked_says_how_much_acceleration_and_the_
 
 def test_a_job_infeasible_by_a_hair_still_raises_infeasible_not_a_crash():
     path = pp.JointPath.from_waypoints(STRAIGHT_WAYPOINTS)
-    for k in range(6, 12):                   # just below the 7.29 rad/s² that braking from ṡ = 5.4 needs
+    outcomes = []
+    for k in range(3, 12):                   # just below the 7.29 rad/s² that braking from ṡ = 5.4 needs
         limits = pp.Limits(velocity=[3.0, 3.0], acceleration=[7.29 * (1 - 10.0**-k), 5.0])
         try:
-            pp.plan(path, limits, grid=100, start_speed=5.4)
+            result = pp.plan(path, limits, grid=100, start_speed=5.4)
         except pp.Infeasible as err:
             assert err.limit == "acceleration" and err.joint == 1
+            outcomes.append("infeasible")
+        else:  # within the solver's tolerance of feasible: then it must be a plan that keeps the limits
+            assert result.report.passed
+            outcomes.append("planned")
+    assert outcomes[0] == "infeasible" and outcomes[:4] == ["infeasible"] * 4, "clearly short of 7.29: refused"
 
 
 # ------------------------------------------------------------------------------------------- the command line

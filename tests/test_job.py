@@ -89,8 +89,8 @@ def test_friction_overrides_reach_the_robot_model():
 
 
 def test_options_pass_further_plan_arguments_through():
-    result = pp.Job.from_dict(job_dict(options={"points_per_interval": 4})).run()
-    assert result.report.points_per_interval == 4
+    result = pp.Job.from_dict(job_dict(options={"points_per_interval": 50})).run()
+    assert result.report.points_per_interval == 50
 
 
 def test_overrides_win_over_the_file_and_none_removes_a_key(tmp_path):

@@ -34,6 +34,7 @@ def test_torque_with_viscous_friction_holds_on_the_sampled_trajectory(heavy_fric
 def test_the_sequential_objective_never_gets_worse(heavy_friction):
     robot, limits, path = heavy_friction
     history = pp.plan(path, limits, robot=robot, grid=100).scp_history
+    assert len(history) >= 2
     objectives = [step.objective for step in history]
     assert all(b >= a - 1e-9 * abs(a) for a, b in zip(objectives, objectives[1:]))
 

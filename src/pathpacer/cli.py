@@ -551,6 +551,10 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         _stderr("interrupted")
         return 130
+    except Exception as err:  # a bug of ours, not the user's: say so, without a traceback, as a solver failure
+        code = EXIT_SOLVER
+        message = (f"internal error ({type(err).__name__}: {err}); this is a pathpacer bug: please report it with "
+                   f"the job file or the command line")
     _stderr(f"error: {message}")
     return code
 

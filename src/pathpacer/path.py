@@ -22,11 +22,17 @@ class PathSamples:
 
 
 class JointPath:
-    """A joint path q(s) given by any scipy spline that has ``.derivative()`` (CubicSpline, BSpline, PPoly).
+    """A joint path q(s), s ∈ [0, 1], given by any scipy spline that has ``.derivative()`` (CubicSpline,
+    BSpline, PPoly).
 
-    The parameter domain is the spline's own (``s_start`` … ``s_end``); ``from_waypoints`` makes it [0, 1].
-    Jerk needs q''' bounded, so give a spline of degree ≥ 3 (≥ 4 for a continuous jerk).
+    A spline on [a, b] is followed with s = (x − a)/(b − a), its derivatives scaled to match, so that every
+    path reaches the planner with the same well-scaled parameter (a spline on [0, 1000] would otherwise give
+    squared speeds of 1e-6 and an ill-conditioned problem). Jerk needs q''' bounded, so give a spline of
+    degree ≥ 3 (≥ 4 for a continuous jerk).
     """
+
+    s_start = 0.0
+    s_end = 1.0
 
     def __init__(self, spline, joint_names: list[str] | None = None):
         if not hasattr(spline, "derivative"):
@@ -39,8 +45,11 @@ class JointPath:
                 self._derivatives.append(self._derivatives[-1].derivative())
             except ValueError:  # degree below the order: the derivative is zero
                 self._derivatives.append(None)
-        self.s_start, self.s_end = _domain(spline)
-        probe = np.atleast_1d(np.asarray(spline(self.s_start)))
+        self._x_start, x_end = _domain(spline)
+        self._x_length = x_end - self._x_start
+        if not (np.isfinite(self._x_length) and self._x_length > 0):
+            raise InvalidInput(f"JointPath: the spline's parameter domain [{self._x_start:g}, {x_end:g}] is empty.")
+        probe = np.atleast_1d(np.asarray(spline(self._x_start)))
         self.n_joints = int(probe.shape[-1]) if probe.ndim else 1
         if joint_names is not None and len(joint_names) != self.n_joints:
             raise InvalidInput(f"JointPath: {len(joint_names)} joint names for a path of {self.n_joints} joints.")
@@ -88,14 +97,15 @@ class JointPath:
         return self.s_end - self.s_start
 
     def evaluate(self, s) -> PathSamples:
-        """q, q', q'', q''' at every ``s`` (M,), in one vectorised call per derivative."""
+        """q, q', q'', q''' at every ``s`` (M,) in [0, 1], in one vectorised call per derivative."""
         s = np.asarray(s, dtype=float)
+        x = self._x_start + self._x_length * s
         values = []
-        for spline in self._derivatives:
+        for order, spline in enumerate(self._derivatives):
             if spline is None:
                 values.append(np.zeros((s.size, self.n_joints)))
             else:
-                values.append(np.asarray(spline(s), dtype=float).reshape(s.size, self.n_joints))
+                values.append(self._x_length**order * np.asarray(spline(x), dtype=float).reshape(s.size, self.n_joints))
         return PathSamples(s, *values)
 
     def direction_changes(self, joint: int, samples: int = 4096) -> np.ndarray:

@@ -27,6 +27,7 @@ ON_VIOLATION = ("repair", "raise")
 # repairs aim below the tolerance: between the checked points a limit can pass the checked maximum by
 # the interpolation error (measured up to 0.02 % at N = 100), and the margin keeps that inside the tolerance
 REPAIR_AIM = 0.5
+MIN_TOLERANCE = 1e-6  # below the solvers' own accuracy no plan could pass
 # relative accuracy of a duration from each backend: the SCP stops once its steps are below it
 SOLVER_PRECISION = {"linear": 1e-9, "socp": 2e-5, "bspline": 1e-9}
 
@@ -116,7 +117,9 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     """
     started = time.perf_counter()
     grid_s, bounds, notes = _validated(path, limits, robot, method, grid, start_speed, end_speed, row_rule,
-                                       tolerance, points_per_interval, on_violation)
+                                       tolerance, points_per_interval, on_violation, max_repairs,
+                                       max_scp_iterations)
+    points_per_interval, max_repairs = int(points_per_interval), int(max_repairs)
     check_boundary_speeds(path, bounds, start_speed, end_speed)
     family = _family(method, grid_s, control_points, degree)
     points = family.initial_points(row_rule)
@@ -140,6 +143,9 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
             dense_check = DenseCheck(path, grid_s, bounds, robot, points_per_interval)
         report = dense_check(profile, tolerance, REPAIR_AIM * tolerance)
         verify_s += time.perf_counter() - t1
+        if outcome[-1].status == Status.INACCURATE and not any("inaccurate" in n for n in notes):
+            notes.append(f"{outcome[-1].backend} solved to reduced accuracy ({outcome[-1].message}): the plan "
+                         f"passed the dense check, but may be slower than the optimum.")
         result = PlanResult(method, family.row_rule(row_rule), outcome[-1].status, profile, report.with_repairs(repairs),
                             Trajectory(path, profile, robot), bounds, build_s, solve_s, verify_s,
                             time.perf_counter() - started, iterations, tuple(history), tuple(notes))
@@ -156,13 +162,17 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         k, theta = report.violating_points
         points = points.plus(EvaluationPoints(k, theta, np.ones(k.size, dtype=bool)))
         repairs.append(f"round {round_index + 1}: {worst}; added rows at the {k.size} points above "
-                       f"{100 * (1 + REPAIR_AIM * tolerance):.3g} % (s = {_where(grid_s, k, theta)})")
+                       f"{100 * (1 + REPAIR_AIM * tolerance):.6g} % (s = {_where(grid_s, k, theta)})")
     raise VerificationFailed(f"the dense check still fails after {max_repairs} repairs: {worst}; try a finer grid.",
                              report=result.report, result=result)
 
 
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
+
+
 def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_rule, tolerance,
-               points_per_interval, on_violation):
+               points_per_interval, on_violation, max_repairs, max_scp_iterations):
     if not isinstance(path, JointPath):
         raise InvalidInput(f"plan: path must be a JointPath (JointPath.from_waypoints(Q) or JointPath(spline)), "
                            f"got {type(path).__name__}.")
@@ -183,6 +193,12 @@ def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_ru
     smooth = method == "bspline"
     if robot is not None:
         own = robot.limits()
+        for quantity, values, unit in (("velocity", robot.velocity_limit, "rad/s"), ("torque", robot.effort_limit, "N·m")):
+            unset = np.flatnonzero(values <= 0)
+            if unset.size and getattr(user, quantity) is None:
+                notes.append(f"the robot gives no {quantity} limit for joint(s) "
+                             f"{', '.join(str(j + 1) for j in unset)}, so its {quantity} limits are not imposed; "
+                             f"give {quantity} limits [{unit}] to impose them.")
         if user.jerk is None and own.jerk is not None and not smooth:
             own = own.replace(jerk=None, min_jerk=None)
             notes.append(f"the robot's default jerk limit is not imposed: method {method!r} has a piecewise-"
@@ -202,13 +218,16 @@ def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_ru
         raise InvalidInput("plan: no limit is imposed, so the time-optimal motion is infinitely fast; give at "
                            "least a velocity or acceleration limit.")
     for name, value in (("start_speed", start_speed), ("end_speed", end_speed)):
-        if not (np.isfinite(value) and value >= 0):
-            raise InvalidInput(f"plan: {name} is the path speed ṡ [1/s] at that end and must be ≥ 0 and "
-                               f"finite, got {value!r}.")
-    if not (np.isfinite(tolerance) and 0 <= tolerance < 1):
-        raise InvalidInput(f"plan: tolerance is a fraction (1e-3 = 0.1 %), got {tolerance!r}.")
-    if int(points_per_interval) < 1:
-        raise InvalidInput(f"plan: points_per_interval must be ≥ 1, got {points_per_interval!r}.")
+        if not (_is_number(value) and np.isfinite(value) and value >= 0):
+            raise InvalidInput(f"plan: {name} is the path speed ṡ [1/s] at that end and must be a number ≥ 0, "
+                               f"got {value!r}.")
+    if not (_is_number(tolerance) and MIN_TOLERANCE <= tolerance < 1):
+        raise InvalidInput(f"plan: tolerance is a fraction (1e-3 = 0.1 %) from {MIN_TOLERANCE:g} (the solvers' "
+                           f"own accuracy) to below 1, got {tolerance!r}.")
+    for name, value, least in (("points_per_interval", points_per_interval, 1), ("max_repairs", max_repairs, 0),
+                               ("max_scp_iterations", max_scp_iterations, 1)):
+        if not (_is_number(value) and float(value).is_integer() and value >= least):
+            raise InvalidInput(f"plan: {name} must be a whole number ≥ {least}, got {value!r}.")
     return _grid(path, grid), bounds, notes
 
 
@@ -273,7 +292,8 @@ def _solve(path, bounds, robot, family, points, evaluations, batch_cache, start_
     positions = points.positions(grid_s)
     node_samples, _ = evaluations.at(grid_s)
     at_points, dynamics = evaluations.at(positions)
-    node_caps = velocity_caps(node_samples.dq, bounds.get("velocity"))
+    node_caps = _bounded_where_the_path_stops(velocity_caps(node_samples.dq, bounds.get("velocity")), grid_s,
+                                              evaluations, bounds)
     batches = [batch_cache.get(points, b, family, node_caps, at_points, dynamics, bounds)
                for b in np.unique(points.batch)]
     maps = PointMaps(*(sp.vstack([getattr(b.maps, f) for b in batches], format="csr")
@@ -303,7 +323,7 @@ def _solve(path, bounds, robot, family, points, evaluations, batch_cache, start_
         x = outcome.x[:family.n_var]
         profile = family.profile(x)
         if profile.stalled_intervals.size:
-            raise _stalled(profile)
+            raise _stalled(profile, "torque" in bounds)
         if sequential and x_ref is None and not viscous and _jerk_ratio(maps, x, at_points, bounds) <= 1.0 + 1e-9:
             break  # the jerk-free optimum keeps the jerk limit: it is optimal for the jerk-limited LP too
         if sequential and x_ref is not None:
@@ -354,9 +374,9 @@ def _rows_by_batch(batches, bounds, z_ref):
 def _family(method, grid_s, control_points, degree):
     if method != "bspline":
         return PiecewiseLinearFamily(grid_s, method)
-    if not (float(degree).is_integer() and 1 <= degree <= 7):
-        raise InvalidInput(f"plan: degree of the B-spline z must be a whole number from 1 to 7, got {degree!r} "
-                           f"(3 gives a continuous jerk).")
+    if not (_is_number(degree) and float(degree).is_integer() and 2 <= degree <= 7):
+        raise InvalidInput(f"plan: degree of the B-spline z must be a whole number from 2 to 7, got {degree!r} "
+                           f"(3 gives a continuous jerk; for degree 1 use method 'linear').")
     n_control = default_control_points(grid_s.size - 1, int(degree)) if control_points is None else control_points
     most = grid_s.size - 1 + int(degree)  # one knot span per grid interval at the most
     if not (float(n_control).is_integer() and int(degree) + 1 <= n_control <= most):
@@ -364,6 +384,18 @@ def _family(method, grid_s, control_points, degree):
                            f"{most} (grid intervals + degree), got {control_points!r}; the knots sit on grid "
                            f"nodes, so a finer z needs a finer grid.")
     return BSplineFamily(grid_s, int(n_control), int(degree))
+
+
+def _bounded_where_the_path_stops(node_caps, grid_s, evaluations, bounds):
+    """Where q' vanishes at a node no velocity limit caps z there; cap it by the neighbouring midpoints instead
+    (z at a midpoint is the mean of its nodes, so z_k ≤ 2 cap(midpoint) is implied by the velocity limit there)."""
+    open_nodes = ~(node_caps < 1e20)  # HiGHS reads bounds from 1e20 on as infinite (q' ≈ 1e-16 gives 1e30)
+    if "velocity" not in bounds or not open_nodes.any():
+        return node_caps
+    middles, _ = evaluations.at(0.5 * (grid_s[:-1] + grid_s[1:]))
+    mid_caps = 2.0 * velocity_caps(middles.dq, bounds["velocity"])
+    neighbours = np.minimum(np.append(mid_caps, np.inf), np.insert(mid_caps, 0, np.inf))
+    return np.where(open_nodes, neighbours, node_caps)
 
 
 def _jerk_ratio(maps, x, samples, bounds):
@@ -375,12 +407,13 @@ def _jerk_ratio(maps, x, samples, bounds):
     return float(bounds["jerk"].ratio(jerk).max())
 
 
-def _stalled(profile):
+def _stalled(profile, torque_limited: bool):
     grid_s = profile.grid
     k = int(np.searchsorted(grid_s, profile.stalled_position(), side="right") - 1)
     k = min(max(k, 0), grid_s.size - 2)
     return Infeasible(f"the limits force the path speed to zero on s in [{grid_s[k]:.4f}, {grid_s[k + 1]:.4f}], "
-                      f"so the motion cannot pass it; check the torque limits against gravity there.",
+                      f"so the motion cannot pass it; " + ("check the torque limits against gravity there."
+                                                           if torque_limited else "check the limits there."),
                       s_interval=(float(grid_s[k]), float(grid_s[k + 1])))
 
 

@@ -12,6 +12,7 @@ from .robot import ProjectedDynamics, Robot
 
 DEFAULT_TOLERANCE = 1e-3        # a limit may be exceeded by at most 0.1 %
 DEFAULT_POINTS_PER_INTERVAL = 10
+MIN_CHECK_POINTS = 1000         # the interpolation error between check points falls with their spacing
 
 
 @dataclass(frozen=True)
@@ -96,8 +97,9 @@ def joint_quantities(samples, z, dz, d2z, need: set[str],
 def verify(path: JointPath, profile, bounds: dict[str, JointBounds], robot: Robot | None = None,
            points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
            tolerance: float = DEFAULT_TOLERANCE, repair_above: float | None = None) -> VerificationReport:
-    """Evaluate every limit in ``bounds`` at both ends of each interval and ``points_per_interval`` points inside,
-    and on both sides of every point where a joint with Coulomb friction reverses (its torque jumps there).
+    """Evaluate every limit in ``bounds`` at both ends of each interval and ``points_per_interval`` points inside
+    (more on coarse grids: at least MIN_CHECK_POINTS in all), and on both sides of every point where a joint
+    with Coulomb friction reverses (its torque jumps there).
 
     Uses the path's own derivatives and the profile's own z, z', z''; the dynamics for all points come
     from one batched pass. Torque is checked only when a robot is given. ``violating_points`` lists the
@@ -113,7 +115,9 @@ class DenseCheck:
     def __init__(self, path: JointPath, grid: np.ndarray, bounds: dict[str, JointBounds],
                  robot: Robot | None = None, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL):
         self.bounds = bounds
-        self.points_per_interval = points_per_interval
+        # on a coarse grid the check still samples the path finely: at least MIN_CHECK_POINTS in all
+        self.points_per_interval = max(int(points_per_interval), -(-MIN_CHECK_POINTS // (grid.size - 1)) - 1)
+        points_per_interval = self.points_per_interval
         self.need = set(bounds) - ({"torque"} if robot is None else set())
         self.k, self.theta = check_points(path, grid, points_per_interval, robot if "torque" in self.need else None)
         s = grid[self.k] + np.diff(grid)[self.k] * self.theta

@@ -43,9 +43,6 @@ class PointMaps:
     def n_var(self) -> int:
         return self.value.shape[1]
 
-    def rows(self, index) -> "PointMaps":
-        return PointMaps(self.value[index], self.slope[index], self.curvature[index])
-
     def banded(self) -> tuple[np.ndarray, np.ndarray]:
         """Each point's few columns: ``columns`` (M, w) and the three maps' values there, (3, M, w).
 
