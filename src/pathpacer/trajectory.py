@@ -151,7 +151,8 @@ class SampledTrajectory:
 class Trajectory:
     """A path followed with a speed profile: query at any time, sample at a rate.
 
-    Within each profile interval s̈ is constant (piecewise-linear z), so the samples are exact.
+    Piecewise-linear z: s̈ is constant within each interval, so the samples are exact; B-spline z: s(t) from
+    the profile's time law, inverted to machine precision.
     """
 
     def __init__(self, path: JointPath, profile, robot: Robot | None = None):
