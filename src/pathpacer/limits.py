@@ -26,10 +26,6 @@ class JointBounds:
     lower: np.ndarray
     upper: np.ndarray
 
-    @property
-    def unit(self) -> str:
-        return UNITS[self.name]
-
     def ratio(self, values: np.ndarray) -> np.ndarray:
         """|value| / limit on the side of the value's sign; > 1 means exceeded. ``values``: (..., n_joints)."""
         return np.where(values >= 0, values / self.upper, values / self.lower)
@@ -80,13 +76,6 @@ class Limits:
             _check_sign(lower, "min_" + name, positive=False)
             out[name] = JointBounds(name, lower, upper)
         return out
-
-    def scaled(self, factor: float) -> "Limits":
-        """All limits times ``factor`` (e.g. 0.8 for 80 %)."""
-        if not (np.isfinite(factor) and factor > 0):
-            raise InvalidInput(f"Limits.scaled: factor must be positive and finite, got {factor!r}.")
-        return Limits(**{f.name: None if getattr(self, f.name) is None else getattr(self, f.name) * factor
-                         for f in fields(self)})
 
     def merged_over(self, base: "Limits") -> "Limits":
         """These limits where set, ``base``'s elsewhere (used to lay user limits over a robot's own)."""

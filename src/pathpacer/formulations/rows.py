@@ -90,13 +90,13 @@ class LinearRows:
 
 @dataclass
 class _Part:
-    """Rows alpha z + beta z' + eta z'' + gamma within [lower, upper], one per (point, joint), point-major."""
+    """Rows coef_z z + coef_dz z' + coef_d2z z'' + constant within [lower, upper], one per (point, joint), point-major."""
 
     quantity: int
-    alpha: np.ndarray
-    beta: np.ndarray
-    eta: np.ndarray
-    gamma: np.ndarray
+    coef_z: np.ndarray
+    coef_dz: np.ndarray
+    coef_d2z: np.ndarray
+    constant: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
     scale: np.ndarray
@@ -149,10 +149,10 @@ def build_rows(maps: PointMaps, samples: PathSamples, bounds: dict[str, JointBou
     return _assemble(maps, parts)
 
 
-def _part(quantity, alpha, beta, eta, gamma, limit: JointBounds, points, lower=None, upper=None, scale=None):
-    n = alpha.shape[1]
-    shape = alpha.shape
-    return _Part(quantity, alpha, beta, eta, np.broadcast_to(gamma, shape),
+def _part(quantity, coef_z, coef_dz, coef_d2z, constant, limit: JointBounds, points, lower=None, upper=None, scale=None):
+    n = coef_z.shape[1]
+    shape = coef_z.shape
+    return _Part(quantity, coef_z, coef_dz, coef_d2z, np.broadcast_to(constant, shape),
                  np.broadcast_to(limit.lower if lower is None else lower, shape),
                  np.broadcast_to(limit.upper if upper is None else upper, shape),
                  np.broadcast_to(np.maximum(limit.upper, -limit.lower) if scale is None else scale, shape),
@@ -170,9 +170,9 @@ def _velocity_part(dq, limit: JointBounds, chosen):
     chosen, j, dq, side = chosen[keep], j[keep], dq[keep], side[keep]
     mask = np.zeros_like(dq, dtype=bool)
     mask[np.arange(chosen.size), j] = True
-    alpha = np.where(mask, dq**2, 0.0)   # rows of the other joints stay empty: they are dropped below
+    coef_z = np.where(mask, dq**2, 0.0)   # rows of the other joints stay empty: they are dropped below
     zero = np.zeros_like(dq)
-    part = _part(VELOCITY, alpha, zero, zero, 0.0, limit, chosen, lower=-np.inf, upper=np.where(mask, side**2, np.inf),
+    part = _part(VELOCITY, coef_z, zero, zero, 0.0, limit, chosen, lower=-np.inf, upper=np.where(mask, side**2, np.inf),
                  scale=np.maximum(limit.upper, -limit.lower) ** 2)
     part.keep = mask
     return part
@@ -205,11 +205,11 @@ def _jerk_parts(samples: PathSamples, jerk: JointBounds, z_reference, points):
     free = z_reference is None
     z_bar = np.ones((samples.dq.shape[0], 1)) if free else np.maximum(z_reference, _floor(z_reference))[:, None]
     weight = z_bar**1.5
-    alpha, beta, eta = samples.dddq, 1.5 * samples.ddq, 0.5 * samples.dq
+    coef_z, coef_dz, coef_d2z = samples.dddq, 1.5 * samples.ddq, 0.5 * samples.dq
     rows = []
     for sign, limit in ((1.0, jerk.upper), (-1.0, -jerk.lower)):
         w = sign * weight / limit
-        rows.append(_part(JERK, w * alpha + 0.5, w * beta, w * eta, 0.0, jerk, points, lower=-np.inf,
+        rows.append(_part(JERK, w * coef_z + 0.5, w * coef_dz, w * coef_d2z, 0.0, jerk, points, lower=-np.inf,
                           upper=np.inf if free else 1.5 * z_bar, scale=z_bar))
     return rows
 
@@ -230,23 +230,23 @@ def _assemble(maps: PointMaps, parts) -> LinearRows:
     def joint_major(x):  # (M', n) → rows ordered joint by joint, point by point
         return np.ascontiguousarray(x.T).ravel()
 
-    alpha, beta, eta, lower, upper, scale, quantity, joint, point = ([] for _ in range(9))
+    coef_z, coef_dz, coef_d2z, lower, upper, scale, quantity, joint, point = ([] for _ in range(9))
     for p in parts:
-        n = p.alpha.shape[1]
-        keep = np.ones(p.alpha.size, dtype=bool) if p.keep is None else joint_major(p.keep)
-        alpha.append(joint_major(p.alpha)[keep])
-        beta.append(joint_major(p.beta)[keep])
-        eta.append(joint_major(p.eta)[keep])
-        lower.append(joint_major(p.lower - p.gamma)[keep])
-        upper.append(joint_major(p.upper - p.gamma)[keep])
+        n = p.coef_z.shape[1]
+        keep = np.ones(p.coef_z.size, dtype=bool) if p.keep is None else joint_major(p.keep)
+        coef_z.append(joint_major(p.coef_z)[keep])
+        coef_dz.append(joint_major(p.coef_dz)[keep])
+        coef_d2z.append(joint_major(p.coef_d2z)[keep])
+        lower.append(joint_major(p.lower - p.constant)[keep])
+        upper.append(joint_major(p.upper - p.constant)[keep])
         scale.append(joint_major(p.scale)[keep])
         quantity.append(np.full(int(keep.sum()), p.quantity))
         joint.append(np.repeat(np.arange(n), p.points.size)[keep])
         point.append(np.tile(p.points, n)[keep])
-    alpha, beta, eta, lower, upper, scale, quantity, joint, point = (
-        np.concatenate(x) for x in (alpha, beta, eta, lower, upper, scale, quantity, joint, point))
-    data = (alpha[:, None] * values[0, point] + beta[:, None] * values[1, point]
-            + eta[:, None] * values[2, point])
+    coef_z, coef_dz, coef_d2z, lower, upper, scale, quantity, joint, point = (
+        np.concatenate(x) for x in (coef_z, coef_dz, coef_d2z, lower, upper, scale, quantity, joint, point))
+    data = (coef_z[:, None] * values[0, point] + coef_dz[:, None] * values[1, point]
+            + coef_d2z[:, None] * values[2, point])
     width = columns.shape[1]
     A = sp.csr_matrix((data.ravel(), columns[point].ravel(), np.arange(point.size + 1) * width),
                       shape=(point.size, n_var))
