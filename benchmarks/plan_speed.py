@@ -17,10 +17,7 @@ from __future__ import annotations
 import argparse
 import datetime as _dt
 import gc
-import importlib.metadata
 import json
-import os
-import platform
 import shlex
 import statistics
 import subprocess
@@ -30,7 +27,7 @@ import tracemalloc
 from pathlib import Path
 
 import numpy as np
-from report_sections import write_section
+from report_sections import machine, write_section
 
 import pathpacer
 
@@ -194,24 +191,6 @@ def memory(path, limits, robot, half_effort):
 
 
 # --------------------------------------------------------------------------------------------- report
-
-def machine():
-    versions = {}
-    for dist in ("numpy", "scipy", "highspy", "clarabel", "pin"):
-        try:
-            versions[dist] = importlib.metadata.version(dist)
-        except importlib.metadata.PackageNotFoundError:
-            versions[dist] = "not installed"
-    cpu = platform.processor() or "?"
-    try:
-        with open("/proc/cpuinfo") as f:
-            cpu = next((line.split(":", 1)[1].strip() for line in f if line.startswith("model name")), cpu)
-    except OSError:
-        pass
-    load = os.getloadavg() if hasattr(os, "getloadavg") else None
-    return {"platform": platform.platform(), "python": platform.python_version(), "cpu": cpu,
-            "cpu_count": os.cpu_count(), "versions": versions, "pathpacer": pathpacer.__version__,
-            "load_average": load}
 
 
 def ms(x):

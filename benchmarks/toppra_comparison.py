@@ -30,10 +30,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import datetime as _dt
-import importlib.metadata
 import json
-import os
-import platform
 import shlex
 import statistics
 import sys
@@ -41,6 +38,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from report_sections import machine
 import pinocchio
 
 import pathpacer as pp
@@ -137,23 +135,6 @@ def _utilisation(report):
 
 
 # ------------------------------------------------------------------------------------------- report
-
-def machine():
-    versions = {}
-    for dist in ("numpy", "scipy", "highspy", "clarabel", "pin", "toppra"):
-        try:
-            versions[dist] = importlib.metadata.version(dist)
-        except importlib.metadata.PackageNotFoundError:
-            versions[dist] = "not installed"
-    cpu = platform.processor() or "?"
-    try:
-        with open("/proc/cpuinfo") as f:
-            cpu = next((line.split(":", 1)[1].strip() for line in f if line.startswith("model name")), cpu)
-    except OSError:
-        pass
-    return {"platform": platform.platform(), "python": platform.python_version(), "cpu": cpu,
-            "cpu_count": os.cpu_count(), "versions": versions, "pathpacer": pp.__version__,
-            "load_average": os.getloadavg() if hasattr(os, "getloadavg") else None}
 
 
 def cell(u, name):
@@ -265,7 +246,7 @@ def main(argv=None):
     grids = [int(g) for g in args.grids.split(",") if g.strip()]
     started = _dt.datetime.now().astimezone()
     t0 = time.perf_counter()
-    info = machine()
+    info = machine(("numpy", "scipy", "highspy", "clarabel", "pin", "toppra"))
     toppra.setup_logging("WARNING")
     base = pp.robots.racer3(friction=False)
     robots, sets = {}, {}
