@@ -47,18 +47,6 @@ class Finding:
     def passed(self) -> bool:
         return (not self.checked) or self.ratio <= self.allowed
 
-    def describe(self) -> str:
-        if not self.checked:
-            return f"{self.name}: not checked ({self.detail})"
-        verdict = "ok" if self.passed else "EXCEEDED"
-        if self.name == "consistency":
-            return (f"consistency: qd differs from the derivative of q by {self.value:.4g} rad/s on joint "
-                    f"{self.joint} at t = {self.t_s:.4f} s, {100 * self.ratio:.3f} % of its velocity scale "
-                    f"{self.bound:.4g} rad/s (allowed {100 * self.allowed:g} %): {verdict}")
-        unit = UNITS[self.name]
-        source = f" ({self.detail})" if self.detail else ""
-        return (f"{self.name}: {100 * self.ratio:.2f} % on joint {self.joint} at t = {self.t_s:.4f} s: "
-                f"{self.value:.6g} {unit} against {self.bound:.6g} {unit}{source}: {verdict}")
 
 
 def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limits | dict | None,
