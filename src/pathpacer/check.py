@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InvalidInput
-from .limits import UNITS, JointBounds, Limits
+from .limits import JointBounds, Limits
 from .robot import Robot
 from .trajectory import SampledTrajectory
 
