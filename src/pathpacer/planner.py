@@ -12,7 +12,7 @@ from .diagnose import check_boundary_speeds, explain_infeasibility
 from .errors import Infeasible, InvalidInput, SolverFailed, VerificationFailed
 from .families import BSplineFamily, PiecewiseLinearFamily, default_control_points
 from .formulations.points import EvaluationPoints
-from .formulations.rows import PointMaps, build_rows, stacked, velocity_caps
+from .formulations.rows import PointMaps, build_rows, reference_free, stacked, velocity_caps
 from .limits import JointBounds, Limits
 from .path import JointPath
 from .profiles import BSplineProfile, PiecewiseLinearProfile
@@ -345,6 +345,7 @@ class _Batch:
     dynamics: object
     caps: np.ndarray
     velocity: np.ndarray
+    fixed_rows: object = None    # its rows that no reference profile changes, once built
 
 
 class _BatchCache:
@@ -365,10 +366,24 @@ class _BatchCache:
 
 
 def _rows_by_batch(batches, bounds, z_ref):
-    """The rows of each batch of points, batch after batch: a repair round's rows extend the last round's."""
-    parts = [build_rows(b.maps, b.samples, bounds, b.dynamics, velocity_rows=b.velocity,
-                        z_reference=None if z_ref is None else z_ref[b.index], z_caps=b.caps) for b in batches]
-    return parts[0] if len(parts) == 1 else stacked(parts, [b.index[0] for b in batches])
+    """The rows of each batch of points, batch after batch: a repair round's rows extend the last round's.
+
+    Within a batch, the rows that do not depend on the reference profile come first, built once."""
+    parts, offsets = [], []
+    for b in batches:
+        fixed = reference_free(bounds, b.dynamics)
+        if b.fixed_rows is None:
+            object.__setattr__(b, "fixed_rows", build_rows(b.maps, b.samples, bounds, b.dynamics,
+                                                           velocity_rows=b.velocity, quantities=fixed))
+        parts.append(b.fixed_rows)
+        offsets.append(b.index[0])
+        moving = set(bounds) - fixed
+        if moving:
+            parts.append(build_rows(b.maps, b.samples, bounds, b.dynamics, velocity_rows=b.velocity,
+                                    z_reference=None if z_ref is None else z_ref[b.index], z_caps=b.caps,
+                                    quantities=moving))
+            offsets.append(b.index[0])
+    return parts[0] if len(parts) == 1 else stacked(parts, offsets)
 
 
 def _family(method, grid_s, control_points, degree):

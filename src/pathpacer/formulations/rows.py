@@ -122,10 +122,19 @@ def velocity_caps(dq: np.ndarray, velocity: JointBounds | None) -> np.ndarray:
     return caps.min(axis=1)
 
 
+def reference_free(bounds: dict[str, JointBounds], dynamics: ProjectedDynamics | None) -> set[str]:
+    """The quantities whose rows do not depend on the reference profile (all but jerk and viscous torque)."""
+    viscous = dynamics is not None and bool(np.any(dynamics.d))
+    return {"velocity", "acceleration"} | (set() if viscous else {"torque"})
+
+
 def build_rows(maps: PointMaps, samples: PathSamples, bounds: dict[str, JointBounds],
                dynamics: ProjectedDynamics | None = None, *, velocity_rows: np.ndarray | None = None,
-               z_reference: np.ndarray | None = None, z_caps: np.ndarray | None = None) -> LinearRows:
+               z_reference: np.ndarray | None = None, z_caps: np.ndarray | None = None,
+               quantities: set[str] | None = None) -> LinearRows:
     """All rows at the M points of ``maps`` (``samples``, ``dynamics`` evaluated there).
+
+    quantities: build only the rows of these limits (default: every limit in ``bounds``).
 
     velocity_rows (M,) bool: where velocity gets a row (where it is not already a column bound).
     z_reference (M,): the previous iterate's z at the points, for the jerk and viscous linearisations;
@@ -137,6 +146,8 @@ def build_rows(maps: PointMaps, samples: PathSamples, bounds: dict[str, JointBou
     zeros = np.zeros_like(samples.dq)
     all_points = np.arange(M)
     parts: list[_Part] = []
+    if quantities is not None:
+        bounds = {name: limit for name, limit in bounds.items() if name in quantities}
     if "velocity" in bounds and velocity_rows is not None and velocity_rows.any():
         parts.append(_velocity_part(samples.dq, bounds["velocity"], np.flatnonzero(velocity_rows)))
     if "acceleration" in bounds:
