@@ -132,9 +132,11 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     for round_index in range(max_repairs + 1):
         # a repair round linearises around the last round's profile, if that came from the sequential scheme
         reference = x if history else None
+        baseline = history[-1].duration_s if history else None
         profile, x, outcome, history, build_round = _solve(path, bounds, robot, family, points, evaluations,
                                                            batch_cache, start_speed, end_speed, max_scp_iterations,
-                                                           scp_tolerance, reference, outcome[-1] if outcome else None)
+                                                           scp_tolerance, reference, outcome[-1] if outcome else None,
+                                                           baseline)
         build_s += build_round
         solve_s += sum(o.solve_time_s for o in outcome)
         iterations += sum(o.iterations for o in outcome)
@@ -280,12 +282,14 @@ def _joined(old, new, order):
 
 
 def _solve(path, bounds, robot, family, points, evaluations, batch_cache, start_speed, end_speed, max_iter,
-           scp_tol, x_reference=None, warm_start=None):
+           scp_tol, x_reference=None, warm_start=None, reference_duration=None):
     """One solve: a single LP/SOCP, or the sequential scheme when jerk limits or viscous friction are present.
 
     ``x_reference``: a solution of the same family to linearise around first (a repair round passes the
     previous round's); without it, the scheme starts from a solve that leaves jerk and viscous terms out.
     ``warm_start``: the last outcome of the previous round, whose rows the first rows of this one repeat.
+    ``reference_duration``: the duration [s] of ``x_reference``; a first step that does not move it has
+    converged (the rows a repair added did not shift the linearisation point).
     """
     t0 = time.perf_counter()
     grid_s = family.grid
@@ -329,7 +333,8 @@ def _solve(path, bounds, robot, family, points, evaluations, batch_cache, start_
         if sequential and x_ref is not None:
             history.append(ScpIterate(outcome.objective, profile.duration_s, _jerk_ratio(maps, x, at_points, bounds)))
             settled = max(scp_tol, SOLVER_PRECISION[family.method])
-            if len(history) >= 2 and abs(history[-1].duration_s - history[-2].duration_s) <= settled * history[-1].duration_s:
+            previous = history[-2].duration_s if len(history) >= 2 else reference_duration
+            if previous is not None and abs(history[-1].duration_s - previous) <= settled * history[-1].duration_s:
                 break
         x_ref = x
     return profile, x, outcomes[1:] if warm_start is not None else outcomes, history, build_s
