@@ -117,6 +117,7 @@ class BSplineBasis:
         self.knots = np.concatenate([np.full(degree, s_start), interior, np.full(degree, s_end)])
         self.degree = degree
         self.n_control = n_control
+        self._differences: dict[int, sp.csr_matrix] = {}
 
     def integrals(self) -> np.ndarray:
         """∫ B_i ds = (t_{i+d+1} − t_i) / (d + 1), so that ∫ z ds = integrals · p."""
@@ -131,19 +132,27 @@ class BSplineBasis:
             maps.append(self._derivative_design(np.asarray(s, dtype=float), order))
         return PointMaps(*maps)
 
+    def _difference(self, order):
+        """D with Σ p_i B_i^{(order)} = Σ (D p)_i B_i^{d-order} on the inner knots; it depends on the knots only."""
+        if order not in self._differences:
+            t, d = self.knots, self.degree
+            D = sp.identity(self.n_control, format="csr")
+            for m in range(order):
+                k = d - m
+                tt = t[m:t.size - m]
+                span = tt[k + 1:-1] - tt[1:-k - 1]
+                n_coef = D.shape[0]
+                diff = sp.diags([-1.0, 1.0], [0, 1], shape=(n_coef - 1, n_coef), format="csr")
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    factor = np.where(span > 0, k / span, 0.0)
+                D = sp.diags(factor) @ diff @ D
+            self._differences[order] = D
+        return self._differences[order]
+
     def _derivative_design(self, s, order):
         # the derivative of Σ p_i B_i^d is Σ (D p)_i B_i^{d-1} on the inner knots: design(d-1) @ D
         t, d = self.knots, self.degree
-        D = sp.identity(self.n_control, format="csr")
-        for m in range(order):
-            k = d - m
-            tt = t[m:t.size - m]
-            span = tt[k + 1:-1] - tt[1:-k - 1]
-            n_coef = D.shape[0]
-            diff = sp.diags([-1.0, 1.0], [0, 1], shape=(n_coef - 1, n_coef), format="csr")
-            with np.errstate(divide="ignore", invalid="ignore"):
-                factor = np.where(span > 0, k / span, 0.0)
-            D = sp.diags(factor) @ diff @ D
+        D = self._difference(order)
         k = d - order
         tt = t[order:t.size - order]
         if k == 0:

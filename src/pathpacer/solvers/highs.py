@@ -133,7 +133,7 @@ def _finite(values):
 
 def _model(lp: LinearProgram, A, row_lower, row_upper):
     model = highspy.HighsLp()
-    A = sp.csc_matrix(A)
+    A = sp.csr_matrix(A)  # rows are what these problems are built from: pass them as they are
     model.num_col_ = lp.c.size
     model.num_row_ = A.shape[0]
     model.col_cost_ = np.asarray(lp.c, dtype=float)
@@ -142,7 +142,7 @@ def _model(lp: LinearProgram, A, row_lower, row_upper):
     model.row_lower_ = _finite(row_lower)
     model.row_upper_ = _finite(row_upper)
     model.sense_ = highspy.ObjSense.kMaximize if lp.maximize else highspy.ObjSense.kMinimize
-    model.a_matrix_.format_ = highspy.MatrixFormat.kColwise
+    model.a_matrix_.format_ = highspy.MatrixFormat.kRowwise
     model.a_matrix_.start_ = A.indptr.astype(np.int32)
     model.a_matrix_.index_ = A.indices.astype(np.int32)
     model.a_matrix_.value_ = A.data.astype(float)
