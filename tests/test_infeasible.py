@@ -33,6 +33,12 @@ def test_the_elbow_joint_is_named_when_only_it_lacks_torque():
 def test_infeasible_reports_come_the_same_from_the_socp():
     robot = pp.robots.planar2()
     path = pp.JointPath.from_waypoints([[0.0, -1.0], [0.0, 1.0]])
-    with pytest.raises(pp.Infeasible) as caught:
-        pp.plan(path, pp.Limits(torque=[60.0, 2.0]), robot=robot, grid=50, method="socp")
-    assert caught.value.joint == 2
+    errors = []
+    for method in ("linear", "socp"):
+        with pytest.raises(pp.Infeasible) as caught:
+            pp.plan(path, pp.Limits(torque=[60.0, 2.0]), robot=robot, grid=50, method=method)
+        errors.append(caught.value)
+    lp, socp = errors
+    assert socp.limit == lp.limit == "torque" and socp.joint == lp.joint == 2
+    assert socp.s_interval == pytest.approx(lp.s_interval)
+    assert socp.excess == pytest.approx(lp.excess, rel=1e-6) and socp.excess > 0
