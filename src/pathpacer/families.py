@@ -32,7 +32,8 @@ class PiecewiseLinearFamily:
     def initial_points(self, row_rule: str) -> EvaluationPoints:
         return EvaluationPoints.for_rule(self.grid.size - 1, row_rule)
 
-    def row_rule(self, row_rule: str) -> str:
+    def rows_label(self, row_rule: str) -> str:
+        """Where the rows sit, for reports."""
         return row_rule
 
     def point_maps(self, points: EvaluationPoints):
@@ -71,14 +72,16 @@ class BSplineFamily:
         self.n_var = n_control
         self.solver = solve_lp
 
-    def row_rule(self, row_rule: str) -> str:
+    def rows_label(self, row_rule: str) -> str:
+        """Where the rows sit, for reports (whatever row_rule)."""
         return "nodes and midpoints"
 
     def initial_points(self, row_rule: str) -> EvaluationPoints:
         # a B-spline z bends between its rows: rows at the interval midpoints too save most repair rounds
         n = self.grid.size - 1
         nodes = EvaluationPoints.for_rule(n, "nodes", velocity=True)
-        return nodes.plus(EvaluationPoints(np.arange(n), np.full(n, 0.5), np.ones(n, dtype=bool)))
+        return EvaluationPoints(np.concatenate([nodes.k, np.arange(n)]),
+                                np.concatenate([nodes.theta, np.full(n, 0.5)]), np.ones(nodes.count + n, dtype=bool))
 
     def point_maps(self, points: EvaluationPoints):
         return self.basis.point_maps(points.positions(self.grid))

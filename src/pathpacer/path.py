@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 from scipy.interpolate import make_interp_spline
 
 from .errors import InvalidInput
+
+
+def take_rows(instance, index):
+    """The same dataclass of arrays with every field indexed by ``index`` (rows picked, reordered or repeated)."""
+    return type(instance)(*(getattr(instance, f.name)[index] for f in fields(instance)))
 
 
 @dataclass(frozen=True)

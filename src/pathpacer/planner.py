@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 import scipy.sparse as sp
@@ -14,7 +14,7 @@ from .families import BSplineFamily, PiecewiseLinearFamily, default_control_poin
 from .formulations.points import EvaluationPoints
 from .formulations.rows import PointMaps, build_rows, reference_free, stacked, velocity_caps
 from .limits import JointBounds, Limits
-from .path import JointPath
+from .path import JointPath, take_rows
 from .profiles import BSplineProfile, PiecewiseLinearProfile
 from .robot import Robot
 from .solvers.status import Status
@@ -148,7 +148,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         if outcome[-1].status == Status.INACCURATE and not any("inaccurate" in n for n in notes):
             notes.append(f"{outcome[-1].backend} solved to reduced accuracy ({outcome[-1].message}): the plan "
                          f"passed the dense check, but may be slower than the optimum.")
-        result = PlanResult(method, family.row_rule(row_rule), outcome[-1].status, profile, report.with_repairs(repairs),
+        result = PlanResult(method, family.rows_label(row_rule), outcome[-1].status, profile, report.with_repairs(repairs),
                             Trajectory(path, profile, robot), bounds, build_s, solve_s, verify_s,
                             time.perf_counter() - started, iterations, tuple(history), tuple(notes))
         settled = report.worst is None or report.worst.ratio <= 1.0 + REPAIR_AIM * tolerance
@@ -270,15 +270,17 @@ class _Evaluations:
             self.samples = _joined(self.samples, samples, order)
             self.dynamics = _joined(self.dynamics, dynamics, order)
         index = np.searchsorted(self.s, s)
-        return _take(self.samples, index), None if self.dynamics is None else _take(self.dynamics, index)
+        return take_rows(self.samples, index), None if self.dynamics is None else take_rows(self.dynamics, index)
 
 
 def _joined(old, new, order):
+    """``old`` and ``new`` (dataclasses of arrays) one after the other, rows put in ``order``."""
     if new is None:
         return None
     if old is None:
-        return _take(new, order)
-    return type(new)(*(np.concatenate([getattr(old, f), getattr(new, f)])[order] for f in new.__dataclass_fields__))
+        return take_rows(new, order)
+    joined = type(new)(*(np.concatenate([getattr(old, f.name), getattr(new, f.name)]) for f in fields(new)))
+    return take_rows(joined, order)
 
 
 def _solve(path, bounds, robot, family, points, evaluations, batch_cache, start_speed, end_speed, max_iter,
@@ -340,7 +342,7 @@ def _solve(path, bounds, robot, family, points, evaluations, batch_cache, start_
     return profile, x, outcomes[1:] if warm_start is not None else outcomes, history, build_s
 
 
-@dataclass(frozen=True)
+@dataclass
 class _Batch:
     """One batch of points (the first, or one repair's) with all it needs for its rows, kept across steps."""
 
@@ -364,8 +366,8 @@ class _BatchCache:
             index = np.flatnonzero(points.batch == batch)
             chosen = points.select(index)
             maps = family.point_maps(chosen)
-            samples_b = _take(samples, index)
-            self._batches[batch] = _Batch(index, maps, samples_b, None if dynamics is None else _take(dynamics, index),
+            samples_b = take_rows(samples, index)
+            self._batches[batch] = _Batch(index, maps, samples_b, None if dynamics is None else take_rows(dynamics, index),
                                           family.caps_at_points(maps, node_caps, samples_b, bounds), chosen.velocity)
         return self._batches[batch]
 
@@ -378,8 +380,8 @@ def _rows_by_batch(batches, bounds, z_ref):
     for b in batches:
         fixed = reference_free(bounds, b.dynamics)
         if b.fixed_rows is None:
-            object.__setattr__(b, "fixed_rows", build_rows(b.maps, b.samples, bounds, b.dynamics,
-                                                           velocity_rows=b.velocity, quantities=fixed))
+            b.fixed_rows = build_rows(b.maps, b.samples, bounds, b.dynamics, velocity_rows=b.velocity,
+                                      quantities=fixed)
         parts.append(b.fixed_rows)
         offsets.append(b.index[0])
         moving = set(bounds) - fixed
@@ -436,9 +438,6 @@ def _stalled(profile, torque_limited: bool):
                                                            if torque_limited else "check the limits there."),
                       s_interval=(float(grid_s[k]), float(grid_s[k + 1])))
 
-
-def _take(instance, index):
-    return type(instance)(*(getattr(instance, f)[index] for f in instance.__dataclass_fields__))
 
 
 def _where(grid_s, k, theta, most=4) -> str:

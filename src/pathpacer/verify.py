@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from .limits import UNITS, JointBounds
-from .path import JointPath, PathSamples
+from .path import JointPath, take_rows
 from .robot import ProjectedDynamics, Robot
 
 DEFAULT_TOLERANCE = 1e-3        # a limit may be exceeded by at most 0.1 %
@@ -126,8 +126,8 @@ class DenseCheck:
         self.n_points = int(unique_s.size)
         samples = path.evaluate(unique_s)
         dynamics = robot.project(samples) if "torque" in self.need else None
-        self.samples = PathSamples(*(x[inverse] for x in astuple_shallow(samples)))
-        self.dynamics = None if dynamics is None else ProjectedDynamics(*(x[inverse] for x in astuple_shallow(dynamics)))
+        self.samples = take_rows(samples, inverse)
+        self.dynamics = None if dynamics is None else take_rows(dynamics, inverse)
 
     def __call__(self, profile, tolerance: float = DEFAULT_TOLERANCE,
                  repair_above: float | None = None) -> VerificationReport:
@@ -165,7 +165,3 @@ def check_points(path: JointPath, grid: np.ndarray, points_per_interval: int, ro
     theta_extra = (s - grid[k_extra]) / np.diff(grid)[k_extra]
     return np.concatenate([k, k_extra]), np.concatenate([theta, theta_extra])
 
-
-def astuple_shallow(instance) -> tuple:
-    """A dataclass's fields in order, without astuple's deep copy."""
-    return tuple(getattr(instance, f.name) for f in fields(instance))

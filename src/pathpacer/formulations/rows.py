@@ -90,7 +90,7 @@ class LinearRows:
 
 @dataclass
 class _Part:
-    """Rows coef_z z + coef_dz z' + coef_d2z z'' + constant within [lower, upper], one per (point, joint), point-major."""
+    """Rows coef_z z + coef_dz z' + coef_d2z z'' + constant within [lower, upper]: arrays (M', n), one per point and joint."""
 
     quantity: int
     coef_z: np.ndarray
@@ -112,14 +112,18 @@ def stacked(parts: list[LinearRows], point_offsets) -> LinearRows:
                       np.concatenate([p.scale for p in parts]))
 
 
+def joint_velocity_caps(dq: np.ndarray, velocity: JointBounds) -> np.ndarray:
+    """Largest z (M, n) that keeps each joint's q' √z within its velocity limit (on the side of q'); inf where q' = 0."""
+    limit = np.where(dq >= 0, velocity.upper, -velocity.lower)
+    with np.errstate(divide="ignore"):
+        return (limit / np.abs(dq)) ** 2
+
+
 def velocity_caps(dq: np.ndarray, velocity: JointBounds | None) -> np.ndarray:
     """Largest z (M,) that keeps every joint's q' √z within its velocity limit, at M points with q' (M, n)."""
     if velocity is None:
         return np.full(dq.shape[0], np.inf)
-    limit = np.where(dq >= 0, velocity.upper, -velocity.lower)
-    with np.errstate(divide="ignore"):
-        caps = (limit / np.abs(dq)) ** 2
-    return caps.min(axis=1)
+    return joint_velocity_caps(dq, velocity).min(axis=1)
 
 
 def reference_free(bounds: dict[str, JointBounds], dynamics: ProjectedDynamics | None) -> set[str]:
@@ -138,8 +142,8 @@ def build_rows(maps: PointMaps, samples: PathSamples, bounds: dict[str, JointBou
 
     velocity_rows (M,) bool: where velocity gets a row (where it is not already a column bound).
     z_reference (M,): the previous iterate's z at the points, for the jerk and viscous linearisations;
-    without it jerk rows are left out and the viscous term is dropped (a first, non-conservative step
-    whose rows have the same shape as the later ones, so that a solver can warm-start from it).
+    without it the jerk rows are free (unbounded) and the viscous term is dropped: a first, non-conservative
+    step whose rows have the same shape as the later ones, so that a solver can warm-start from it.
     z_caps (M,): velocity caps at the points (the chord of √z for viscous friction).
     """
     M = maps.value.shape[0]
@@ -174,8 +178,7 @@ def _velocity_part(dq, limit: JointBounds, chosen):
     """At each point every joint's row reads z ≤ (v_j / q'_j)²: only the joint with the smallest cap binds."""
     dq = dq[chosen]
     side = np.where(dq >= 0, limit.upper, -limit.lower)
-    with np.errstate(divide="ignore"):
-        caps = (side / np.abs(dq)) ** 2
+    caps = joint_velocity_caps(dq, limit)
     j = np.argmin(caps, axis=1)
     keep = np.isfinite(caps[np.arange(chosen.size), j])
     chosen, j, dq, side = chosen[keep], j[keep], dq[keep], side[keep]
