@@ -18,6 +18,8 @@ from .profiles import BSplineBasis, BSplineProfile, PiecewiseLinearProfile, line
 
 
 class PiecewiseLinearFamily:
+    row_generation = False  # about 25 rows per variable: built whole for every step
+
     def __init__(self, grid: np.ndarray, method: str):
         self.grid = grid
         self.method = method
@@ -60,6 +62,7 @@ class PiecewiseLinearFamily:
 
 class BSplineFamily:
     method = "bspline"
+    row_generation = True  # 61 variables meet thousands of rows: see row_generation.py
 
     def __init__(self, grid: np.ndarray, n_control: int, degree: int):
         from .solvers.highs import solve_lp
@@ -93,8 +96,12 @@ class BSplineFamily:
         # every B-spline point has its velocity row, so its own cap bounds z there
         return velocity_caps(samples.dq, bounds.get("velocity"))
 
+    def objective_weights(self) -> np.ndarray:
+        """w with ∫ z ds = w · p."""
+        return self.basis.integrals()
+
     def problem(self, rows, col_caps, z_start, z_end):
-        return build_max_speed_lp(self.basis.integrals(), rows, col_caps, z_start, z_end)
+        return build_max_speed_lp(self.objective_weights(), rows, col_caps, z_start, z_end)
 
     def profile(self, x):
         return BSplineProfile(self.basis, x, self.grid)

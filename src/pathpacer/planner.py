@@ -17,6 +17,7 @@ from .limits import JointBounds, Limits
 from .path import JointPath, take_rows
 from .profiles import BSplineProfile, PiecewiseLinearProfile
 from .robot import Robot
+from .row_generation import RowGeneration
 from .solvers.status import Status
 from .trajectory import SampledTrajectory, Trajectory
 from .verify import DEFAULT_POINTS_PER_INTERVAL, DEFAULT_TOLERANCE, DenseCheck, VerificationReport, joint_quantities
@@ -125,7 +126,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     points = family.initial_points(row_rule)
     x, history, dense_check, outcome = None, [], None, []
     evaluations = _Evaluations(path, robot, robot is not None and "torque" in bounds)
-    batch_cache = _BatchCache()
+    state = _Problem()
     repairs: list[str] = []
     build_s = solve_s = verify_s = 0.0
     iterations = 0
@@ -134,9 +135,8 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         reference = x if history else None
         baseline = history[-1].duration_s if history else None
         profile, x, outcome, history, build_round = _solve(path, bounds, robot, family, points, evaluations,
-                                                           batch_cache, start_speed, end_speed, max_scp_iterations,
-                                                           scp_tolerance, reference, outcome[-1] if outcome else None,
-                                                           baseline)
+                                                           state, start_speed, end_speed, max_scp_iterations,
+                                                           scp_tolerance, reference, baseline)
         build_s += build_round
         solve_s += sum(o.solve_time_s for o in outcome)
         iterations += sum(o.iterations for o in outcome)
@@ -283,13 +283,13 @@ def _joined(old, new, order):
     return take_rows(joined, order)
 
 
-def _solve(path, bounds, robot, family, points, evaluations, batch_cache, start_speed, end_speed, max_iter,
-           scp_tol, x_reference=None, warm_start=None, reference_duration=None):
+def _solve(path, bounds, robot, family, points, evaluations, state, start_speed, end_speed, max_iter,
+           scp_tol, x_reference=None, reference_duration=None):
     """One solve: a single LP/SOCP, or the sequential scheme when jerk limits or viscous friction are present.
 
     ``x_reference``: a solution of the same family to linearise around first (a repair round passes the
     previous round's); without it, the scheme starts from a solve that leaves jerk and viscous terms out.
-    ``warm_start``: the last outcome of the previous round, whose rows the first rows of this one repeat.
+    ``state``: the plan's _Problem (its batches of points and its solver engine, kept across repair rounds).
     ``reference_duration``: the duration [s] of ``x_reference``; a first step that does not move it has
     converged (the rows a repair added did not shift the linearisation point).
     """
@@ -300,29 +300,25 @@ def _solve(path, bounds, robot, family, points, evaluations, batch_cache, start_
     at_points, dynamics = evaluations.at(positions)
     node_caps = _bounded_where_the_path_stops(velocity_caps(node_samples.dq, bounds.get("velocity")), grid_s,
                                               evaluations, bounds)
-    batches = [batch_cache.get(points, b, family, node_caps, at_points, dynamics, bounds)
+    batches = [state.batch(points, b, family, node_caps, at_points, dynamics, bounds)
                for b in np.unique(points.batch)]
     maps = PointMaps(*(sp.vstack([getattr(b.maps, f) for b in batches], format="csr")
                        for f in ("value", "slope", "curvature")))
     col_caps = family.column_caps(node_caps)
     z_start, z_end = start_speed**2, end_speed**2
+    engine = state.engine(family, bounds, col_caps, z_start, z_end)
     viscous = dynamics is not None and np.any(dynamics.d)
     sequential = "jerk" in bounds or viscous
     build_s = time.perf_counter() - t0
-    history = []
+    history, outcomes = [], []
     x_ref = x_reference if sequential else None
-    outcomes = [warm_start] if warm_start is not None else []
     for _ in range(max_iter + 1 if sequential else 1):
-        t1 = time.perf_counter()
-        z_ref = None if x_ref is None else maps.value @ x_ref
-        rows = _rows_by_batch(batches, bounds, z_ref)
-        problem = family.problem(rows, col_caps, z_start, z_end)
-        build_s += time.perf_counter() - t1
-        outcome = family.solver(problem, warm_start=outcomes[-1].warm_start if outcomes else None)
+        outcome = engine.solve(batches, x_ref)
+        build_s += engine.take_build_time()
         outcomes.append(outcome)
         if outcome.status == Status.INFEASIBLE:
-            raise explain_infeasibility(rows, positions, at_points.q, col_caps, z_start, z_end,
-                                        None if dynamics is None else dynamics.c, bounds.get("torque"))
+            raise explain_infeasibility(engine.rows(batches, x_ref), positions, at_points.q, col_caps, z_start,
+                                        z_end, None if dynamics is None else dynamics.c, bounds.get("torque"))
         if not outcome.status.usable:
             raise SolverFailed(f"{outcome.backend} could not solve the {family.method} problem "
                                f"({outcome.status.value}: {outcome.message}) on a grid of {grid_s.size - 1} intervals.")
@@ -339,7 +335,7 @@ def _solve(path, bounds, robot, family, points, evaluations, batch_cache, start_
             if previous is not None and abs(history[-1].duration_s - previous) <= settled * history[-1].duration_s:
                 break
         x_ref = x
-    return profile, x, outcomes[1:] if warm_start is not None else outcomes, history, build_s
+    return profile, x, outcomes, history, build_s
 
 
 @dataclass
@@ -355,13 +351,15 @@ class _Batch:
     fixed_rows: object = None    # its rows that no reference profile changes, once built
 
 
-class _BatchCache:
-    """Batches by their number: the rows of a batch change only with the reference profile (jerk, viscous)."""
+class _Problem:
+    """What a plan keeps across its steps and repair rounds: its batches of points by number (a batch's rows
+    change only with the reference profile), and the engine that solves over them."""
 
     def __init__(self):
         self._batches: dict[int, _Batch] = {}
+        self._engine = None
 
-    def get(self, points, batch, family, node_caps, samples, dynamics, bounds) -> _Batch:
+    def batch(self, points, batch, family, node_caps, samples, dynamics, bounds) -> _Batch:
         if batch not in self._batches:
             index = np.flatnonzero(points.batch == batch)
             chosen = points.select(index)
@@ -370,6 +368,44 @@ class _BatchCache:
             self._batches[batch] = _Batch(index, maps, samples_b, None if dynamics is None else take_rows(dynamics, index),
                                           family.caps_at_points(maps, node_caps, samples_b, bounds), chosen.velocity)
         return self._batches[batch]
+
+    def engine(self, family, bounds, col_caps, z_start, z_end):
+        if self._engine is None:
+            self._engine = (_TimedRowGeneration(family, bounds, col_caps, z_start, z_end) if family.row_generation
+                            else _RebuiltEachStep(family, bounds, col_caps, z_start, z_end))
+        return self._engine
+
+
+class _TimedRowGeneration(RowGeneration):
+    """Row generation, its solve time counted as solve (the rows it assembles on the way are a small part)."""
+
+    def take_build_time(self) -> float:
+        return 0.0
+
+
+class _RebuiltEachStep:
+    """The LP or SOCP built whole for every step (piecewise-linear z: rows ≈ 25 per variable), each solve
+    starting from the last one's basis."""
+
+    def __init__(self, family, bounds, col_caps, z_start, z_end):
+        self.family, self.bounds, self.col_caps, self.z_start, self.z_end = family, bounds, col_caps, z_start, z_end
+        self.last = None
+        self._build_s = 0.0
+
+    def rows(self, batches, x_reference=None):
+        z_ref = None if x_reference is None else np.concatenate([b.maps.value @ x_reference for b in batches])
+        return _rows_by_batch(batches, self.bounds, z_ref)
+
+    def solve(self, batches, x_reference=None):
+        t0 = time.perf_counter()
+        problem = self.family.problem(self.rows(batches, x_reference), self.col_caps, self.z_start, self.z_end)
+        self._build_s += time.perf_counter() - t0
+        self.last = self.family.solver(problem, warm_start=self.last.warm_start if self.last is not None else None)
+        return self.last
+
+    def take_build_time(self) -> float:
+        spent, self._build_s = self._build_s, 0.0
+        return spent
 
 
 def _rows_by_batch(batches, bounds, z_ref):

@@ -43,8 +43,9 @@ class PointMaps:
     def n_var(self) -> int:
         return self.value.shape[1]
 
-    def banded(self) -> tuple[np.ndarray, np.ndarray]:
-        """Each point's few columns: ``columns`` (M, w) and the three maps' values there, (3, M, w).
+    def banded(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Each point's few columns: ``columns`` (M, w), the three maps' values there, (3, M, w), and which of
+        the w slots are real (M, w) (a point with fewer columns repeats its last one, with no weight).
 
         A row of a profile touches only a few variables (2 for piecewise-linear z, d + 1 for a B-spline), so
         every row can be assembled at once from these padded arrays instead of one sparse product per joint.
@@ -62,9 +63,10 @@ class PointMaps:
         rows = np.repeat(np.arange(M), width)
         values = np.stack([np.asarray(m[rows, columns.ravel()]).reshape(M, width) for m in
                            (self.value, self.slope, self.curvature)])
-        values[:, slot.repeat(M, axis=0) >= counts[:, None]] = 0.0  # padding repeats the last column: no weight
-        object.__setattr__(self, "_banded", (columns, values))  # the maps never change: compute this once
-        return columns, values
+        real = slot.repeat(M, axis=0) < counts[:, None]
+        values[:, ~real] = 0.0
+        object.__setattr__(self, "_banded", (columns, values, real))  # the maps never change: compute this once
+        return self._banded
 
 
 @dataclass(frozen=True)
@@ -89,7 +91,7 @@ class LinearRows:
 
 
 @dataclass
-class _Part:
+class RowBlock:
     """Rows coef_z z + coef_dz z' + coef_d2z z'' + constant within [lower, upper]: arrays (M', n), one per point and joint."""
 
     quantity: int
@@ -136,20 +138,27 @@ def build_rows(maps: PointMaps, samples: PathSamples, bounds: dict[str, JointBou
                dynamics: ProjectedDynamics | None = None, *, velocity_rows: np.ndarray | None = None,
                z_reference: np.ndarray | None = None, z_caps: np.ndarray | None = None,
                quantities: set[str] | None = None) -> LinearRows:
-    """All rows at the M points of ``maps`` (``samples``, ``dynamics`` evaluated there).
+    """All rows at the M points of ``maps`` (``samples``, ``dynamics`` evaluated there); see ``row_blocks``."""
+    return assemble(maps, row_blocks(samples, bounds, dynamics, velocity_rows=velocity_rows,
+                                     z_reference=z_reference, z_caps=z_caps, quantities=quantities))
 
-    quantities: build only the rows of these limits (default: every limit in ``bounds``).
 
+def row_blocks(samples: PathSamples, bounds: dict[str, JointBounds], dynamics: ProjectedDynamics | None = None, *,
+               velocity_rows: np.ndarray | None = None, z_reference: np.ndarray | None = None,
+               z_caps: np.ndarray | None = None, quantities: set[str] | None = None) -> list[RowBlock]:
+    """The rows at M points as blocks of (M', n) coefficients, in a fixed order for given bounds and quantities.
+
+    quantities: only the rows of these limits (default: every limit in ``bounds``).
     velocity_rows (M,) bool: where velocity gets a row (where it is not already a column bound).
     z_reference (M,): the previous iterate's z at the points, for the jerk and viscous linearisations;
     without it the jerk rows are free (unbounded) and the viscous term is dropped: a first, non-conservative
     step whose rows have the same shape as the later ones, so that a solver can warm-start from it.
     z_caps (M,): velocity caps at the points (the chord of √z for viscous friction).
     """
-    M = maps.value.shape[0]
+    M = samples.dq.shape[0]
     zeros = np.zeros_like(samples.dq)
     all_points = np.arange(M)
-    parts: list[_Part] = []
+    parts: list[RowBlock] = []
     if quantities is not None:
         bounds = {name: limit for name, limit in bounds.items() if name in quantities}
     if "velocity" in bounds and velocity_rows is not None and velocity_rows.any():
@@ -161,13 +170,13 @@ def build_rows(maps: PointMaps, samples: PathSamples, bounds: dict[str, JointBou
         parts.extend(_torque_parts(dynamics, bounds["torque"], z_reference, z_caps, all_points))
     if "jerk" in bounds:
         parts.extend(_jerk_parts(samples, bounds["jerk"], z_reference, all_points))
-    return _assemble(maps, parts)
+    return [p for p in parts if p is not None]
 
 
 def _part(quantity, coef_z, coef_dz, coef_d2z, constant, limit: JointBounds, points, lower=None, upper=None, scale=None):
     n = coef_z.shape[1]
     shape = coef_z.shape
-    return _Part(quantity, coef_z, coef_dz, coef_d2z, np.broadcast_to(constant, shape),
+    return RowBlock(quantity, coef_z, coef_dz, coef_d2z, np.broadcast_to(constant, shape),
                  np.broadcast_to(limit.lower if lower is None else lower, shape),
                  np.broadcast_to(limit.upper if upper is None else upper, shape),
                  np.broadcast_to(np.maximum(limit.upper, -limit.lower) if scale is None else scale, shape),
@@ -232,37 +241,47 @@ def _floor(z_reference):
     return 1e-4 * max(float(np.max(z_reference, initial=0.0)), 1e-6)
 
 
-def _assemble(maps: PointMaps, parts) -> LinearRows:
-    parts = [p for p in parts if p is not None]
+def assemble(maps: PointMaps, parts: list[RowBlock], chosen: list[np.ndarray] | None = None) -> LinearRows:
+    """The sparse rows of ``parts``; with ``chosen`` (one (M', n) bool mask per part) only those rows, part by
+    part, each part's rows joint by joint and point by point."""
     n_var = maps.n_var
-    if not parts:
+    entries = []  # (part, row, joint) of every row to build, joint-major
+    for i, p in enumerate(parts):
+        keep = p.keep if chosen is None else (chosen[i] if p.keep is None else p.keep & chosen[i])
+        if keep is None:
+            n, m = p.coef_z.shape[1], p.coef_z.shape[0]
+            entries.append((p, np.tile(np.arange(m), n), np.repeat(np.arange(n), m)))
+        else:
+            joint, row = np.nonzero(keep.T)
+            entries.append((p, row, joint))
+    if not entries:
         empty_i = np.empty(0, dtype=int)
         return LinearRows(sp.csr_matrix((0, n_var)), np.empty(0), np.empty(0), empty_i, empty_i, empty_i,
                           np.empty(0))
-    columns, values = maps.banded()
 
-    def joint_major(x):  # (M', n) → rows ordered joint by joint, point by point
-        return np.ascontiguousarray(x.T).ravel()
+    def gather(name):
+        return np.concatenate([getattr(p, name)[row, joint] for p, row, joint in entries])
 
-    coef_z, coef_dz, coef_d2z, lower, upper, scale, quantity, joint, point = ([] for _ in range(9))
-    for p in parts:
-        n = p.coef_z.shape[1]
-        keep = np.ones(p.coef_z.size, dtype=bool) if p.keep is None else joint_major(p.keep)
-        coef_z.append(joint_major(p.coef_z)[keep])
-        coef_dz.append(joint_major(p.coef_dz)[keep])
-        coef_d2z.append(joint_major(p.coef_d2z)[keep])
-        lower.append(joint_major(p.lower - p.constant)[keep])
-        upper.append(joint_major(p.upper - p.constant)[keep])
-        scale.append(joint_major(p.scale)[keep])
-        quantity.append(np.full(int(keep.sum()), p.quantity))
-        joint.append(np.repeat(np.arange(n), p.points.size)[keep])
-        point.append(np.tile(p.points, n)[keep])
-    coef_z, coef_dz, coef_d2z, lower, upper, scale, quantity, joint, point = (
-        np.concatenate(x) for x in (coef_z, coef_dz, coef_d2z, lower, upper, scale, quantity, joint, point))
+    coef_z, coef_dz, coef_d2z, constant = (gather(f) for f in ("coef_z", "coef_dz", "coef_d2z", "constant"))
+    lower, upper, scale = gather("lower") - constant, gather("upper") - constant, gather("scale")
+    quantity = np.concatenate([np.full(row.size, p.quantity) for p, row, _ in entries])
+    joint = np.concatenate([joint for _, _, joint in entries])
+    point = np.concatenate([p.points[row] for p, row, _ in entries])
+    return LinearRows(sparse_rows(maps, point, coef_z, coef_dz, coef_d2z), lower, upper, quantity, joint, point,
+                      scale)
+
+
+def sparse_rows(maps: PointMaps, point: np.ndarray, coef_z, coef_dz, coef_d2z) -> sp.csr_matrix:
+    """One row coef_z z + coef_dz z' + coef_d2z z'' per entry, at the entry's ``point`` of ``maps``."""
+    return sp.csr_matrix(row_entries(maps, point, coef_z, coef_dz, coef_d2z)[::-1], shape=(point.size, maps.n_var))
+
+
+def row_entries(maps: PointMaps, point: np.ndarray, coef_z, coef_dz, coef_d2z):
+    """The rows of ``sparse_rows`` in compressed form: (row starts (R+1,), column indices, values)."""
+    columns, values, real = maps.banded()
     data = (coef_z[:, None] * values[0, point] + coef_dz[:, None] * values[1, point]
             + coef_d2z[:, None] * values[2, point])
-    width = columns.shape[1]
-    A = sp.csr_matrix((data.ravel(), columns[point].ravel(), np.arange(point.size + 1) * width),
-                      shape=(point.size, n_var))
-    A.sum_duplicates()
-    return LinearRows(A, lower, upper, quantity, joint, point, scale)
+    keep = real[point]
+    starts = np.zeros(point.size + 1, dtype=np.int64)
+    np.cumsum(keep.sum(axis=1), out=starts[1:])
+    return starts, columns[point][keep], data[keep]

@@ -163,3 +163,64 @@ def _solve_whole(lp: LinearProgram, time_limit_s: float, start: float, warm_star
                          time.perf_counter() - start, "HiGHS", highs.modelStatusToString(model_status),
                          int(info.simplex_iteration_count),
                          RowSetStart(np.arange(lp.A.shape[0]), highs.getBasis()) if x is not None else None)
+
+
+class LiveLp:
+    """One HiGHS model kept through a whole plan, for row generation: rows come in as they are found violated
+    and stay; rows whose coefficients move with the linearisation (jerk tangents) are replaced by new rows that
+    take over their basis status, the old ones freed. Every solve starts from the last basis, so that a step
+    whose active rows only moved a little takes a few simplex iterations, often none.
+
+    maximise (or minimise) c·x, col_lower ≤ x ≤ col_upper, and the rows added so far.
+    """
+
+    def __init__(self, c, col_lower, col_upper, maximize: bool = True, time_limit_s: float = 60.0):
+        self._highs = _new_highs(time_limit_s)
+        n = int(np.size(c))
+        self._highs.addVars(n, _finite(col_lower), _finite(col_upper))
+        self._highs.changeColsCost(n, np.arange(n, dtype=np.int32), np.asarray(c, dtype=float))
+        self._highs.changeObjectiveSense(highspy.ObjSense.kMaximize if maximize else highspy.ObjSense.kMinimize)
+        self.n_rows = 0
+        self.unbounded = False  # the last solve found the rows held so far too few to bound the objective
+
+    def add_rows(self, entries, lower, upper) -> np.ndarray:
+        """Append the rows lower ≤ A x ≤ upper, A given compressed by rows: ``entries`` = (row starts (R+1,),
+        column indices, values). Returns the new rows' indices in the model."""
+        starts, indices, values = entries
+        count = starts.size - 1
+        if count == 0:
+            return np.empty(0, dtype=int)
+        self._highs.addRows(count, _finite(lower), _finite(upper), indices.size, starts[:-1].astype(np.int32),
+                            indices.astype(np.int32), np.asarray(values, dtype=float))
+        first, self.n_rows = self.n_rows, self.n_rows + count
+        return np.arange(first, self.n_rows)
+
+    def replace_rows(self, old: np.ndarray, entries, lower, upper) -> np.ndarray:
+        """New rows in place of ``old`` (one each, in order), keeping the basis; returns the new rows' indices."""
+        old = np.asarray(old, dtype=int)
+        new = self.add_rows(entries, lower, upper)
+        if old.size == 0:
+            return new
+        basis = self._highs.getBasis()
+        if basis.valid:
+            status = list(basis.row_status)
+            for o, r in zip(old.tolist(), new.tolist()):
+                status[r], status[o] = status[o], highspy.HighsBasisStatus.kBasic
+            basis.row_status = status
+            self._highs.setBasis(basis)
+        free = np.full(old.size, highspy.kHighsInf)
+        self._highs.changeRowsBounds(old.size, old.astype(np.int32), -free, free)
+        return new
+
+    def solve(self) -> SolverOutcome:
+        start = time.perf_counter()
+        self._highs.run()
+        model_status = self._highs.getModelStatus()
+        info = self._highs.getInfo()
+        self.unbounded = model_status in (highspy.HighsModelStatus.kUnbounded,
+                                          highspy.HighsModelStatus.kUnboundedOrInfeasible)
+        status = _STATUS.get(model_status, Status.SOLVER_ERROR)
+        x = np.array(self._highs.getSolution().col_value) if status.usable else None
+        return SolverOutcome(status, x, float(info.objective_function_value) if x is not None else np.nan,
+                             time.perf_counter() - start, "HiGHS", self._highs.modelStatusToString(model_status),
+                             max(int(info.simplex_iteration_count), 0))

@@ -1,0 +1,210 @@
+"""Row generation for LPs whose few variables meet thousands of rows (B-spline z: 61 control points against
+about 5000 rows at N = 100).
+
+HiGHS's cost per simplex iteration grows with the rows its model holds (measured on these LPs: about 35 µs at
+700 rows, 100 µs at 2600), so the model holds only rows that some solution broke. It starts from the velocity
+rows, which bound z everywhere; after each solve it takes, at every point, the one row broken most there (the
+others at that point are mostly redundant), and solves again, until no row is broken. An optimum over a
+subset of the rows that keeps all of them is the optimum of the whole LP.
+
+One HiGHS model (``LiveLp``) serves the whole plan: a step of the sequential scheme swaps the held tangent
+rows for those at the new reference, keeping their basis status, and a repair round adds its points' rows.
+Every solve starts from the last basis, so a step whose active rows barely moved takes few iterations.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from .formulations.max_speed_lp import node_bounds
+from .formulations.rows import VELOCITY, LinearRows, PointMaps, RowBlock, reference_free, row_blocks, row_entries
+from .solvers.highs import LiveLp
+from .solvers.status import SolverOutcome, Status
+
+MAX_ROUNDS = 200
+ROW_TOLERANCE = 1e-9  # a held-out row counts as broken beyond this fraction of its bound (at least 1e-9)
+
+
+@dataclass
+class _Stack:
+    """The row blocks of one batch of M points stacked to (B, M, n): block b's row for point i and joint j reads
+    coef[0] z + coef[1] z' + coef[2] z'' + coef[3] within [lower, upper] (free where the block has no row)."""
+
+    quantity: np.ndarray   # (B,)
+    coef: np.ndarray       # (4, B, M, n)
+    lower: np.ndarray
+    upper: np.ndarray
+    scale: np.ndarray
+
+    @classmethod
+    def of(cls, blocks: list[RowBlock], M: int, n: int) -> "_Stack":
+        B = len(blocks)
+        coef = np.zeros((4, B, M, n))
+        lower, upper, scale = np.full((B, M, n), -np.inf), np.full((B, M, n), np.inf), np.ones((B, M, n))
+        for b, block in enumerate(blocks):
+            i = block.points
+            keep = np.ones(block.coef_z.shape, dtype=bool) if block.keep is None else block.keep
+            for c, name in enumerate(("coef_z", "coef_dz", "coef_d2z", "constant")):
+                coef[c, b, i] = getattr(block, name)
+            lower[b, i] = np.where(keep, block.lower, -np.inf)
+            upper[b, i] = np.where(keep, block.upper, np.inf)
+            scale[b, i] = block.scale
+        return cls(np.array([block.quantity for block in blocks], dtype=int), coef, lower, upper, scale)
+
+
+    @classmethod
+    def joined(cls, stacks: list["_Stack"]) -> "_Stack":
+        """Stacks of consecutive batches as one, point after point."""
+        return cls(stacks[0].quantity, *(np.concatenate([getattr(s, f) for s in stacks], axis=-2)
+                                         for f in ("coef", "lower", "upper", "scale")))
+
+
+class RowGeneration:
+    """The max-speed LP of ``family`` (needs ``objective_weights()``) over the rows at all batches of points,
+    solved by row generation in one live HiGHS model.
+
+    All points so far form one pool: their rows stacked (B, M, n), reference-free blocks first, with each
+    row's tolerance and the model row that holds it (-1: not held)."""
+
+    def __init__(self, family, bounds, col_caps, z_start: float, z_end: float):
+        col_lower, col_upper = node_bounds(col_caps, z_start, z_end)
+        self.lp = LiveLp(family.objective_weights(), col_lower, col_upper)
+        self.bounds = bounds
+        self.batches: list = []
+        self.maps = None
+        self.stack = self.tolerance = self.held = None
+        self.n_fixed = 0
+        self.x_reference = None
+
+    def solve(self, batches, x_reference=None) -> SolverOutcome:
+        """Optimum over the rows of ``batches`` (all so far: the new ones are added), jerk and viscous rows
+        linearised at ``x_reference`` (None: left free, resp. dropped)."""
+        if x_reference is not self.x_reference:
+            self.x_reference = x_reference
+            self._relinearise()
+        if len(batches) > len(self.batches):
+            self._add_batches(batches[len(self.batches):])
+        iterations, solve_s = 0, 0.0
+        for _ in range(MAX_ROUNDS):
+            outcome = self.lp.solve()
+            iterations += outcome.iterations
+            solve_s += outcome.solve_time_s
+            if self.lp.unbounded and self._hold_everything():
+                continue  # the rows held so far did not bound the objective
+            if not outcome.status.usable or not self._hold_broken_rows(outcome.x):
+                return SolverOutcome(outcome.status, outcome.x, outcome.objective, solve_s, outcome.backend,
+                                     outcome.message, iterations)
+        return SolverOutcome(Status.LIMIT_REACHED, None, np.nan, solve_s, "HiGHS",
+                             f"row generation did not settle in {MAX_ROUNDS} rounds", iterations)
+
+    def rows(self, batches, x_reference=None) -> LinearRows:
+        """Every row of ``batches`` at ``x_reference``, held or not (for a diagnosis)."""
+        stack = self._stack(batches, self._fixed_blocks, self._moving_blocks, x_reference=x_reference)
+        b, i, j = np.nonzero(np.isfinite(stack.lower) | np.isfinite(stack.upper))
+        maps = _joined_maps(batches)
+        entries, lower, upper = self._rows(maps, stack, b, i, j)
+        return LinearRows(sp.csr_matrix(entries[::-1], shape=(b.size, maps.n_var)), lower, upper,
+                          stack.quantity[b], j, i, stack.scale[b, i, j])
+
+    def _fixed_blocks(self, batch, x_reference=None) -> list[RowBlock]:
+        return row_blocks(batch.samples, self.bounds, batch.dynamics, velocity_rows=batch.velocity,
+                          quantities=reference_free(self.bounds, batch.dynamics))
+
+    def _moving_blocks(self, batch, x_reference) -> list[RowBlock]:
+        moving = set(self.bounds) - reference_free(self.bounds, batch.dynamics)
+        if not moving:
+            return []
+        z_reference = None if x_reference is None else batch.maps.value @ x_reference
+        return row_blocks(batch.samples, self.bounds, batch.dynamics, velocity_rows=batch.velocity,
+                          z_reference=z_reference, z_caps=batch.caps, quantities=moving)
+
+    def _stack(self, batches, *kinds, x_reference=None) -> _Stack:
+        """The stacked rows of ``kinds`` (block makers) over ``batches``, batch after batch."""
+        per_batch = []
+        for batch in batches:
+            blocks = [block for kind in kinds for block in kind(batch, x_reference)]
+            per_batch.append(_Stack.of(blocks, *batch.samples.dq.shape))
+        return _Stack.joined(per_batch)
+
+    @staticmethod
+    def _rows(maps, stack: _Stack, b, i, j):
+        """The rows (block b, point i, joint j) of a stack: (compressed entries, lower, upper)."""
+        coef = stack.coef[:, b, i, j]
+        return (row_entries(maps, i, coef[0], coef[1], coef[2]), stack.lower[b, i, j] - coef[3],
+                stack.upper[b, i, j] - coef[3])
+
+    def _add_batches(self, new):
+        seed = not self.batches
+        self.batches = self.batches + list(new)
+        self.maps = _joined_maps(self.batches)
+        self.n_fixed = len(self._fixed_blocks(new[0]))
+        stack = self._stack(new, self._fixed_blocks, self._moving_blocks, x_reference=self.x_reference)
+        held = np.full(stack.lower.shape, -1)
+        if self.stack is None:
+            self.stack, self.tolerance, self.held = stack, _tolerance(stack), held
+        else:
+            self.stack = _Stack.joined([self.stack, stack])
+            self.tolerance = np.concatenate([self.tolerance, _tolerance(stack)], axis=-2)
+            self.held = np.concatenate([self.held, held], axis=-2)
+        if seed:  # the velocity rows bound z at every point, and so the objective
+            self._hold(np.isfinite(self.stack.upper) & (self.stack.quantity == VELOCITY)[:, None, None])
+
+    def _relinearise(self):
+        """Swap every held jerk/viscous row for its tangent at the new reference, in one model change."""
+        k = self.n_fixed
+        if self.stack is None or self.stack.quantity.size == k:
+            return
+        fresh = self._stack(self.batches, self._moving_blocks, x_reference=self.x_reference)
+        for name in ("coef", "lower", "upper", "scale"):
+            getattr(self.stack, name)[..., k:, :, :] = getattr(fresh, name)
+        self.tolerance[k:] = _tolerance(fresh)
+        b, i, j = np.nonzero(self.held[k:] >= 0)
+        if b.size:
+            b = b + k
+            self.held[b, i, j] = self.lp.replace_rows(self.held[b, i, j], *self._rows(self.maps, self.stack, b, i, j))
+
+    def _hold(self, mask: np.ndarray):
+        b, i, j = np.nonzero(mask & (self.held < 0))
+        self.held[b, i, j] = self.lp.add_rows(*self._rows(self.maps, self.stack, b, i, j))
+
+    def _hold_everything(self) -> bool:
+        free = (np.isfinite(self.stack.lower) | np.isfinite(self.stack.upper)) & (self.held < 0)
+        if free.any():
+            self._hold(free)
+        return bool(free.any())
+
+    def _hold_broken_rows(self, x) -> bool:
+        """Hold, at every point where a row is broken, the one broken most; False if none is."""
+        stack = self.stack
+        z, dz, d2z = (m @ x for m in (self.maps.value, self.maps.slope, self.maps.curvature))
+        value = stack.coef[0] * z[:, None] + stack.coef[1] * dz[:, None] + stack.coef[2] * d2z[:, None] + stack.coef[3]
+        with np.errstate(invalid="ignore"):  # inf − inf on a free side: not broken
+            excess = np.fmax(value - stack.upper, stack.lower - value) / self.tolerance
+        excess[self.held >= 0] = -np.inf
+        B, M, n = excess.shape
+        flat = excess.transpose(1, 0, 2).reshape(M, B * n)
+        worst = np.argmax(flat, axis=1)
+        broken = np.flatnonzero(flat[np.arange(M), worst] > 1.0)
+        if broken.size:
+            mask = np.zeros(excess.shape, dtype=bool)
+            mask[worst[broken] // n, broken, worst[broken] % n] = True
+            self._hold(mask)
+        return bool(broken.size)
+
+
+def _joined_maps(batches) -> PointMaps:
+    if len(batches) == 1:
+        return batches[0].maps
+    return PointMaps(*(sp.vstack([getattr(b.maps, f) for b in batches], format="csr")
+                       for f in ("value", "slope", "curvature")))
+
+
+def _tolerance(stack: _Stack) -> np.ndarray:
+    with np.errstate(invalid="ignore"):
+        lower, upper = np.abs(stack.lower - stack.coef[3]), np.abs(stack.upper - stack.coef[3])
+    nearest = np.fmin(lower, upper)
+    return ROW_TOLERANCE * np.maximum(1.0, np.where(np.isfinite(nearest), nearest, 0.0))
+
