@@ -77,14 +77,18 @@ class BSplineFamily:
 
     def rows_label(self, row_rule: str) -> str:
         """Where the rows sit, for reports (whatever row_rule)."""
-        return "nodes and midpoints"
+        return "nodes and quarter points"
 
     def initial_points(self, row_rule: str) -> EvaluationPoints:
-        # a B-spline z bends between its rows: rows at the interval midpoints too save most repair rounds
+        # a B-spline z bends between its rows: with rows at the nodes and midpoints, the jerk still passed its
+        # limit by 0.2 % between them (two repair rounds on the benchmark path); quarter points leave none,
+        # and row generation holds only the rows that bind, so the extra points cost little
         n = self.grid.size - 1
         nodes = EvaluationPoints.for_rule(n, "nodes", velocity=True)
-        return EvaluationPoints(np.concatenate([nodes.k, np.arange(n)]),
-                                np.concatenate([nodes.theta, np.full(n, 0.5)]), np.ones(nodes.count + n, dtype=bool))
+        inside = np.array([0.25, 0.5, 0.75])
+        k = np.concatenate([nodes.k, np.repeat(np.arange(n), inside.size)])
+        theta = np.concatenate([nodes.theta, np.tile(inside, n)])
+        return EvaluationPoints(k, theta, np.ones(k.size, dtype=bool))
 
     def point_maps(self, points: EvaluationPoints):
         return self.basis.point_maps(points.positions(self.grid))

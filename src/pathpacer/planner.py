@@ -312,8 +312,10 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
     build_s = time.perf_counter() - t0
     history, outcomes = [], []
     x_ref = x_reference if sequential else None
-    for _ in range(max_iter + 1 if sequential else 1):
-        outcome = engine.solve(batches, x_ref)
+    # the scheme's start only gives the first linearisation point: row generation may solve it on the nodes
+    coarse = sequential and x_ref is None and family.row_generation
+    for _ in range(max_iter + 2 if sequential else 1):
+        outcome = engine.solve(batches, x_ref, coarse) if coarse else engine.solve(batches, x_ref)
         build_s += engine.take_build_time()
         outcomes.append(outcome)
         if outcome.status == Status.INFEASIBLE:
@@ -327,7 +329,11 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
         if profile.stalled_intervals.size:
             raise _stalled(profile, "torque" in bounds)
         if sequential and x_ref is None and not viscous and _jerk_ratio(maps, x, at_points, bounds) <= 1.0 + 1e-9:
+            if coarse:  # it may: solve the start on every point before accepting it
+                coarse = False
+                continue
             break  # the jerk-free optimum keeps the jerk limit: it is optimal for the jerk-limited LP too
+        coarse = False
         if sequential and x_ref is not None:
             history.append(ScpIterate(outcome.objective, profile.duration_s, _jerk_ratio(maps, x, at_points, bounds)))
             settled = max(scp_tol, SOLVER_PRECISION[family.method])
@@ -348,6 +354,7 @@ class _Batch:
     dynamics: object
     caps: np.ndarray
     velocity: np.ndarray
+    coarse: np.ndarray           # (M,) bool: the grid nodes among them
     fixed_rows: object = None    # its rows that no reference profile changes, once built
 
 
@@ -366,7 +373,8 @@ class _Problem:
             maps = family.point_maps(chosen)
             samples_b = take_rows(samples, index)
             self._batches[batch] = _Batch(index, maps, samples_b, None if dynamics is None else take_rows(dynamics, index),
-                                          family.caps_at_points(maps, node_caps, samples_b, bounds), chosen.velocity)
+                                          family.caps_at_points(maps, node_caps, samples_b, bounds), chosen.velocity,
+                                          (chosen.theta == 0.0) | (chosen.theta == 1.0))
         return self._batches[batch]
 
     def engine(self, family, bounds, col_caps, z_start, z_end):

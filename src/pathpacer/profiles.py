@@ -14,14 +14,14 @@ class DensePoints:
     """A profile evaluated at points: arrays (N, P) for P points in each of N intervals, or flat (M,).
 
     ``s`` path parameter, ``z`` squared path speed [1/s²], ``dz`` = z', ``d2z`` = z'' (one-sided at the ends,
-    the interval's own), ``t`` time [s] at each point.
+    the interval's own), ``t`` time [s] at each point (None where not asked for).
     """
 
     s: np.ndarray
     z: np.ndarray
     dz: np.ndarray
     d2z: np.ndarray
-    t: np.ndarray
+    t: np.ndarray | None
 
 
 def regular_points(profile, points_per_interval: int) -> DensePoints:
@@ -67,15 +67,18 @@ class PiecewiseLinearProfile:
         """Both ends of every interval plus ``points_per_interval`` evenly spaced inside it: arrays (N, P)."""
         return regular_points(self, points_per_interval)
 
-    def at_points(self, k: np.ndarray, theta: np.ndarray) -> DensePoints:
-        """The profile at θ ∈ [0, 1] of intervals k (z' and z'' those of interval k): flat arrays."""
+    def at_points(self, k: np.ndarray, theta: np.ndarray, with_time: bool = True) -> DensePoints:
+        """The profile at θ ∈ [0, 1] of intervals k (z' and z'' those of interval k): flat arrays (``t`` None
+        unless ``with_time``)."""
         k, theta = np.asarray(k), np.asarray(theta, dtype=float)
         s = self.grid[k] + self.delta[k] * theta
         z = self.z[k] + (self.z[k + 1] - self.z[k]) * theta
         dz = (self.z[k + 1] - self.z[k]) / self.delta[k]
-        with np.errstate(invalid="ignore", divide="ignore"):  # 0/0 at a start from rest: t = t_k there
-            t = self.node_times[k] + 2 * (s - self.grid[k]) / (self.speed[k] + np.sqrt(z))
-        t = np.where(theta == 0, self.node_times[k], t)
+        t = None
+        if with_time:
+            with np.errstate(invalid="ignore", divide="ignore"):  # 0/0 at a start from rest: t = t_k there
+                t = self.node_times[k] + 2 * (s - self.grid[k]) / (self.speed[k] + np.sqrt(z))
+            t = np.where(theta == 0, self.node_times[k], t)
         return DensePoints(s, z, dz, np.zeros_like(s), t)
 
     def at_time(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -117,7 +120,8 @@ class BSplineBasis:
         self.knots = np.concatenate([np.full(degree, s_start), interior, np.full(degree, s_end)])
         self.degree = degree
         self.n_control = n_control
-        self._differences: dict[int, sp.csr_matrix] = {}
+        self._differences: dict[int, np.ndarray] = {}
+        self._last_design = None
 
     def integrals(self) -> np.ndarray:
         """∫ B_i ds = (t_{i+d+1} − t_i) / (d + 1), so that ∫ z ds = integrals · p."""
@@ -136,16 +140,14 @@ class BSplineBasis:
         """D with Σ p_i B_i^{(order)} = Σ (D p)_i B_i^{d-order} on the inner knots; it depends on the knots only."""
         if order not in self._differences:
             t, d = self.knots, self.degree
-            D = sp.identity(self.n_control, format="csr")
+            D = np.eye(self.n_control)
             for m in range(order):
                 k = d - m
                 tt = t[m:t.size - m]
                 span = tt[k + 1:-1] - tt[1:-k - 1]
-                n_coef = D.shape[0]
-                diff = sp.diags([-1.0, 1.0], [0, 1], shape=(n_coef - 1, n_coef), format="csr")
                 with np.errstate(divide="ignore", invalid="ignore"):
                     factor = np.where(span > 0, k / span, 0.0)
-                D = sp.diags(factor) @ diff @ D
+                D = factor[:, None] * (D[1:] - D[:-1])
             self._differences[order] = D
         return self._differences[order]
 
@@ -159,10 +161,26 @@ class BSplineBasis:
             design = _degree0_design(s, tt)
         else:
             design = BSpline.design_matrix(np.clip(s, tt[k], tt[-k - 1]), tt, k)
-        return sp.csr_matrix(design @ D)
+        return sp.csr_matrix(design @ D) if order else sp.csr_matrix(design)
+
+    def value_design(self, s: np.ndarray) -> sp.csr_matrix:
+        """The design matrix at ``s`` (flat), kept for the last ``s`` asked for: every profile of a plan
+        integrates its time law at the same points."""
+        key = s.tobytes()
+        if self._last_design is None or self._last_design[0] != key:
+            d = self.degree
+            clipped = np.clip(s, self.knots[d], self.knots[-d - 1])
+            self._last_design = (key, BSpline.design_matrix(clipped, self.knots, d).tocsr())
+        return self._last_design[1]
 
     def spline(self, p: np.ndarray) -> BSpline:
         return BSpline(self.knots, np.asarray(p, dtype=float), self.degree)
+
+
+def _integrate(weights, z):
+    """Σ weights / √z over the last axis; a span of zero length (zero weights) takes no time."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.sum(np.where(weights > 0, weights / np.sqrt(z), 0.0), axis=-1)
 
 
 def _degree0_design(s, t):
@@ -192,12 +210,13 @@ class BSplineProfile:
         self.p = np.maximum(np.asarray(p, dtype=float), 0.0)  # solver tolerance: −1e-12 is zero
         self.grid = np.asarray(grid, dtype=float)
         self._z = basis.spline(self.p)
-        self._dz = self._z.derivative(1)
-        self._d2z = self._z.derivative(2) if basis.degree >= 2 else None
+        self._derivatives: dict[int, BSpline] = {}  # made when first asked for: an SCP iterate needs none
         fine = np.linspace(0.0, 1.0, spans_per_interval + 1)[:-1]
         self._breaks = np.concatenate([(self.grid[:-1, None] + np.diff(self.grid)[:, None] * fine).ravel(),
                                        self.grid[-1:]])
-        self._break_times = np.concatenate([[0.0], np.cumsum(self._span_time(self._breaks[:-1], self._breaks[1:]))])
+        s, weights = self._span_nodes(self._breaks[:-1], self._breaks[1:])
+        z = np.maximum(basis.value_design(s.ravel()) @ self.p, 0.0).reshape(s.shape)
+        self._break_times = np.concatenate([[0.0], np.cumsum(_integrate(weights, z))])
         self.z = self.z_at(self.grid)
         self.speed = np.sqrt(self.z)
 
@@ -205,10 +224,15 @@ class BSplineProfile:
         return np.maximum(self._z(s), 0.0)
 
     def dz_at(self, s):
-        return self._dz(s)
+        return self._derivative(1)(s)
 
     def d2z_at(self, s):
-        return self._d2z(s) if self._d2z is not None else np.zeros_like(np.asarray(s, dtype=float))
+        return self._derivative(2)(s) if self.basis.degree >= 2 else np.zeros_like(np.asarray(s, dtype=float))
+
+    def _derivative(self, order: int) -> BSpline:
+        if order not in self._derivatives:
+            self._derivatives[order] = self._z.derivative(order)
+        return self._derivatives[order]
 
     @property
     def duration_s(self) -> float:
@@ -226,16 +250,17 @@ class BSplineProfile:
         """s̈ = z'/2 at the grid points [1/s²]."""
         return 0.5 * self.dz_at(self.grid)
 
-    def _span_time(self, a, b):
+    def _span_nodes(self, a, b):
+        """Quadrature points s and weights (with the substitution's Jacobian) on spans [a, b]: arrays (..., 12)."""
         nodes, weights = self._GAUSS
         xi = 0.5 * (nodes + 1.0)
-        w = 0.5 * weights
         a, b = np.asarray(a, dtype=float)[..., None], np.asarray(b, dtype=float)[..., None]
         s = a + (b - a) * xi**2 * (3.0 - 2.0 * xi)
-        jac = (b - a) * 6.0 * xi * (1.0 - xi)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            integrand = np.where(jac > 0, jac / np.sqrt(self.z_at(s)), 0.0)  # a span of zero length takes no time
-        return np.sum(w * integrand, axis=-1)
+        return s, 0.5 * weights * (b - a) * 6.0 * xi * (1.0 - xi)
+
+    def _span_time(self, a, b):
+        s, weights = self._span_nodes(a, b)
+        return _integrate(weights, self.z_at(s))
 
     def time_at(self, s) -> np.ndarray:
         """t(s) [s] for path parameters ``s``."""
@@ -253,10 +278,10 @@ class BSplineProfile:
         """Both ends of every interval plus ``points_per_interval`` evenly spaced inside it: arrays (N, P)."""
         return regular_points(self, points_per_interval)
 
-    def at_points(self, k: np.ndarray, theta: np.ndarray) -> DensePoints:
-        """The profile at θ ∈ [0, 1] of grid intervals k: flat arrays."""
+    def at_points(self, k: np.ndarray, theta: np.ndarray, with_time: bool = True) -> DensePoints:
+        """The profile at θ ∈ [0, 1] of grid intervals k: flat arrays (``t`` None unless ``with_time``)."""
         s = self.grid[np.asarray(k)] + np.diff(self.grid)[np.asarray(k)] * np.asarray(theta, dtype=float)
-        return DensePoints(s, self.z_at(s), self.dz_at(s), self.d2z_at(s), self.time_at(s))
+        return DensePoints(s, self.z_at(s), self.dz_at(s), self.d2z_at(s), self.time_at(s) if with_time else None)
 
     def at_time(self, t):
         """s, ṡ, s̈, s⃛ at times ``t`` [s]: s(t) by safeguarded Newton steps on t(s) within its span."""

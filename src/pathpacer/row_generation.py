@@ -79,9 +79,13 @@ class RowGeneration:
         self.n_fixed = 0
         self.x_reference = None
 
-    def solve(self, batches, x_reference=None) -> SolverOutcome:
+    def solve(self, batches, x_reference=None, coarse: bool = False) -> SolverOutcome:
         """Optimum over the rows of ``batches`` (all so far: the new ones are added), jerk and viscous rows
-        linearised at ``x_reference`` (None: left free, resp. dropped)."""
+        linearised at ``x_reference`` (None: left free, resp. dropped).
+
+        coarse: only the rows at the batches' ``coarse`` points (the grid nodes) count: a start whose only use
+        is to give the sequential scheme its first linearisation point needs no more (measured: a quarter of
+        the simplex iterations of a plan saved), and the rows it leaves out come in at the next step."""
         if x_reference is not self.x_reference:
             self.x_reference = x_reference
             self._relinearise()
@@ -94,7 +98,7 @@ class RowGeneration:
             solve_s += outcome.solve_time_s
             if self.lp.unbounded and self._hold_everything():
                 continue  # the rows held so far did not bound the objective
-            if not outcome.status.usable or not self._hold_broken_rows(outcome.x):
+            if not outcome.status.usable or not self._hold_broken_rows(outcome.x, coarse):
                 return SolverOutcome(outcome.status, outcome.x, outcome.objective, solve_s, outcome.backend,
                                      outcome.message, iterations)
         return SolverOutcome(Status.LIMIT_REACHED, None, np.nan, solve_s, "HiGHS",
@@ -140,6 +144,7 @@ class RowGeneration:
         seed = not self.batches
         self.batches = self.batches + list(new)
         self.maps = _joined_maps(self.batches)
+        self.coarse = np.concatenate([b.coarse for b in self.batches])
         self.n_fixed = len(self._fixed_blocks(new[0]))
         stack = self._stack(new, self._fixed_blocks, self._moving_blocks, x_reference=self.x_reference)
         held = np.full(stack.lower.shape, -1)
@@ -150,7 +155,8 @@ class RowGeneration:
             self.tolerance = np.concatenate([self.tolerance, _tolerance(stack)], axis=-2)
             self.held = np.concatenate([self.held, held], axis=-2)
         if seed:  # the velocity rows bound z at every point, and so the objective
-            self._hold(np.isfinite(self.stack.upper) & (self.stack.quantity == VELOCITY)[:, None, None])
+            velocity = np.isfinite(self.stack.upper) & (self.stack.quantity == VELOCITY)[:, None, None]
+            self._hold(velocity & self.coarse[None, :, None])
 
     def _relinearise(self):
         """Swap every held jerk/viscous row for its tangent at the new reference, in one model change."""
@@ -176,14 +182,17 @@ class RowGeneration:
             self._hold(free)
         return bool(free.any())
 
-    def _hold_broken_rows(self, x) -> bool:
-        """Hold, at every point where a row is broken, the one broken most; False if none is."""
+    def _hold_broken_rows(self, x, coarse: bool = False) -> bool:
+        """Hold, at every point where a row is broken, the one broken most (only at the coarse points if
+        ``coarse``); False if none is."""
         stack = self.stack
         z, dz, d2z = (m @ x for m in (self.maps.value, self.maps.slope, self.maps.curvature))
         value = stack.coef[0] * z[:, None] + stack.coef[1] * dz[:, None] + stack.coef[2] * d2z[:, None] + stack.coef[3]
         with np.errstate(invalid="ignore"):  # inf − inf on a free side: not broken
             excess = np.fmax(value - stack.upper, stack.lower - value) / self.tolerance
         excess[self.held >= 0] = -np.inf
+        if coarse:
+            excess[:, ~self.coarse, :] = -np.inf
         B, M, n = excess.shape
         flat = excess.transpose(1, 0, 2).reshape(M, B * n)
         worst = np.argmax(flat, axis=1)

@@ -132,19 +132,25 @@ class DenseCheck:
     def __call__(self, profile, tolerance: float = DEFAULT_TOLERANCE,
                  repair_above: float | None = None) -> VerificationReport:
         repair_above = tolerance if repair_above is None else repair_above
-        at = profile.at_points(self.k, self.theta)
+        at = profile.at_points(self.k, self.theta, with_time=False)
         values = joint_quantities(self.samples, at.z, at.dz, at.d2z, self.need, self.dynamics)
-        checks = []
         violating = np.zeros(self.k.size, dtype=bool)
+        worst = {}
         for name in sorted(values, key=list(UNITS).index):
-            limit = self.bounds[name]
-            ratio = limit.ratio(values[name])
+            ratio = self.bounds[name].ratio(values[name])
             violating |= (ratio > 1.0 + repair_above).any(axis=1)
-            worst = np.argmax(ratio, axis=0)
-            for j, i in enumerate(worst):
+            i = np.argmax(ratio, axis=0)
+            worst[name] = (i, ratio[i, np.arange(i.size)])
+        # the time law is the costly part of the profile: evaluate it only where the report needs it
+        where = np.unique(np.concatenate([i for i, _ in worst.values()]))
+        t_at = dict(zip(where.tolist(), profile.at_points(self.k[where], self.theta[where]).t))
+        checks = []
+        for name, (index, ratios) in worst.items():
+            limit = self.bounds[name]
+            for j, (i, ratio) in enumerate(zip(index.tolist(), ratios)):
                 value = values[name][i, j]
-                checks.append(LimitCheck(name, j + 1, float(ratio[i, j]), float(at.s[i]), float(at.t[i]),
-                                         float(value), float(limit.upper[j] if value >= 0 else limit.lower[j])))
+                checks.append(LimitCheck(name, j + 1, float(ratio), float(at.s[i]), float(t_at[i]), float(value),
+                                         float(limit.upper[j] if value >= 0 else limit.lower[j])))
         return VerificationReport(tuple(checks), tolerance, self.points_per_interval, self.n_points,
                                   (self.k[violating], self.theta[violating]))
 
