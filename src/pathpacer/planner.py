@@ -338,8 +338,12 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
             history.append(ScpIterate(outcome.objective, profile.duration_s, _jerk_ratio(maps, x, at_points, bounds)))
             settled = max(scp_tol, SOLVER_PRECISION[family.method])
             previous = history[-2].duration_s if len(history) >= 2 else reference_duration
-            if previous is not None and abs(history[-1].duration_s - previous) <= settled * history[-1].duration_s:
-                break
+            if previous is not None:
+                change = abs(history[-1].duration_s - previous) / history[-1].duration_s
+                # a step that kept its basis moved only the active tangents: a Newton step on a fixed active
+                # set, whose next change is about change² (measured 2e-6, then 2e-12): no need to take it
+                if change <= settled or (outcome.iterations == 0 and change**2 <= settled):
+                    break
         x_ref = x
     return profile, x, outcomes, history, build_s
 

@@ -25,7 +25,8 @@ from .solvers.highs import LiveLp
 from .solvers.status import SolverOutcome, Status
 
 MAX_ROUNDS = 200
-ROW_TOLERANCE = 1e-9  # a held-out row counts as broken beyond this fraction of its bound (at least 1e-9)
+ROW_TOLERANCE = 1e-7  # a held-out row counts as broken beyond this fraction of its bound (at least 1e-7): below
+# HiGHS's own primal feasibility tolerance (1e-7) a broken row would cost a solve that changes nothing
 
 
 @dataclass
@@ -78,6 +79,7 @@ class RowGeneration:
         self.stack = self.tolerance = self.held = None
         self.n_fixed = 0
         self.x_reference = None
+        self.last = None
 
     def solve(self, batches, x_reference=None, coarse: bool = False) -> SolverOutcome:
         """Optimum over the rows of ``batches`` (all so far: the new ones are added), jerk and viscous rows
@@ -93,9 +95,13 @@ class RowGeneration:
             self._add_batches(batches[len(self.batches):])
         iterations, solve_s = 0, 0.0
         for _ in range(MAX_ROUNDS):
-            outcome = self.lp.solve()
-            iterations += outcome.iterations
-            solve_s += outcome.solve_time_s
+            # a model nothing was added to or swapped in since its last solve has that solve's optimum
+            if self.lp.changed or self.last is None:
+                self.last = outcome = self.lp.solve()
+                iterations += outcome.iterations
+                solve_s += outcome.solve_time_s
+            else:
+                outcome = self.last
             if self.lp.unbounded and self._hold_everything():
                 continue  # the rows held so far did not bound the objective
             if not outcome.status.usable or not self._hold_broken_rows(outcome.x, coarse):

@@ -182,6 +182,7 @@ class LiveLp:
         self._highs.changeObjectiveSense(highspy.ObjSense.kMaximize if maximize else highspy.ObjSense.kMinimize)
         self.n_rows = 0
         self.unbounded = False  # the last solve found the rows held so far too few to bound the objective
+        self.changed = True     # rows were added or replaced since the last solve
 
     def add_rows(self, entries, lower, upper) -> np.ndarray:
         """Append the rows lower ≤ A x ≤ upper, A given compressed by rows: ``entries`` = (row starts (R+1,),
@@ -193,6 +194,7 @@ class LiveLp:
         self._highs.addRows(count, _finite(lower), _finite(upper), indices.size, starts[:-1].astype(np.int32),
                             indices.astype(np.int32), np.asarray(values, dtype=float))
         first, self.n_rows = self.n_rows, self.n_rows + count
+        self.changed = True
         return np.arange(first, self.n_rows)
 
     def replace_rows(self, old: np.ndarray, entries, lower, upper) -> np.ndarray:
@@ -214,6 +216,7 @@ class LiveLp:
 
     def solve(self) -> SolverOutcome:
         start = time.perf_counter()
+        self.changed = False
         self._highs.run()
         model_status = self._highs.getModelStatus()
         info = self._highs.getInfo()
