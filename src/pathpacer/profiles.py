@@ -120,7 +120,7 @@ class BSplineBasis:
         self.knots = np.concatenate([np.full(degree, s_start), interior, np.full(degree, s_end)])
         self.degree = degree
         self.n_control = n_control
-        self._differences: dict[int, np.ndarray] = {}
+        self._differences: dict[int, sp.csr_matrix] = {}
         self._last_design = None
 
     def integrals(self) -> np.ndarray:
@@ -137,18 +137,24 @@ class BSplineBasis:
         return PointMaps(*maps)
 
     def _difference(self, order):
-        """D with Σ p_i B_i^{(order)} = Σ (D p)_i B_i^{d-order} on the inner knots; it depends on the knots only."""
+        """D with Σ p_i B_i^{(order)} = Σ (D p)_i B_i^{d-order} on the inner knots; it depends on the knots only.
+
+        D is banded: row i touches p_i … p_{i+order}, so it is built as a band (rows, order + 1) and stored sparse."""
         if order not in self._differences:
-            t, d = self.knots, self.degree
-            D = np.eye(self.n_control)
+            t, d, n = self.knots, self.degree, self.n_control
+            band = np.ones((n, 1))
             for m in range(order):
                 k = d - m
                 tt = t[m:t.size - m]
                 span = tt[k + 1:-1] - tt[1:-k - 1]
                 with np.errstate(divide="ignore", invalid="ignore"):
                     factor = np.where(span > 0, k / span, 0.0)
-                D = factor[:, None] * (D[1:] - D[:-1])
-            self._differences[order] = D
+                # (D p)_i = factor_i ((D_prev p)_{i+1} − (D_prev p)_i): the next band, one wider
+                band = factor[:, None] * (np.pad(band[1:], ((0, 0), (1, 0))) - np.pad(band[:-1], ((0, 0), (0, 1))))
+            rows = band.shape[0]
+            columns = np.arange(rows)[:, None] + np.arange(order + 1)[None, :]
+            self._differences[order] = sp.csr_matrix((band.ravel(), (np.repeat(np.arange(rows), order + 1),
+                                                                      columns.ravel())), shape=(rows, n))
         return self._differences[order]
 
     def _derivative_design(self, s, order):
@@ -161,7 +167,7 @@ class BSplineBasis:
             design = _degree0_design(s, tt)
         else:
             design = BSpline.design_matrix(np.clip(s, tt[k], tt[-k - 1]), tt, k)
-        return sp.csr_matrix(design @ D) if order else sp.csr_matrix(design)
+        return sp.csr_matrix(design @ D)
 
     def value_design(self, s: np.ndarray) -> sp.csr_matrix:
         """The design matrix at ``s`` (flat), kept for the last ``s`` asked for: every profile of a plan

@@ -47,11 +47,13 @@ class _Stack:
         lower, upper, scale = np.full((B, M, n), -np.inf), np.full((B, M, n), np.inf), np.ones((B, M, n))
         for b, block in enumerate(blocks):
             i = block.points
-            keep = np.ones(block.coef_z.shape, dtype=bool) if block.keep is None else block.keep
             for c, name in enumerate(("coef_z", "coef_dz", "coef_d2z", "constant")):
                 coef[c, b, i] = getattr(block, name)
-            lower[b, i] = np.where(keep, block.lower, -np.inf)
-            upper[b, i] = np.where(keep, block.upper, np.inf)
+            if block.keep is None:
+                lower[b, i], upper[b, i] = block.lower, block.upper
+            else:
+                lower[b, i] = np.where(block.keep, block.lower, -np.inf)
+                upper[b, i] = np.where(block.keep, block.upper, np.inf)
             scale[b, i] = block.scale
         return cls(np.array([block.quantity for block in blocks], dtype=int), coef, lower, upper, scale)
 
@@ -87,7 +89,9 @@ class RowGeneration:
 
         coarse: only the rows at the batches' ``coarse`` points (the grid nodes) count: a start whose only use
         is to give the sequential scheme its first linearisation point needs no more (measured: a quarter of
-        the simplex iterations of a plan saved), and the rows it leaves out come in at the next step."""
+        the simplex iterations of a plan saved at N = 100), and the rows it leaves out come in at the next
+        step. (Stopping its rounds early, before the optimum, was measured too: the next step then took longer
+        than the rounds saved.)"""
         if x_reference is not self.x_reference:
             self.x_reference = x_reference
             self._relinearise()
@@ -176,10 +180,15 @@ class RowGeneration:
         b, i, j = np.nonzero(self.held[k:] >= 0)
         if b.size:
             b = b + k
-            self.held[b, i, j] = self.lp.replace_rows(self.held[b, i, j], *self._rows(self.maps, self.stack, b, i, j))
+            new, renumber = self.lp.replace_rows(self.held[b, i, j], *self._rows(self.maps, self.stack, b, i, j))
+            self.held = np.where(self.held >= 0, renumber[np.maximum(self.held, 0)], -1)
+            self.held[b, i, j] = new
 
     def _hold(self, mask: np.ndarray):
-        b, i, j = np.nonzero(mask & (self.held < 0))
+        self._hold_at(*np.nonzero(mask & (self.held < 0)))
+
+    def _hold_at(self, b, i, j):
+        """Add the rows (block b, point i, joint j), none of them held yet, to the model."""
         self.held[b, i, j] = self.lp.add_rows(*self._rows(self.maps, self.stack, b, i, j))
 
     def _hold_everything(self) -> bool:
@@ -192,8 +201,9 @@ class RowGeneration:
         """Hold, at every point where a row is broken, the one broken most (only at the coarse points if
         ``coarse``); False if none is."""
         stack = self.stack
-        z, dz, d2z = (m @ x for m in (self.maps.value, self.maps.slope, self.maps.curvature))
-        value = stack.coef[0] * z[:, None] + stack.coef[1] * dz[:, None] + stack.coef[2] * d2z[:, None] + stack.coef[3]
+        profile = np.stack([m @ x for m in (self.maps.value, self.maps.slope, self.maps.curvature)]
+                           + [np.ones(self.maps.value.shape[0])])
+        value = np.einsum("cbij,ci->bij", stack.coef, profile)
         with np.errstate(invalid="ignore"):  # inf − inf on a free side: not broken
             excess = np.fmax(value - stack.upper, stack.lower - value) / self.tolerance
         excess[self.held >= 0] = -np.inf
@@ -204,9 +214,7 @@ class RowGeneration:
         worst = np.argmax(flat, axis=1)
         broken = np.flatnonzero(flat[np.arange(M), worst] > 1.0)
         if broken.size:
-            mask = np.zeros(excess.shape, dtype=bool)
-            mask[worst[broken] // n, broken, worst[broken] % n] = True
-            self._hold(mask)
+            self._hold_at(worst[broken] // n, broken, worst[broken] % n)
         return bool(broken.size)
 
 

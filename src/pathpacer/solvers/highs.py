@@ -197,12 +197,15 @@ class LiveLp:
         self.changed = True
         return np.arange(first, self.n_rows)
 
-    def replace_rows(self, old: np.ndarray, entries, lower, upper) -> np.ndarray:
-        """New rows in place of ``old`` (one each, in order), keeping the basis; returns the new rows' indices."""
+    def replace_rows(self, old: np.ndarray, entries, lower, upper) -> tuple[np.ndarray, np.ndarray]:
+        """New rows in place of ``old`` (one each, in order), each taking over its basis status; the old rows
+        leave the model. Returns the new rows' indices and, for every row index before the call, its index
+        after it (-1 for the rows that left)."""
         old = np.asarray(old, dtype=int)
         new = self.add_rows(entries, lower, upper)
+        renumber = np.arange(self.n_rows)
         if old.size == 0:
-            return new
+            return new, renumber
         basis = self._highs.getBasis()
         if basis.valid:
             status = list(basis.row_status)
@@ -210,9 +213,13 @@ class LiveLp:
                 status[r], status[o] = status[o], highspy.HighsBasisStatus.kBasic
             basis.row_status = status
             self._highs.setBasis(basis)
-        free = np.full(old.size, highspy.kHighsInf)
-        self._highs.changeRowsBounds(old.size, old.astype(np.int32), -free, free)
-        return new
+        gone = np.sort(old)
+        # basic rows leave without disturbing the basis of the others
+        self._highs.deleteRows(gone.size, gone.astype(np.int32))
+        renumber = renumber - np.searchsorted(gone, renumber)
+        renumber[gone] = -1
+        self.n_rows -= gone.size
+        return renumber[new], renumber
 
     def solve(self) -> SolverOutcome:
         start = time.perf_counter()
