@@ -153,8 +153,8 @@ class BSplineBasis:
                 band = factor[:, None] * (np.pad(band[1:], ((0, 0), (1, 0))) - np.pad(band[:-1], ((0, 0), (0, 1))))
             rows = band.shape[0]
             columns = np.arange(rows)[:, None] + np.arange(order + 1)[None, :]
-            self._differences[order] = sp.csr_matrix((band.ravel(), (np.repeat(np.arange(rows), order + 1),
-                                                                      columns.ravel())), shape=(rows, n))
+            self._differences[order] = sp.csr_matrix((band.ravel(), columns.ravel(),
+                                                      np.arange(rows + 1) * (order + 1)), shape=(rows, n))
         return self._differences[order]
 
     def _derivative_design(self, s, order):
@@ -202,8 +202,9 @@ def _degree0_design(s, t):
 class BSplineProfile:
     """z(s) a B-spline: z, z', z'' continuous for degree ≥ 3, so q⃛ is continuous on a C³ path.
 
-    The time law t(s) = ∫ ds/√z is integrated with Gauss–Legendre after the substitution
-    s = a + (b − a)(3ξ² − 2ξ³) on each span, whose vanishing derivative at both ends cancels the
+    The time law t(s) = ∫ ds/√z is integrated with 12-point Gauss–Legendre on each of ``spans_per_interval``
+    spans of a grid interval (on the benchmark and random Racer3 plans 1, 2, 4 and 8 spans agree to 1e-14)
+    after the substitution s = a + (b − a)(3ξ² − 2ξ³) on each span, whose vanishing derivative at both ends cancels the
     1/√ singularity where the motion starts or stops (z ≈ c·s): the time there is finite and exact
     to quadrature accuracy.
     """
@@ -211,7 +212,7 @@ class BSplineProfile:
     kind = "bspline"
     _GAUSS = np.polynomial.legendre.leggauss(12)
 
-    def __init__(self, basis: BSplineBasis, p: np.ndarray, grid: np.ndarray, spans_per_interval: int = 4):
+    def __init__(self, basis: BSplineBasis, p: np.ndarray, grid: np.ndarray, spans_per_interval: int = 2):
         self.basis = basis
         self.p = np.maximum(np.asarray(p, dtype=float), 0.0)  # solver tolerance: −1e-12 is zero
         self.grid = np.asarray(grid, dtype=float)

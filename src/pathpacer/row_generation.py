@@ -1,5 +1,5 @@
 """Row generation for LPs whose few variables meet thousands of rows (B-spline z: 61 control points against
-about 5000 rows at N = 100).
+about 10 000 rows at N = 100).
 
 HiGHS's cost per simplex iteration grows with the rows its model holds (measured on these LPs: about 35 µs at
 700 rows, 100 µs at 2600), so the model holds only rows that some solution broke. It starts from the velocity
@@ -31,11 +31,11 @@ ROW_TOLERANCE = 1e-7  # a held-out row counts as broken beyond this fraction of 
 
 @dataclass
 class _Stack:
-    """The row blocks of one batch of M points stacked to (B, M, n): block b's row for point i and joint j reads
+    """Row blocks at M points stacked point by point, (M, B, n): block b's row for point i and joint j reads
     coef[0] z + coef[1] z' + coef[2] z'' + coef[3] within [lower, upper] (free where the block has no row)."""
 
     quantity: np.ndarray   # (B,)
-    coef: np.ndarray       # (4, B, M, n)
+    coef: np.ndarray       # (4, M, B, n)
     lower: np.ndarray
     upper: np.ndarray
     scale: np.ndarray
@@ -43,33 +43,40 @@ class _Stack:
     @classmethod
     def of(cls, blocks: list[RowBlock], M: int, n: int) -> "_Stack":
         B = len(blocks)
-        coef = np.zeros((4, B, M, n))
-        lower, upper, scale = np.full((B, M, n), -np.inf), np.full((B, M, n), np.inf), np.ones((B, M, n))
+        coef = np.zeros((4, M, B, n))
+        lower, upper, scale = np.full((M, B, n), -np.inf), np.full((M, B, n), np.inf), np.ones((M, B, n))
         for b, block in enumerate(blocks):
             i = block.points
             for c, name in enumerate(("coef_z", "coef_dz", "coef_d2z", "constant")):
-                coef[c, b, i] = getattr(block, name)
+                coef[c, i, b] = getattr(block, name)
             if block.keep is None:
-                lower[b, i], upper[b, i] = block.lower, block.upper
+                lower[i, b], upper[i, b] = block.lower, block.upper
             else:
-                lower[b, i] = np.where(block.keep, block.lower, -np.inf)
-                upper[b, i] = np.where(block.keep, block.upper, np.inf)
-            scale[b, i] = block.scale
+                lower[i, b] = np.where(block.keep, block.lower, -np.inf)
+                upper[i, b] = np.where(block.keep, block.upper, np.inf)
+            scale[i, b] = block.scale
         return cls(np.array([block.quantity for block in blocks], dtype=int), coef, lower, upper, scale)
-
 
     @classmethod
     def joined(cls, stacks: list["_Stack"]) -> "_Stack":
         """Stacks of consecutive batches as one, point after point."""
-        return cls(stacks[0].quantity, *(np.concatenate([getattr(s, f) for s in stacks], axis=-2)
-                                         for f in ("coef", "lower", "upper", "scale")))
+        if len(stacks) == 1:
+            return stacks[0]
+        return cls(stacks[0].quantity, np.concatenate([s.coef for s in stacks], axis=1),
+                   *(np.concatenate([getattr(s, f) for s in stacks]) for f in ("lower", "upper", "scale")))
+
+    def tolerance(self) -> np.ndarray:
+        """How far each row may be broken before it counts: ROW_TOLERANCE of its bound, at least ROW_TOLERANCE."""
+        with np.errstate(invalid="ignore"):
+            nearest = np.fmin(np.abs(self.lower - self.coef[3]), np.abs(self.upper - self.coef[3]))
+        return ROW_TOLERANCE * np.maximum(1.0, np.where(np.isfinite(nearest), nearest, 0.0))
 
 
 class RowGeneration:
     """The max-speed LP of ``family`` (needs ``objective_weights()``) over the rows at all batches of points,
     solved by row generation in one live HiGHS model.
 
-    All points so far form one pool: their rows stacked (B, M, n), reference-free blocks first, with each
+    All points so far form one pool: their rows stacked (M, B, n), reference-free blocks first, with each
     row's tolerance and the model row that holds it (-1: not held)."""
 
     def __init__(self, family, bounds, col_caps, z_start: float, z_end: float):
@@ -77,7 +84,7 @@ class RowGeneration:
         self.lp = LiveLp(family.objective_weights(), col_lower, col_upper)
         self.bounds = bounds
         self.batches: list = []
-        self.maps = None
+        self.maps = self.all_maps = self.coarse = None
         self.stack = self.tolerance = self.held = None
         self.n_fixed = 0
         self.x_reference = None
@@ -117,11 +124,11 @@ class RowGeneration:
     def rows(self, batches, x_reference=None) -> LinearRows:
         """Every row of ``batches`` at ``x_reference``, held or not (for a diagnosis)."""
         stack = self._stack(batches, self._fixed_blocks, self._moving_blocks, x_reference=x_reference)
-        b, i, j = np.nonzero(np.isfinite(stack.lower) | np.isfinite(stack.upper))
+        i, b, j = np.nonzero(np.isfinite(stack.lower) | np.isfinite(stack.upper))
         maps = _joined_maps(batches)
-        entries, lower, upper = self._rows(maps, stack, b, i, j)
-        return LinearRows(sp.csr_matrix(entries[::-1], shape=(b.size, maps.n_var)), lower, upper,
-                          stack.quantity[b], j, i, stack.scale[b, i, j])
+        entries, lower, upper = self._rows(maps, stack, i, b, j)
+        return LinearRows(sp.csr_matrix(entries[::-1], shape=(i.size, maps.n_var)), lower, upper,
+                          stack.quantity[b], j, i, stack.scale[i, b, j])
 
     def _fixed_blocks(self, batch, x_reference=None) -> list[RowBlock]:
         return row_blocks(batch.samples, self.bounds, batch.dynamics, velocity_rows=batch.velocity,
@@ -137,36 +144,34 @@ class RowGeneration:
 
     def _stack(self, batches, *kinds, x_reference=None) -> _Stack:
         """The stacked rows of ``kinds`` (block makers) over ``batches``, batch after batch."""
-        per_batch = []
-        for batch in batches:
-            blocks = [block for kind in kinds for block in kind(batch, x_reference)]
-            per_batch.append(_Stack.of(blocks, *batch.samples.dq.shape))
-        return _Stack.joined(per_batch)
+        return _Stack.joined([_Stack.of([block for kind in kinds for block in kind(batch, x_reference)],
+                                        *batch.samples.dq.shape) for batch in batches])
 
     @staticmethod
-    def _rows(maps, stack: _Stack, b, i, j):
-        """The rows (block b, point i, joint j) of a stack: (compressed entries, lower, upper)."""
-        coef = stack.coef[:, b, i, j]
-        return (row_entries(maps, i, coef[0], coef[1], coef[2]), stack.lower[b, i, j] - coef[3],
-                stack.upper[b, i, j] - coef[3])
+    def _rows(maps, stack: _Stack, i, b, j):
+        """The rows (point i, block b, joint j) of a stack: (compressed entries, lower, upper)."""
+        coef = stack.coef[:, i, b, j]
+        return (row_entries(maps, i, coef[0], coef[1], coef[2]), stack.lower[i, b, j] - coef[3],
+                stack.upper[i, b, j] - coef[3])
 
     def _add_batches(self, new):
         seed = not self.batches
         self.batches = self.batches + list(new)
         self.maps = _joined_maps(self.batches)
+        self.all_maps = sp.vstack([self.maps.value, self.maps.slope, self.maps.curvature], format="csr")
         self.coarse = np.concatenate([b.coarse for b in self.batches])
         self.n_fixed = len(self._fixed_blocks(new[0]))
         stack = self._stack(new, self._fixed_blocks, self._moving_blocks, x_reference=self.x_reference)
         held = np.full(stack.lower.shape, -1)
         if self.stack is None:
-            self.stack, self.tolerance, self.held = stack, _tolerance(stack), held
+            self.stack, self.tolerance, self.held = stack, stack.tolerance(), held
         else:
             self.stack = _Stack.joined([self.stack, stack])
-            self.tolerance = np.concatenate([self.tolerance, _tolerance(stack)], axis=-2)
-            self.held = np.concatenate([self.held, held], axis=-2)
+            self.tolerance = np.concatenate([self.tolerance, stack.tolerance()])
+            self.held = np.concatenate([self.held, held])
         if seed:  # the velocity rows bound z at every point, and so the objective
-            velocity = np.isfinite(self.stack.upper) & (self.stack.quantity == VELOCITY)[:, None, None]
-            self._hold(velocity & self.coarse[None, :, None])
+            velocity = np.isfinite(self.stack.upper) & (self.stack.quantity == VELOCITY)[None, :, None]
+            self._hold(velocity & self.coarse[:, None, None])
 
     def _relinearise(self):
         """Swap every held jerk/viscous row for its tangent at the new reference, in one model change."""
@@ -174,22 +179,23 @@ class RowGeneration:
         if self.stack is None or self.stack.quantity.size == k:
             return
         fresh = self._stack(self.batches, self._moving_blocks, x_reference=self.x_reference)
-        for name in ("coef", "lower", "upper", "scale"):
-            getattr(self.stack, name)[..., k:, :, :] = getattr(fresh, name)
-        self.tolerance[k:] = _tolerance(fresh)
-        b, i, j = np.nonzero(self.held[k:] >= 0)
-        if b.size:
+        self.stack.coef[:, :, k:] = fresh.coef
+        for name in ("lower", "upper", "scale"):
+            getattr(self.stack, name)[:, k:] = getattr(fresh, name)
+        self.tolerance[:, k:] = fresh.tolerance()
+        i, b, j = np.nonzero(self.held[:, k:] >= 0)
+        if i.size:
             b = b + k
-            new, renumber = self.lp.replace_rows(self.held[b, i, j], *self._rows(self.maps, self.stack, b, i, j))
+            new, renumber = self.lp.replace_rows(self.held[i, b, j], *self._rows(self.maps, self.stack, i, b, j))
             self.held = np.where(self.held >= 0, renumber[np.maximum(self.held, 0)], -1)
-            self.held[b, i, j] = new
+            self.held[i, b, j] = new
 
     def _hold(self, mask: np.ndarray):
         self._hold_at(*np.nonzero(mask & (self.held < 0)))
 
-    def _hold_at(self, b, i, j):
-        """Add the rows (block b, point i, joint j), none of them held yet, to the model."""
-        self.held[b, i, j] = self.lp.add_rows(*self._rows(self.maps, self.stack, b, i, j))
+    def _hold_at(self, i, b, j):
+        """Add the rows (point i, block b, joint j), none of them held yet, to the model."""
+        self.held[i, b, j] = self.lp.add_rows(*self._rows(self.maps, self.stack, i, b, j))
 
     def _hold_everything(self) -> bool:
         free = (np.isfinite(self.stack.lower) | np.isfinite(self.stack.upper)) & (self.held < 0)
@@ -201,20 +207,19 @@ class RowGeneration:
         """Hold, at every point where a row is broken, the one broken most (only at the coarse points if
         ``coarse``); False if none is."""
         stack = self.stack
-        profile = np.stack([m @ x for m in (self.maps.value, self.maps.slope, self.maps.curvature)]
-                           + [np.ones(self.maps.value.shape[0])])
-        value = np.einsum("cbij,ci->bij", stack.coef, profile)
+        M, B, n = stack.lower.shape
+        profile = np.ones((4, M))
+        profile[:3] = (self.all_maps @ x).reshape(3, M)  # z, z', z'' at every point
+        value = np.einsum("cibj,ci->ibj", stack.coef, profile)
         with np.errstate(invalid="ignore"):  # inf − inf on a free side: not broken
-            excess = np.fmax(value - stack.upper, stack.lower - value) / self.tolerance
-        excess[self.held >= 0] = -np.inf
+            excess = (np.fmax(value - stack.upper, stack.lower - value) / self.tolerance).reshape(M, B * n)
+        excess[self.held.reshape(M, B * n) >= 0] = -np.inf
         if coarse:
-            excess[:, ~self.coarse, :] = -np.inf
-        B, M, n = excess.shape
-        flat = excess.transpose(1, 0, 2).reshape(M, B * n)
-        worst = np.argmax(flat, axis=1)
-        broken = np.flatnonzero(flat[np.arange(M), worst] > 1.0)
+            excess[~self.coarse] = -np.inf
+        worst = np.argmax(excess, axis=1)
+        broken = np.flatnonzero(excess[np.arange(M), worst] > 1.0)
         if broken.size:
-            self._hold_at(worst[broken] // n, broken, worst[broken] % n)
+            self._hold_at(broken, worst[broken] // n, worst[broken] % n)
         return bool(broken.size)
 
 
@@ -223,11 +228,3 @@ def _joined_maps(batches) -> PointMaps:
         return batches[0].maps
     return PointMaps(*(sp.vstack([getattr(b.maps, f) for b in batches], format="csr")
                        for f in ("value", "slope", "curvature")))
-
-
-def _tolerance(stack: _Stack) -> np.ndarray:
-    with np.errstate(invalid="ignore"):
-        lower, upper = np.abs(stack.lower - stack.coef[3]), np.abs(stack.upper - stack.coef[3])
-    nearest = np.fmin(lower, upper)
-    return ROW_TOLERANCE * np.maximum(1.0, np.where(np.isfinite(nearest), nearest, 0.0))
-

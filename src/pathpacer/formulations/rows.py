@@ -52,17 +52,27 @@ class PointMaps:
         """
         if self._banded is not None:
             return self._banded
-        union = (abs(self.value) + abs(self.slope) + abs(self.curvature)).tocsr()
+        maps = [sp.csr_matrix(m) for m in (self.value, self.slope, self.curvature)]
+        for m in maps:
+            m.sum_duplicates()
+        union = (abs(maps[0]) + abs(maps[1]) + abs(maps[2])).tocsr()
         union.sort_indices()
         counts = np.diff(union.indptr)
         width = max(int(counts.max(initial=1)), 1)
-        M = union.shape[0]
+        M, n = union.shape
         slot = np.arange(width)[None, :]
         take = np.minimum(union.indptr[:-1, None] + slot, np.maximum(union.indptr[1:, None] - 1, 0))
         columns = union.indices[take] if union.nnz else np.zeros((M, width), dtype=int)
-        rows = np.repeat(np.arange(M), width)
-        values = np.stack([np.asarray(m[rows, columns.ravel()]).reshape(M, width) for m in
-                           (self.value, self.slope, self.curvature)])
+        # each map's entries land in their point's slot of the union (keys row·n + column, sorted in both)
+        keys = np.repeat(np.arange(M), counts) * n + union.indices
+        values = np.zeros((3, M * width))
+        slot_of = (np.repeat(np.arange(M), counts) * width + np.arange(union.nnz) - np.repeat(union.indptr[:-1], counts))
+        for c, m in enumerate(maps):
+            wanted = np.repeat(np.arange(M), np.diff(m.indptr)) * n + m.indices
+            at = np.minimum(np.searchsorted(keys, wanted), max(keys.size - 1, 0))
+            found = keys[at] == wanted if keys.size else np.zeros(wanted.size, dtype=bool)  # stored zeros are not
+            values[c, slot_of[at[found]]] = m.data[found]
+        values = values.reshape(3, M, width)
         real = slot.repeat(M, axis=0) < counts[:, None]
         values[:, ~real] = 0.0
         object.__setattr__(self, "_banded", (columns, values, real))  # the maps never change: compute this once

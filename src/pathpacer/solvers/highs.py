@@ -123,6 +123,7 @@ def _new_highs(time_limit_s):
     # measured on these banded LPs (benchmarks/plan_speed.py): presolve removes almost nothing and costs
     # a third of the time; Devex pricing halves the dual simplex time against the default at N = 1000
     highs.setOptionValue("presolve", "off")
+    highs.setOptionValue("threads", 1)
     highs.setOptionValue("simplex_dual_edge_weight_strategy", 1)
     return highs
 
