@@ -18,11 +18,14 @@ from .profiles import BSplineBasis, BSplineProfile, PiecewiseLinearProfile, line
 
 
 class PiecewiseLinearFamily:
-    row_generation = False  # about 25 rows per variable: built whole for every step
+    coarse_start = False  # its rows sit at the nodes already
 
     def __init__(self, grid: np.ndarray, method: str):
         self.grid = grid
         self.method = method
+        # one live HiGHS model holding every row (about 25 per variable: generating them took more rounds than
+        # it saved), so that a repair round only adds its rows to a warm model instead of building the LP anew
+        self.row_generation = self.hold_all_rows = method == "linear"
         self.n_var = grid.size
         if method == "socp":
             from .solvers.clarabel import solve_conic
@@ -51,6 +54,10 @@ class PiecewiseLinearFamily:
         unbounded = (maps.value @ (~np.isfinite(node_caps)).astype(float)) > 0
         return np.where(unbounded, np.inf, caps)
 
+    def objective_weights(self) -> np.ndarray:
+        """w with ∫ z ds = w · z at the nodes."""
+        return trapezoid_weights(self.grid)
+
     def problem(self, rows, col_caps, z_start, z_end):
         if self.method == "socp":
             return build_min_time_socp(self.grid, rows, col_caps, z_start, z_end)
@@ -63,6 +70,8 @@ class PiecewiseLinearFamily:
 class BSplineFamily:
     method = "bspline"
     row_generation = True  # 61 variables meet thousands of rows: see row_generation.py
+    hold_all_rows = False
+    coarse_start = True    # the sequential scheme's start may leave out the rows between the nodes
 
     def __init__(self, grid: np.ndarray, n_control: int, degree: int):
         from .solvers.highs import solve_lp

@@ -313,7 +313,7 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
     history, outcomes = [], []
     x_ref = x_reference if sequential else None
     # the scheme's start only gives the first linearisation point: row generation may solve it on the nodes
-    coarse = sequential and x_ref is None and family.row_generation
+    coarse = sequential and x_ref is None and family.coarse_start
     for _ in range(max_iter + 2 if sequential else 1):
         outcome = engine.solve(batches, x_ref, coarse) if coarse else engine.solve(batches, x_ref)
         build_s += engine.take_build_time()
@@ -383,8 +383,11 @@ class _Problem:
 
     def engine(self, family, bounds, col_caps, z_start, z_end):
         if self._engine is None:
-            self._engine = (_TimedRowGeneration(family, bounds, col_caps, z_start, z_end) if family.row_generation
-                            else _RebuiltEachStep(family, bounds, col_caps, z_start, z_end))
+            if family.row_generation:
+                self._engine = _TimedRowGeneration(family, bounds, col_caps, z_start, z_end,
+                                                   hold_all=family.hold_all_rows)
+            else:
+                self._engine = _RebuiltEachStep(family, bounds, col_caps, z_start, z_end)
         return self._engine
 
 

@@ -14,6 +14,7 @@ Every solve starts from the last basis, so a step whose active rows barely moved
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,6 +26,10 @@ from .solvers.highs import LiveLp
 from .solvers.status import SolverOutcome, Status
 
 MAX_ROUNDS = 200
+# rounds of one solve after which every remaining row is held: rows can form a chain, each broken only once
+# its neighbour holds (a bang-bang profile: one node per round); measured at N = 1000, holding them earlier
+# (after 15 rounds) cost more than the rounds it saved
+ESCALATE_AFTER = 50
 ROW_TOLERANCE = 1e-7  # a held-out row counts as broken beyond this fraction of its bound (at least 1e-7): below
 # HiGHS's own primal feasibility tolerance (1e-7) a broken row would cost a solve that changes nothing
 
@@ -41,12 +46,14 @@ class _Stack:
     scale: np.ndarray
 
     @classmethod
-    def of(cls, blocks: list[RowBlock], M: int, n: int) -> "_Stack":
-        B = len(blocks)
-        coef = np.zeros((4, M, B, n))
-        lower, upper, scale = np.full((M, B, n), -np.inf), np.full((M, B, n), np.inf), np.ones((M, B, n))
-        for b, block in enumerate(blocks):
-            i = block.points
+    def of(cls, blocks: list[RowBlock], M: int, n: int, layout: list[tuple[int, int]]) -> "_Stack":
+        """``blocks`` in the slots of ``layout`` (one (quantity, k) per slot: the k-th block of that quantity);
+        a slot no block fills holds free rows."""
+        coef = np.zeros((4, M, len(layout), n))
+        lower, upper = np.full((M, len(layout), n), -np.inf), np.full((M, len(layout), n), np.inf)
+        scale = np.ones((M, len(layout), n))
+        for block, key in zip(blocks, _keys(blocks)):
+            b, i = layout.index(key), block.points
             for c, name in enumerate(("coef_z", "coef_dz", "coef_d2z", "constant")):
                 coef[c, i, b] = getattr(block, name)
             if block.keep is None:
@@ -55,7 +62,7 @@ class _Stack:
                 lower[i, b] = np.where(block.keep, block.lower, -np.inf)
                 upper[i, b] = np.where(block.keep, block.upper, np.inf)
             scale[i, b] = block.scale
-        return cls(np.array([block.quantity for block in blocks], dtype=int), coef, lower, upper, scale)
+        return cls(np.array([quantity for quantity, _ in layout], dtype=int), coef, lower, upper, scale)
 
     @classmethod
     def joined(cls, stacks: list["_Stack"]) -> "_Stack":
@@ -79,14 +86,17 @@ class RowGeneration:
     All points so far form one pool: their rows stacked (M, B, n), reference-free blocks first, with each
     row's tolerance and the model row that holds it (-1: not held)."""
 
-    def __init__(self, family, bounds, col_caps, z_start: float, z_end: float):
+    def __init__(self, family, bounds, col_caps, z_start: float, z_end: float, hold_all: bool = False):
+        """hold_all: hold every row of the first batch from the start (a whole LP kept live, for few rows per
+        variable); later batches' rows still come in only when broken."""
+        self.hold_all = hold_all
         col_lower, col_upper = node_bounds(col_caps, z_start, z_end)
         self.lp = LiveLp(family.objective_weights(), col_lower, col_upper)
         self.bounds = bounds
         self.batches: list = []
         self.maps = self.all_maps = self.coarse = None
         self.stack = self.tolerance = self.held = None
-        self.n_fixed = 0
+        self.fixed, self.moving, self.layout, self.n_fixed = set(), set(), [], 0
         self.x_reference = None
         self.last = None
 
@@ -105,7 +115,9 @@ class RowGeneration:
         if len(batches) > len(self.batches):
             self._add_batches(batches[len(self.batches):])
         iterations, solve_s = 0, 0.0
-        for _ in range(MAX_ROUNDS):
+        for rounds in range(MAX_ROUNDS):
+            if rounds == ESCALATE_AFTER:
+                self._hold_everything(coarse)
             # a model nothing was added to or swapped in since its last solve has that solve's optimum
             if self.lp.changed or self.last is None:
                 self.last = outcome = self.lp.solve()
@@ -132,20 +144,32 @@ class RowGeneration:
 
     def _fixed_blocks(self, batch, x_reference=None) -> list[RowBlock]:
         return row_blocks(batch.samples, self.bounds, batch.dynamics, velocity_rows=batch.velocity,
-                          quantities=reference_free(self.bounds, batch.dynamics))
+                          quantities=self.fixed)
 
     def _moving_blocks(self, batch, x_reference) -> list[RowBlock]:
-        moving = set(self.bounds) - reference_free(self.bounds, batch.dynamics)
-        if not moving:
+        if not self.moving:
             return []
         z_reference = None if x_reference is None else batch.maps.value @ x_reference
         return row_blocks(batch.samples, self.bounds, batch.dynamics, velocity_rows=batch.velocity,
-                          z_reference=z_reference, z_caps=batch.caps, quantities=moving)
+                          z_reference=z_reference, z_caps=batch.caps, quantities=self.moving)
 
     def _stack(self, batches, *kinds, x_reference=None) -> _Stack:
-        """The stacked rows of ``kinds`` (block makers) over ``batches``, batch after batch."""
+        """The stacked rows of ``kinds`` (block makers) over ``batches``, batch after batch, in the plan's
+        layout of blocks (all of it for fixed and moving blocks together, its moving part for those alone)."""
+        layout = self.layout if len(kinds) > 1 else self.layout[self.n_fixed:]
         return _Stack.joined([_Stack.of([block for kind in kinds for block in kind(batch, x_reference)],
-                                        *batch.samples.dq.shape) for batch in batches])
+                                        *batch.samples.dq.shape, layout) for batch in batches])
+
+    def _plan_layout(self, batch):
+        """Which quantities move with the reference, and one slot per block: the first batch (the whole path)
+        decides, so that every batch's rows stack alike."""
+        self.fixed = reference_free(self.bounds, batch.dynamics)
+        self.moving = set(self.bounds) - self.fixed
+        everywhere = copy.copy(batch)  # every block there is, as if every point had a velocity row
+        everywhere.velocity = np.ones_like(batch.velocity)
+        fixed = _keys(self._fixed_blocks(everywhere))
+        self.layout = fixed + _keys(self._moving_blocks(everywhere, None))
+        self.n_fixed = len(fixed)
 
     @staticmethod
     def _rows(maps, stack: _Stack, i, b, j):
@@ -160,7 +184,8 @@ class RowGeneration:
         self.maps = _joined_maps(self.batches)
         self.all_maps = sp.vstack([self.maps.value, self.maps.slope, self.maps.curvature], format="csr")
         self.coarse = np.concatenate([b.coarse for b in self.batches])
-        self.n_fixed = len(self._fixed_blocks(new[0]))
+        if seed:
+            self._plan_layout(new[0])
         stack = self._stack(new, self._fixed_blocks, self._moving_blocks, x_reference=self.x_reference)
         held = np.full(stack.lower.shape, -1)
         if self.stack is None:
@@ -169,14 +194,16 @@ class RowGeneration:
             self.stack = _Stack.joined([self.stack, stack])
             self.tolerance = np.concatenate([self.tolerance, stack.tolerance()])
             self.held = np.concatenate([self.held, held])
-        if seed:  # the velocity rows bound z at every point, and so the objective
+        if self.hold_all and seed:  # a repair batch's rows, few of them binding, still come in as broken
+            self._hold_everything()
+        elif seed:  # the velocity rows bound z at every point, and so the objective
             velocity = np.isfinite(self.stack.upper) & (self.stack.quantity == VELOCITY)[None, :, None]
             self._hold(velocity & self.coarse[:, None, None])
 
     def _relinearise(self):
         """Swap every held jerk/viscous row for its tangent at the new reference, in one model change."""
         k = self.n_fixed
-        if self.stack is None or self.stack.quantity.size == k:
+        if self.stack is None or len(self.layout) == k:
             return
         fresh = self._stack(self.batches, self._moving_blocks, x_reference=self.x_reference)
         self.stack.coef[:, :, k:] = fresh.coef
@@ -197,8 +224,10 @@ class RowGeneration:
         """Add the rows (point i, block b, joint j), none of them held yet, to the model."""
         self.held[i, b, j] = self.lp.add_rows(*self._rows(self.maps, self.stack, i, b, j))
 
-    def _hold_everything(self) -> bool:
+    def _hold_everything(self, coarse: bool = False) -> bool:
         free = (np.isfinite(self.stack.lower) | np.isfinite(self.stack.upper)) & (self.held < 0)
+        if coarse:
+            free &= self.coarse[:, None, None]
         if free.any():
             self._hold(free)
         return bool(free.any())
@@ -221,6 +250,17 @@ class RowGeneration:
         if broken.size:
             self._hold_at(broken, worst[broken] // n, worst[broken] % n)
         return bool(broken.size)
+
+
+def _keys(blocks: list[RowBlock]) -> list[tuple[int, int]]:
+    """(quantity, k) of each block: the k-th block of its quantity (torque with viscous friction and jerk
+    come in two, one per side)."""
+    seen: dict[int, int] = {}
+    keys = []
+    for block in blocks:
+        keys.append((block.quantity, seen.get(block.quantity, 0)))
+        seen[block.quantity] = keys[-1][1] + 1
+    return keys
 
 
 def _joined_maps(batches) -> PointMaps:
