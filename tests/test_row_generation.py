@@ -92,3 +92,15 @@ def test_without_velocity_limits_the_bspline_lp_is_still_bounded_and_solved():
     linear = pp.plan(path, limits, grid=100)
     assert smooth.report.passed
     assert smooth.duration_s == pytest.approx(linear.duration_s, rel=5e-3)
+
+
+def test_holding_every_row_after_a_few_rounds_gives_the_same_optimum(monkeypatch):
+    import pathpacer.row_generation as row_generation
+    family, bounds, batch = setting(random_racer3_path(8), pp.robots.racer3())
+    generated = RowGeneration(family, bounds, family.column_caps(None), 0.0, 0.0).solve([batch])
+    monkeypatch.setattr(row_generation, "ESCALATE_AFTER", 1)
+    escalated = RowGeneration(family, bounds, family.column_caps(None), 0.0, 0.0)
+    outcome = escalated.solve([batch])
+    whole, rows = whole_lp_optimum(family, bounds, batch, None)
+    assert outcome.objective == pytest.approx(generated.objective, rel=1e-9)
+    assert escalated.lp.n_rows == np.count_nonzero(np.isfinite(rows.lower) | np.isfinite(rows.upper))
