@@ -150,7 +150,10 @@ class BSplineBasis:
                 with np.errstate(divide="ignore", invalid="ignore"):
                     factor = np.where(span > 0, k / span, 0.0)
                 # (D p)_i = factor_i ((D_prev p)_{i+1} − (D_prev p)_i): the next band, one wider
-                band = factor[:, None] * (np.pad(band[1:], ((0, 0), (1, 0))) - np.pad(band[:-1], ((0, 0), (0, 1))))
+                wider = np.zeros((band.shape[0] - 1, band.shape[1] + 1))
+                wider[:, 1:] += band[1:]
+                wider[:, :-1] -= band[:-1]
+                band = factor[:, None] * wider
             rows = band.shape[0]
             columns = np.arange(rows)[:, None] + np.arange(order + 1)[None, :]
             self._differences[order] = sp.csr_matrix((band.ravel(), columns.ravel(),

@@ -14,7 +14,6 @@ Every solve starts from the last basis, so a step whose active rows barely moved
 
 from __future__ import annotations
 
-import copy
 from dataclasses import dataclass
 
 import numpy as np
@@ -94,7 +93,7 @@ class RowGeneration:
         self.lp = LiveLp(family.objective_weights(), col_lower, col_upper)
         self.bounds = bounds
         self.batches: list = []
-        self.maps = self.all_maps = self.coarse = None
+        self.maps = self.coarse = None
         self.stack = self.tolerance = self.held = None
         self.fixed, self.moving, self.layout, self.n_fixed = set(), set(), [], 0
         self.x_reference = None
@@ -162,14 +161,16 @@ class RowGeneration:
 
     def _plan_layout(self, batch):
         """Which quantities move with the reference, and one slot per block: the first batch (the whole path)
-        decides, so that every batch's rows stack alike."""
+        decides, so that every batch's rows stack alike. A batch without velocity rows (piecewise-linear z has
+        velocity as column bounds) still leaves their slot to the later ones (a repair's points have them)."""
         self.fixed = reference_free(self.bounds, batch.dynamics)
         self.moving = set(self.bounds) - self.fixed
-        everywhere = copy.copy(batch)  # every block there is, as if every point had a velocity row
-        everywhere.velocity = np.ones_like(batch.velocity)
-        fixed = _keys(self._fixed_blocks(everywhere))
-        self.layout = fixed + _keys(self._moving_blocks(everywhere, None))
-        self.n_fixed = len(fixed)
+        fixed, moving = self._fixed_blocks(batch), self._moving_blocks(batch, self.x_reference)
+        keys = _keys(fixed)
+        if "velocity" in self.bounds and (VELOCITY, 0) not in keys:
+            keys.insert(0, (VELOCITY, 0))
+        self.layout, self.n_fixed = keys + _keys(moving), len(keys)
+        return fixed + moving
 
     @staticmethod
     def _rows(maps, stack: _Stack, i, b, j):
@@ -182,11 +183,13 @@ class RowGeneration:
         seed = not self.batches
         self.batches = self.batches + list(new)
         self.maps = _joined_maps(self.batches)
-        self.all_maps = sp.vstack([self.maps.value, self.maps.slope, self.maps.curvature], format="csr")
         self.coarse = np.concatenate([b.coarse for b in self.batches])
         if seed:
-            self._plan_layout(new[0])
-        stack = self._stack(new, self._fixed_blocks, self._moving_blocks, x_reference=self.x_reference)
+            first = _Stack.of(self._plan_layout(new[0]), *new[0].samples.dq.shape, self.layout)
+            stack = _Stack.joined([first] + ([self._stack(new[1:], self._fixed_blocks, self._moving_blocks,
+                                                           x_reference=self.x_reference)] if len(new) > 1 else []))
+        else:
+            stack = self._stack(new, self._fixed_blocks, self._moving_blocks, x_reference=self.x_reference)
         held = np.full(stack.lower.shape, -1)
         if self.stack is None:
             self.stack, self.tolerance, self.held = stack, stack.tolerance(), held
@@ -238,7 +241,7 @@ class RowGeneration:
         stack = self.stack
         M, B, n = stack.lower.shape
         profile = np.ones((4, M))
-        profile[:3] = (self.all_maps @ x).reshape(3, M)  # z, z', z'' at every point
+        profile[:3] = self.maps.profile_at(x)
         value = np.einsum("cibj,ci->ibj", stack.coef, profile)
         with np.errstate(invalid="ignore"):  # inf − inf on a free side: not broken
             excess = (np.fmax(value - stack.upper, stack.lower - value) / self.tolerance).reshape(M, B * n)

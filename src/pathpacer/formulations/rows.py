@@ -45,7 +45,7 @@ class PointMaps:
 
     def banded(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Each point's few columns: ``columns`` (M, w), the three maps' values there, (3, M, w), and which of
-        the w slots are real (M, w) (a point with fewer columns repeats its last one, with no weight).
+        the w slots are real (M, w) (the slots a point with fewer columns does not use hold no weight).
 
         A row of a profile touches only a few variables (2 for piecewise-linear z, d + 1 for a B-spline), so
         every row can be assembled at once from these padded arrays instead of one sparse product per joint.
@@ -53,30 +53,32 @@ class PointMaps:
         if self._banded is not None:
             return self._banded
         maps = [sp.csr_matrix(m) for m in (self.value, self.slope, self.curvature)]
-        for m in maps:
-            m.sum_duplicates()
-        union = (abs(maps[0]) + abs(maps[1]) + abs(maps[2])).tocsr()
-        union.sort_indices()
-        counts = np.diff(union.indptr)
-        width = max(int(counts.max(initial=1)), 1)
-        M, n = union.shape
-        slot = np.arange(width)[None, :]
-        take = np.minimum(union.indptr[:-1, None] + slot, np.maximum(union.indptr[1:, None] - 1, 0))
-        columns = union.indices[take] if union.nnz else np.zeros((M, width), dtype=int)
-        # each map's entries land in their point's slot of the union (keys row·n + column, sorted in both)
-        keys = np.repeat(np.arange(M), counts) * n + union.indices
-        values = np.zeros((3, M * width))
-        slot_of = (np.repeat(np.arange(M), counts) * width + np.arange(union.nnz) - np.repeat(union.indptr[:-1], counts))
-        for c, m in enumerate(maps):
-            wanted = np.repeat(np.arange(M), np.diff(m.indptr)) * n + m.indices
-            at = np.minimum(np.searchsorted(keys, wanted), max(keys.size - 1, 0))
-            found = keys[at] == wanted if keys.size else np.zeros(wanted.size, dtype=bool)  # stored zeros are not
-            values[c, slot_of[at[found]]] = m.data[found]
-        values = values.reshape(3, M, width)
-        real = slot.repeat(M, axis=0) < counts[:, None]
+        M = maps[0].shape[0]
+        rows = [np.repeat(np.arange(M), np.diff(m.indptr)) for m in maps]
+        # each point's columns are consecutive (a band): from its first to its last column in any map
+        first = np.full(M, np.iinfo(np.int64).max)
+        last = np.full(M, -1)
+        for m, r in zip(maps, rows):
+            np.minimum.at(first, r, m.indices)
+            np.maximum.at(last, r, m.indices)
+        empty = last < 0
+        first[empty], last[empty] = 0, 0
+        width = max(int((last - first).max(initial=0)) + 1, 1)
+        values = np.zeros((3, M, width))
+        real = np.zeros((M, width), dtype=bool)
+        for c, (m, r) in enumerate(zip(maps, rows)):
+            slot = m.indices - first[r]
+            np.add.at(values[c], (r, slot), m.data)
+            real[r, slot] = True
+        columns = np.minimum(first[:, None] + np.arange(width)[None, :], maps[0].shape[1] - 1)
         values[:, ~real] = 0.0
         object.__setattr__(self, "_banded", (columns, values, real))  # the maps never change: compute this once
         return self._banded
+
+    def profile_at(self, x: np.ndarray) -> np.ndarray:
+        """z, z', z'' (3, M) at the points for the variables x: three sparse products, done on the bands."""
+        columns, values, _ = self.banded()
+        return np.einsum("cmw,mw->cm", values, x[columns])
 
 
 @dataclass(frozen=True)
