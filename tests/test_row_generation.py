@@ -34,7 +34,7 @@ def whole_lp_optimum(family, bounds, batch, x_reference):
     z_reference = None if x_reference is None else batch.maps.value @ x_reference
     rows = build_rows(batch.maps, batch.samples, bounds, batch.dynamics, velocity_rows=batch.velocity,
                       z_reference=z_reference, z_caps=batch.caps)
-    outcome = solve_lp(family.problem(rows, family.column_caps(None), 0.0, 0.0), lazy=False)
+    outcome = solve_lp(family.problem(rows, family.column_caps(None), 0.0, 0.0))
     return outcome, rows
 
 

@@ -127,7 +127,7 @@ def _elastic(rows: LinearRows, hard: np.ndarray, soft: np.ndarray, col_lower, co
     lp = LinearProgram(np.concatenate([np.zeros(n_var), np.ones(n_slack)]), A, lower, upper,
                        np.concatenate([col_lower, np.zeros(n_slack)]), np.concatenate([col_upper, np.full(n_slack, inf)]),
                        maximize=False)
-    outcome = solve_lp(lp, lazy=False)
+    outcome = solve_lp(lp)
     if outcome.x is None:
         return None
     z, slack = outcome.x[:n_var], outcome.x[n_var:]
@@ -148,7 +148,7 @@ def _largest_boundary_speeds(rows: LinearRows, col_lower, col_upper, n_var, z_st
         lower[index], upper[index] = 0.0, np.inf
         c = np.zeros(n_var)
         c[index] = 1.0
-        outcome = solve_lp(LinearProgram(c, rows.A, rows.lower, rows.upper, lower, upper), lazy=False)
+        outcome = solve_lp(LinearProgram(c, rows.A, rows.lower, rows.upper, lower, upper))
         if outcome.x is not None:
             parts.append(f"the largest {label} the limits allow is {np.sqrt(max(outcome.x[index], 0.0)):.4g} 1/s")
     return ("; " + " and ".join(parts)) if parts else ""

@@ -6,12 +6,12 @@ basis functions), and so are the rows; the problem is an LP.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
 
-from .rows import ACCELERATION, VELOCITY, LinearRows
+from .rows import LinearRows
 
 
 @dataclass(frozen=True)
@@ -25,7 +25,6 @@ class LinearProgram:
     col_lower: np.ndarray
     col_upper: np.ndarray
     maximize: bool = True
-    seed_rows: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=int))  # rows a lazy solve starts with
 
 
 def trapezoid_weights(grid: np.ndarray) -> np.ndarray:
@@ -53,7 +52,4 @@ def build_max_speed_lp(weights: np.ndarray, rows: LinearRows, col_caps: np.ndarr
                        z_start: float, z_end: float) -> LinearProgram:
     """``weights`` give ∫ z ds = weights · x; ``col_caps`` upper bounds of x (inf where none)."""
     col_lower, col_upper = node_bounds(col_caps, z_start, z_end)
-    # a lazy solve starts from the velocity rows, which bound z where the columns are unbounded (B-spline
-    # control points), and the acceleration rows, which bind most often (measured: a third fewer iterations)
-    seed = np.flatnonzero((rows.quantity == VELOCITY) | (rows.quantity == ACCELERATION))
-    return LinearProgram(weights, rows.A, rows.lower, rows.upper, col_lower, col_upper, seed_rows=seed)
+    return LinearProgram(weights, rows.A, rows.lower, rows.upper, col_lower, col_upper)

@@ -5,7 +5,6 @@ from __future__ import annotations
 import os
 import sys
 import time
-from dataclasses import dataclass
 
 import highspy
 import numpy as np
@@ -43,69 +42,25 @@ _STATUS = {
 }
 
 
-@dataclass(frozen=True)
-class RowSetStart:
-    """Where a solve ended: the rows its model held and their basis, to start the next one from."""
+def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0, warm_start=None) -> SolverOutcome:
+    """Solve the whole LP with the dual simplex; HiGHS's own infinity stands for unbounded sides.
 
-    rows: np.ndarray
-    basis: object
-
-
-def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0, warm_start: RowSetStart | None = None,
-             lazy: bool | None = None) -> SolverOutcome:
-    """Solve with the dual simplex; HiGHS's own infinity stands for unbounded sides.
-
-    ``warm_start``: the ``warm_start`` of an earlier outcome on a problem with the same rows (an SCP step).
-    Row generation (``lazy``; by default when rows outnumber columns 40 to 1, as for B-spline z, whose few
-    control points meet thousands of rows): HiGHS first holds only ``lp.seed_rows`` (or the rows of
-    ``warm_start``, with its basis), then the rows the current solution violates, most violated first,
-    until none is; rows added to a model keep its basis. A subset's optimum that satisfies every row is
-    the optimum of the whole LP.
+    ``warm_start``: the ``warm_start`` (a HiGHS basis) of an earlier outcome whose rows this LP's first rows
+    repeat (an SCP step, a repair round that appended rows).
     """
     start = time.perf_counter()
-    n_row, n_col = lp.A.shape
-    if lazy is None:
-        lazy = n_row > 40 * n_col
-    if not lazy:
-        return _solve_whole(lp, time_limit_s, start, warm_start)
-    A = lp.A.tocsr()
-    held = np.zeros(n_row, dtype=bool)
-    held[warm_start.rows if warm_start is not None else lp.seed_rows] = True
-    order = np.flatnonzero(held) if warm_start is None else np.asarray(warm_start.rows)
     highs = _new_highs(time_limit_s)
-    highs.passModel(_model(lp, A[order], lp.row_lower[order], lp.row_upper[order]))
-    if warm_start is not None:
-        _set_basis(highs, warm_start.basis, order.size)
-    iterations = 0
-    batch = max(2 * n_col, 64)
-    for _ in range(200):
-        highs.run()
-        model_status = highs.getModelStatus()
-        info = highs.getInfo()
-        iterations += int(info.simplex_iteration_count)
-        if model_status in (highspy.HighsModelStatus.kUnbounded, highspy.HighsModelStatus.kUnboundedOrInfeasible):
-            return _solve_whole(lp, time_limit_s, start, None)  # too few rows held to bound the objective
-        status = _STATUS.get(model_status, Status.SOLVER_ERROR)
-        if not status.usable:  # infeasible for a subset of the rows is infeasible for all
-            return SolverOutcome(status, None, np.nan, time.perf_counter() - start, "HiGHS",
-                                 highs.modelStatusToString(model_status), iterations)
-        x = np.array(highs.getSolution().col_value)
-        Ax = A @ x
-        excess = np.maximum(Ax - lp.row_upper, lp.row_lower - Ax)
-        tolerance = 1e-9 * np.maximum(1.0, np.minimum(np.abs(lp.row_lower), np.abs(lp.row_upper)))
-        violated = np.flatnonzero((excess > tolerance) & ~held)
-        if violated.size == 0:
-            return SolverOutcome(status, x, float(info.objective_function_value), time.perf_counter() - start,
-                                 "HiGHS", highs.modelStatusToString(model_status), iterations,
-                                 RowSetStart(order, highs.getBasis()))
-        new = violated[np.argsort(-excess[violated] / tolerance[violated])[:batch]]
-        held[new] = True
-        order = np.concatenate([order, new])
-        block = A[new]
-        highs.addRows(new.size, _finite(lp.row_lower[new]), _finite(lp.row_upper[new]), block.nnz,
-                      block.indptr[:-1].astype(np.int32), block.indices.astype(np.int32), block.data.astype(float))
-    return SolverOutcome(Status.LIMIT_REACHED, None, np.nan, time.perf_counter() - start, "HiGHS",
-                         "row generation did not settle in 200 rounds", iterations)
+    highs.passModel(_model(lp, lp.A, lp.row_lower, lp.row_upper))
+    if warm_start is not None and len(warm_start.row_status) <= lp.A.shape[0]:
+        _set_basis(highs, warm_start, lp.A.shape[0])
+    highs.run()
+    model_status = highs.getModelStatus()
+    status = _STATUS.get(model_status, Status.SOLVER_ERROR)
+    x = np.array(highs.getSolution().col_value) if status.usable else None
+    info = highs.getInfo()
+    return SolverOutcome(status, x, float(info.objective_function_value) if x is not None else np.nan,
+                         time.perf_counter() - start, "HiGHS", highs.modelStatusToString(model_status),
+                         int(info.simplex_iteration_count), highs.getBasis() if x is not None else None)
 
 
 def _set_basis(highs, basis, n_row: int) -> None:
@@ -148,22 +103,6 @@ def _model(lp: LinearProgram, A, row_lower, row_upper):
     model.a_matrix_.index_ = A.indices.astype(np.int32)
     model.a_matrix_.value_ = A.data.astype(float)
     return model
-
-
-def _solve_whole(lp: LinearProgram, time_limit_s: float, start: float, warm_start) -> SolverOutcome:
-    highs = _new_highs(time_limit_s)
-    highs.passModel(_model(lp, lp.A, lp.row_lower, lp.row_upper))
-    if warm_start is not None and len(warm_start.rows) <= lp.A.shape[0]:
-        _set_basis(highs, warm_start.basis, lp.A.shape[0])
-    highs.run()
-    model_status = highs.getModelStatus()
-    status = _STATUS.get(model_status, Status.SOLVER_ERROR)
-    x = np.array(highs.getSolution().col_value) if status.usable else None
-    info = highs.getInfo()
-    return SolverOutcome(status, x, float(info.objective_function_value) if x is not None else np.nan,
-                         time.perf_counter() - start, "HiGHS", highs.modelStatusToString(model_status),
-                         int(info.simplex_iteration_count),
-                         RowSetStart(np.arange(lp.A.shape[0]), highs.getBasis()) if x is not None else None)
 
 
 class LiveLp:
