@@ -101,16 +101,18 @@ def verify(path: JointPath, profile, bounds: dict[str, JointBounds], robot: Robo
     (more on coarse grids: at least MIN_CHECK_POINTS in all), and on both sides of every point where a joint
     with Coulomb friction reverses (its torque jumps there).
 
-    Uses the path's own derivatives and the profile's own z, z', z''; the dynamics for all points come
-    from one batched pass. Torque is checked only when a robot is given. ``violating_points`` lists the
+    Uses the path's own derivatives and the profile's own z, z', z''; the torque comes from inverse dynamics
+    (batched RNEA, friction added) on the motion q, q̇, q̈ at the points, not from the projected form
+    a z' + b z + c + d √z the planner's rows use. Torque is checked only when a robot is given. ``violating_points`` lists the
     points (interval k, position θ) whose ratio exceeds 1 + ``repair_above`` (default: the tolerance).
     """
     return DenseCheck(path, profile.grid, bounds, robot, points_per_interval)(profile, tolerance, repair_above)
 
 
 class DenseCheck:
-    """The dense check of one path on one grid: the path and its dynamics at the check points are evaluated
-    once, so that checking another profile on the same grid (a repair round) costs only the arithmetic."""
+    """The dense check of one path on one grid: the path at the check points is evaluated once, so that
+    checking another profile on the same grid (a repair round) costs only the inverse dynamics and the
+    arithmetic."""
 
     def __init__(self, path: JointPath, grid: np.ndarray, bounds: dict[str, JointBounds],
                  robot: Robot | None = None, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL):
@@ -121,19 +123,24 @@ class DenseCheck:
         self.need = set(bounds) - ({"torque"} if robot is None else set())
         self.k, self.theta = check_points(path, grid, points_per_interval, robot if "torque" in self.need else None)
         s = grid[self.k] + np.diff(grid)[self.k] * self.theta
-        # neighbouring intervals share their end node: evaluate the path (and its dynamics) there once
+        # neighbouring intervals share their end node: evaluate the path there once
         unique_s, inverse = np.unique(s, return_inverse=True)
         self.n_points = int(unique_s.size)
-        samples = path.evaluate(unique_s)
-        dynamics = robot.project(samples) if "torque" in self.need else None
-        self.samples = take_rows(samples, inverse)
-        self.dynamics = None if dynamics is None else take_rows(dynamics, inverse)
+        self.samples = take_rows(path.evaluate(unique_s), inverse)
+        self.robot = robot if "torque" in self.need else None
 
     def __call__(self, profile, tolerance: float = DEFAULT_TOLERANCE,
                  repair_above: float | None = None) -> VerificationReport:
         repair_above = tolerance if repair_above is None else repair_above
         at = profile.at_points(self.k, self.theta, with_time=False)
-        values = joint_quantities(self.samples, at.z, at.dz, at.d2z, self.need, self.dynamics)
+        values = joint_quantities(self.samples, at.z, at.dz, at.d2z, self.need - {"torque"})
+        if self.robot is not None:
+            # one RNEA pass on the motion itself: a route to the torque independent of the rows' projection
+            z, dz = np.maximum(at.z, 0.0)[:, None], at.dz[:, None]
+            samples = self.samples
+            values["torque"] = self.robot.inverse_dynamics(samples.q, samples.dq * np.sqrt(z),
+                                                           samples.ddq * z + 0.5 * samples.dq * dz,
+                                                           motion_direction=samples.dq)
         violating = np.zeros(self.k.size, dtype=bool)
         worst = {}
         for name in sorted(values, key=list(UNITS).index):
