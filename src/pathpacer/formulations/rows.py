@@ -52,23 +52,24 @@ class PointMaps:
         """
         if self._banded is not None:
             return self._banded
-        maps = [sp.csr_matrix(m) for m in (self.value, self.slope, self.curvature)]
+        maps = [sp.csr_matrix(m, copy=True) for m in (self.value, self.slope, self.curvature)]
         M = maps[0].shape[0]
-        rows = [np.repeat(np.arange(M), np.diff(m.indptr)) for m in maps]
-        # each point's columns are consecutive (a band): from its first to its last column in any map
         first = np.full(M, np.iinfo(np.int64).max)
         last = np.full(M, -1)
-        for m, r in zip(maps, rows):
-            np.minimum.at(first, r, m.indices)
-            np.maximum.at(last, r, m.indices)
+        for m in maps:
+            m.sum_duplicates()  # sorted, each column once: a row's first and last entries bound its band
+            filled = np.diff(m.indptr) > 0
+            first[filled] = np.minimum(first[filled], m.indices[m.indptr[:-1][filled]])
+            last[filled] = np.maximum(last[filled], m.indices[m.indptr[1:][filled] - 1])
         empty = last < 0
         first[empty], last[empty] = 0, 0
         width = max(int((last - first).max(initial=0)) + 1, 1)
         values = np.zeros((3, M, width))
         real = np.zeros((M, width), dtype=bool)
-        for c, (m, r) in enumerate(zip(maps, rows)):
+        for c, m in enumerate(maps):
+            r = np.repeat(np.arange(M), np.diff(m.indptr))
             slot = m.indices - first[r]
-            np.add.at(values[c], (r, slot), m.data)
+            values[c, r, slot] = m.data
             real[r, slot] = True
         columns = np.minimum(first[:, None] + np.arange(width)[None, :], maps[0].shape[1] - 1)
         values[:, ~real] = 0.0
