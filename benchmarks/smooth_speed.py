@@ -36,6 +36,7 @@ def run(grids, repeats):
     rows = []
     for N in grids:
         times = {name: [] for name, _, _ in CASES}
+        solve = {name: [] for name, _, _ in CASES}
         last = {}
         for round_index in range(repeats + 1):  # round 0 warms up
             for name, method, limits in CASES:
@@ -44,13 +45,15 @@ def run(grids, repeats):
                 elapsed = time.perf_counter() - started
                 if round_index:
                     times[name].append(elapsed)
+                    solve[name].append(result.solve_time_s)
                 last[name] = result
         base = statistics.median(times["linear"])
         for name, _, _ in CASES:
             r = last[name]
             jerk = r.report.utilisation().get("jerk")
             rows.append((N, name, 1e3 * statistics.median(times[name]), statistics.median(times[name]) / base,
-                         r.duration_s, len(r.scp_history), len(r.report.repairs),
+                         1e3 * statistics.median(solve[name]), r.solver_iterations, r.duration_s,
+                         len(r.scp_history), len(r.report.repairs),
                          f"{100 * jerk.ratio:.2f} % (j{jerk.joint})" if jerk else "–", r.report.passed))
     return rows
 
@@ -65,12 +68,14 @@ def report(rows, repeats, command, elapsed):
              "(and its repairs); shared machine, so read the medians and the ratios.", "",
              "Racer3 (`racer3(friction=False)`, its own velocity, acceleration and torque limits), the 6-DOF path "
              "of `plan_speed.py`. B-spline z: degree 3, 0.6 N + 1 control points (61 at N = 100), rows at the "
-             "grid points and interval midpoints.", "",
-             "| N | case | median plan [ms] | × linear | duration [s] | SCP steps | repair rounds | jerk use | check |",
-             "|---:|---|---:|---:|---:|---:|---:|---:|---|"]
-    for N, name, ms, ratio, duration, steps, repairs, jerk, passed in rows:
-        lines.append(f"| {N} | {name} | {ms:.1f} | {ratio:.2f} | {duration:.6f} | {steps} | {repairs} | {jerk} | "
-                     f"{'passed' if passed else 'FAILED'} |")
+             "grid points and the quarter points of every interval, solved by row generation in one live HiGHS "
+             "model (docs/methods.md).", "",
+             "| N | case | median plan [ms] | × linear | of it in HiGHS [ms] | simplex iterations | duration [s] | "
+             "SCP steps | repair rounds | jerk use | check |",
+             "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+    for N, name, ms, ratio, solve_ms, iterations, duration, steps, repairs, jerk, passed in rows:
+        lines.append(f"| {N} | {name} | {ms:.1f} | {ratio:.2f} | {solve_ms:.1f} | {iterations} | {duration:.6f} | "
+                     f"{steps} | {repairs} | {jerk} | {'passed' if passed else 'FAILED'} |")
     lines += ["", "For orientation only (not measured here): the paper took 0.899 s for the jerk-capable B-spline "
               "at N = 100 (MATLAB/MOSEK, i5-9500); the one public jerk-limited peer's sequential LP about 80 ms "
               "at N = 100 and 2.6 s at N = 1000 on this kind of machine. SCP steps count the conservative steps "

@@ -136,7 +136,8 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         baseline = history[-1].duration_s if history else None
         profile, x, outcome, history, build_round = _solve(path, bounds, robot, family, points, evaluations,
                                                            state, start_speed, end_speed, max_scp_iterations,
-                                                           scp_tolerance, reference, baseline)
+                                                           scp_tolerance, reference, baseline,
+                                                           coarse_start=round_index == 0)
         build_s += build_round
         solve_s += sum(o.solve_time_s for o in outcome)
         iterations += sum(o.iterations for o in outcome)
@@ -284,7 +285,7 @@ def _joined(old, new, order):
 
 
 def _solve(path, bounds, robot, family, points, evaluations, state, start_speed, end_speed, max_iter,
-           scp_tol, x_reference=None, reference_duration=None):
+           scp_tol, x_reference=None, reference_duration=None, coarse_start=True):
     """One solve: a single LP/SOCP, or the sequential scheme when jerk limits or viscous friction are present.
 
     ``x_reference``: a solution of the same family to linearise around first (a repair round passes the
@@ -292,6 +293,8 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
     ``state``: the plan's _Problem (its batches of points and its solver engine, kept across repair rounds).
     ``reference_duration``: the duration [s] of ``x_reference``; a first step that does not move it has
     converged (the rows a repair added did not shift the linearisation point).
+    ``coarse_start``: a family that can solve the scheme's start on the grid nodes only (the first round:
+    a repair round's new points are not nodes, and its rows are already in the live model).
     """
     t0 = time.perf_counter()
     grid_s = family.grid
@@ -313,7 +316,7 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
     history, outcomes = [], []
     x_ref = x_reference if sequential else None
     # the scheme's start only gives the first linearisation point: row generation may solve it on the nodes
-    coarse = sequential and x_ref is None and family.coarse_start
+    coarse = sequential and x_ref is None and family.coarse_start and coarse_start
     for _ in range(max_iter + 2 if sequential else 1):
         outcome = engine.solve(batches, x_ref, coarse) if coarse else engine.solve(batches, x_ref)
         build_s += engine.take_build_time()
