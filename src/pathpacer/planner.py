@@ -318,8 +318,9 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
     # the scheme's start only gives the first linearisation point: row generation may solve it on the nodes
     coarse = sequential and x_ref is None and family.coarse_start and coarse_start
     for _ in range(max_iter + 2 if sequential else 1):
-        outcome = engine.solve(batches, x_ref, coarse) if coarse else engine.solve(batches, x_ref)
-        build_s += engine.take_build_time()
+        t1 = time.perf_counter()
+        outcome = engine.solve(batches, x_ref, coarse)
+        build_s += time.perf_counter() - t1 - outcome.solve_time_s  # rows built (or generated) on the way
         outcomes.append(outcome)
         if outcome.status == Status.INFEASIBLE:
             raise explain_infeasibility(engine.rows(batches, x_ref), positions, at_points.q, col_caps, z_start,
@@ -387,43 +388,29 @@ class _Problem:
     def engine(self, family, bounds, col_caps, z_start, z_end):
         if self._engine is None:
             if family.row_generation:
-                self._engine = _TimedRowGeneration(family, bounds, col_caps, z_start, z_end,
-                                                   hold_all=family.hold_all_rows)
+                self._engine = RowGeneration(family, bounds, col_caps, z_start, z_end, hold_all=family.hold_all_rows)
             else:
                 self._engine = _RebuiltEachStep(family, bounds, col_caps, z_start, z_end)
         return self._engine
 
 
-class _TimedRowGeneration(RowGeneration):
-    """Row generation, its solve time counted as solve (the rows it assembles on the way are a small part)."""
-
-    def take_build_time(self) -> float:
-        return 0.0
-
-
 class _RebuiltEachStep:
-    """The LP or SOCP built whole for every step (piecewise-linear z: rows ≈ 25 per variable), each solve
-    starting from the last one's basis."""
+    """The problem built whole for every step, for a family without row generation (the SOCP: Clarabel, an
+    interior-point method, keeps no model to add to); each solve gets the last one's warm start."""
 
     def __init__(self, family, bounds, col_caps, z_start, z_end):
         self.family, self.bounds, self.col_caps, self.z_start, self.z_end = family, bounds, col_caps, z_start, z_end
         self.last = None
-        self._build_s = 0.0
 
     def rows(self, batches, x_reference=None):
         z_ref = None if x_reference is None else np.concatenate([b.maps.value @ x_reference for b in batches])
         return _rows_by_batch(batches, self.bounds, z_ref)
 
-    def solve(self, batches, x_reference=None):
-        t0 = time.perf_counter()
+    def solve(self, batches, x_reference=None, coarse: bool = False):
+        """``coarse`` is for row generation; a whole problem has every row anyway."""
         problem = self.family.problem(self.rows(batches, x_reference), self.col_caps, self.z_start, self.z_end)
-        self._build_s += time.perf_counter() - t0
         self.last = self.family.solver(problem, warm_start=self.last.warm_start if self.last is not None else None)
         return self.last
-
-    def take_build_time(self) -> float:
-        spent, self._build_s = self._build_s, 0.0
-        return spent
 
 
 def _rows_by_batch(batches, bounds, z_ref):
