@@ -103,8 +103,9 @@ def verify(path: JointPath, profile, bounds: dict[str, JointBounds], robot: Robo
 
     Uses the path's own derivatives and the profile's own z, z', z''; the torque comes from inverse dynamics
     (batched RNEA, friction added) on the motion q, q̇, q̈ at the points, not from the projected form
-    a z' + b z + c + d √z the planner's rows use. Torque is checked only when a robot is given. ``violating_points`` lists the
-    points (interval k, position θ) whose ratio exceeds 1 + ``repair_above`` (default: the tolerance).
+    a z' + b z + c + d √z the planner's rows use. Torque is checked only when a robot is given.
+    ``violating_points`` lists the points (interval k, position θ) whose ratio exceeds 1 + ``repair_above``
+    (default: the tolerance).
     """
     return DenseCheck(path, profile.grid, bounds, robot, points_per_interval)(profile, tolerance, repair_above)
 
@@ -149,8 +150,8 @@ class DenseCheck:
             i = np.argmax(ratio, axis=0)
             worst[name] = (i, ratio[i, np.arange(i.size)])
         # the time law is the costly part of the profile: evaluate it only where the report needs it
-        where = np.unique(np.concatenate([i for i, _ in worst.values()]))
-        t_at = dict(zip(where.tolist(), profile.at_points(self.k[where], self.theta[where]).t))
+        where = np.unique(np.concatenate([i for i, _ in worst.values()] or [np.empty(0, dtype=int)]))
+        t_at = dict(zip(where.tolist(), profile.at_points(self.k[where], self.theta[where]).t)) if where.size else {}
         checks = []
         for name, (index, ratios) in worst.items():
             limit = self.bounds[name]

@@ -78,7 +78,7 @@ def _new_highs(time_limit_s):
     # measured on these banded LPs (benchmarks/plan_speed.py): presolve removes almost nothing and costs
     # a third of the time; Devex pricing halves the dual simplex time against the default at N = 1000
     highs.setOptionValue("presolve", "off")
-    highs.setOptionValue("threads", 1)
+    highs.setOptionValue("threads", 1)  # far too small for the parallel simplex: leave the core to Pinocchio
     highs.setOptionValue("simplex_dual_edge_weight_strategy", 1)
     return highs
 
@@ -108,8 +108,8 @@ def _model(lp: LinearProgram, A, row_lower, row_upper):
 class LiveLp:
     """One HiGHS model kept through a whole plan, for row generation: rows come in as they are found violated
     and stay; rows whose coefficients move with the linearisation (jerk tangents) are replaced by new rows that
-    take over their basis status, the old ones freed. Every solve starts from the last basis, so that a step
-    whose active rows only moved a little takes a few simplex iterations, often none.
+    take over their basis status, and the old ones leave. Every solve starts from the last basis, so that a
+    step whose active rows only moved a little takes a few simplex iterations, often none.
 
     maximise (or minimise) c·x, col_lower ≤ x ≤ col_upper, and the rows added so far.
     """
