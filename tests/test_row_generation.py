@@ -26,7 +26,8 @@ def setting(path, robot, jerk_factor=0.5):
     dynamics = robot.project(samples)
     batch = SimpleNamespace(index=np.arange(s.size), maps=family.point_maps(points), samples=samples,
                             dynamics=dynamics, caps=velocity_caps(samples.dq, bounds["velocity"]),
-                            velocity=np.ones(s.size, dtype=bool), coarse=(points.theta == 0) | (points.theta == 1))
+                            velocity=np.ones(s.size, dtype=bool), coarse=(points.theta == 0) | (points.theta == 1),
+                            positions=s)
     return family, bounds, batch
 
 
@@ -104,3 +105,26 @@ def test_holding_every_row_after_a_few_rounds_gives_the_same_optimum(monkeypatch
     whole, rows = whole_lp_optimum(family, bounds, batch, None)
     assert outcome.objective == pytest.approx(generated.objective, rel=1e-9)
     assert escalated.lp.n_rows == np.count_nonzero(np.isfinite(rows.lower) | np.isfinite(rows.upper))
+
+
+def test_a_start_basis_the_simplex_cannot_use_falls_back_to_the_slack_basis(monkeypatch):
+    # HiGHS refuses a nearly singular start basis ("excessive dual values", seen before the end nodes were
+    # kept out of the guess); make its first solve fail that way and check the fallback
+    from pathpacer.solvers.highs import LiveLp
+    from pathpacer.solvers.status import SolverOutcome, Status
+    family, bounds, batch = setting(random_racer3_path(9), pp.robots.racer3())
+    solve, calls, fell_back = LiveLp.solve, [], []
+
+    def first_fails(self):
+        calls.append(1)
+        if len(calls) == 1:
+            return SolverOutcome(Status.SOLVER_ERROR, None, np.nan, 0.0, "HiGHS", "Not Set")
+        return solve(self)
+
+    monkeypatch.setattr(LiveLp, "solve", first_fails)
+    forget = LiveLp.forget_start
+    monkeypatch.setattr(LiveLp, "forget_start", lambda self: fell_back.append(1) or forget(self))
+    outcome = RowGeneration(family, bounds, family.column_caps(None), 0.0, 0.0).solve([batch])
+    whole, _ = whole_lp_optimum(family, bounds, batch, None)
+    assert fell_back == [1]
+    assert outcome.status == Status.OPTIMAL and outcome.objective == pytest.approx(whole.objective, rel=1e-9)

@@ -113,6 +113,22 @@ class BSplineFamily:
         """w with ∫ z ds = w · p."""
         return self.basis.integrals()
 
+    def anchors(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Each inner control point's nearest point among ``s`` (M,) to its Greville abscissa, each point used
+        once: (columns, point indices), for a start basis that makes a row at that point active."""
+        order = np.argsort(s)
+        greville = self.basis.greville()[1:-1]
+        nearest = order[np.clip(np.searchsorted(s[order], greville), 0, s.size - 1)]
+        before = order[np.clip(np.searchsorted(s[order], greville) - 1, 0, s.size - 1)]
+        nearest = np.where(np.abs(s[before] - greville) < np.abs(s[nearest] - greville), before, nearest)
+        points, first = np.unique(nearest, return_index=True)
+        return 1 + first, points
+
+    def guess(self, s: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """Control points whose z roughly follows z (M,) at ``s``: p_i = z at the Greville abscissa."""
+        order = np.argsort(s)
+        return np.interp(self.basis.greville(), s[order], z[order])
+
     def problem(self, rows, col_caps, z_start, z_end):
         return build_max_speed_lp(self.objective_weights(), rows, col_caps, z_start, z_end)
 

@@ -363,6 +363,7 @@ class _Batch:
     caps: np.ndarray
     velocity: np.ndarray
     coarse: np.ndarray           # (M,) bool: the grid nodes among them
+    positions: np.ndarray        # (M,) s of each point
     fixed_rows: object = None    # its rows that no reference profile changes, once built
 
 
@@ -382,7 +383,7 @@ class _Problem:
             samples_b = take_rows(samples, index)
             self._batches[batch] = _Batch(index, maps, samples_b, None if dynamics is None else take_rows(dynamics, index),
                                           family.caps_at_points(maps, node_caps, samples_b, bounds), chosen.velocity,
-                                          (chosen.theta == 0.0) | (chosen.theta == 1.0))
+                                          (chosen.theta == 0.0) | (chosen.theta == 1.0), chosen.positions(family.grid))
         return self._batches[batch]
 
     def engine(self, family, bounds, col_caps, z_start, z_end):

@@ -128,6 +128,12 @@ class BSplineBasis:
         t, d = self.knots, self.degree
         return (t[d + 1:] - t[:-d - 1]) / (d + 1)
 
+    def greville(self) -> np.ndarray:
+        """The Greville abscissae (mean of each basis function's d inner knots): where control point i acts most,
+        and z ≈ p_i for a slowly varying z."""
+        t, d = self.knots, self.degree
+        return np.array([t[i + 1:i + d + 1].mean() for i in range(self.n_control)])
+
     def point_maps(self, s: np.ndarray):
         """PointMaps at ``s``: design matrices of the basis and of its first two derivatives (sparse)."""
         from .formulations.rows import PointMaps

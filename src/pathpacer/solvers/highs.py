@@ -161,6 +161,27 @@ class LiveLp:
         self.n_rows -= gone.size
         return renumber[new], renumber
 
+    def start_from(self, columns: np.ndarray, rows: np.ndarray, at_upper: np.ndarray) -> None:
+        """A guessed start basis: ``columns`` basic, each paired with one of ``rows`` made active (nonbasic, at
+        its upper bound where ``at_upper``, else at its lower). The simplex repairs a wrong guess; a good one
+        saves most of its iterations."""
+        basis = self._highs.getBasis()
+        if basis.valid:
+            column_status, row_status = list(basis.col_status), list(basis.row_status)
+        else:  # nothing solved yet: the slack basis, every variable at its lower bound (all are bounded below)
+            column_status = [highspy.HighsBasisStatus.kLower] * self._highs.getNumCol()
+            row_status = [highspy.HighsBasisStatus.kBasic] * self.n_rows
+        for c, r, up in zip(columns.tolist(), rows.tolist(), at_upper.tolist()):
+            column_status[c] = highspy.HighsBasisStatus.kBasic
+            row_status[r] = highspy.HighsBasisStatus.kUpper if up else highspy.HighsBasisStatus.kLower
+        basis.col_status, basis.row_status = column_status, row_status
+        self._highs.setBasis(basis)
+
+    def forget_start(self) -> None:
+        """Back to the slack basis (after a guessed start the simplex could not use)."""
+        self._highs.setBasis()
+        self.changed = True
+
     def solve(self) -> SolverOutcome:
         start = time.perf_counter()
         self.changed = False
