@@ -299,8 +299,8 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
     t0 = time.perf_counter()
     grid_s = family.grid
     positions = points.positions(grid_s)
+    at_points, dynamics = evaluations.at(positions)  # first: the points include the nodes (but for midpoints)
     node_samples, _ = evaluations.at(grid_s)
-    at_points, dynamics = evaluations.at(positions)
     node_caps = _bounded_where_the_path_stops(velocity_caps(node_samples.dq, bounds.get("velocity")), grid_s,
                                               evaluations, bounds)
     batches = [state.batch(points, b, family, node_caps, at_points, dynamics, bounds)
