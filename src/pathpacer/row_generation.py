@@ -29,6 +29,8 @@ MAX_ROUNDS = 200
 # its neighbour holds (a bang-bang profile: one node per round); measured at N = 1000, holding them earlier
 # (after 15 rounds) cost more than the rounds it saved
 ESCALATE_AFTER = 50
+FRONT_BELOW = 0.2     # fewer broken rows than this fraction of the points: hold the rows ahead of them too
+FRONT_SPAN = 0.02     # … at the points within this fraction of the path on either side
 ROW_TOLERANCE = 1e-7  # a held-out row counts as broken beyond this fraction of its bound (at least 1e-7): below
 # HiGHS's own primal feasibility tolerance (1e-7) a broken row would cost a solve that changes nothing
 
@@ -193,6 +195,9 @@ class RowGeneration:
         self.batches = self.batches + list(new)
         self.maps = _joined_maps(self.batches)
         self.coarse = np.concatenate([b.coarse for b in self.batches])
+        self.positions = np.concatenate([b.positions for b in self.batches])
+        self.order_all = np.argsort(self.positions, kind="stable")
+        self.order_coarse = self.order_all[self.coarse[self.order_all]]
         if seed:
             first = _Stack.of(self._plan_layout(new[0]), *new[0].samples.dq.shape, self.layout)
             stack = _Stack.joined([first] + ([self._stack(new[1:], self._fixed_blocks, self._moving_blocks,
@@ -288,6 +293,31 @@ class RowGeneration:
         with np.errstate(invalid="ignore"):  # inf − inf on a free side: not broken
             return value, np.fmax(value - stack.upper, stack.lower - value) / self.tolerance
 
+    def _with_the_front(self, i, b, j, coarse: bool):
+        """The rows (point i, block b, joint j) and the same limit's rows at the points within FRONT_SPAN of
+        the path on either side of each (among the coarse points if ``coarse``), not yet held.
+
+        Few broken rows are mostly the front of a stretch where one limit binds, and it moves a few points per
+        round: measured at N = 1000, a torque-limited start advanced one node per round, 29 rounds in all;
+        holding the rows ahead of it cut them to 11 (at N = 100: 7 solves instead of 10)."""
+        order = self.order_coarse if coarse else self.order_all
+        rank = np.full(self.positions.size, -1)
+        rank[order] = np.arange(order.size)
+        k = int(np.ceil(FRONT_SPAN * order.size))
+        steps = np.concatenate([np.arange(-k, 0), np.arange(1, k + 1)])
+        near = rank[i][:, None] + steps[None, :]
+        inside = (near >= 0) & (near < order.size) & (rank[i] >= 0)[:, None]
+        points = np.concatenate([i, order[near[inside]]])
+        blocks = np.concatenate([b, np.broadcast_to(b[:, None], near.shape)[inside]])
+        joints = np.concatenate([j, np.broadcast_to(j[:, None], near.shape)[inside]])
+        stack = self.stack
+        keep = (self.held[points, blocks, joints] < 0) & (np.isfinite(stack.lower[points, blocks, joints])
+                                                         | np.isfinite(stack.upper[points, blocks, joints]))
+        points, blocks, joints = points[keep], blocks[keep], joints[keep]
+        _, first = np.unique((points * stack.lower.shape[1] + blocks) * stack.lower.shape[2] + joints,
+                             return_index=True)
+        return points[first], blocks[first], joints[first]
+
     def _hold_broken_rows(self, x, coarse: bool = False) -> bool:
         """Hold, at every point where a row is broken, the one broken most (only at the coarse points if
         ``coarse``); False if none is."""
@@ -300,7 +330,10 @@ class RowGeneration:
         worst = np.argmax(excess, axis=1)
         broken = np.flatnonzero(excess[np.arange(M), worst] > 1.0)
         if broken.size:
-            self._hold_at(broken, worst[broken] // n, worst[broken] % n)
+            i, b, j = broken, worst[broken] // n, worst[broken] % n
+            if broken.size < FRONT_BELOW * M:
+                i, b, j = self._with_the_front(i, b, j, coarse)
+            self._hold_at(i, b, j)
         return bool(broken.size)
 
 
