@@ -132,7 +132,8 @@ class BSplineBasis:
         """The Greville abscissae (mean of each basis function's d inner knots): where control point i acts most,
         and z ≈ p_i for a slowly varying z."""
         t, d = self.knots, self.degree
-        return np.array([t[i + 1:i + d + 1].mean() for i in range(self.n_control)])
+        inner_sums = np.convolve(t[1:-1], np.ones(d), mode="valid")  # Σ t_{i+1} … t_{i+d}
+        return inner_sums / d
 
     def point_maps(self, s: np.ndarray):
         """PointMaps at ``s``: design matrices of the basis and of its first two derivatives (sparse)."""
