@@ -23,8 +23,8 @@ class PiecewiseLinearFamily:
     def __init__(self, grid: np.ndarray, method: str):
         self.grid = grid
         self.method = method
-        # one live HiGHS model holding every row (about 25 per variable: generating them took more rounds than
-        # it saved), so that a repair round only adds its rows to a warm model instead of building the LP anew
+        # one live HiGHS model holding every reference-free row (about 25 per variable: generating them took
+        # more rounds than it saved), so that a repair round only adds its rows to a warm model
         self.row_generation = self.hold_all_rows = method == "linear"
         self.n_var = grid.size
         if method == "socp":

@@ -88,8 +88,10 @@ class RowGeneration:
     row's tolerance and the model row that holds it (-1: not held)."""
 
     def __init__(self, family, bounds, col_caps, z_start: float, z_end: float, hold_all: bool = False):
-        """hold_all: hold every row of the first batch from the start (a whole LP kept live, for few rows per
-        variable); later batches' rows still come in only when broken."""
+        """hold_all: hold every reference-free row of the first batch from the start (a whole LP kept live, for
+        few rows per variable); the rows a reference moves, and later batches' rows, still come in only when
+        broken (measured with viscous friction, `linear`: a plan 35–40 % faster than holding those too, whose
+        every step swapped thousands of rows)."""
         self.hold_all = hold_all
         self.family = family
         col_lower, col_upper = node_bounds(col_caps, z_start, z_end)
@@ -212,7 +214,11 @@ class RowGeneration:
             self.tolerance = np.concatenate([self.tolerance, stack.tolerance()])
             self.held = np.concatenate([self.held, held])
         if self.hold_all and seed:  # a repair batch's rows, few of them binding, still come in as broken
-            self._hold_everything()
+            # the rows a reference moves (viscous torque) come in only when broken: each step swaps the held ones
+            fixed = np.zeros(len(self.layout), dtype=bool)
+            fixed[:self.n_fixed] = True
+            bounded = np.isfinite(self.stack.lower) | np.isfinite(self.stack.upper)
+            self._hold(bounded & fixed[None, :, None])
         elif seed:  # the velocity rows bound z at every point, and so the objective
             velocity = np.isfinite(self.stack.upper) & (self.stack.quantity == VELOCITY)[None, :, None]
             self._hold(velocity & self.coarse[:, None, None])
