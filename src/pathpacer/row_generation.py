@@ -235,14 +235,16 @@ class RowGeneration:
             return
         s = batch.positions
         x = self.family.guess(s[nodes], batch.caps[nodes])
-        value, excess = self._excess(x)
+        nodes_value, excess = self._excess(x, nodes)
         velocity = int(np.flatnonzero(self.stack.quantity == VELOCITY)[0])
         excess[:, velocity, :] = -np.inf  # rides the caps: its velocity rows hold
-        excess[~self.coarse] = -np.inf
-        M, B, n = excess.shape
-        flat = excess.reshape(M, B * n)
-        worst = np.argmax(flat, axis=1)
-        broken = flat[np.arange(M), worst] > 1.0
+        M, B, n = self.stack.lower.shape
+        flat = excess.reshape(nodes.size, B * n)
+        worst, broken = np.zeros(M, dtype=int), np.zeros(M, dtype=bool)
+        value = np.zeros((M, B, n))
+        worst[nodes] = np.argmax(flat, axis=1)
+        broken[nodes] = flat[np.arange(nodes.size), worst[nodes]] > 1.0
+        value[nodes] = nodes_value
         i = np.flatnonzero(broken)
         self._hold_at(i, worst[i] // n, worst[i] % n)
         # the end nodes carry only the fixed end control points: no basic column can pair with their rows
@@ -290,14 +292,18 @@ class RowGeneration:
             self._hold(free)
         return bool(free.any())
 
-    def _excess(self, x) -> tuple[np.ndarray, np.ndarray]:
-        """Every row's activity at x, and by how much it is broken in units of its tolerance: (M, B, n) each."""
-        stack = self.stack
-        profile = np.ones((4, stack.lower.shape[0]))
-        profile[:3] = self.maps.profile_at(x)
-        value = np.einsum("cibj,ci->ibj", stack.coef, profile)
+    def _excess(self, x, points: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """The activity at x of every row at ``points`` (M',; default all), and by how much it is broken in
+        units of its tolerance: (M', B, n) each."""
+        stack, tolerance = self.stack, self.tolerance
+        coef, lower, upper = stack.coef, stack.lower, stack.upper
+        if points is not None:
+            coef, lower, upper, tolerance = coef[:, points], lower[points], upper[points], tolerance[points]
+        profile = np.ones((4, lower.shape[0]))
+        profile[:3] = self.maps.profile_at(x, points)
+        value = np.einsum("cibj,ci->ibj", coef, profile)
         with np.errstate(invalid="ignore"):  # inf − inf on a free side: not broken
-            return value, np.fmax(value - stack.upper, stack.lower - value) / self.tolerance
+            return value, np.fmax(value - upper, lower - value) / tolerance
 
     def _with_the_front(self, i, b, j, coarse: bool):
         """The rows (point i, block b, joint j) and the same limit's rows at the points within FRONT_SPAN of
@@ -327,16 +333,17 @@ class RowGeneration:
     def _hold_broken_rows(self, x, coarse: bool = False) -> bool:
         """Hold, at every point where a row is broken, the one broken most (only at the coarse points if
         ``coarse``); False if none is."""
-        _, excess = self._excess(x)
+        points = self.order_coarse if coarse else None
+        _, excess = self._excess(x, points)
         M, B, n = excess.shape
         excess = excess.reshape(M, B * n)
-        excess[self.held.reshape(M, B * n) >= 0] = -np.inf
-        if coarse:
-            excess[~self.coarse] = -np.inf
+        held = self.held if points is None else self.held[points]
+        excess[held.reshape(M, B * n) >= 0] = -np.inf
         worst = np.argmax(excess, axis=1)
-        broken = np.flatnonzero(excess[np.arange(M), worst] > 1.0)
+        local = np.flatnonzero(excess[np.arange(M), worst] > 1.0)
+        broken = local if points is None else points[local]
         if broken.size:
-            i, b, j = broken, worst[broken] // n, worst[broken] % n
+            i, b, j = broken, worst[local] // n, worst[local] % n
             if broken.size < FRONT_BELOW * M:
                 i, b, j = self._with_the_front(i, b, j, coarse)
             self._hold_at(i, b, j)

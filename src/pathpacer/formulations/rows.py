@@ -76,9 +76,12 @@ class PointMaps:
         object.__setattr__(self, "_banded", (columns, values, real))  # the maps never change: compute this once
         return self._banded
 
-    def profile_at(self, x: np.ndarray) -> np.ndarray:
-        """z, z', z'' (3, M) at the points for the variables x: three sparse products, done on the bands."""
+    def profile_at(self, x: np.ndarray, points: np.ndarray | None = None) -> np.ndarray:
+        """z, z', z'' (3, M) at the points (or at ``points`` of them) for the variables x: three sparse products,
+        done on the bands."""
         columns, values, _ = self.banded()
+        if points is not None:
+            columns, values = columns[points], values[:, points]
         return np.einsum("cmw,mw->cm", values, x[columns])
 
 
