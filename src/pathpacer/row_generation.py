@@ -9,7 +9,10 @@ subset of the rows that keeps all of them is the optimum of the whole LP.
 
 One HiGHS model (``LiveLp``) serves the whole plan: a step of the sequential scheme swaps the held tangent
 rows for those at the new reference, keeping their basis status, and a repair round adds its points' rows.
-Every solve starts from the last basis, so a step whose active rows barely moved takes few iterations.
+Every solve starts from the last basis, so a step whose active rows barely moved takes few iterations. The
+first solve starts from a guessed basis (the rows the velocity-cap profile breaks), and when few rows break,
+the rows just ahead of them come in too (a binding stretch's front moves a few points per round). For few
+rows per variable (piecewise-linear z) the model holds every reference-free row from the start instead.
 """
 
 from __future__ import annotations
