@@ -52,12 +52,11 @@ class PointMaps:
         """
         if self._banded is not None:
             return self._banded
-        maps = [sp.csr_matrix(m, copy=True) for m in (self.value, self.slope, self.curvature)]
+        maps = [_canonical(m) for m in (self.value, self.slope, self.curvature)]
         M = maps[0].shape[0]
         first = np.full(M, np.iinfo(np.int64).max)
         last = np.full(M, -1)
-        for m in maps:
-            m.sum_duplicates()  # sorted, each column once: a row's first and last entries bound its band
+        for m in maps:  # sorted, each column once: a row's first and last entries bound its band
             filled = np.diff(m.indptr) > 0
             first[filled] = np.minimum(first[filled], m.indices[m.indptr[:-1][filled]])
             last[filled] = np.maximum(last[filled], m.indices[m.indptr[1:][filled] - 1])
@@ -83,6 +82,15 @@ class PointMaps:
         if points is not None:
             columns, values = columns[points], values[:, points]
         return np.einsum("cmw,mw->cm", values, x[columns])
+
+
+def _canonical(m) -> sp.csr_matrix:
+    """``m`` as CSR with sorted column indices, each at most once per row (copied only if it is not so)."""
+    m = sp.csr_matrix(m)
+    if not m.has_canonical_format:
+        m = m.copy()
+        m.sum_duplicates()
+    return m
 
 
 @dataclass(frozen=True)
