@@ -111,7 +111,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     ``max_repairs`` times) or "raise" (VerificationFailed at the first failing check, carrying the
     unverified result).
     control_points, degree: the B-spline z of method "bspline" (default: 0.6 N + 1 control points, the
-    paper's 61 for N = 100; degree 3). Its rows sit at the grid points and interval midpoints, whatever
+    paper's 61 for N = 100; degree 3). Its rows sit at the grid points and quarter points, whatever
     ``row_rule``; its knots on grid nodes.
     max_scp_iterations, scp_tolerance: the sequential scheme for jerk and viscous friction stops when the
     duration changes by less than ``scp_tolerance`` (relative) or after ``max_scp_iterations`` steps.
@@ -299,7 +299,7 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
     t0 = time.perf_counter()
     grid_s = family.grid
     positions = points.positions(grid_s)
-    at_points, dynamics = evaluations.at(positions)  # first: the points include the nodes (but for midpoints)
+    at_points, dynamics = evaluations.at(positions)  # first: they include the nodes (but for the midpoint rule)
     node_samples, _ = evaluations.at(grid_s)
     node_caps = _bounded_where_the_path_stops(velocity_caps(node_samples.dq, bounds.get("velocity")), grid_s,
                                               evaluations, bounds)
