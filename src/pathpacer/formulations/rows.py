@@ -265,18 +265,16 @@ def _floor(z_reference):
     return 1e-4 * max(float(np.max(z_reference, initial=0.0)), 1e-6)
 
 
-def assemble(maps: PointMaps, parts: list[RowBlock], chosen: list[np.ndarray] | None = None) -> LinearRows:
-    """The sparse rows of ``parts``; with ``chosen`` (one (M', n) bool mask per part) only those rows, part by
-    part, each part's rows joint by joint and point by point."""
+def assemble(maps: PointMaps, parts: list[RowBlock]) -> LinearRows:
+    """The sparse rows of ``parts``, part by part, each part's rows joint by joint and point by point."""
     n_var = maps.n_var
     entries = []  # (part, row, joint) of every row to build, joint-major
-    for i, p in enumerate(parts):
-        keep = p.keep if chosen is None else (chosen[i] if p.keep is None else p.keep & chosen[i])
-        if keep is None:
+    for p in parts:
+        if p.keep is None:
             n, m = p.coef_z.shape[1], p.coef_z.shape[0]
             entries.append((p, np.tile(np.arange(m), n), np.repeat(np.arange(n), m)))
         else:
-            joint, row = np.nonzero(keep.T)
+            joint, row = np.nonzero(p.keep.T)
             entries.append((p, row, joint))
     if not entries:
         empty_i = np.empty(0, dtype=int)
