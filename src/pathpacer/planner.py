@@ -397,11 +397,10 @@ class _Problem:
 
 class _RebuiltEachStep:
     """The problem built whole for every step, for a family without row generation (the SOCP: Clarabel, an
-    interior-point method, keeps no model to add to); each solve gets the last one's warm start."""
+    interior-point method, keeps no model to add to and has no warm start)."""
 
     def __init__(self, family, bounds, col_caps, z_start, z_end):
         self.family, self.bounds, self.col_caps, self.z_start, self.z_end = family, bounds, col_caps, z_start, z_end
-        self.last = None
 
     def rows(self, batches, x_reference=None):
         z_ref = None if x_reference is None else np.concatenate([b.maps.value @ x_reference for b in batches])
@@ -410,8 +409,7 @@ class _RebuiltEachStep:
     def solve(self, batches, x_reference=None, coarse: bool = False):
         """``coarse`` is for row generation; a whole problem has every row anyway."""
         problem = self.family.problem(self.rows(batches, x_reference), self.col_caps, self.z_start, self.z_end)
-        self.last = self.family.solver(problem, warm_start=self.last.warm_start if self.last is not None else None)
-        return self.last
+        return self.family.solver(problem)
 
 
 def _rows_by_batch(batches, bounds, z_ref):

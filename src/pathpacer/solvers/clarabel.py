@@ -25,8 +25,8 @@ _STATUS = {
 _CONES = {"zero": clarabel.ZeroConeT, "nonneg": clarabel.NonnegativeConeT, "soc": clarabel.SecondOrderConeT}
 
 
-def solve_conic(problem: ConicProgram, time_limit_s: float = 60.0, warm_start=None) -> SolverOutcome:
-    """Interior point; ``warm_start`` is accepted for a uniform interface and ignored (Clarabel has none)."""
+def solve_conic(problem: ConicProgram, time_limit_s: float = 60.0) -> SolverOutcome:
+    """Interior point (Clarabel has no warm start)."""
     start = time.perf_counter()
     settings = clarabel.DefaultSettings()
     settings.verbose = False

@@ -42,17 +42,11 @@ _STATUS = {
 }
 
 
-def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0, warm_start=None) -> SolverOutcome:
-    """Solve the whole LP with the dual simplex; HiGHS's own infinity stands for unbounded sides.
-
-    ``warm_start``: the ``warm_start`` (a HiGHS basis) of an earlier outcome whose rows this LP's first rows
-    repeat (an SCP step, a repair round that appended rows).
-    """
+def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0) -> SolverOutcome:
+    """Solve the whole LP with the dual simplex; HiGHS's own infinity stands for unbounded sides."""
     start = time.perf_counter()
     highs = _new_highs(time_limit_s)
     highs.passModel(_model(lp, lp.A, lp.row_lower, lp.row_upper))
-    if warm_start is not None and len(warm_start.row_status) <= lp.A.shape[0]:
-        _set_basis(highs, warm_start, lp.A.shape[0])
     highs.run()
     model_status = highs.getModelStatus()
     status = _STATUS.get(model_status, Status.SOLVER_ERROR)
@@ -60,15 +54,7 @@ def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0, warm_start=None) -> 
     info = highs.getInfo()
     return SolverOutcome(status, x, float(info.objective_function_value) if x is not None else np.nan,
                          time.perf_counter() - start, "HiGHS", highs.modelStatusToString(model_status),
-                         int(info.simplex_iteration_count), highs.getBasis() if x is not None else None)
-
-
-def _set_basis(highs, basis, n_row: int) -> None:
-    """Start from ``basis``; rows beyond it (appended by a repair) enter as basic, i.e. slack."""
-    missing = n_row - len(basis.row_status)
-    if missing > 0:
-        basis.row_status = list(basis.row_status) + [highspy.HighsBasisStatus.kBasic] * missing
-    highs.setBasis(basis)
+                         int(info.simplex_iteration_count))
 
 
 def _new_highs(time_limit_s):

@@ -33,7 +33,6 @@ class SolverOutcome:
     backend: str
     message: str = ""
     iterations: int = 0
-    warm_start: object = None  # backend state that can start a solve of the same shape (HiGHS: the basis)
 
     def raise_for_status(self) -> "SolverOutcome":
         if not self.status.usable:
