@@ -144,3 +144,14 @@ def test_a_forty_times_denser_check_finds_no_jerk_beyond_the_tolerance(seed):
     assert fine.worst.ratio <= 1 + result.report.tolerance + 2e-4
     assert fine.worst.ratio - result.report.worst.ratio < 2e-4
     assert fine.utilisation()["jerk"].ratio > 0.99
+
+
+def test_max_scp_iterations_caps_the_steps_and_every_capped_plan_still_keeps_the_limits():
+    path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS)
+    limits = pp.Limits(jerk=0.3 * JERK)
+    durations = []
+    for steps in (1, 2, 30):
+        result = pp.plan(path, limits, robot=ROBOT, method="bspline", grid=100, max_scp_iterations=steps)
+        assert len(result.scp_history) <= steps and result.report.passed
+        durations.append(result.duration_s)
+    assert durations[0] >= durations[1] >= durations[2] * (1 - 1e-12), "each step may only shorten the motion"

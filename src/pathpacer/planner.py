@@ -317,7 +317,7 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
     x_ref = x_reference if sequential else None
     # the scheme's start only gives the first linearisation point: row generation may solve it on the nodes
     coarse = sequential and x_ref is None and family.coarse_start and coarse_start
-    for _ in range(max_iter + 2 if sequential else 1):
+    for _ in range(max_iter + 2 if sequential else 1):  # the start (on the nodes, then maybe on every point)
         t1 = time.perf_counter()
         outcome = engine.solve(batches, x_ref, coarse)
         build_s += time.perf_counter() - t1 - outcome.solve_time_s  # rows built (or generated) on the way
@@ -348,6 +348,8 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
                 # set, whose next change is about change² (measured 2e-6, then 2e-12): no need to take it
                 if change <= settled or (outcome.iterations == 0 and change**2 <= settled):
                     break
+            if len(history) == max_iter:
+                break
         x_ref = x
     return profile, x, outcomes, history, build_s
 
