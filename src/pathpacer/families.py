@@ -23,9 +23,10 @@ class PiecewiseLinearFamily:
     def __init__(self, grid: np.ndarray, method: str):
         self.grid = grid
         self.method = method
-        # one live HiGHS model holding every reference-free row (about 25 per variable: generating them took
-        # more rounds than it saved), so that a repair round only adds its rows to a warm model
-        self.row_generation = self.hold_all_rows = method == "linear"
+        # row generation in one live HiGHS model, as for B-spline z (about 25 rows per variable here): measured
+        # on the benchmark path, HiGHS's time at N = 1000 halves against the whole LP held (94 → 43 ms), a
+        # plan with viscous friction is 15–40 % faster, N = 100 about even; a repair round adds to a warm model
+        self.row_generation = method == "linear"
         self.n_var = grid.size
         if method == "socp":
             from .solvers.clarabel import solve_conic
@@ -70,7 +71,6 @@ class PiecewiseLinearFamily:
 class BSplineFamily:
     method = "bspline"
     row_generation = True  # 61 variables meet thousands of rows: see row_generation.py
-    hold_all_rows = False
     coarse_start = True    # the sequential scheme's start may leave out the rows between the nodes
 
     def __init__(self, grid: np.ndarray, n_control: int, degree: int):

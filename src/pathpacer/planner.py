@@ -391,7 +391,7 @@ class _Problem:
     def engine(self, family, bounds, col_caps, z_start, z_end):
         if self._engine is None:
             if family.row_generation:
-                self._engine = RowGeneration(family, bounds, col_caps, z_start, z_end, hold_all=family.hold_all_rows)
+                self._engine = RowGeneration(family, bounds, col_caps, z_start, z_end)
             else:
                 self._engine = _RebuiltEachStep(family, bounds, col_caps, z_start, z_end)
         return self._engine

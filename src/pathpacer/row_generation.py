@@ -12,7 +12,7 @@ rows for those at the new reference, keeping their basis status, and a repair ro
 Every solve starts from the last basis, so a step whose active rows barely moved takes few iterations. The
 first solve starts from a guessed basis (the rows the velocity-cap profile breaks), and when few rows break,
 the rows just ahead of them come in too (a binding stretch's front moves a few points per round). For few
-rows per variable (piecewise-linear z) the model holds every reference-free row from the start instead.
+rows per variable (piecewise-linear z, about 25) it pays too: the front rule keeps its rounds few.
 """
 
 from __future__ import annotations
@@ -90,12 +90,7 @@ class RowGeneration:
     All points so far form one pool: their rows stacked (M, B, n), reference-free blocks first, with each
     row's tolerance and the model row that holds it (-1: not held)."""
 
-    def __init__(self, family, bounds, col_caps, z_start: float, z_end: float, hold_all: bool = False):
-        """hold_all: hold every reference-free row of the first batch from the start (a whole LP kept live, for
-        few rows per variable); the rows a reference moves, and later batches' rows, still come in only when
-        broken (measured with viscous friction, `linear`: a plan 35–40 % faster than holding those too, whose
-        every step swapped thousands of rows)."""
-        self.hold_all = hold_all
+    def __init__(self, family, bounds, col_caps, z_start: float, z_end: float):
         self.family = family
         col_lower, col_upper = node_bounds(col_caps, z_start, z_end)
         self.lp = LiveLp(family.objective_weights(), col_lower, col_upper)
@@ -216,13 +211,7 @@ class RowGeneration:
             self.stack = _Stack.joined([self.stack, stack])
             self.tolerance = np.concatenate([self.tolerance, stack.tolerance()])
             self.held = np.concatenate([self.held, held])
-        if self.hold_all and seed:  # a repair batch's rows, few of them binding, still come in as broken
-            # the rows a reference moves (viscous torque) come in only when broken: each step swaps the held ones
-            fixed = np.zeros(len(self.layout), dtype=bool)
-            fixed[:self.n_fixed] = True
-            bounded = np.isfinite(self.stack.lower) | np.isfinite(self.stack.upper)
-            self._hold(bounded & fixed[None, :, None])
-        elif seed:  # the velocity rows bound z at every point, and so the objective
+        if seed:  # the velocity rows bound z at every point, and so the objective (or the column caps do)
             velocity = np.isfinite(self.stack.upper) & (self.stack.quantity == VELOCITY)[None, :, None]
             self._hold(velocity & self.coarse[:, None, None])
             if hasattr(self.family, "guess") and "velocity" in self.bounds:
