@@ -329,9 +329,10 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
             raise SolverFailed(f"{outcome.backend} could not solve the {family.method} problem "
                                f"({outcome.status.value}: {outcome.message}) on a grid of {grid_s.size - 1} intervals.")
         x = outcome.x[:family.n_var]
-        profile = family.profile(x)
-        if profile.stalled_intervals.size:
-            raise _stalled(profile, "torque" in bounds)
+        if not coarse:  # a coarse start is only a linearisation point: its profile is never used
+            profile = family.profile(x)
+            if profile.stalled_intervals.size:
+                raise _stalled(profile, "torque" in bounds)
         if sequential and x_ref is None and not viscous and _jerk_ratio(maps, x, at_points, bounds) <= 1.0 + 1e-9:
             if coarse:  # it may: solve the start on every point before accepting it
                 coarse = False
