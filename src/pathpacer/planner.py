@@ -6,7 +6,6 @@ import time
 from dataclasses import dataclass, field, fields
 
 import numpy as np
-import scipy.sparse as sp
 
 from .diagnose import check_boundary_speeds, explain_infeasibility
 from .errors import Infeasible, InvalidInput, SolverFailed, VerificationFailed
@@ -305,8 +304,7 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
                                               evaluations, bounds)
     batches = [state.batch(points, b, family, node_caps, at_points, dynamics, bounds)
                for b in np.unique(points.batch)]
-    maps = PointMaps(*(sp.vstack([getattr(b.maps, f) for b in batches], format="csr")
-                       for f in ("value", "slope", "curvature")))
+    maps = PointMaps.joined([b.maps for b in batches])
     col_caps = family.column_caps(node_caps)
     z_start, z_end = start_speed**2, end_speed**2
     engine = state.engine(family, bounds, col_caps, z_start, z_end)

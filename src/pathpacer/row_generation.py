@@ -20,10 +20,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 
 from .formulations.max_speed_lp import node_bounds
-from .formulations.rows import VELOCITY, LinearRows, PointMaps, RowBlock, reference_free, row_blocks, row_entries
+from .formulations.rows import (VELOCITY, LinearRows, PointMaps, RowBlock, as_csr, reference_free, row_blocks,
+                                row_entries)
 from .solvers.highs import LiveLp
 from .solvers.status import SolverOutcome, Status
 
@@ -96,7 +96,9 @@ class RowGeneration:
         self.lp = LiveLp(family.objective_weights(), col_lower, col_upper)
         self.bounds = bounds
         self.batches: list = []
-        self.maps = self.coarse = None
+        self.maps = None
+        self.coarse = self.positions = None        # (M,) per point: a grid node?, its s
+        self.order_all = self.order_coarse = None  # the points, and the coarse ones, in order of s
         self.stack = self.tolerance = self.held = None
         self.fixed, self.moving, self.layout, self.n_fixed = set(), set(), [], 0
         self.x_reference = None
@@ -147,10 +149,9 @@ class RowGeneration:
         """Every row of ``batches`` at ``x_reference``, held or not (for a diagnosis)."""
         stack = self._stack(batches, self._fixed_blocks, self._moving_blocks, x_reference=x_reference)
         i, b, j = np.nonzero(np.isfinite(stack.lower) | np.isfinite(stack.upper))
-        maps = _joined_maps(batches)
+        maps = PointMaps.joined([batch.maps for batch in batches])
         entries, lower, upper = self._rows(maps, stack, i, b, j)
-        return LinearRows(sp.csr_matrix(entries[::-1], shape=(i.size, maps.n_var)), lower, upper,
-                          stack.quantity[b], j, i, stack.scale[i, b, j])
+        return LinearRows(as_csr(entries, maps.n_var), lower, upper, stack.quantity[b], j, i, stack.scale[i, b, j])
 
     def _fixed_blocks(self, batch, x_reference=None) -> list[RowBlock]:
         return row_blocks(batch.samples, self.bounds, batch.dynamics, velocity_rows=batch.velocity,
@@ -163,12 +164,17 @@ class RowGeneration:
         return row_blocks(batch.samples, self.bounds, batch.dynamics, velocity_rows=batch.velocity,
                           z_reference=z_reference, z_caps=batch.caps, quantities=self.moving)
 
-    def _stack(self, batches, *kinds, x_reference=None) -> _Stack:
+    def _stack(self, batches, *kinds, x_reference=None, first_blocks=None) -> _Stack:
         """The stacked rows of ``kinds`` (block makers) over ``batches``, batch after batch, in the plan's
-        layout of blocks (all of it for fixed and moving blocks together, its moving part for those alone)."""
+        layout of blocks (all of it for fixed and moving blocks together, its moving part for those alone);
+        ``first_blocks``: the first batch's blocks, already made."""
         layout = self.layout if len(kinds) > 1 else self.layout[self.n_fixed:]
-        return _Stack.joined([_Stack.of([block for kind in kinds for block in kind(batch, x_reference)],
-                                        *batch.samples.dq.shape, layout) for batch in batches])
+        stacks = []
+        for index, batch in enumerate(batches):
+            blocks = first_blocks if index == 0 and first_blocks is not None else \
+                [block for kind in kinds for block in kind(batch, x_reference)]
+            stacks.append(_Stack.of(blocks, *batch.samples.dq.shape, layout))
+        return _Stack.joined(stacks)
 
     def _plan_layout(self, batch):
         """Which quantities move with the reference, and one slot per block: the first batch (the whole path)
@@ -193,17 +199,14 @@ class RowGeneration:
     def _add_batches(self, new):
         seed = not self.batches
         self.batches = self.batches + list(new)
-        self.maps = _joined_maps(self.batches)
+        self.maps = PointMaps.joined([batch.maps for batch in self.batches])
         self.coarse = np.concatenate([b.coarse for b in self.batches])
         self.positions = np.concatenate([b.positions for b in self.batches])
         self.order_all = np.argsort(self.positions, kind="stable")
         self.order_coarse = self.order_all[self.coarse[self.order_all]]
-        if seed:
-            first = _Stack.of(self._plan_layout(new[0]), *new[0].samples.dq.shape, self.layout)
-            stack = _Stack.joined([first] + ([self._stack(new[1:], self._fixed_blocks, self._moving_blocks,
-                                                           x_reference=self.x_reference)] if len(new) > 1 else []))
-        else:
-            stack = self._stack(new, self._fixed_blocks, self._moving_blocks, x_reference=self.x_reference)
+        first_blocks = self._plan_layout(new[0]) if seed else None
+        stack = self._stack(new, self._fixed_blocks, self._moving_blocks, x_reference=self.x_reference,
+                            first_blocks=first_blocks)
         held = np.full(stack.lower.shape, -1)
         if self.stack is None:
             self.stack, self.tolerance, self.held = stack, stack.tolerance(), held
@@ -352,9 +355,3 @@ def _keys(blocks: list[RowBlock]) -> list[tuple[int, int]]:
         seen[block.quantity] = keys[-1][1] + 1
     return keys
 
-
-def _joined_maps(batches) -> PointMaps:
-    if len(batches) == 1:
-        return batches[0].maps
-    return PointMaps(*(sp.vstack([getattr(b.maps, f) for b in batches], format="csr")
-                       for f in ("value", "slope", "curvature")))

@@ -75,6 +75,13 @@ class PointMaps:
         object.__setattr__(self, "_banded", (columns, values, real))  # the maps never change: compute this once
         return self._banded
 
+    @classmethod
+    def joined(cls, maps: list["PointMaps"]) -> "PointMaps":
+        """The maps of several sets of points, one set after the other."""
+        if len(maps) == 1:
+            return maps[0]
+        return cls(*(sp.vstack([getattr(m, f) for m in maps], format="csr") for f in ("value", "slope", "curvature")))
+
     def profile_at(self, x: np.ndarray, points: np.ndarray | None = None) -> np.ndarray:
         """z, z', z'' (3, M) at the points (or at ``points`` of them) for the variables x: three sparse products,
         done on the bands."""
@@ -295,7 +302,13 @@ def assemble(maps: PointMaps, parts: list[RowBlock]) -> LinearRows:
 
 def sparse_rows(maps: PointMaps, point: np.ndarray, coef_z, coef_dz, coef_d2z) -> sp.csr_matrix:
     """One row coef_z z + coef_dz z' + coef_d2z z'' per entry, at the entry's ``point`` of ``maps``."""
-    return sp.csr_matrix(row_entries(maps, point, coef_z, coef_dz, coef_d2z)[::-1], shape=(point.size, maps.n_var))
+    return as_csr(row_entries(maps, point, coef_z, coef_dz, coef_d2z), maps.n_var)
+
+
+def as_csr(entries, n_var: int) -> sp.csr_matrix:
+    """Rows in the compressed form of ``row_entries`` as a sparse matrix with ``n_var`` columns."""
+    starts, indices, values = entries
+    return sp.csr_matrix((values, indices, starts), shape=(starts.size - 1, n_var))
 
 
 def row_entries(maps: PointMaps, point: np.ndarray, coef_z, coef_dz, coef_d2z):

@@ -46,7 +46,7 @@ def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0) -> SolverOutcome:
     """Solve the whole LP with the dual simplex; HiGHS's own infinity stands for unbounded sides."""
     start = time.perf_counter()
     highs = _new_highs(time_limit_s)
-    highs.passModel(_model(lp, lp.A, lp.row_lower, lp.row_upper))
+    highs.passModel(_model(lp))
     highs.run()
     model_status = highs.getModelStatus()
     status = _STATUS.get(model_status, Status.SOLVER_ERROR)
@@ -73,16 +73,16 @@ def _finite(values):
     return np.clip(np.asarray(values, dtype=float), -highspy.kHighsInf, highspy.kHighsInf)
 
 
-def _model(lp: LinearProgram, A, row_lower, row_upper):
+def _model(lp: LinearProgram):
+    A = sp.csr_matrix(lp.A)  # rows are what these problems are built from: pass them as they are
     model = highspy.HighsLp()
-    A = sp.csr_matrix(A)  # rows are what these problems are built from: pass them as they are
     model.num_col_ = lp.c.size
     model.num_row_ = A.shape[0]
     model.col_cost_ = np.asarray(lp.c, dtype=float)
     model.col_lower_ = _finite(lp.col_lower)
     model.col_upper_ = _finite(lp.col_upper)
-    model.row_lower_ = _finite(row_lower)
-    model.row_upper_ = _finite(row_upper)
+    model.row_lower_ = _finite(lp.row_lower)
+    model.row_upper_ = _finite(lp.row_upper)
     model.sense_ = highspy.ObjSense.kMaximize if lp.maximize else highspy.ObjSense.kMinimize
     model.a_matrix_.format_ = highspy.MatrixFormat.kRowwise
     model.a_matrix_.start_ = A.indptr.astype(np.int32)
