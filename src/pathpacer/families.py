@@ -23,9 +23,9 @@ class PiecewiseLinearFamily:
     def __init__(self, grid: np.ndarray, method: str):
         self.grid = grid
         self.method = method
-        # row generation in one live HiGHS model, as for B-spline z (about 25 rows per variable here): measured
-        # on the benchmark path, HiGHS's time at N = 1000 halves against the whole LP held (94 → 43 ms), a
-        # plan with viscous friction is 15–40 % faster, N = 100 about even; a repair round adds to a warm model
+        # row generation in one live HiGHS model, as for B-spline z (about 25 rows per variable here): against
+        # the whole LP held, faster at N = 1000 and with viscous friction, about even at N = 100, slower on a
+        # chain of rows (benchmarks/row_generation_ablation.py); a repair round adds to a warm model
         self.row_generation = method == "linear"
         self.n_var = grid.size
         if method == "socp":

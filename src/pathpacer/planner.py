@@ -344,7 +344,7 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
             if previous is not None:
                 change = abs(history[-1].duration_s - previous) / history[-1].duration_s
                 # a step that kept its basis moved only the active tangents: a Newton step on a fixed active
-                # set, whose next change is about change² (measured 2e-6, then 2e-12): no need to take it
+                # set, whose next change is about change² (measured 2.0e-6, then 1.8e-12): no need to take it
                 if change <= settled or (outcome.iterations == 0 and change**2 <= settled):
                     break
             if len(history) == max_iter:

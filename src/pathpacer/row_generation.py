@@ -1,8 +1,9 @@
 """Row generation for LPs whose few variables meet thousands of rows (B-spline z: 61 control points against
 about 10 000 rows at N = 100).
 
-HiGHS's cost per simplex iteration grows with the rows its model holds (measured on these LPs: about 35 µs at
-700 rows, 100 µs at 2600), so the model holds only rows that some solution broke. It starts from the velocity
+HiGHS's cost per simplex iteration grows with the rows its model holds (holding every row at N = 100, HiGHS
+took 27 ms for 162 iterations; generating them, 6 ms for 187: benchmarks/row_generation_ablation.py), so the
+model holds only rows that some solution broke. It starts from the velocity
 rows, which bound z everywhere; after each solve it takes, at every point, the one row broken most there (the
 others at that point are mostly redundant), and solves again, until no row is broken. An optimum over a
 subset of the rows that keeps all of them is the optimum of the whole LP.
@@ -29,8 +30,8 @@ from .solvers.status import SolverOutcome, Status
 
 MAX_ROUNDS = 200
 # rounds of one solve after which every remaining row is held: rows can form a chain, each broken only once
-# its neighbour holds (a bang-bang profile: one node per round); measured at N = 1000, holding them earlier
-# (after 15 rounds) cost more than the rounds it saved
+# its neighbour holds (a bang-bang profile: one node per round); held from the start instead, they cost
+# 2–4× the time on 6-DOF paths (benchmarks/row_generation_ablation.py, "all rows held")
 ESCALATE_AFTER = 50
 FRONT_BELOW = 0.2     # fewer broken rows than this fraction of the points: hold the rows ahead of them too
 FRONT_SPAN = 0.02     # … at the points within this fraction of the path on either side
@@ -110,8 +111,8 @@ class RowGeneration:
         linearised at ``x_reference`` (None: left free, resp. dropped).
 
         coarse: only the rows at the batches' ``coarse`` points (the grid nodes) count: a start whose only use
-        is to give the sequential scheme its first linearisation point needs no more (measured: a quarter of
-        the simplex iterations of a plan saved at N = 100), and the rows it leaves out come in at the next
+        is to give the sequential scheme its first linearisation point needs no more (187 simplex iterations
+        per plan instead of 277 at N = 100), and the rows it leaves out come in at the next
         step. (Stopping its rounds early, before the optimum, was measured too: the next step then took longer
         than the rounds saved.)"""
         if x_reference is not self.x_reference:
@@ -224,7 +225,7 @@ class RowGeneration:
         """Guess the optimum's active rows from the profile that rides the velocity caps: at each node, the row
         that profile breaks most, or its velocity row if it breaks none; hold those rows and start HiGHS from
         the basis in which each control point is paired with the guessed row at its nearest node. Measured on
-        50 plans (10 random Racer3 paths, 21 to 101 control points, N = 100): 42 % fewer simplex iterations."""
+        50 plans (10 random Racer3 paths, 21 to 101 control points, N = 100): 43 % fewer simplex iterations."""
         nodes = np.flatnonzero(self.coarse[:batch.index.size] & np.isfinite(batch.caps))
         if nodes.size < 2:
             return
@@ -305,8 +306,8 @@ class RowGeneration:
         the path on either side of each (among the coarse points if ``coarse``), not yet held.
 
         Few broken rows are mostly the front of a stretch where one limit binds, and it moves a few points per
-        round: measured at N = 1000, a torque-limited start advanced one node per round, 29 rounds in all;
-        holding the rows ahead of it cut them to 11 (at N = 100: 7 solves instead of 10)."""
+        round (seen at N = 1000: a torque-limited start advancing one node per round); holding the rows ahead
+        of it cut the HiGHS solves from 41 to 11 (at N = 100: from 10 to 7)."""
         order = self.order_coarse if coarse else self.order_all
         rank = np.full(self.positions.size, -1)
         rank[order] = np.arange(order.size)
