@@ -93,15 +93,14 @@ class PiecewiseLinearProfile:
 
 
 def linear_point_maps(grid: np.ndarray, k: np.ndarray, theta: np.ndarray):
-    """PointMaps of a piecewise-linear z at points θ ∈ [0, 1] of intervals k: two nonzeros per row, z'' = 0."""
+    """PointMaps of a piecewise-linear z at points θ ∈ [0, 1] of intervals k: nodes k and k + 1, z'' = 0."""
     from .formulations.rows import PointMaps
-    n = grid.size
+    k, theta = np.asarray(k), np.asarray(theta, dtype=float)
     width = np.diff(grid)[k]
-    rows = np.arange(k.size)
-    both = (np.concatenate([rows, rows]), np.concatenate([k, k + 1]))
-    value = sp.csr_matrix((np.concatenate([1.0 - theta, theta]), both), shape=(k.size, n))
-    slope = sp.csr_matrix((np.concatenate([-1.0 / width, 1.0 / width]), both), shape=(k.size, n))
-    return PointMaps(value, slope, sp.csr_matrix((k.size, n)))
+    values = np.stack([np.stack([1.0 - theta, theta], axis=1),
+                       np.stack([-1.0 / width, 1.0 / width], axis=1),
+                       np.zeros((k.size, 2))])
+    return PointMaps.from_bands(np.stack([k, k + 1], axis=1), values, grid.size)
 
 
 class BSplineBasis:
@@ -120,7 +119,7 @@ class BSplineBasis:
         self.knots = np.concatenate([np.full(degree, s_start), interior, np.full(degree, s_end)])
         self.degree = degree
         self.n_control = n_control
-        self._differences: dict[int, sp.csr_matrix] = {}
+        self._differences: dict[int, np.ndarray] = {}
         self._last_design = None
 
     def integrals(self) -> np.ndarray:
@@ -136,17 +135,26 @@ class BSplineBasis:
         return inner_sums / d
 
     def point_maps(self, s: np.ndarray):
-        """PointMaps at ``s``: design matrices of the basis and of its first two derivatives (sparse)."""
+        """PointMaps at ``s``: the basis and its first two derivatives, each point's d + 1 columns as a band."""
         from .formulations.rows import PointMaps
-        maps = []
-        for order in range(3):
-            maps.append(self._derivative_design(np.asarray(s, dtype=float), order))
-        return PointMaps(*maps)
+        s = np.asarray(s, dtype=float)
+        starts, bands = zip(*(self._derivative_band(s, order) for order in range(3)))
+        # every order's band starts at the same column (span − d) on clamped knots; merged generally all the same
+        first = np.minimum.reduce(starts)
+        width = int(max((start - first).max(initial=0) for start in starts)) + self.degree + 1
+        values = np.zeros((3, s.size, width))
+        rows = np.arange(s.size)[:, None]
+        for order, (start, band) in enumerate(zip(starts, bands)):
+            values[order, rows, (start - first)[:, None] + np.arange(band.shape[1])] = band
+        columns = np.minimum(first[:, None] + np.arange(width), self.n_control - 1)
+        real = first[:, None] + np.arange(width) < self.n_control
+        values[:, ~real] = 0.0
+        return PointMaps.from_bands(columns, values, self.n_control, real)
 
-    def _difference(self, order):
+    def _difference(self, order) -> np.ndarray:
         """D with Σ p_i B_i^{(order)} = Σ (D p)_i B_i^{d-order} on the inner knots; it depends on the knots only.
 
-        D is banded: row i touches p_i … p_{i+order}, so it is built as a band (rows, order + 1) and stored sparse."""
+        D is banded: row i touches p_i … p_{i+order}; returned as its band (rows, order + 1)."""
         if order not in self._differences:
             t, d, n = self.knots, self.degree, self.n_control
             band = np.ones((n, 1))
@@ -161,23 +169,27 @@ class BSplineBasis:
                 wider[:, 1:] += band[1:]
                 wider[:, :-1] -= band[:-1]
                 band = factor[:, None] * wider
-            rows = band.shape[0]
-            columns = np.arange(rows)[:, None] + np.arange(order + 1)[None, :]
-            self._differences[order] = sp.csr_matrix((band.ravel(), columns.ravel(),
-                                                      np.arange(rows + 1) * (order + 1)), shape=(rows, n))
+            self._differences[order] = band
         return self._differences[order]
 
-    def _derivative_design(self, s, order):
-        # the derivative of Σ p_i B_i^d is Σ (D p)_i B_i^{d-1} on the inner knots: design(d-1) @ D
+    def _derivative_band(self, s, order) -> tuple[np.ndarray, np.ndarray]:
+        """The ``order``-th derivative of the basis at ``s`` (M,) as (first column (M,), values (M, d + 1)).
+
+        The derivative of Σ p_i B_i^d is Σ (D p)_i B_i^{d-order} on the inner knots: the lower-degree design
+        (k + 1 columns from c) times D's band (row i touches i … i + order) touches columns c … c + d."""
         t, d = self.knots, self.degree
-        D = self._difference(order)
         k = d - order
         tt = t[order:t.size - order]
         if k == 0:
-            design = _degree0_design(s, tt)
+            start, design = _degree0_span(s, tt), np.ones((s.size, 1))
         else:
-            design = BSpline.design_matrix(np.clip(s, tt[k], tt[-k - 1]), tt, k)
-        return sp.csr_matrix(design @ D)
+            matrix = BSpline.design_matrix(np.clip(s, tt[k], tt[-k - 1]), tt, k)  # k + 1 entries per row
+            start, design = matrix.indices[::k + 1], matrix.data.reshape(s.size, k + 1)
+        band = self._difference(order)
+        values = np.zeros((s.size, d + 1))
+        for a in range(k + 1):
+            values[:, a:a + order + 1] += design[:, a:a + 1] * band[start + a]
+        return start, values
 
     def value_design(self, s: np.ndarray) -> sp.csr_matrix:
         """The design matrix at ``s`` (flat), kept for the last ``s`` asked for: every profile of a plan
@@ -199,14 +211,15 @@ def _integrate(weights, z):
         return np.sum(np.where(weights > 0, weights / np.sqrt(z), 0.0), axis=-1)
 
 
-def _degree0_design(s, t):
-    """Piecewise-constant basis: B_i = 1 on [t_i, t_{i+1}) (the last span closed)."""
+def _degree0_span(s, t):
+    """The piecewise-constant basis function that is 1 at each of ``s`` (B_i = 1 on [t_i, t_{i+1}), the last
+    span closed)."""
     n = t.size - 1
     idx = np.clip(np.searchsorted(t, s, side="right") - 1, 0, n - 1)
     while np.any((t[idx + 1] - t[idx]) == 0):  # skip empty spans
         empty = (t[idx + 1] - t[idx]) == 0
         idx = np.where(empty, idx - 1, idx)
-    return sp.csr_matrix((np.ones(s.size), (np.arange(s.size), idx)), shape=(s.size, n))
+    return idx
 
 
 class BSplineProfile:

@@ -76,10 +76,26 @@ class PointMaps:
         return self._banded
 
     @classmethod
+    def from_bands(cls, columns: np.ndarray, values: np.ndarray, n_var: int, real: np.ndarray | None = None):
+        """The maps of ``banded`` given as bands: ``columns`` (M, w), increasing along each row, ``values``
+        (3, M, w) of z, z', z'' (``real``: the slots in use, default all), for ``n_var`` variables."""
+        M, w = columns.shape
+        real = np.ones((M, w), dtype=bool) if real is None else real
+        starts = np.zeros(M + 1, dtype=np.int64)
+        np.cumsum(real.sum(axis=1), out=starts[1:])
+        value, slope, curvature = (sp.csr_matrix((v[real], columns[real], starts), shape=(M, n_var)) for v in values)
+        return cls(value, slope, curvature, (columns, values, real))
+
+    @classmethod
     def joined(cls, maps: list["PointMaps"]) -> "PointMaps":
         """The maps of several sets of points, one set after the other."""
         if len(maps) == 1:
             return maps[0]
+        bands = [m.banded() for m in maps]
+        if len({band[0].shape[1] for band in bands}) == 1:
+            return cls.from_bands(*(np.concatenate([band[0] for band in bands]),
+                                    np.concatenate([band[1] for band in bands], axis=1)), maps[0].n_var,
+                                  np.concatenate([band[2] for band in bands]))
         return cls(*(sp.vstack([getattr(m, f) for m in maps], format="csr") for f in ("value", "slope", "curvature")))
 
     def profile_at(self, x: np.ndarray, points: np.ndarray | None = None) -> np.ndarray:
