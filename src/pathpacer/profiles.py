@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
@@ -120,7 +121,7 @@ class BSplineBasis:
         self.degree = degree
         self.n_control = n_control
         self._differences: dict[int, np.ndarray] = {}
-        self._last_design = None
+        self._last_quadrature = None
 
     def integrals(self) -> np.ndarray:
         """∫ B_i ds = (t_{i+d+1} − t_i) / (d + 1), so that ∫ z ds = integrals · p."""
@@ -191,18 +192,33 @@ class BSplineBasis:
             values[:, a:a + order + 1] += design[:, a:a + 1] * band[start + a]
         return start, values
 
-    def value_design(self, s: np.ndarray) -> sp.csr_matrix:
-        """The design matrix at ``s`` (flat), kept for the last ``s`` asked for: every profile of a plan
-        integrates its time law at the same points."""
-        key = s.tobytes()
-        if self._last_design is None or self._last_design[0] != key:
+    def quadrature(self, grid: np.ndarray, spans_per_interval: int):
+        """The time law's quadrature on ``grid``: (span breaks (S+1,), Gauss points s (S, 12) and weights, the
+        design matrix at the points), kept for the last grid asked for: every profile of a plan uses it."""
+        key = (grid.tobytes(), spans_per_interval)
+        if self._last_quadrature is None or self._last_quadrature[0] != key:
+            fine = np.linspace(0.0, 1.0, spans_per_interval + 1)[:-1]
+            breaks = np.concatenate([(grid[:-1, None] + np.diff(grid)[:, None] * fine).ravel(), grid[-1:]])
+            s, weights = _span_nodes(breaks[:-1], breaks[1:])
             d = self.degree
-            clipped = np.clip(s, self.knots[d], self.knots[-d - 1])
-            self._last_design = (key, BSpline.design_matrix(clipped, self.knots, d).tocsr())
-        return self._last_design[1]
+            design = BSpline.design_matrix(np.clip(s.ravel(), self.knots[d], self.knots[-d - 1]), self.knots, d)
+            self._last_quadrature = (key, (breaks, s, weights, design.tocsr()))
+        return self._last_quadrature[1]
 
     def spline(self, p: np.ndarray) -> BSpline:
         return BSpline(self.knots, np.asarray(p, dtype=float), self.degree)
+
+
+_GAUSS = np.polynomial.legendre.leggauss(12)
+
+
+def _span_nodes(a, b):
+    """Quadrature points s and weights (with the substitution's Jacobian) on spans [a, b]: arrays (..., 12)."""
+    nodes, weights = _GAUSS
+    xi = 0.5 * (nodes + 1.0)
+    a, b = np.asarray(a, dtype=float)[..., None], np.asarray(b, dtype=float)[..., None]
+    s = a + (b - a) * xi**2 * (3.0 - 2.0 * xi)
+    return s, 0.5 * weights * (b - a) * 6.0 * xi * (1.0 - xi)
 
 
 def _integrate(weights, z):
@@ -233,7 +249,6 @@ class BSplineProfile:
     """
 
     kind = "bspline"
-    _GAUSS = np.polynomial.legendre.leggauss(12)
 
     def __init__(self, basis: BSplineBasis, p: np.ndarray, grid: np.ndarray, spans_per_interval: int = 2):
         self.basis = basis
@@ -241,14 +256,19 @@ class BSplineProfile:
         self.grid = np.asarray(grid, dtype=float)
         self._z = basis.spline(self.p)
         self._derivatives: dict[int, BSpline] = {}  # made when first asked for: an SCP iterate needs none
-        fine = np.linspace(0.0, 1.0, spans_per_interval + 1)[:-1]
-        self._breaks = np.concatenate([(self.grid[:-1, None] + np.diff(self.grid)[:, None] * fine).ravel(),
-                                       self.grid[-1:]])
-        s, weights = self._span_nodes(self._breaks[:-1], self._breaks[1:])
-        z = np.maximum(basis.value_design(s.ravel()) @ self.p, 0.0).reshape(s.shape)
+        self._breaks, s, weights, design = basis.quadrature(self.grid, spans_per_interval)
+        z = np.maximum(design @ self.p, 0.0).reshape(s.shape)
         self._break_times = np.concatenate([[0.0], np.cumsum(_integrate(weights, z))])
-        self.z = self.z_at(self.grid)
-        self.speed = np.sqrt(self.z)
+
+    @cached_property
+    def z(self) -> np.ndarray:
+        """z at the grid points [1/s²]."""
+        return self.z_at(self.grid)
+
+    @cached_property
+    def speed(self) -> np.ndarray:
+        """ṡ at the grid points [1/s]."""
+        return np.sqrt(self.z)
 
     def z_at(self, s):
         return np.maximum(self._z(s), 0.0)
@@ -280,16 +300,8 @@ class BSplineProfile:
         """s̈ = z'/2 at the grid points [1/s²]."""
         return 0.5 * self.dz_at(self.grid)
 
-    def _span_nodes(self, a, b):
-        """Quadrature points s and weights (with the substitution's Jacobian) on spans [a, b]: arrays (..., 12)."""
-        nodes, weights = self._GAUSS
-        xi = 0.5 * (nodes + 1.0)
-        a, b = np.asarray(a, dtype=float)[..., None], np.asarray(b, dtype=float)[..., None]
-        s = a + (b - a) * xi**2 * (3.0 - 2.0 * xi)
-        return s, 0.5 * weights * (b - a) * 6.0 * xi * (1.0 - xi)
-
     def _span_time(self, a, b):
-        s, weights = self._span_nodes(a, b)
+        s, weights = _span_nodes(a, b)
         return _integrate(weights, self.z_at(s))
 
     def time_at(self, s) -> np.ndarray:

@@ -54,20 +54,26 @@ class _Stack:
     def of(cls, blocks: list[RowBlock], M: int, n: int, layout: list[tuple[int, int]]) -> "_Stack":
         """``blocks`` in the slots of ``layout`` (one (quantity, k) per slot: the k-th block of that quantity);
         a slot no block fills holds free rows."""
-        coef = np.zeros((4, M, len(layout), n))
-        lower, upper = np.full((M, len(layout), n), -np.inf), np.full((M, len(layout), n), np.inf)
-        scale = np.ones((M, len(layout), n))
+        B = len(layout)
+        stack = cls(np.array([quantity for quantity, _ in layout], dtype=int), np.zeros((4, M, B, n)),
+                    np.full((M, B, n), -np.inf), np.full((M, B, n), np.inf), np.ones((M, B, n)))
+        stack.fill(blocks, layout)
+        return stack
+
+    def fill(self, blocks: list[RowBlock], layout: list[tuple[int, int]], first_slot: int = 0,
+             first_point: int = 0) -> None:
+        """Write ``blocks`` over the rows they stand for: slot ``first_slot`` + its place in ``layout``, points
+        ``first_point`` + its points."""
         for block, key in zip(blocks, _keys(blocks)):
-            b, i = layout.index(key), block.points
-            for c, name in enumerate(("coef_z", "coef_dz", "coef_d2z", "constant")):
-                coef[c, i, b] = getattr(block, name)
+            b, i = first_slot + layout.index(key), first_point + block.points
+            self.coef[0, i, b], self.coef[1, i, b] = block.coef_z, block.coef_dz
+            self.coef[2, i, b], self.coef[3, i, b] = block.coef_d2z, block.constant
             if block.keep is None:
-                lower[i, b], upper[i, b] = block.lower, block.upper
+                self.lower[i, b], self.upper[i, b] = block.lower, block.upper
             else:
-                lower[i, b] = np.where(block.keep, block.lower, -np.inf)
-                upper[i, b] = np.where(block.keep, block.upper, np.inf)
-            scale[i, b] = block.scale
-        return cls(np.array([quantity for quantity, _ in layout], dtype=int), coef, lower, upper, scale)
+                self.lower[i, b] = np.where(block.keep, block.lower, -np.inf)
+                self.upper[i, b] = np.where(block.keep, block.upper, np.inf)
+            self.scale[i, b] = block.scale
 
     @classmethod
     def joined(cls, stacks: list["_Stack"]) -> "_Stack":
@@ -77,10 +83,12 @@ class _Stack:
         return cls(stacks[0].quantity, np.concatenate([s.coef for s in stacks], axis=1),
                    *(np.concatenate([getattr(s, f) for s in stacks]) for f in ("lower", "upper", "scale")))
 
-    def tolerance(self) -> np.ndarray:
-        """How far each row may be broken before it counts: ROW_TOLERANCE of its bound, at least ROW_TOLERANCE."""
+    def tolerance(self, slots=slice(None)) -> np.ndarray:
+        """How far each row (of ``slots``) may be broken before it counts: ROW_TOLERANCE of its bound, at least
+        ROW_TOLERANCE."""
+        constant = self.coef[3][:, slots]
         with np.errstate(invalid="ignore"):
-            nearest = np.fmin(np.abs(self.lower - self.coef[3]), np.abs(self.upper - self.coef[3]))
+            nearest = np.fmin(np.abs(self.lower[:, slots] - constant), np.abs(self.upper[:, slots] - constant))
         return ROW_TOLERANCE * np.maximum(1.0, np.where(np.isfinite(nearest), nearest, 0.0))
 
 
@@ -148,13 +156,13 @@ class RowGeneration:
 
     def rows(self, batches, x_reference=None) -> LinearRows:
         """Every row of ``batches`` at ``x_reference``, held or not (for a diagnosis)."""
-        stack = self._stack(batches, self._fixed_blocks, self._moving_blocks, x_reference=x_reference)
+        stack = self._stack(batches, x_reference=x_reference)
         i, b, j = np.nonzero(np.isfinite(stack.lower) | np.isfinite(stack.upper))
         maps = PointMaps.joined([batch.maps for batch in batches])
         entries, lower, upper = self._rows(maps, stack, i, b, j)
         return LinearRows(as_csr(entries, maps.n_var), lower, upper, stack.quantity[b], j, i, stack.scale[i, b, j])
 
-    def _fixed_blocks(self, batch, x_reference=None) -> list[RowBlock]:
+    def _fixed_blocks(self, batch) -> list[RowBlock]:
         return row_blocks(batch.samples, self.bounds, batch.dynamics, velocity_rows=batch.velocity,
                           quantities=self.fixed)
 
@@ -165,16 +173,14 @@ class RowGeneration:
         return row_blocks(batch.samples, self.bounds, batch.dynamics, velocity_rows=batch.velocity,
                           z_reference=z_reference, z_caps=batch.caps, quantities=self.moving)
 
-    def _stack(self, batches, *kinds, x_reference=None, first_blocks=None) -> _Stack:
-        """The stacked rows of ``kinds`` (block makers) over ``batches``, batch after batch, in the plan's
-        layout of blocks (all of it for fixed and moving blocks together, its moving part for those alone);
+    def _stack(self, batches, x_reference=None, first_blocks=None) -> _Stack:
+        """The stacked rows over ``batches``, batch after batch, in the plan's layout of blocks;
         ``first_blocks``: the first batch's blocks, already made."""
-        layout = self.layout if len(kinds) > 1 else self.layout[self.n_fixed:]
         stacks = []
         for index, batch in enumerate(batches):
             blocks = first_blocks if index == 0 and first_blocks is not None else \
-                [block for kind in kinds for block in kind(batch, x_reference)]
-            stacks.append(_Stack.of(blocks, *batch.samples.dq.shape, layout))
+                self._fixed_blocks(batch) + self._moving_blocks(batch, x_reference)
+            stacks.append(_Stack.of(blocks, *batch.samples.dq.shape, self.layout))
         return _Stack.joined(stacks)
 
     def _plan_layout(self, batch):
@@ -206,8 +212,7 @@ class RowGeneration:
         self.order_all = np.argsort(self.positions, kind="stable")
         self.order_coarse = self.order_all[self.coarse[self.order_all]]
         first_blocks = self._plan_layout(new[0]) if seed else None
-        stack = self._stack(new, self._fixed_blocks, self._moving_blocks, x_reference=self.x_reference,
-                            first_blocks=first_blocks)
+        stack = self._stack(new, x_reference=self.x_reference, first_blocks=first_blocks)
         held = np.full(stack.lower.shape, -1)
         if self.stack is None:
             self.stack, self.tolerance, self.held = stack, stack.tolerance(), held
@@ -261,11 +266,11 @@ class RowGeneration:
         k = self.n_fixed
         if self.stack is None or len(self.layout) == k:
             return
-        fresh = self._stack(self.batches, self._moving_blocks, x_reference=self.x_reference)
-        self.stack.coef[:, :, k:] = fresh.coef
-        for name in ("lower", "upper", "scale"):
-            getattr(self.stack, name)[:, k:] = getattr(fresh, name)
-        self.tolerance[:, k:] = fresh.tolerance()
+        first = 0
+        for batch in self.batches:
+            self.stack.fill(self._moving_blocks(batch, self.x_reference), self.layout[k:], k, first)
+            first += batch.index.size
+        self.tolerance[:, k:] = self.stack.tolerance(slice(k, None))
         i, b, j = np.nonzero(self.held[:, k:] >= 0)
         if i.size:
             b = b + k
