@@ -55,8 +55,9 @@ def test_dense_check_scales_exactly_with_a_scaled_profile():
     result = pp.plan(path, LIMITS, grid=80)
     bounds = LIMITS.bounds(6)
     faster = pp.profiles.PiecewiseLinearProfile(result.grid, 1.21 * result.z)
-    report = pp.verify(path, faster, bounds)
-    base = {c.limit: c.ratio for c in result.report.utilisation().values()}
+    # at the regular check points only (no peak above 1000 % to look for between them): the same points for both
+    report = pp.verify(path, faster, bounds, repair_above=10.0)
+    base = {c.limit: c.ratio for c in pp.verify(path, result.profile, bounds, repair_above=10.0).utilisation().values()}
     scaled = {c.limit: c.ratio for c in report.utilisation().values()}
     assert scaled["velocity"] == pytest.approx(1.1 * base["velocity"], rel=1e-12)
     assert scaled["acceleration"] == pytest.approx(1.21 * base["acceleration"], rel=1e-12)

@@ -140,9 +140,20 @@ def test_a_forty_times_denser_check_finds_no_jerk_beyond_the_tolerance(seed):
     path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS) if seed is None else random_racer3_path(seed)
     result = pp.plan(path, pp.Limits(jerk=0.5 * JERK), robot=ROBOT, method="bspline", grid=100)
     fine = pp.verify(path, result.profile, result.limits, ROBOT, points_per_interval=400)
-    # between the checked points a limit can pass the checked maximum only by the interpolation error
-    assert fine.worst.ratio <= 1 + result.report.tolerance + 2e-4
-    assert fine.worst.ratio - result.report.worst.ratio < 2e-4
+    # the check looks for the peaks between its points, so the tolerance holds on a much denser check too
+    assert fine.worst.ratio <= 1 + result.report.tolerance
+    assert fine.worst.ratio - result.report.worst.ratio < 5e-5
+
+
+@pytest.mark.parametrize("seed", [None, 0, 4])
+def test_the_check_finds_the_peak_between_its_points_that_a_forty_times_denser_check_finds(seed):
+    path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS) if seed is None else random_racer3_path(seed)
+    result = pp.plan(path, pp.Limits(jerk=0.5 * JERK), robot=ROBOT, method="bspline", grid=100)
+    fine = pp.verify(path, result.profile, result.limits, ROBOT, points_per_interval=400)
+    regular = pp.verify(path, result.profile, result.limits, ROBOT, repair_above=10.0)  # no peak looked for
+    assert result.report.passed and result.report.peak_points > 0
+    assert regular.worst.ratio < result.report.worst.ratio - 5e-6, "the peak lies between the regular points"
+    assert result.report.worst.ratio == pytest.approx(fine.worst.ratio, abs=1e-6)
     assert fine.utilisation()["jerk"].ratio > 0.99
 
 

@@ -24,8 +24,8 @@ from .verify import DEFAULT_POINTS_PER_INTERVAL, DEFAULT_TOLERANCE, DenseCheck, 
 METHODS = ("linear", "socp", "bspline")
 ROW_RULES = ("safe", "midpoint")
 ON_VIOLATION = ("repair", "raise")
-# repairs aim below the tolerance: between the checked points a limit can pass the checked maximum by
-# the interpolation error (measured up to 0.02 % at N = 100), and the margin keeps that inside the tolerance
+# a repair adds rows wherever the check finds a limit above this fraction of the tolerance, not only where it
+# fails: the neighbours of a failing point come close to failing too, and one round then mostly suffices
 REPAIR_AIM = 0.5
 MIN_TOLERANCE = 1e-6  # below the solvers' own accuracy no plan could pass
 # relative accuracy of a duration from each backend: the SCP stops once its steps are below it
@@ -151,11 +151,10 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         result = PlanResult(method, family.rows_label(row_rule), outcome[-1].status, profile, report.with_repairs(repairs),
                             Trajectory(path, profile, robot), bounds, build_s, solve_s, verify_s,
                             time.perf_counter() - started, iterations, tuple(history), tuple(notes))
-        settled = report.worst is None or report.worst.ratio <= 1.0 + REPAIR_AIM * tolerance
-        if settled or (report.passed and (on_violation == "raise" or round_index == max_repairs)):
+        if report.passed:
             return result
         worst = report.worst.describe()
-        if on_violation == "raise" and not report.passed:
+        if on_violation == "raise":
             raise VerificationFailed(f"the dense check failed: {worst} exceeds the tolerance of "
                                      f"{100 * tolerance:g} %.", report=result.report, result=result)
         if round_index == max_repairs:

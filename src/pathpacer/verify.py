@@ -13,6 +13,8 @@ from .robot import ProjectedDynamics, Robot
 DEFAULT_TOLERANCE = 1e-3        # a limit may be exceeded by at most 0.1 %
 DEFAULT_POINTS_PER_INTERVAL = 10
 MIN_CHECK_POINTS = 1000         # the interpolation error between check points falls with their spacing
+PEAK_RISE = 1e-3                # how far a peak between check points may rise above them, at most (measured:
+# up to 0.02 % at N = 100); a check point further below the repair threshold has no peak beside it to look for
 
 
 @dataclass(frozen=True)
@@ -43,6 +45,7 @@ class VerificationReport:
     n_points: int
     violating_points: tuple[np.ndarray, np.ndarray] = field(repr=False)  # (interval k, position θ in it)
     repairs: tuple[str, ...] = ()
+    peak_points: int = 0  # points added at local maxima between the regular ones
 
     @property
     def passed(self) -> bool:
@@ -68,8 +71,9 @@ class VerificationReport:
         return replace(self, repairs=tuple(repairs))
 
     def summary(self) -> str:
+        peaks = f", and {self.peak_points} at peaks between them" if self.peak_points else ""
         lines = [f"dense check: {self.n_points} points ({self.points_per_interval} inside each interval and its "
-                 f"ends), tolerance {100 * self.tolerance:g} %: {'passed' if self.passed else 'FAILED'}"]
+                 f"ends{peaks}), tolerance {100 * self.tolerance:g} %: {'passed' if self.passed else 'FAILED'}"]
         lines += ["  " + check.describe() for check in self.utilisation().values()]
         lines += [f"  repair: {r}" for r in self.repairs]
         return "\n".join(lines)
@@ -123,6 +127,8 @@ class DenseCheck:
         points_per_interval = self.points_per_interval
         self.need = set(bounds) - ({"torque"} if robot is None else set())
         self.k, self.theta = check_points(path, grid, points_per_interval, robot if "torque" in self.need else None)
+        self.n_extra = self.k.size - (grid.size - 1) * (points_per_interval + 2)  # points at friction reversals
+        self.path, self.grid = path, grid
         s = grid[self.k] + np.diff(grid)[self.k] * self.theta
         # neighbouring intervals share their end node: evaluate the path there once
         unique_s, inverse = np.unique(s, return_inverse=True)
@@ -133,25 +139,28 @@ class DenseCheck:
     def __call__(self, profile, tolerance: float = DEFAULT_TOLERANCE,
                  repair_above: float | None = None) -> VerificationReport:
         repair_above = tolerance if repair_above is None else repair_above
-        at = profile.at_points(self.k, self.theta, with_time=False)
-        values = joint_quantities(self.samples, at.z, at.dz, at.d2z, self.need - {"torque"})
-        if self.robot is not None:
-            # one RNEA pass on the motion itself: a route to the torque independent of the rows' projection
-            z, dz = np.maximum(at.z, 0.0)[:, None], at.dz[:, None]
-            samples = self.samples
-            values["torque"] = self.robot.inverse_dynamics(samples.q, samples.dq * np.sqrt(z),
-                                                           samples.ddq * z + 0.5 * samples.dq * dz,
-                                                           motion_direction=samples.dq)
-        violating = np.zeros(self.k.size, dtype=bool)
+        at, values = self._values(profile, self.k, self.theta, self.samples)
+        ratios = {name: self.bounds[name].ratio(value) for name, value in values.items()}
+        k, theta = self.k, self.theta
+        peak_k, peak_theta = self._peaks(ratios, repair_above)
+        if peak_k.size:  # the local maxima between check points that may pass the repair threshold
+            s = self.grid[peak_k] + np.diff(self.grid)[peak_k] * peak_theta
+            peak_at, peak_values = self._values(profile, peak_k, peak_theta, self.path.evaluate(s))
+            k, theta = np.concatenate([k, peak_k]), np.concatenate([theta, peak_theta])
+            at = replace(at, s=np.concatenate([at.s, peak_at.s]))
+            values = {name: np.concatenate([values[name], peak_values[name]]) for name in values}
+            ratios = {name: np.concatenate([ratios[name], self.bounds[name].ratio(peak_values[name])])
+                      for name in ratios}
+        violating = np.zeros(k.size, dtype=bool)
         worst = {}
         for name in sorted(values, key=list(UNITS).index):
-            ratio = self.bounds[name].ratio(values[name])
+            ratio = ratios[name]
             violating |= (ratio > 1.0 + repair_above).any(axis=1)
             i = np.argmax(ratio, axis=0)
             worst[name] = (i, ratio[i, np.arange(i.size)])
         # the time law is the costly part of the profile: evaluate it only where the report needs it
         where = np.unique(np.concatenate([i for i, _ in worst.values()] or [np.empty(0, dtype=int)]))
-        t_at = dict(zip(where.tolist(), profile.at_points(self.k[where], self.theta[where]).t)) if where.size else {}
+        t_at = dict(zip(where.tolist(), profile.at_points(k[where], theta[where]).t)) if where.size else {}
         checks = []
         for name, (index, ratios) in worst.items():
             limit = self.bounds[name]
@@ -160,7 +169,39 @@ class DenseCheck:
                 checks.append(LimitCheck(name, j + 1, float(ratio), float(at.s[i]), float(t_at[i]), float(value),
                                          float(limit.upper[j] if value >= 0 else limit.lower[j])))
         return VerificationReport(tuple(checks), tolerance, self.points_per_interval, self.n_points,
-                                  (self.k[violating], self.theta[violating]))
+                                  (k[violating], theta[violating]), peak_points=int(peak_k.size))
+
+    def _values(self, profile, k, theta, samples):
+        """The profile at the points (θ of intervals k) and every checked quantity there, (M, n) each."""
+        at = profile.at_points(k, theta, with_time=False)
+        values = joint_quantities(samples, at.z, at.dz, at.d2z, self.need - {"torque"})
+        if self.robot is not None:
+            # one RNEA pass on the motion itself: a route to the torque independent of the rows' projection
+            z, dz = np.maximum(at.z, 0.0)[:, None], at.dz[:, None]
+            values["torque"] = self.robot.inverse_dynamics(samples.q, samples.dq * np.sqrt(z),
+                                                           samples.ddq * z + 0.5 * samples.dq * dz,
+                                                           motion_direction=samples.dq)
+        return at, values
+
+    def _peaks(self, ratios, repair_above: float):
+        """(k, θ) of the local maxima inside intervals whose parabola through the three check points around
+        them rises above 1 + ``repair_above``: there the quantity is evaluated again at the parabola's vertex,
+        so that a peak between check points is not missed by the interpolation error (up to 0.02 % at
+        N = 100: docs/verification.md). Only check points within PEAK_RISE of that threshold can be such."""
+        n_regular, per = self.k.size - self.n_extra, self.points_per_interval + 2
+        ratio = np.concatenate([r[:n_regular] for r in ratios.values()], axis=1)
+        ratio = ratio.reshape(-1, per, ratio.shape[1])  # (interval, point in it, limit and joint)
+        interval, m, column = np.nonzero(ratio[:, 1:-1] > 1.0 + repair_above - PEAK_RISE)
+        left, middle, right = (ratio[interval, m + shift, column] for shift in range(3))
+        bend, rising = left - 2.0 * middle + right, left - right
+        peak = (middle >= left) & (middle >= right) & (bend < 0)
+        peak[peak] = middle[peak] - 0.125 * rising[peak]**2 / bend[peak] > 1.0 + repair_above  # vertex value
+        if not peak.any():
+            return np.empty(0, dtype=int), np.empty(0)
+        offset = np.clip(0.5 * rising[peak] / bend[peak], -0.5, 0.5)
+        key = np.unique(interval[peak] + (m[peak] + 1 + offset) / (per - 1))  # θ in (0, 1): k + θ names it
+        k = np.floor(key).astype(int)
+        return k, key - k
 
 
 def check_points(path: JointPath, grid: np.ndarray, points_per_interval: int, robot: Robot | None = None):
