@@ -6,7 +6,6 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-import scipy.sparse as sp
 from scipy.interpolate import BSpline
 
 
@@ -193,16 +192,13 @@ class BSplineBasis:
         return start, values
 
     def quadrature(self, grid: np.ndarray, spans_per_interval: int):
-        """The time law's quadrature on ``grid``: (span breaks (S+1,), Gauss points s (S, 12) and weights, the
-        design matrix at the points), kept for the last grid asked for: every profile of a plan uses it."""
+        """The time law's quadrature on ``grid``: span breaks (S+1,), Gauss points s (S, 12) and their weights,
+        kept for the last grid asked for: every profile of a plan uses them."""
         key = (grid.tobytes(), spans_per_interval)
         if self._last_quadrature is None or self._last_quadrature[0] != key:
             fine = np.linspace(0.0, 1.0, spans_per_interval + 1)[:-1]
             breaks = np.concatenate([(grid[:-1, None] + np.diff(grid)[:, None] * fine).ravel(), grid[-1:]])
-            s, weights = _span_nodes(breaks[:-1], breaks[1:])
-            d = self.degree
-            design = BSpline.design_matrix(np.clip(s.ravel(), self.knots[d], self.knots[-d - 1]), self.knots, d)
-            self._last_quadrature = (key, (breaks, s, weights, design.tocsr()))
+            self._last_quadrature = (key, (breaks, *_span_nodes(breaks[:-1], breaks[1:])))
         return self._last_quadrature[1]
 
     def spline(self, p: np.ndarray) -> BSpline:
@@ -256,8 +252,8 @@ class BSplineProfile:
         self.grid = np.asarray(grid, dtype=float)
         self._z = basis.spline(self.p)
         self._derivatives: dict[int, BSpline] = {}  # made when first asked for: an SCP iterate needs none
-        self._breaks, s, weights, design = basis.quadrature(self.grid, spans_per_interval)
-        z = np.maximum(design @ self.p, 0.0).reshape(s.shape)
+        self._breaks, s, weights = basis.quadrature(self.grid, spans_per_interval)
+        z = self.z_at(s)
         self._break_times = np.concatenate([[0.0], np.cumsum(_integrate(weights, z))])
 
     @cached_property
