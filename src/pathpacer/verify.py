@@ -103,7 +103,8 @@ def verify(path: JointPath, profile, bounds: dict[str, JointBounds], robot: Robo
            tolerance: float = DEFAULT_TOLERANCE, repair_above: float | None = None) -> VerificationReport:
     """Evaluate every limit in ``bounds`` at both ends of each interval and ``points_per_interval`` points inside
     (more on coarse grids: at least MIN_CHECK_POINTS in all), and on both sides of every point where a joint
-    with Coulomb friction reverses (its torque jumps there).
+    with Coulomb friction reverses (its torque jumps there); and where three neighbouring points inside an
+    interval bracket a peak whose parabola rises above 1 + ``repair_above``, at the peak itself.
 
     Uses the path's own derivatives and the profile's own z, z', z''; the torque comes from inverse dynamics
     (batched RNEA, friction added) on the motion q, q̇, q̈ at the points, not from the projected form
@@ -162,9 +163,9 @@ class DenseCheck:
         where = np.unique(np.concatenate([i for i, _ in worst.values()] or [np.empty(0, dtype=int)]))
         t_at = dict(zip(where.tolist(), profile.at_points(k[where], theta[where]).t)) if where.size else {}
         checks = []
-        for name, (index, ratios) in worst.items():
+        for name, (index, largest) in worst.items():
             limit = self.bounds[name]
-            for j, (i, ratio) in enumerate(zip(index.tolist(), ratios)):
+            for j, (i, ratio) in enumerate(zip(index.tolist(), largest)):
                 value = values[name][i, j]
                 checks.append(LimitCheck(name, j + 1, float(ratio), float(at.s[i]), float(t_at[i]), float(value),
                                          float(limit.upper[j] if value >= 0 else limit.lower[j])))
