@@ -46,7 +46,7 @@ def test_a_coarse_grid_gets_rows_where_the_check_failed_until_the_limits_hold_be
     assert repaired.report.passed and repaired.report.repairs
     assert repaired.grid.size == 9
     dense = pp.verify(path, repaired.profile, LIMITS.bounds(6), points_per_interval=200)
-    assert dense.worst.ratio <= 1.0 + repaired.report.tolerance, "and holds on a 25× denser check too"
+    assert dense.worst.ratio <= 1.0 + repaired.report.tolerance, "and on a denser check (200 points per interval)"
 
 
 def test_dense_check_scales_exactly_with_a_scaled_profile():
