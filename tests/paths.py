@@ -12,13 +12,8 @@ RACER3_WAYPOINTS = np.array([[0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
 
 
 def random_racer3_path(seed: int, n_waypoints: int = 5) -> pp.JointPath:
-    """Waypoints drawn inside the middle half of the Racer3's joint ranges."""
-    robot = pp.robots.racer3()
-    rng = np.random.default_rng(seed)
-    middle = 0.5 * (robot.position_lower + robot.position_upper)
-    half = 0.25 * (robot.position_upper - robot.position_lower)
-    half[5] = 2.0  # joint 6 has ±47 rad of range: keep its moves arm-sized
-    return pp.JointPath.from_waypoints(middle + half * rng.uniform(-1, 1, size=(n_waypoints, 6)))
+    """Waypoints drawn inside the middle half of the Racer3's joint ranges (joint 6 within ±2 rad)."""
+    return pp.paths.random_joint_path(pp.robots.racer3(), seed, n_waypoints)
 
 
 def rest_to_rest_path(waypoints) -> pp.JointPath:

@@ -159,3 +159,15 @@ def test_unknown_paper_path_names_are_refused():
     with pytest.raises(pp.InvalidInput, match="A, B, C, D"):
         paths.paper("E")
     assert paths.paper(" b ") is paths.paper("B")
+
+
+def test_random_joint_paths_are_seeded_and_their_ends_lie_in_the_middle_half_of_the_joint_ranges():
+    robot = pp.robots.racer3()
+    first, again, other = (pp.paths.random_joint_path(robot, seed) for seed in (7, 7, 8))
+    s = np.linspace(0.0, 1.0, 50)
+    assert np.array_equal(first.evaluate(s).q, again.evaluate(s).q)
+    assert not np.allclose(first.evaluate(s).q, other.evaluate(s).q)
+    ends = first.evaluate(np.array([0.0, 1.0])).q  # the first and last waypoints
+    offset = np.abs(ends - 0.5 * (robot.position_lower + robot.position_upper))
+    assert np.all(offset[:, :5] <= 0.25 * (robot.position_upper - robot.position_lower)[:5])
+    assert np.all(offset[:, 5] <= 2.0), "joint 6 (±47 rad of range) moves at most 2 rad from its middle"

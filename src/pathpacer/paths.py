@@ -87,6 +87,17 @@ class PaperPath:
     geometry: dict = field(default_factory=dict)
 
 
+def random_joint_path(robot, seed: int, n_waypoints: int = 5) -> JointPath:
+    """A seeded random joint path for sweeps: the quintic spline (``JointPath.from_waypoints``) through
+    ``n_waypoints`` waypoints drawn uniformly in the middle half of each joint's range of ``robot``, at most
+    2 rad either side of its middle (a joint with many turns of range, like the Racer3's sixth, moves
+    arm-sized)."""
+    middle = 0.5 * (robot.position_lower + robot.position_upper)
+    half = np.minimum(0.25 * (robot.position_upper - robot.position_lower), 2.0)
+    rng = np.random.default_rng(seed)
+    return JointPath.from_waypoints(middle + half * rng.uniform(-1, 1, size=(n_waypoints, robot.n_joints)))
+
+
 def paper(name: str) -> JointPath:
     """The joint path of the paper's path ``name`` ("A", "B", "C" or "D") for the Racer3, s ∈ [0, 1]."""
     return paper_path(name).joint_path
