@@ -36,7 +36,17 @@ class PiecewiseLinearFamily:
             self.solver = solve_lp
 
     def initial_points(self, row_rule: str) -> EvaluationPoints:
-        return EvaluationPoints.for_rule(self.grid.size - 1, row_rule)
+        points = EvaluationPoints.for_rule(self.grid.size - 1, row_rule)
+        if row_rule != "safe":
+            return points
+        # where the velocity rides its cap, z interpolated between the nodes' caps passes the cap curve
+        # (v/q')² in between (measured 0.2–0.5 % at N = 100 on random Racer3 paths, a repair round nearly
+        # every plan): rows at the midpoints too, held only where they bind
+        n, inside = self.grid.size - 1, np.array([0.25, 0.5, 0.75])
+        middle = EvaluationPoints(np.repeat(np.arange(n), inside.size), np.tile(inside, n),
+                                  np.ones(n * inside.size, dtype=bool))
+        return EvaluationPoints(np.concatenate([points.k, middle.k]), np.concatenate([points.theta, middle.theta]),
+                                np.concatenate([points.velocity, middle.velocity]))
 
     def rows_label(self, row_rule: str) -> str:
         """Where the rows sit, for reports."""

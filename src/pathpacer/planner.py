@@ -104,7 +104,8 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     (max-speed LP over a B-spline z: smooth, the method for jerk limits).
     grid: number of intervals N, or the grid points themselves (increasing, from path start to end).
     start_speed, end_speed: path speed ṡ [1/s] at the ends (0 = rest).
-    row_rule: "safe" (acceleration and torque rows at both ends of each interval) or "midpoint" (the paper's).
+    row_rule: "safe" (rows at both ends and the quarter points of each interval; the LP holds only those
+    that bind) or "midpoint" (the paper's: one row per interval).
     tolerance: largest allowed relative excess of any limit on the dense check (1e-3 = 0.1 %).
     on_violation: "repair" (add rows at the points where the dense check fails and solve again, up to
     ``max_repairs`` times) or "raise" (VerificationFailed at the first failing check, carrying the
