@@ -1,7 +1,7 @@
 """The dense check: limits between grid points, the midpoint rule's end spike, and repair."""
 
 import pytest
-from paths import RACER3_WAYPOINTS, rest_to_rest_path
+from paths import RACER3_WAYPOINTS, random_racer3_path, rest_to_rest_path
 
 import pathpacer as pp
 
@@ -71,3 +71,12 @@ def test_sampled_trajectory_respects_every_limit_at_1khz():
     for name, values in (("velocity", samples.qd), ("acceleration", samples.qdd), ("torque", samples.tau)):
         ratio = result.limits[name].ratio(values)
         assert ratio.max() <= 1.0 + result.report.tolerance, name
+
+
+@pytest.mark.parametrize("friction", [False, True])
+@pytest.mark.parametrize("seed", range(5))
+def test_the_safe_rule_holds_every_limit_between_the_nodes_of_random_paths_without_a_repair(seed, friction):
+    # without its quarter-point rows every one of these plans needed a repair round (velocity between nodes);
+    # with Coulomb friction, without rows on both sides of each reversal (torque jumps there) most did
+    result = pp.plan(random_racer3_path(seed), robot=pp.robots.racer3(friction=friction), grid=100)
+    assert result.report.passed and not result.report.repairs

@@ -19,7 +19,8 @@ from .robot import Robot
 from .row_generation import RowGeneration
 from .solvers.status import Status
 from .trajectory import SampledTrajectory, Trajectory
-from .verify import DEFAULT_POINTS_PER_INTERVAL, DEFAULT_TOLERANCE, DenseCheck, VerificationReport, joint_quantities
+from .verify import (DEFAULT_POINTS_PER_INTERVAL, DEFAULT_TOLERANCE, DenseCheck, VerificationReport, friction_reversals,
+                     joint_quantities)
 
 METHODS = ("linear", "socp", "bspline")
 ROW_RULES = ("safe", "midpoint")
@@ -124,6 +125,8 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     check_boundary_speeds(path, bounds, start_speed, end_speed)
     family = _family(method, grid_s, control_points, degree)
     points = family.initial_points(row_rule)
+    if method == "bspline" or row_rule == "safe":  # the paper's midpoint rule is kept as it is
+        points = _with_friction_reversals(points, path, grid_s, robot, bounds)
     x, history, dense_check, outcome = None, [], None, []
     evaluations = _Evaluations(path, robot, robot is not None and "torque" in bounds)
     state = _Problem()
@@ -447,6 +450,16 @@ def _family(method, grid_s, control_points, degree):
                            f"{most} (grid intervals + degree), got {control_points!r}; the knots sit on grid "
                            f"nodes, so a finer z needs a finer grid.")
     return BSplineFamily(grid_s, int(n_control), int(degree))
+
+
+def _with_friction_reversals(points, path, grid_s, robot, bounds) -> EvaluationPoints:
+    """``points`` and both sides of every reversal of a joint with Coulomb friction, where its torque jumps: the
+    dense check looks there, and without rows there a repair round would add them."""
+    k, theta = friction_reversals(path, grid_s, robot) if "torque" in bounds else (np.empty(0, dtype=int), None)
+    if not k.size:
+        return points
+    return EvaluationPoints(np.concatenate([points.k, k]), np.concatenate([points.theta, theta]),
+                            np.concatenate([points.velocity, np.ones(k.size, dtype=bool)]))
 
 
 def _bounded_where_the_path_stops(node_caps, grid_s, evaluations, bounds):

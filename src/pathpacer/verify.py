@@ -207,17 +207,21 @@ class DenseCheck:
 
 def check_points(path: JointPath, grid: np.ndarray, points_per_interval: int, robot: Robot | None = None):
     """(k, θ) of the dense check: both ends and ``points_per_interval`` points inside each interval, and with a
-    robot, both sides of each reversal of a joint with Coulomb friction (1e-9 of the path length apart)."""
+    robot, both sides of each reversal of a joint with Coulomb friction (``friction_reversals``)."""
     n = grid.size - 1
     u = np.linspace(0.0, 1.0, points_per_interval + 2)
     k, theta = np.repeat(np.arange(n), u.size), np.tile(u, n)
-    if robot is None or not np.any(robot.coulomb_friction):
-        return k, theta
-    reversals = [path.direction_changes(j) for j in np.flatnonzero(robot.coulomb_friction)]
-    s = np.concatenate(reversals) if reversals else np.empty(0)
-    gap = 1e-9 * path.length
-    s = np.clip(np.concatenate([s - gap, s + gap]), grid[0], grid[-1])
-    k_extra = np.clip(np.searchsorted(grid, s, side="right") - 1, 0, n - 1)
-    theta_extra = (s - grid[k_extra]) / np.diff(grid)[k_extra]
+    k_extra, theta_extra = friction_reversals(path, grid, robot)
     return np.concatenate([k, k_extra]), np.concatenate([theta, theta_extra])
 
+
+def friction_reversals(path: JointPath, grid: np.ndarray, robot: Robot | None):
+    """(k, θ) on both sides (1e-9 of the path length apart) of every point where a joint with Coulomb friction
+    reverses: its torque jumps there by twice the friction. Empty without a robot or friction."""
+    if robot is None or not np.any(robot.coulomb_friction):
+        return np.empty(0, dtype=int), np.empty(0)
+    s = np.concatenate([path.direction_changes(j) for j in np.flatnonzero(robot.coulomb_friction)])
+    gap = 1e-9 * path.length
+    s = np.clip(np.concatenate([s - gap, s + gap]), grid[0], grid[-1])
+    k = np.clip(np.searchsorted(grid, s, side="right") - 1, 0, grid.size - 2)
+    return k, (s - grid[k]) / np.diff(grid)[k]
