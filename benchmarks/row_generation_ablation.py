@@ -10,7 +10,8 @@ are made by switching pieces off in this process (monkeypatching), all run inter
 - start basis off: no guessed basis from the velocity-cap profile (`_start_from_the_velocity_caps`);
 - fronts off: no rows held ahead of a moving front (FRONT_BELOW = 0);
 - coarse start off: the sequential scheme's start solved on every point;
-- midpoint rows: B-spline rows at the nodes and interval midpoints instead of the quarter points;
+- midpoint rows: B-spline rows at the nodes and interval midpoints only (instead of points at most 1/500 of the
+  path apart);
 - all rows held: every row in the model from the first solve (ESCALATE_AFTER = 0), i.e. the whole LP kept live.
 
 Also: simplex iterations with and without the start basis over 50 plans (10 seeded random Racer3 paths ×

@@ -109,8 +109,8 @@ def report(rows, repeats, command, elapsed, random_lines=()):
              "(and its repairs); shared machine, so read the medians and the ratios.", "",
              "Racer3 (`racer3(friction=False)`, its own velocity, acceleration and torque limits), the 6-DOF path "
              "of `plan_speed.py`. B-spline z: degree 3, 0.6 N + 1 control points (61 at N = 100), rows at the "
-             "grid points and the quarter points of every interval, solved by row generation in one live HiGHS "
-             "model (docs/methods.md).", "",
+             "grid points and at least three points inside every interval (at most 1/500 of the path apart), "
+             "solved by row generation in one live HiGHS model (docs/methods.md).", "",
              "| N | case | median plan [ms] | × linear | of it in HiGHS [ms] | simplex iterations | duration [s] | "
              "SCP steps | repair rounds | jerk use | check |",
              "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"]

@@ -37,16 +37,18 @@ def test_default_repair_fixes_the_midpoint_rule_and_says_what_it_did():
     assert "added rows at the" in result.report.repairs[0]
 
 
-def test_a_coarse_grid_gets_rows_where_the_check_failed_until_the_limits_hold_between_its_points():
+def test_a_coarse_grid_holds_the_limits_between_its_points_by_rows_inside_or_by_repair():
     path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS)
-    with pytest.raises(pp.VerificationFailed) as caught:
-        pp.plan(path, LIMITS, grid=8, on_violation="raise")
+    with pytest.raises(pp.VerificationFailed) as caught:  # the paper's rule: one row per interval
+        pp.plan(path, LIMITS, grid=8, row_rule="midpoint", on_violation="raise")
     assert caught.value.report.worst.ratio > 1.01
-    repaired = pp.plan(path, LIMITS, grid=8)
-    assert repaired.report.passed and repaired.report.repairs
-    assert repaired.grid.size == 9
-    dense = pp.verify(path, repaired.profile, LIMITS.bounds(6), points_per_interval=200)
-    assert dense.worst.ratio <= 1.0 + repaired.report.tolerance, "and on a denser check (200 points per interval)"
+    repaired = pp.plan(path, LIMITS, grid=8, row_rule="midpoint")
+    assert repaired.report.passed and repaired.report.repairs and repaired.grid.size == 9
+    safe = pp.plan(path, LIMITS, grid=8)  # rows inside each interval, at most 1/400 of the path apart
+    assert safe.report.passed and not safe.report.repairs
+    for result in (repaired, safe):
+        dense = pp.verify(path, result.profile, LIMITS.bounds(6), points_per_interval=200)
+        assert dense.worst.ratio <= 1.0 + result.report.tolerance, "and on a denser check (200 points per interval)"
 
 
 def test_dense_check_scales_exactly_with_a_scaled_profile():

@@ -460,7 +460,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--end-speed", type=_non_negative, metavar="ST",
                    help="path speed ṡ at the end [1/s] (default: 0, rest) [end_speed]")
     p.add_argument("--row-rule", choices=ROW_RULES,
-                   help="safe: rows at both ends and the quarter points of each interval; midpoint: the "
+                   help="safe: rows at both ends of each interval and inside it; midpoint: the "
                         "paper's rule (default: safe) [row_rule]")
     p.add_argument("--tolerance", type=_non_negative, metavar="TOL",
                    help="largest relative excess of a limit on the dense check (default: 0.001 = 0.1 %%) "

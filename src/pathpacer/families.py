@@ -40,13 +40,9 @@ class PiecewiseLinearFamily:
         if row_rule != "safe":
             return points
         # where the velocity rides its cap, z interpolated between the nodes' caps passes the cap curve
-        # (v/q')² in between (measured 0.2–0.5 % at N = 100 on random Racer3 paths, a repair round nearly
-        # every plan): rows at the midpoints too, held only where they bind
-        n, inside = self.grid.size - 1, np.array([0.25, 0.5, 0.75])
-        middle = EvaluationPoints(np.repeat(np.arange(n), inside.size), np.tile(inside, n),
-                                  np.ones(n * inside.size, dtype=bool))
-        return EvaluationPoints(np.concatenate([points.k, middle.k]), np.concatenate([points.theta, middle.theta]),
-                                np.concatenate([points.velocity, middle.velocity]))
+        # (v/q')² in between (measured 0.2–0.5 % at N = 100 on random Racer3 paths: a repair round in every
+        # plan, and in 5 of 20 at N = 200): rows inside the intervals too, held only where they bind
+        return points.joined(inner_points(self.grid, LINEAR_ROW_SPACING))
 
     def rows_label(self, row_rule: str) -> str:
         """Where the rows sit, for reports."""
@@ -96,18 +92,20 @@ class BSplineFamily:
 
     def rows_label(self, row_rule: str) -> str:
         """Where the rows sit, for reports (whatever row_rule)."""
-        return "nodes and quarter points"
+        return "nodes and points inside the intervals"
 
     def initial_points(self, row_rule: str) -> EvaluationPoints:
-        # a B-spline z bends between its rows: with rows at the nodes and midpoints, the jerk still passed its
-        # limit by 0.2 % between them (two repair rounds on the benchmark path); quarter points leave none,
-        # and row generation holds only the rows that bind, so the extra points cost little
+        # a B-spline z bends between its rows: with rows at the nodes and quarter points at N = 100, its
+        # acceleration (mostly next to the path ends, where z rises from rest) and jerk passed their limits
+        # between them in 10 of 20 random Racer3 plans (a repair round each); at fifths and tenths in the
+        # two intervals at either end, in 1. Row generation holds only the rows that bind.
         n = self.grid.size - 1
         nodes = EvaluationPoints.for_rule(n, "nodes", velocity=True)
-        inside = np.array([0.25, 0.5, 0.75])
-        k = np.concatenate([nodes.k, np.repeat(np.arange(n), inside.size)])
-        theta = np.concatenate([nodes.theta, np.tile(inside, n)])
-        return EvaluationPoints(k, theta, np.ones(k.size, dtype=bool))
+        ends = np.unique(np.clip([0, 1, n - 2, n - 1], 0, n - 1))
+        finer = np.array([0.1, 0.3, 0.5, 0.7, 0.9])
+        near_ends = EvaluationPoints(np.repeat(ends, finer.size), np.tile(finer, ends.size),
+                                     np.ones(ends.size * finer.size, dtype=bool))
+        return nodes.joined(inner_points(self.grid, BSPLINE_ROW_SPACING, at_least=3)).joined(near_ends)
 
     def point_maps(self, points: EvaluationPoints):
         return self.basis.point_maps(points.positions(self.grid))
@@ -144,6 +142,23 @@ class BSplineFamily:
 
     def profile(self, x):
         return BSplineProfile(self.basis, x, self.grid)
+
+
+# rows inside the grid intervals at most this fraction of the path apart: the excess between rows falls with
+# the square of their spacing, and at N = 100 on random Racer3 paths these left no repair round in 20 plans
+# (linear) and 1 in 20 (bspline); finer grids need fewer inner rows (none for linear from N = 400 on)
+LINEAR_ROW_SPACING = 1 / 300
+BSPLINE_ROW_SPACING = 1 / 500
+
+
+def inner_points(grid: np.ndarray, spacing: float, at_least: int = 0) -> EvaluationPoints:
+    """Evenly spaced points inside every interval of ``grid``, at most ``spacing`` of the path apart (and at
+    least ``at_least`` per interval), each with its velocity row."""
+    widths = np.diff(grid) / (grid[-1] - grid[0])
+    count = np.maximum(np.ceil(widths / spacing - 1e-9).astype(int) - 1, at_least)
+    k = np.repeat(np.arange(widths.size), count)
+    rank = np.arange(k.size) - np.repeat(np.cumsum(count) - count, count)  # 0, 1, … within each interval
+    return EvaluationPoints(k, (rank + 1) / (count[k] + 1), np.ones(k.size, dtype=bool))
 
 
 def default_control_points(n_intervals: int, degree: int) -> int:

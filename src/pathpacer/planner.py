@@ -105,14 +105,16 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     (max-speed LP over a B-spline z: smooth, the method for jerk limits).
     grid: number of intervals N, or the grid points themselves (increasing, from path start to end).
     start_speed, end_speed: path speed ṡ [1/s] at the ends (0 = rest).
-    row_rule: "safe" (rows at both ends and the quarter points of each interval; the LP holds only those
-    that bind) or "midpoint" (the paper's: one row per interval).
+    row_rule: "safe" (rows at both ends of each interval and inside it, at most 1/300 of the path apart, and
+    on both sides of every Coulomb-friction reversal; the LP holds only those that bind) or "midpoint" (the
+    paper's: one row per interval).
     tolerance: largest allowed relative excess of any limit on the dense check (1e-3 = 0.1 %).
     on_violation: "repair" (add rows at the points where the dense check fails and solve again, up to
     ``max_repairs`` times) or "raise" (VerificationFailed at the first failing check, carrying the
     unverified result).
     control_points, degree: the B-spline z of method "bspline" (default: 0.6 N + 1 control points, the
-    paper's 61 for N = 100; degree 3). Its rows sit at the grid points and quarter points, whatever
+    paper's 61 for N = 100; degree 3). Its rows sit at the grid points and at least 3 points inside every
+    interval (at most 1/500 of the path apart, finer next to the path ends), whatever
     ``row_rule``; its knots on grid nodes.
     max_scp_iterations, scp_tolerance: the sequential scheme for jerk and viscous friction stops when the
     duration changes by less than ``scp_tolerance`` (relative) or after ``max_scp_iterations`` steps.

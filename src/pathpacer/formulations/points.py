@@ -54,6 +54,11 @@ class EvaluationPoints:
                                 np.concatenate([self.velocity, other.velocity[keep]]),
                                 np.concatenate([self.batch, np.full(keep.size, batch)]))
 
+    def joined(self, other: "EvaluationPoints") -> "EvaluationPoints":
+        """These points and those of ``other``, all in this one's first batch (a plan's starting rows)."""
+        return EvaluationPoints(np.concatenate([self.k, other.k]), np.concatenate([self.theta, other.theta]),
+                                np.concatenate([self.velocity, other.velocity]))
+
     @property
     def count(self) -> int:
         return self.k.size
