@@ -4,10 +4,11 @@
         [--rounds 3] [--out docs/benchmarks.md]
 
 Checks ``--base`` out into a temporary git worktree and alternates subprocess runs of the two trees (base,
-this tree, base, …, ``--rounds`` each); every run plans the plan_speed.py path on the Racer3 with
-``linear`` and with jerk-limited ``bspline`` (jerk 50 % of the defaults), one warm-up and ``--repeats``
-timed plans per case. Reports the median over the runs of their median plan times, and base ÷ this tree:
-the machine's noise hits both trees alike. Rewrites the "revision_comparison" section of ``--out``.
+this tree, base, …, ``--rounds`` each); every run plans, on the Racer3 with ``linear`` and with jerk-limited
+``bspline`` (jerk 50 % of the defaults), the plan_speed.py path and five seeded random paths (the recipe of
+``pathpacer.paths.random_joint_path``; a random-path case's time is the mean plan time over the five), one
+warm-up and ``--repeats`` timed plans per case. Reports the median over the runs of their median plan times,
+and base ÷ this tree: the machine's noise hits both trees alike. Rewrites the "revision_comparison" section of ``--out``.
 """
 
 from __future__ import annotations
@@ -28,24 +29,33 @@ ROOT = HERE.parent
 
 RUNNER = r"""
 import json, statistics, sys, time
+import numpy as np
 tree, grids, repeats = sys.argv[1], [int(g) for g in sys.argv[2].split(",")], int(sys.argv[3])
 sys.path[:0] = [tree + "/src", tree + "/benchmarks"]
 from plan_speed import WAYPOINTS
 import pathpacer as pp
 robot = pp.robots.racer3(friction=False)
-path = pp.JointPath.from_waypoints(WAYPOINTS)
-cases = {"linear": ("linear", None),
-         "bspline, jerk 50 %": ("bspline", pp.Limits(jerk=0.5 * pp.robots.RACER3_JERK_LIMIT))}
+bench = [pp.JointPath.from_waypoints(WAYPOINTS)]
+# the recipe of pathpacer.paths.random_joint_path, written out: an earlier revision may not have it
+middle = 0.5 * (robot.position_lower + robot.position_upper)
+half = np.minimum(0.25 * (robot.position_upper - robot.position_lower), 2.0)
+randoms = [pp.JointPath.from_waypoints(middle + half * np.random.default_rng(seed).uniform(-1, 1, size=(5, 6)))
+           for seed in range(5)]
+jerk = pp.Limits(jerk=0.5 * pp.robots.RACER3_JERK_LIMIT)
+cases = {"linear": ("linear", None, bench), "bspline, jerk 50 %": ("bspline", jerk, bench),
+         "linear, 5 random paths": ("linear", None, randoms),
+         "bspline, jerk 50 %, 5 random paths": ("bspline", jerk, randoms)}
 out = {}
 for N in grids:
-    for name, (method, limits) in cases.items():
-        pp.plan(path, limits, robot=robot, method=method, grid=N)
+    for name, (method, limits, paths) in cases.items():
+        for path in paths:
+            pp.plan(path, limits, robot=robot, method=method, grid=N)
         times = []
         for _ in range(repeats):
             started = time.perf_counter()
-            result = pp.plan(path, limits, robot=robot, method=method, grid=N)
-            times.append(time.perf_counter() - started)
-        out[f"{N}|{name}"] = [statistics.median(times), result.duration_s]
+            results = [pp.plan(path, limits, robot=robot, method=method, grid=N) for path in paths]
+            times.append((time.perf_counter() - started) / len(paths))
+        out[f"{N}|{name}"] = [statistics.median(times), results[0].duration_s]
 print(json.dumps(out))
 """
 
@@ -89,7 +99,7 @@ def main(argv=None):
              f"of {args.repeats} plans after a warm-up; the table gives the median of those medians.  ",
              f"{info['platform']}, {info['cpu']} ({info['cpu_count']} cores), load average at the start "
              f"{', '.join(f'{x:.2f}' for x in info['load_average'] or ())}.", "",
-             "| N | case | base [ms] | this tree [ms] | base ÷ this | duration base [s] | duration this [s] |",
+             "| N | case | base [ms] | this tree [ms] | base ÷ this | duration base [s] (first path) | duration this [s] |",
              "|---:|---|---:|---:|---:|---:|---:|"]
     for key in runs["this"][0]:
         N, name = key.split("|")
