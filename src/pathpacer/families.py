@@ -146,7 +146,7 @@ class BSplineFamily:
 
 # rows inside the grid intervals at most this fraction of the path apart: the excess between rows falls with
 # the square of their spacing, and at N = 100 on random Racer3 paths these left no repair round in 20 plans
-# (linear) and 1 in 20 (bspline); finer grids need fewer inner rows (none for linear from N = 400 on)
+# (linear) and 1 in 20 (bspline); finer grids need fewer inner rows (none for linear from N = 300 on)
 LINEAR_ROW_SPACING = 1 / 300
 BSPLINE_ROW_SPACING = 1 / 500
 

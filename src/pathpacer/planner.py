@@ -106,7 +106,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     grid: number of intervals N, or the grid points themselves (increasing, from path start to end).
     start_speed, end_speed: path speed ṡ [1/s] at the ends (0 = rest).
     row_rule: "safe" (rows at both ends of each interval and inside it, at most 1/300 of the path apart, and
-    on both sides of every Coulomb-friction reversal; the LP holds only those that bind) or "midpoint" (the
+    on both sides of every Coulomb-friction reversal; row generation holds only those that bind) or "midpoint" (the
     paper's: one row per interval).
     tolerance: largest allowed relative excess of any limit on the dense check (1e-3 = 0.1 %).
     on_violation: "repair" (add rows at the points where the dense check fails and solve again, up to
@@ -458,10 +458,7 @@ def _with_friction_reversals(points, path, grid_s, robot, bounds) -> EvaluationP
     """``points`` and both sides of every reversal of a joint with Coulomb friction, where its torque jumps: the
     dense check looks there, and without rows there a repair round would add them."""
     k, theta = friction_reversals(path, grid_s, robot) if "torque" in bounds else (np.empty(0, dtype=int), None)
-    if not k.size:
-        return points
-    return EvaluationPoints(np.concatenate([points.k, k]), np.concatenate([points.theta, theta]),
-                            np.concatenate([points.velocity, np.ones(k.size, dtype=bool)]))
+    return points.joined(EvaluationPoints(k, theta, np.ones(k.size, dtype=bool))) if k.size else points
 
 
 def _bounded_where_the_path_stops(node_caps, grid_s, evaluations, bounds):
