@@ -163,9 +163,10 @@ def report(args, info, sets, results, started, elapsed):
          "off for both). Limits: URDF velocity and effort (torque) limits, and the acceleration limits of each set "
          "below, symmetric. pathpacer drops the robot's jerk default for the piecewise-linear LP; toppra has no jerk.",
          "- Grid: N + 1 evenly spaced points on [0, 1], the same for both. Start and end at rest.",
-         "- pathpacer: `pp.plan(path, robot=robot, grid=N)`, its defaults: the max-speed LP (HiGHS), acceleration and "
-         "torque rows at both ends of each interval, the dense check (both ends and 10 points inside every interval, "
-         "0.1 % tolerance) with repair rounds. Its time is the whole `plan`, check included.",
+         "- pathpacer: `pp.plan(path, robot=robot, grid=N)`, its defaults: the max-speed LP (HiGHS), rows at both "
+         "ends of each interval and inside it (the safe rule), the dense check (both ends and 10 points inside every "
+         "interval, and the peaks between them; 0.1 % tolerance) with repair rounds. Its time is the whole `plan`, "
+         "check included.",
          f"- toppra {m['versions']['toppra']}: `toppra.algorithm.TOPPRA` with its defaults: velocity constraints at the "
          "grid points, `JointAccelerationConstraint` with its default discretisation (interpolation), "
          "`JointTorqueConstraint` with its default (collocation) and an inverse-dynamics callback "
