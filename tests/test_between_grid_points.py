@@ -1,9 +1,11 @@
 """The dense check: limits between grid points, the midpoint rule's end spike, and repair."""
 
+import numpy as np
 import pytest
 from paths import RACER3_WAYPOINTS, random_racer3_path, rest_to_rest_path
 
 import pathpacer as pp
+from pathpacer.verify import DenseCheck
 
 LIMITS = pp.Limits(velocity=[7.0, 7.0, 8.0, 10.0, 10.0, 15.0], acceleration=[30.0, 30.0, 40.0, 50.0, 50.0, 80.0])
 
@@ -44,7 +46,7 @@ def test_a_coarse_grid_holds_the_limits_between_its_points_by_rows_inside_or_by_
     assert caught.value.report.worst.ratio > 1.01
     repaired = pp.plan(path, LIMITS, grid=8, row_rule="midpoint")
     assert repaired.report.passed and repaired.report.repairs and repaired.grid.size == 9
-    safe = pp.plan(path, LIMITS, grid=8)  # rows inside each interval, at most 1/400 of the path apart
+    safe = pp.plan(path, LIMITS, grid=8)  # rows inside each interval, at most 1/300 of the path apart
     assert safe.report.passed and not safe.report.repairs
     for result in (repaired, safe):
         dense = pp.verify(path, result.profile, LIMITS.bounds(6), points_per_interval=200)
@@ -78,7 +80,29 @@ def test_sampled_trajectory_respects_every_limit_at_1khz():
 @pytest.mark.parametrize("friction", [False, True])
 @pytest.mark.parametrize("seed", range(5))
 def test_the_safe_rule_holds_every_limit_between_the_nodes_of_random_paths_without_a_repair(seed, friction):
-    # without its quarter-point rows every one of these plans needed a repair round (velocity between nodes);
+    # without its rows inside the intervals every one of these plans needed a repair round (velocity there);
     # with Coulomb friction, without rows on both sides of each reversal (torque jumps there) most did
     result = pp.plan(random_racer3_path(seed), robot=pp.robots.racer3(friction=friction), grid=100)
     assert result.report.passed and not result.report.repairs
+
+
+@pytest.mark.parametrize("where", ["mid-interval", "next to its start", "next to its end"])
+def test_the_check_looks_for_a_peak_between_its_points_anywhere_in_an_interval(where):
+    path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS)
+    grid = np.linspace(0.0, 1.0, 4)
+    check = DenseCheck(path, grid, LIMITS.bounds(6))
+    spacing = 1.0 / (check.points_per_interval + 1)  # of θ
+    theta_peak = {"mid-interval": 0.5 + 0.3 * spacing, "next to its start": 0.4 * spacing,
+                  "next to its end": 1.0 - 0.3 * spacing}[where]
+    s = grid[check.k] + check.theta * np.diff(grid)[check.k]
+    ratio = 1.0012 - 30.0 * (s - (grid[1] + theta_peak / 3.0)) ** 2  # a parabola peaking between check points
+    k, theta = check._peaks({"velocity": ratio[:, None]}, 5e-4)
+    assert list(k) == [1] and theta == pytest.approx([theta_peak], abs=1e-9)
+
+
+def test_a_check_with_nothing_it_can_check_passes_with_no_entries():
+    path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS)
+    result = pp.plan(path, LIMITS, grid=20)
+    for bounds in ({}, {"torque": pp.Limits(torque=100.0).bounds(6)["torque"]}):  # torque needs a robot
+        report = pp.verify(path, result.profile, bounds)
+        assert report.passed and report.worst is None and report.checks == ()

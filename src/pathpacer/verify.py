@@ -15,6 +15,8 @@ DEFAULT_POINTS_PER_INTERVAL = 10
 MIN_CHECK_POINTS = 1000         # the interpolation error between check points falls with their spacing
 PEAK_RISE = 1e-3                # how far a peak between check points may rise above them, at most (measured:
 # up to 0.02 % at N = 100); a check point further below the repair threshold has no peak beside it to look for
+PEAK_SLACK = 1e-5               # a parabola's vertex this far below the threshold is looked at too: its estimate
+# of the peak is off by about that much where the quantity is not quite a parabola
 
 
 @dataclass(frozen=True)
@@ -141,6 +143,7 @@ class DenseCheck:
                  repair_above: float | None = None) -> VerificationReport:
         repair_above = tolerance if repair_above is None else repair_above
         at, values = self._values(profile, self.k, self.theta, self.samples)
+        at_s = at.s
         ratios = {name: self.bounds[name].ratio(value) for name, value in values.items()}
         k, theta = self.k, self.theta
         peak_k, peak_theta = self._peaks(ratios, repair_above)
@@ -148,7 +151,7 @@ class DenseCheck:
             s = self.grid[peak_k] + np.diff(self.grid)[peak_k] * peak_theta
             peak_at, peak_values = self._values(profile, peak_k, peak_theta, self.path.evaluate(s))
             k, theta = np.concatenate([k, peak_k]), np.concatenate([theta, peak_theta])
-            at = replace(at, s=np.concatenate([at.s, peak_at.s]))
+            at_s = np.concatenate([at.s, peak_at.s])
             values = {name: np.concatenate([values[name], peak_values[name]]) for name in values}
             ratios = {name: np.concatenate([ratios[name], self.bounds[name].ratio(peak_values[name])])
                       for name in ratios}
@@ -167,7 +170,7 @@ class DenseCheck:
             limit = self.bounds[name]
             for j, (i, ratio) in enumerate(zip(index.tolist(), largest)):
                 value = values[name][i, j]
-                checks.append(LimitCheck(name, j + 1, float(ratio), float(at.s[i]), float(t_at[i]), float(value),
+                checks.append(LimitCheck(name, j + 1, float(ratio), float(at_s[i]), float(t_at[i]), float(value),
                                          float(limit.upper[j] if value >= 0 else limit.lower[j])))
         return VerificationReport(tuple(checks), tolerance, self.points_per_interval, self.n_points,
                                   (k[violating], theta[violating]), peak_points=int(peak_k.size))
@@ -185,22 +188,31 @@ class DenseCheck:
         return at, values
 
     def _peaks(self, ratios, repair_above: float):
-        """(k, θ) of the local maxima inside intervals whose parabola through the three check points around
-        them rises above 1 + ``repair_above``: there the quantity is evaluated again at the parabola's vertex,
-        so that a peak between check points is not missed by the interpolation error (up to 0.02 % at
-        N = 100: docs/verification.md). Only check points within PEAK_RISE of that threshold can be such."""
+        """(k, θ) of the local maxima inside intervals whose parabola through three neighbouring check points of
+        the interval rises above 1 + ``repair_above`` (less PEAK_SLACK): there the quantity is evaluated again
+        at the parabola's vertex, so that a peak between check points is not missed by the interpolation error
+        (up to 0.02 % at N = 100: docs/verification.md). A vertex may lie up to half a spacing either side of
+        the middle point, or up to the interval's end from the first and last inner points. Only check points
+        within PEAK_RISE of the threshold can be near such a peak."""
+        if not ratios:
+            return np.empty(0, dtype=int), np.empty(0)
         n_regular, per = self.k.size - self.n_extra, self.points_per_interval + 2
         ratio = np.concatenate([r[:n_regular] for r in ratios.values()], axis=1)
         ratio = ratio.reshape(-1, per, ratio.shape[1])  # (interval, point in it, limit and joint)
-        interval, m, column = np.nonzero(ratio[:, 1:-1] > 1.0 + repair_above - PEAK_RISE)
+        highest = np.maximum(np.maximum(ratio[:, :-2], ratio[:, 1:-1]), ratio[:, 2:])
+        interval, m, column = np.nonzero(highest > 1.0 + repair_above - PEAK_RISE)  # m + 1: the middle point
         left, middle, right = (ratio[interval, m + shift, column] for shift in range(3))
         bend, rising = left - 2.0 * middle + right, left - right
-        peak = (middle >= left) & (middle >= right) & (bend < 0)
-        peak[peak] = middle[peak] - 0.125 * rising[peak]**2 / bend[peak] > 1.0 + repair_above  # vertex value
+        with np.errstate(divide="ignore", invalid="ignore"):
+            offset = 0.5 * rising / bend  # the vertex, in check spacings from the middle point
+            top = middle - 0.125 * rising**2 / bend
+        lowest = np.where(m == 0, -1.0, -0.5)
+        farthest = np.where(m == per - 3, 1.0, 0.5)
+        # strictly inside: a vertex on a node is the node's own check point (on both sides of it)
+        peak = (bend < 0) & (offset > lowest) & (offset < farthest) & (top > 1.0 + repair_above - PEAK_SLACK)
         if not peak.any():
             return np.empty(0, dtype=int), np.empty(0)
-        offset = np.clip(0.5 * rising[peak] / bend[peak], -0.5, 0.5)
-        key = np.unique(interval[peak] + (m[peak] + 1 + offset) / (per - 1))  # θ in (0, 1): k + θ names it
+        key = np.unique(interval[peak] + (m[peak] + 1 + offset[peak]) / (per - 1))  # k + θ names the point
         k = np.floor(key).astype(int)
         return k, key - k
 

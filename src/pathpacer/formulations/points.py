@@ -55,9 +55,16 @@ class EvaluationPoints:
                                 np.concatenate([self.batch, np.full(keep.size, batch)]))
 
     def joined(self, other: "EvaluationPoints") -> "EvaluationPoints":
-        """These points and those of ``other``, all in this one's first batch (a plan's starting rows)."""
-        return EvaluationPoints(np.concatenate([self.k, other.k]), np.concatenate([self.theta, other.theta]),
-                                np.concatenate([self.velocity, other.velocity]))
+        """These points and those of ``other`` not already here, all as one first batch (a plan's starting rows);
+        a point in both keeps its velocity row if either has one."""
+        k, theta = np.concatenate([self.k, other.k]), np.concatenate([self.theta, other.theta])
+        velocity = np.concatenate([self.velocity, other.velocity])
+        # 2k + θ names a point: intervals map to disjoint [2k, 2k + 1], so θ = 1 of k and θ = 0 of k + 1 stay apart
+        _, first, which = np.unique(2 * k + theta, return_index=True, return_inverse=True)
+        either = np.zeros(first.size, dtype=bool)
+        np.logical_or.at(either, which.ravel(), velocity)
+        keep = np.sort(first)
+        return EvaluationPoints(k[keep], theta[keep], either[which.ravel()][keep])
 
     @property
     def count(self) -> int:
