@@ -67,17 +67,17 @@ def run_random_paths(seeds, repeats, N=100):
     out = {name: {"times": [], "ratios": [], "repairs": 0, "steps": [], "passed": True} for name, _, _ in CASES}
     for seed in seeds:
         path = pp.paths.random_joint_path(robot, seed)
-        times = {name: [] for name, _, _ in CASES}
+        times, last = {name: [] for name, _, _ in CASES}, {}
         for round_index in range(repeats + 1):  # round 0 warms up
             for name, method, limits in CASES:
                 started = time.perf_counter()
-                result = pp.plan(path, limits, robot=robot, method=method, grid=N)
+                last[name] = pp.plan(path, limits, robot=robot, method=method, grid=N)
                 if round_index:
                     times[name].append(time.perf_counter() - started)
-        for name, method, limits in CASES:
+        for name, _, _ in CASES:
+            result = last[name]
             out[name]["times"].append(statistics.median(times[name]))
             out[name]["ratios"].append(statistics.median(times[name]) / statistics.median(times["linear"]))
-            result = pp.plan(path, limits, robot=robot, method=method, grid=N)
             out[name]["repairs"] += len(result.report.repairs)
             out[name]["steps"].append(len(result.scp_history))
             out[name]["passed"] &= result.report.passed

@@ -143,6 +143,7 @@ def test_a_forty_times_denser_check_finds_no_jerk_beyond_the_tolerance(seed):
     # the check looks for the peaks between its points, so the tolerance holds on a much denser check too
     assert fine.worst.ratio <= 1 + result.report.tolerance
     assert fine.worst.ratio - result.report.worst.ratio < 5e-5
+    assert fine.utilisation()["jerk"].ratio > 0.99
 
 
 @pytest.mark.parametrize("seed", [None, 1])

@@ -40,8 +40,8 @@ class PiecewiseLinearFamily:
         if row_rule != "safe":
             return points
         # where the velocity rides its cap, z interpolated between the nodes' caps passes the cap curve
-        # (v/q')² in between (measured 0.2–0.5 % at N = 100 on random Racer3 paths: a repair round in every
-        # plan, and in 5 of 20 at N = 200): rows inside the intervals too, held only where they bind
+        # (v/q')² in between (up to 0.47 % at N = 100 on random Racer3 paths: 21 repair rounds in 20 plans,
+        # 5 at N = 200; benchmarks/between_points.py): rows inside the intervals too, held only where they bind
         return points.joined(inner_points(self.grid, LINEAR_ROW_SPACING))
 
     def rows_label(self, row_rule: str) -> str:
@@ -98,7 +98,8 @@ class BSplineFamily:
         # a B-spline z bends between its rows: with rows at the nodes and quarter points at N = 100, its
         # acceleration (mostly next to the path ends, where z rises from rest) and jerk passed their limits
         # between them in 10 of 20 random Racer3 plans (a repair round each); at fifths and tenths in the
-        # two intervals at either end, in 1. Row generation holds only the rows that bind.
+        # two intervals at either end, in 1 (benchmarks/between_points.py). Row generation holds only the
+        # rows that bind.
         n = self.grid.size - 1
         nodes = EvaluationPoints.for_rule(n, "nodes", velocity=True)
         ends = np.unique(np.clip([0, 1, n - 2, n - 1], 0, n - 1))

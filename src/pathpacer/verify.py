@@ -14,7 +14,8 @@ DEFAULT_TOLERANCE = 1e-3        # a limit may be exceeded by at most 0.1 %
 DEFAULT_POINTS_PER_INTERVAL = 10
 MIN_CHECK_POINTS = 1000         # the interpolation error between check points falls with their spacing
 PEAK_RISE = 1e-3                # how far a peak between check points may rise above them, at most (measured:
-# up to 0.02 % at N = 100); a check point further below the repair threshold has no peak beside it to look for
+# up to 0.0034 % at N = 100, benchmarks/between_points.py); a check point further below the repair threshold
+# has no peak beside it to look for
 PEAK_SLACK = 1e-5               # a parabola's vertex this far below the threshold is looked at too: its estimate
 # of the peak is off by about that much where the quantity is not quite a parabola
 
@@ -191,7 +192,7 @@ class DenseCheck:
         """(k, θ) of the local maxima inside intervals whose parabola through three neighbouring check points of
         the interval rises above 1 + ``repair_above`` (less PEAK_SLACK): there the quantity is evaluated again
         at the parabola's vertex, so that a peak between check points is not missed by the interpolation error
-        (up to 0.02 % at N = 100: docs/verification.md). A vertex may lie up to half a spacing either side of
+        (docs/verification.md). A vertex may lie up to half a spacing either side of
         the middle point, or up to the interval's end from the first and last inner points. Only check points
         within PEAK_RISE of the threshold can be near such a peak."""
         if not ratios:

@@ -91,11 +91,10 @@ class PointMaps:
         """The maps of several sets of points, one set after the other."""
         if len(maps) == 1:
             return maps[0]
-        bands = [m.banded() for m in maps]
-        if len({band[0].shape[1] for band in bands}) == 1:
-            return cls.from_bands(*(np.concatenate([band[0] for band in bands]),
-                                    np.concatenate([band[1] for band in bands], axis=1)), maps[0].n_var,
-                                  np.concatenate([band[2] for band in bands]))
+        columns, values, real = zip(*(m.banded() for m in maps))
+        if len({c.shape[1] for c in columns}) == 1:  # one band width (one family): join the bands
+            return cls.from_bands(np.concatenate(columns), np.concatenate(values, axis=1), maps[0].n_var,
+                                  np.concatenate(real))
         return cls(*(sp.vstack([getattr(m, f) for m in maps], format="csr") for f in ("value", "slope", "curvature")))
 
     def profile_at(self, x: np.ndarray, points: np.ndarray | None = None) -> np.ndarray:
