@@ -1,0 +1,128 @@
+"""Kinematics of one point of a robot frame (Pinocchio): along a path in s, and along a motion in t.
+
+The point's position p(q) [m] is a function of the joints only, so along a joint path q(s) it traces a path
+p(s) with s-derivatives p' = J q' and p'' = J q'' + J̇ q' (J̇ q' the drift at joint rate q'), and the frame
+turns with ω/ṡ = J_ω q' [rad per unit s]. Followed with z = ṡ², its velocity is p' √z and its acceleration
+p'' z + ½ p' z' — the joint formulas with q replaced by p. Both come from one Pinocchio pass
+(``forwardKinematics(q, v, a)``, then the frame's velocity and classical acceleration in world axes): with
+(q, q', q'') it gives the path derivatives, with (q, q̇, q̈) the motion's own velocity and acceleration.
+Axes are those of the robot's base (Pinocchio's world frame) throughout.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio
+
+from .errors import InvalidInput
+
+_WORLD_ALIGNED = pinocchio.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+@dataclass(frozen=True)
+class FramePath:
+    """A frame point along a joint path, at M values of ``s``: ``position`` [m], its s-derivatives ``dp`` [m]
+    and ``ddp`` [m], and the frame's turn rate ``turn`` (ω/ṡ) [rad]; each (M, 3) in base axes."""
+
+    s: np.ndarray
+    position: np.ndarray
+    dp: np.ndarray
+    ddp: np.ndarray
+    turn: np.ndarray
+
+    def velocity(self, z) -> np.ndarray:
+        """The point's velocity p' √z (M, 3) [m/s] for squared path speeds ``z`` (M,) [1/s²]."""
+        return self.dp * np.sqrt(np.maximum(np.asarray(z, dtype=float), 0.0))[:, None]
+
+    def angular_velocity(self, z) -> np.ndarray:
+        """The frame's angular velocity (ω/ṡ) √z (M, 3) [rad/s]."""
+        return self.turn * np.sqrt(np.maximum(np.asarray(z, dtype=float), 0.0))[:, None]
+
+    def acceleration(self, z, dz) -> np.ndarray:
+        """The point's acceleration p'' z + ½ p' z' (M, 3) [m/s²] for z (M,) and z' (M,)."""
+        return self.ddp * np.asarray(z, dtype=float)[:, None] + 0.5 * self.dp * np.asarray(dz, dtype=float)[:, None]
+
+
+@dataclass(frozen=True)
+class FrameMotion:
+    """A frame point along a motion, at M joint states: ``position`` [m], ``velocity`` [m/s], ``acceleration``
+    (classical, p̈) [m/s²] of the point, and the frame's ``angular_velocity`` [rad/s]; each (M, 3) in base axes."""
+
+    position: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    angular_velocity: np.ndarray
+
+
+class FrameKinematics:
+    """The point ``point`` [m] (in the frame's own axes) of frame ``frame`` of ``robot``.
+
+    The robot's model is never changed: a point off the frame's origin is a frame added to a private copy.
+    """
+
+    def __init__(self, robot, frame: str, point=(0.0, 0.0, 0.0)):
+        model = robot.model
+        if not isinstance(frame, str) or not model.existFrame(frame):
+            raise InvalidInput(f"frame limits: the robot {robot.name!r} has no frame {frame!r}; its frames are: "
+                               f"{', '.join(frame_names(model))}.")
+        point = np.asarray(point, dtype=float)
+        if point.shape != (3,) or not np.all(np.isfinite(point)):
+            raise InvalidInput(f"frame limits: point of frame {frame!r} must be three finite numbers (x, y, z) [m] "
+                               f"in the frame's axes, got {point!r}.")
+        self.frame, self.point = frame, point
+        frame_id = model.getFrameId(frame)
+        if np.any(point):
+            parent = model.frames[frame_id]
+            model = pinocchio.Model(model)
+            offset = parent.placement * pinocchio.SE3(np.eye(3), point)
+            frame_id = model.addFrame(pinocchio.Frame(f"{frame}+point", parent.parentJoint, frame_id, offset,
+                                                      pinocchio.FrameType.OP_FRAME))
+        self.model, self.frame_id = model, frame_id
+        self.data = model.createData()
+
+    def along_path(self, samples) -> FramePath:
+        """The point's path derivatives at the M samples of a joint path (``PathSamples``: q, q', q'')."""
+        position, rate, second = self._states(samples.q, samples.dq, samples.ddq)
+        return FramePath(np.asarray(samples.s, dtype=float), position, rate[:, :3], second[:, :3], rate[:, 3:])
+
+    def of_motion(self, q, qd, qdd) -> FrameMotion:
+        """The point's motion at M joint states q [rad], q̇ [rad/s], q̈ [rad/s²], each (M, n)."""
+        position, velocity, acceleration = self._states(q, qd, qdd)
+        return FrameMotion(position, velocity[:, :3], acceleration[:, :3], velocity[:, 3:])
+
+    def positions(self, q) -> np.ndarray:
+        """The point's positions (M, 3) [m] at joint positions ``q`` (M, n) [rad]."""
+        q = np.asarray(q, dtype=float)
+        out = np.empty((q.shape[0], 3))
+        for i, row in enumerate(q):
+            pinocchio.forwardKinematics(self.model, self.data, row)
+            out[i] = pinocchio.updateFramePlacement(self.model, self.data, self.frame_id).translation
+        return out
+
+    def _states(self, q, v, a):
+        """Position (M, 3), spatial velocity (M, 6) and classical acceleration (M, 6) (linear, then angular) of
+        the point for joint states (q, v, a), one Pinocchio pass each."""
+        q, v, a = (np.asarray(x, dtype=float) for x in (q, v, a))
+        M = q.shape[0]
+        position, velocity, acceleration = np.empty((M, 3)), np.empty((M, 6)), np.empty((M, 6))
+        model, data, frame_id = self.model, self.data, self.frame_id
+        for i in range(M):
+            pinocchio.forwardKinematics(model, data, q[i], v[i], a[i])
+            position[i] = pinocchio.updateFramePlacement(model, data, frame_id).translation
+            velocity[i] = pinocchio.getFrameVelocity(model, data, frame_id, _WORLD_ALIGNED).vector
+            acceleration[i] = pinocchio.getFrameClassicalAcceleration(model, data, frame_id, _WORLD_ALIGNED).vector
+        return position, velocity, acceleration
+
+
+def frame_names(model) -> list[str]:
+    """The names of a model's frames, without the universe."""
+    return [f.name for f in model.frames][1:]
+
+
+def default_frame(model) -> str:
+    """The last link of the chain: the last body frame carried by the model's last joint."""
+    last = model.njoints - 1
+    bodies = [f.name for f in model.frames if f.parentJoint == last and f.type == pinocchio.FrameType.BODY]
+    return bodies[-1] if bodies else model.frames[-1].name
