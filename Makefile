@@ -3,13 +3,15 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+# the compiled core: a change to it rebuilds the extension (cargo rebuilds only what changed, in rust/target)
+RUST_SOURCES := rust/Cargo.toml rust/Cargo.lock $(wildcard rust/src/*.rs)
 
 .PHONY: demo test test-slow bench clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 
-$(STAMP): $(BIN)/python pyproject.toml
+$(STAMP): $(BIN)/python pyproject.toml $(RUST_SOURCES)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[test]'
 	touch $(STAMP)
@@ -28,4 +30,4 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/smooth_speed.py
 
 clean:
-	rm -rf $(VENV) pathpacer-demo
+	rm -rf $(VENV) pathpacer-demo rust/target src/pathpacer/_core*.so
