@@ -120,14 +120,14 @@ def test_speed_caps_are_exact_and_may_vary_along_the_path(tool_along, angular):
     _, along = tool_along
     limit = (lambda s: 0.2 + 0.3 * s) if not angular else (lambda s: 1.0 + np.sin(3 * s) ** 2)
     kind = FrameSpeed(None, _bound("speed", "m/s", 1, limit), angular=angular)
-    caps = kind.caps(along)
+    caps = kind.caps_along(along)
     moving = np.isfinite(caps)
     speed = np.linalg.norm((along.angular_velocity if angular else along.velocity)(caps[moving]), axis=1)
     np.testing.assert_allclose(speed, limit(along.s[moving]), rtol=1e-13)
     assert moving.mean() > 0.9
     # the rows say the same: ‖p'‖² z ≤ V², tight at the cap
     points = np.flatnonzero(moving)
-    (block,) = kind.blocks(along, 0, points)
+    (block,) = kind.rows_along(along, 0, points)
     np.testing.assert_allclose((block.coef_z[:, 0] * caps[points]), block.upper[:, 0], rtol=1e-13)
 
 
@@ -135,12 +135,12 @@ def test_per_axis_velocity_cap_is_the_tightest_axis_on_its_side(tool_along):
     _, along = tool_along
     upper, lower = np.array([0.3, np.inf, 0.1]), np.array([-0.05, -0.2, -np.inf])
     kind = FrameVelocity(None, _bound("velocity", "m/s", 3, upper, lower))
-    caps = kind.caps(along)
+    caps = kind.caps_along(along)
     velocity = along.velocity(np.where(np.isfinite(caps), caps, 0.0))
     ratio = np.max(np.where(velocity >= 0, velocity / upper, velocity / lower), axis=1)
     np.testing.assert_allclose(ratio[np.isfinite(caps)], 1.0, rtol=1e-12)
     points = np.arange(along.s.size)
-    (block,) = kind.blocks(along, 0, points)
+    (block,) = kind.rows_along(along, 0, points)
     assert np.all(block.keep.sum(axis=1) <= 1)
     kept = block.keep.any(axis=1)
     np.testing.assert_allclose(block.upper[block.keep] / block.coef_z[block.keep], caps[kept], rtol=1e-12)
@@ -152,7 +152,7 @@ def test_per_axis_acceleration_rows_are_the_acceleration(tool_along):
     M = along.s.size
     z, dz = rng.uniform(0, 3, M), rng.uniform(-30, 30, M)
     kind = FrameAccelerationAxes(None, _bound("acceleration", "m/s²", 3, [2.0, 2.0, np.inf]))
-    (block,) = kind.blocks(along, 0, np.arange(M))
+    (block,) = kind.rows_along(along, 0, np.arange(M))
     (values,) = _rows_at([block], M, z, dz)
     np.testing.assert_allclose(values, along.acceleration(z, dz), atol=1e-12)
     assert not block.keep[:, 2].any() and block.keep[:, :2].all()  # a free axis has no rows
@@ -178,7 +178,7 @@ def test_acceleration_polygon_is_inscribed_and_at_most_one_minus_cos_conservativ
     A = 4.0
     kind = FrameAcceleration(None, _bound("acceleration", "m/s²", 1, A), sides=sides)
     i = np.array([40, 150, 260])
-    (block,) = kind.blocks(along, 0, i)
+    (block,) = kind.rows_along(along, 0, i)
     coef_z, coef_dz = kind.plane(along, i)
     phi = np.linspace(0, np.pi, 2001)  # x₂ ≥ 0: the half plane z ≥ 0 reaches
     direction = np.stack([np.cos(phi), np.sin(phi)], axis=1)
@@ -201,7 +201,7 @@ def test_rows_assemble_over_a_profile_family(tool_along):
     grid = along.s
     maps = linear_point_maps(grid, np.arange(grid.size - 1), np.zeros(grid.size - 1))
     kind = FrameAccelerationAxes(None, _bound("acceleration", "m/s²", 3, 3.0))
-    blocks = kind.blocks(along, 7, np.arange(grid.size - 1))
+    blocks = kind.rows_along(along, 7, np.arange(grid.size - 1))
     rows = assemble(maps, blocks)
     z = np.random.default_rng(3).uniform(0, 2, grid.size)
     dz = np.diff(z) / np.diff(grid)

@@ -9,6 +9,7 @@ from paths import RACER3_WAYPOINTS, random_racer3_path
 import pathpacer as pp
 from pathpacer.families import BSplineFamily
 from pathpacer.formulations.rows import build_rows, velocity_caps
+from pathpacer.kinds import AtPoints
 from pathpacer.row_generation import RowGeneration
 from pathpacer.solvers.highs import solve_lp
 
@@ -23,9 +24,9 @@ def setting(path, robot, jerk_factor=0.5):
     points = family.initial_points("safe")
     s = points.positions(grid)
     samples = path.evaluate(s)
-    dynamics = robot.project(samples)
-    batch = SimpleNamespace(index=np.arange(s.size), maps=family.point_maps(points), samples=samples,
-                            dynamics=dynamics, caps=velocity_caps(samples.dq, bounds["velocity"]),
+    at = AtPoints(samples, robot.project(samples))
+    batch = SimpleNamespace(index=np.arange(s.size), maps=family.point_maps(points), at=at,
+                            caps=velocity_caps(at, bounds),
                             velocity=np.ones(s.size, dtype=bool), coarse=(points.theta == 0) | (points.theta == 1),
                             positions=s)
     return family, bounds, batch
@@ -33,7 +34,7 @@ def setting(path, robot, jerk_factor=0.5):
 
 def whole_lp_optimum(family, bounds, batch, x_reference):
     z_reference = None if x_reference is None else batch.maps.value @ x_reference
-    rows = build_rows(batch.maps, batch.samples, bounds, batch.dynamics, velocity_rows=batch.velocity,
+    rows = build_rows(batch.maps, batch.at, bounds, velocity_rows=batch.velocity,
                       z_reference=z_reference, z_caps=batch.caps)
     outcome = solve_lp(family.problem(rows, family.column_caps(None), 0.0, 0.0))
     return outcome, rows

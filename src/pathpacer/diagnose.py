@@ -14,41 +14,52 @@ import scipy.sparse as sp
 
 from .errors import Infeasible
 from .formulations.max_speed_lp import LinearProgram, node_bounds
-from .formulations.rows import QUANTITY_NAMES, LinearRows
-from .limits import UNITS, JointBounds
+from .formulations.rows import LinearRows
+from .kinds import Motion
 from .path import JointPath
 from .solvers.highs import solve_lp
 
 
-def check_boundary_speeds(path: JointPath, bounds: dict[str, JointBounds], start_speed: float, end_speed: float):
-    """Raise Infeasible if a boundary path speed alone drives a joint over its velocity limit."""
-    velocity = bounds.get("velocity")
-    if velocity is None:
+def check_boundary_speeds(path: JointPath, bounds: dict, start_speed: float, end_speed: float, robot=None):
+    """Raise Infeasible if a boundary path speed alone drives a joint (or a frame point) over a speed limit."""
+    caps = [limit for limit in bounds.values() if limit.caps_z]
+    if not caps or (start_speed == 0 and end_speed == 0):
         return
     ends = path.evaluate(np.array([path.s_start, path.s_end]))
-    for label, index, speed in (("start_speed", 0, start_speed), ("end_speed", 1, end_speed)):
-        qd = ends.dq[index] * speed
-        ratio = velocity.ratio(qd)
-        j = int(np.argmax(ratio))
-        if ratio[j] > 1.0:
-            largest = speed / ratio.max()
-            bound = velocity.upper[j] if qd[j] >= 0 else velocity.lower[j]
-            raise Infeasible(f"{label} = {speed:g} 1/s makes joint {j + 1} move at {qd[j]:.4g} rad/s at "
-                             f"s = {ends.s[index]:g}, beyond its velocity limit {bound:g} rad/s; the largest "
-                             f"{label} the limits allow is {largest:.6g} 1/s.",
-                             limit="velocity", joint=j + 1, s_interval=(float(ends.s[index]),) * 2,
-                             s_worst=float(ends.s[index]), pose=ends.q[index].copy(),
-                             excess=float(abs(qd[j]) - abs(bound)))
+    z = np.array([start_speed, end_speed], dtype=float) ** 2
+    motion = Motion.along(ends, z, np.zeros(2), np.zeros(2), robot)
+    for limit in caps:
+        values = limit.values(motion)
+        ratio = limit.ratio(values, ends.s)
+        for label, index, speed in (("start_speed", 0, start_speed), ("end_speed", 1, end_speed)):
+            j = int(np.argmax(ratio[index]))
+            if ratio[index, j] > 1.0:
+                value = values[index, j]
+                lower, upper = limit.bounds_at(ends.s[index:index + 1])
+                bound = float(upper[0, j] if value >= 0 else lower[0, j])
+                unit = limit.unit_of(j)
+                raise Infeasible(f"{label} = {speed:g} 1/s makes {limit.label(j)} move at {value:.4g} {unit} at "
+                                 f"s = {ends.s[index]:g}, beyond its {limit.quantity} limit {bound:g} {unit}; the "
+                                 f"largest {label} the limits allow is {speed / ratio[index, j]:.6g} 1/s.",
+                                 limit=limit.quantity, **_whose(limit, j), s_interval=(float(ends.s[index]),) * 2,
+                                 s_worst=float(ends.s[index]), pose=ends.q[index].copy(),
+                                 excess=float(abs(value) - abs(bound)))
+
+
+def _whose(limit, j: int) -> dict:
+    """The Infeasible fields naming what is limited: the joint (1-based), or the frame."""
+    frame = getattr(limit, "frame", None)
+    return {"frame": frame} if frame is not None else {"joint": j + 1}
 
 
 def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: np.ndarray,
-                          col_caps: np.ndarray, z_start: float, z_end: float,
-                          static_torque: np.ndarray | None = None,
-                          torque: JointBounds | None = None) -> Infeasible:
-    """The Infeasible error naming the limit and joint that must give, where, and by how much.
+                          col_caps: np.ndarray, z_start: float, z_end: float, bounds: dict,
+                          static_torque: np.ndarray | None = None) -> Infeasible:
+    """The Infeasible error naming the limit and joint (or frame) that must give, where, and by how much.
 
     ``positions`` (M,) and ``q_at_points`` (M, n) describe the rows' points; ``col_caps`` the variables' upper
-    bounds; ``static_torque`` (M, n) gravity plus Coulomb friction there (the torque at rest) [N·m].
+    bounds; ``bounds`` the imposed limits (a row's ``quantity`` is its limit's place among them);
+    ``static_torque`` (M, n) gravity plus Coulomb friction there (the torque at rest) [N·m].
     """
     R, n_var = rows.A.shape
     col_lower, col_upper = node_bounds(col_caps, z_start, z_end)
@@ -58,22 +69,28 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
                           "cause; check the boundary speeds and the torque limits against gravity.")
     culprit = int(np.argmax(slack))
     quantity, joint = int(rows.quantity[culprit]), int(rows.joint[culprit])
-    name, unit = QUANTITY_NAMES[quantity], UNITS[QUANTITY_NAMES[quantity]]
-    mine = np.flatnonzero((rows.quantity == quantity) & (rows.joint == joint))
+    limit = list(bounds.values())[quantity]
+    mine = rows.quantity == quantity
+    if limit.components > 1:  # one component's rows (a norm's are the sides of its polygon: all of them)
+        mine &= rows.joint == joint
+    else:
+        joint = 0
+    mine = np.flatnonzero(mine)
+    name, unit = limit.quantity, limit.unit_of(joint)
     # one σ for all of the culprit's rows: the smallest raise of that one limit that makes the job plan
     relaxed = _elastic(rows, np.zeros(R, dtype=bool), mine, col_lower, col_upper, n_var, shared=True)
     sigma, stretch = relaxed if relaxed is not None else (float(slack[culprit]), slack[mine])
     tight = mine[stretch >= sigma * (1 - 1e-6) - 1e-12] if sigma > 0 else mine[[int(np.argmax(slack[mine]))]]
     worst = tight[0] if tight.size else culprit
     limit_value = float(rows.scale[worst])
-    excess = _raise_in_units(name, sigma, limit_value)
+    excess = limit.raise_in_units(sigma, limit_value)
     s_worst = float(positions[rows.point[worst]])
     pose = q_at_points[rows.point[worst]].copy()
     where = positions[rows.point[tight]] if tight.size else np.array([s_worst])
     interval = (float(where.min()), float(where.max()))
     at_rest = ""
-    if name == "torque" and static_torque is not None and torque is not None:
-        ratio = _static_ratio(static_torque[:, joint], torque, joint)
+    if hasattr(limit, "static_ratio") and static_torque is not None:
+        ratio = limit.static_ratio(static_torque[:, joint], joint)
         over = np.flatnonzero(ratio > 1.0)
         if over.size:
             interval = (float(positions[over].min()), float(positions[over].max()))
@@ -81,30 +98,13 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
                        f"[{interval[0]:.4f}, {interval[1]:.4f}] (up to {100 * ratio.max():.1f} %), and moving "
                        f"through that stretch cannot make up all of it")
     pose_text = np.array2string(pose, precision=3, separator=", ")
-    hint = {"torque": "raise the torque limit, slow the boundary speeds, or move the path away from this pose",
-            "acceleration": "raise the acceleration limit or lower the boundary speeds",
-            "velocity": "raise the velocity limit or lower the boundary speeds",
-            "jerk": "raise the jerk limit or lower the boundary speeds"}[name]
     boundary = _largest_boundary_speeds(rows, col_lower, col_upper, n_var, z_start, z_end)
     amount = (f"the limit must rise by {excess:.4g} {unit} ({100 * sigma:.3g} %)" if excess is not None
               else f"the rows must stretch by {100 * sigma:.3g} %")
-    return Infeasible(f"no speed profile satisfies the {name} limit of joint {joint + 1} for s in "
+    return Infeasible(f"no speed profile satisfies the {name} limit of {limit.label(joint)} for s in "
                       f"[{interval[0]:.4f}, {interval[1]:.4f}]: {amount}, worst at s = {s_worst:.4f}, pose q = "
-                      f"{pose_text} rad{at_rest}{boundary}; {hint}.", limit=name, joint=joint + 1,
+                      f"{pose_text} rad{at_rest}{boundary}; {limit.hint}.", limit=name, **_whose(limit, joint),
                       s_interval=interval, s_worst=s_worst, pose=pose, excess=excess)
-
-
-def _static_ratio(static, torque: JointBounds, joint: int) -> np.ndarray:
-    return np.where(static >= 0, static / torque.upper[joint], static / torque.lower[joint])
-
-
-def _raise_in_units(name: str, sigma: float, limit_value: float) -> float | None:
-    """The raise of the limit itself from a row stretch σ (rows are in the limit's unit, velocity rows in its square)."""
-    if name == "velocity":
-        return float(np.sqrt(limit_value) * (np.sqrt(1.0 + sigma) - 1.0))
-    if name == "jerk":
-        return None  # jerk rows are linearised and scaled by the reference speed: no plain unit
-    return float(sigma * limit_value)
 
 
 def _elastic(rows: LinearRows, hard: np.ndarray, soft: np.ndarray, col_lower, col_upper, n_var,

@@ -14,17 +14,18 @@ class InvalidInput(PathpacerError, ValueError):
 class Infeasible(PathpacerError):
     """No speed profile satisfies the limits along the path.
 
-    ``limit`` (e.g. ``"torque"``), ``joint`` (1-based) and ``s_interval`` (s_from, s_to) say where,
-    when they are known; ``s_worst`` and ``pose`` (q there [rad]) the worst place; ``excess`` the smallest
+    ``limit`` (e.g. ``"torque"``, ``"linear speed"``), ``joint`` (1-based) or ``frame`` (a frame limit's frame
+    name) and ``s_interval`` (s_from, s_to) say where, when they are known; ``s_worst`` and ``pose`` (q there [rad]) the worst place; ``excess`` the smallest
     raise of that joint's limit, in the limit's unit, with which the job would plan.
     """
 
     def __init__(self, message: str, *, limit: str | None = None, joint: int | None = None,
                  s_interval: tuple[float, float] | None = None, s_worst: float | None = None,
-                 pose=None, excess: float | None = None):
+                 pose=None, excess: float | None = None, frame: str | None = None):
         super().__init__(message)
         self.limit = limit
         self.joint = joint
+        self.frame = frame
         self.s_interval = s_interval
         self.s_worst = s_worst
         self.pose = pose

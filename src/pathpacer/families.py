@@ -54,7 +54,7 @@ class PiecewiseLinearFamily:
     def column_caps(self, node_caps):
         return node_caps
 
-    def caps_at_points(self, maps, node_caps, samples, bounds):
+    def caps_at_points(self, maps, node_caps, at, bounds):
         # z at a point is the interpolation of node values, each below its cap
         finite = np.where(np.isfinite(node_caps), node_caps, 0.0)
         caps = maps.value @ finite
@@ -114,9 +114,9 @@ class BSplineFamily:
     def column_caps(self, node_caps):
         return np.full(self.n_var, np.inf)
 
-    def caps_at_points(self, maps, node_caps, samples, bounds):
-        # every B-spline point has its velocity row, so its own cap bounds z there
-        return velocity_caps(samples.dq, bounds.get("velocity"))
+    def caps_at_points(self, maps, node_caps, at, bounds):
+        # every B-spline point has its speed rows, so its own caps bound z there
+        return velocity_caps(at, bounds)
 
     def objective_weights(self) -> np.ndarray:
         """w with ∫ z ds = w · p."""

@@ -35,7 +35,8 @@ class JointBounds:
 class Limits:
     """Joint limits; each a scalar or a per-joint sequence, ``min_*`` default to ``-max``.
 
-    velocity [rad/s], acceleration [rad/s²], jerk [rad/s³], torque [N·m].
+    velocity [rad/s], acceleration [rad/s²], jerk [rad/s³], torque [N·m]. ``frames``: Cartesian limits of
+    frame points (``FrameLimits``: speed, angular speed, velocity and acceleration), which need a robot model.
     """
 
     velocity: ArrayLike = None
@@ -46,11 +47,17 @@ class Limits:
     min_acceleration: ArrayLike = None
     min_jerk: ArrayLike = None
     min_torque: ArrayLike = None
+    frames: tuple = ()
 
     def __post_init__(self):
+        from .frame_limits import FrameLimits
+        frames = (self.frames,) if isinstance(self.frames, FrameLimits) else self.frames
+        if frames is None or not all(isinstance(f, FrameLimits) for f in frames):
+            raise InvalidInput(f"Limits: frames must be a list of pathpacer.FrameLimits, got {self.frames!r}.")
+        object.__setattr__(self, "frames", tuple(frames))
         for f in fields(self):
             value = getattr(self, f.name)
-            if value is not None:
+            if value is not None and f.name != "frames":
                 object.__setattr__(self, f.name, _as_float_array(value, f.name))
         for name in QUANTITIES:
             if getattr(self, name) is None and getattr(self, "min_" + name) is not None:
@@ -65,8 +72,10 @@ class Limits:
     def imposed(self) -> tuple[str, ...]:
         return tuple(name for name in QUANTITIES if getattr(self, name) is not None)
 
-    def bounds(self, n_joints: int) -> dict[str, JointBounds]:
-        """Validated bounds of every imposed quantity, broadcast to ``n_joints``."""
+    def bounds(self, n_joints: int, robot=None) -> dict:
+        """Every imposed limit as its limit kind (``pathpacer.kinds``), by name: the joint limits, validated and
+        broadcast to ``n_joints`` (JointBounds), then the frame limits on ``robot``'s model."""
+        from .kinds import JOINT_KINDS, frame_kinds
         out = {}
         for name in self.imposed():
             upper = _broadcast(getattr(self, name), n_joints, name)
@@ -74,7 +83,16 @@ class Limits:
             lower = -upper if minimum is None else _broadcast(minimum, n_joints, "min_" + name)
             _check_sign(upper, name, positive=True)
             _check_sign(lower, "min_" + name, positive=False)
-            out[name] = JointBounds(name, lower, upper)
+            out[name] = JOINT_KINDS[name](name, lower, upper)
+        if self.frames and robot is None:
+            raise InvalidInput(f"Limits: frame limits (of {', '.join(repr(f.frame) for f in self.frames)}) need a "
+                               f"robot model; pass robot=Robot.from_urdf(...) or a built-in robot.")
+        for frame in self.frames:
+            for kind in frame_kinds(frame, robot):
+                if kind.name in out:
+                    raise InvalidInput(f"Limits: the {kind.name} is limited twice; give each frame point's "
+                                       f"limits in one FrameLimits.")
+                out[kind.name] = kind
         return out
 
     def merged_over(self, base: "Limits") -> "Limits":
@@ -84,7 +102,7 @@ class Limits:
             mine = getattr(self, name)
             values[name] = mine if mine is not None else getattr(base, name)
             values["min_" + name] = getattr(self, "min_" + name) if mine is not None else getattr(base, "min_" + name)
-        return Limits(**values)
+        return Limits(**values, frames=self.frames + base.frames)
 
 
 def _as_float_array(value, name: str) -> np.ndarray:

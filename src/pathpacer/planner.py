@@ -12,6 +12,7 @@ from .errors import Infeasible, InvalidInput, SolverFailed, VerificationFailed
 from .families import BSplineFamily, PiecewiseLinearFamily, default_control_points
 from .formulations.points import EvaluationPoints
 from .formulations.rows import PointMaps, build_rows, reference_free, stacked, velocity_caps
+from .kinds import AtPoints, Motion
 from .limits import JointBounds, Limits
 from .path import JointPath, take_rows
 from .profiles import BSplineProfile, PiecewiseLinearProfile
@@ -19,8 +20,7 @@ from .robot import Robot
 from .row_generation import RowGeneration
 from .solvers.status import Status
 from .trajectory import SampledTrajectory, Trajectory
-from .verify import (DEFAULT_POINTS_PER_INTERVAL, DEFAULT_TOLERANCE, DenseCheck, VerificationReport, friction_reversals,
-                     joint_quantities)
+from .verify import DEFAULT_POINTS_PER_INTERVAL, DEFAULT_TOLERANCE, DenseCheck, VerificationReport, friction_reversals
 
 METHODS = ("linear", "socp", "bspline")
 ROW_RULES = ("safe", "midpoint")
@@ -54,7 +54,7 @@ class PlanResult:
     profile: PiecewiseLinearProfile | BSplineProfile
     report: VerificationReport
     trajectory: Trajectory
-    limits: dict[str, JointBounds]
+    limits: dict  # the imposed limits by name: limit kinds (pathpacer.kinds), JointBounds for the joints' own
     build_time_s: float
     solve_time_s: float
     verify_time_s: float
@@ -130,7 +130,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     if method == "bspline" or row_rule == "safe":  # the paper's midpoint rule is kept as it is
         points = _with_friction_reversals(points, path, grid_s, robot, bounds)
     x, history, dense_check, outcome = None, [], None, []
-    evaluations = _Evaluations(path, robot, robot is not None and "torque" in bounds)
+    evaluations = _Evaluations(path, robot, robot is not None and "torque" in bounds, bounds)
     state = _Problem()
     repairs: list[str] = []
     build_s = solve_s = verify_s = 0.0
@@ -220,7 +220,7 @@ def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_ru
     if effective.torque is not None and robot is None:
         raise InvalidInput("plan: torque limits need a robot model; pass robot=Robot.from_urdf(...) or "
                            "pathpacer.robots.racer3().")
-    bounds = effective.bounds(path.n_joints)
+    bounds = effective.bounds(path.n_joints, robot)
     if not bounds:
         raise InvalidInput("plan: no limit is imposed, so the time-optimal motion is infinitely fast; give at "
                            "least a velocity or acceleration limit.")
@@ -256,16 +256,18 @@ def _grid(path: JointPath, grid) -> np.ndarray:
 
 
 class _Evaluations:
-    """The path, and its projected dynamics if torque is limited, at every s asked for so far: a repair round
-    evaluates only the points it adds."""
+    """The path, its projected dynamics if torque is limited and the paths of the frame points with limits, at
+    every s asked for so far: a repair round evaluates only the points it adds."""
 
-    def __init__(self, path: JointPath, robot: Robot | None, with_dynamics: bool):
+    def __init__(self, path: JointPath, robot: Robot | None, with_dynamics: bool, bounds: dict):
         self.path, self.robot = path, robot if with_dynamics else None
+        self.kinematics = list(dict.fromkeys(k.kinematics for k in bounds.values() if hasattr(k, "kinematics")))
         self.s = np.empty(0)
         self.samples = self.dynamics = None
+        self.frames = [None] * len(self.kinematics)
 
-    def at(self, s: np.ndarray):
-        """(PathSamples, ProjectedDynamics or None) at ``s`` (M,)."""
+    def at(self, s: np.ndarray) -> AtPoints:
+        """The path (and what the limits need of it) at ``s`` (M,)."""
         new = np.setdiff1d(s, self.s)
         if new.size:
             samples = self.path.evaluate(new)
@@ -274,8 +276,10 @@ class _Evaluations:
             self.s = np.concatenate([self.s, new])[order]
             self.samples = _joined(self.samples, samples, order)
             self.dynamics = _joined(self.dynamics, dynamics, order)
+            self.frames = [_joined(old, k.along_path(samples), order) for old, k in zip(self.frames, self.kinematics)]
         index = np.searchsorted(self.s, s)
-        return take_rows(self.samples, index), None if self.dynamics is None else take_rows(self.dynamics, index)
+        return AtPoints(take_rows(self.samples, index), None if self.dynamics is None else take_rows(self.dynamics, index),
+                        {k: take_rows(f, index) for k, f in zip(self.kinematics, self.frames)})
 
 
 def _joined(old, new, order):
@@ -303,12 +307,11 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
     t0 = time.perf_counter()
     grid_s = family.grid
     positions = points.positions(grid_s)
-    at_points, dynamics = evaluations.at(positions)  # first: they include the nodes (but for the midpoint rule)
-    node_samples, _ = evaluations.at(grid_s)
-    node_caps = _bounded_where_the_path_stops(velocity_caps(node_samples.dq, bounds.get("velocity")), grid_s,
-                                              evaluations, bounds)
-    batches = [state.batch(points, b, family, node_caps, at_points, dynamics, bounds)
-               for b in np.unique(points.batch)]
+    at_points = evaluations.at(positions)  # first: they include the nodes (but for the midpoint rule)
+    dynamics = at_points.dynamics
+    node_caps = _bounded_where_the_path_stops(velocity_caps(evaluations.at(grid_s), bounds), grid_s, evaluations,
+                                              bounds)
+    batches = [state.batch(points, b, family, node_caps, at_points, bounds) for b in np.unique(points.batch)]
     maps = PointMaps.joined([b.maps for b in batches])
     col_caps = family.column_caps(node_caps)
     z_start, z_end = start_speed**2, end_speed**2
@@ -326,8 +329,8 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
         build_s += time.perf_counter() - t1 - outcome.solve_time_s  # rows built (or generated) on the way
         outcomes.append(outcome)
         if outcome.status == Status.INFEASIBLE:
-            raise explain_infeasibility(engine.rows(batches, x_ref), positions, at_points.q, col_caps, z_start,
-                                        z_end, None if dynamics is None else dynamics.c, bounds.get("torque"))
+            raise explain_infeasibility(engine.rows(batches, x_ref), positions, at_points.samples.q, col_caps, z_start,
+                                        z_end, bounds, None if dynamics is None else dynamics.c)
         if not outcome.status.usable:
             raise SolverFailed(f"{outcome.backend} could not solve the {family.method} problem "
                                f"({outcome.status.value}: {outcome.message}) on a grid of {grid_s.size - 1} intervals.")
@@ -364,8 +367,7 @@ class _Batch:
 
     index: np.ndarray            # where its points stand among all points
     maps: PointMaps
-    samples: object
-    dynamics: object
+    at: AtPoints
     caps: np.ndarray
     velocity: np.ndarray
     coarse: np.ndarray           # (M,) bool: the grid nodes among them
@@ -381,14 +383,14 @@ class _Problem:
         self._batches: dict[int, _Batch] = {}
         self._engine = None
 
-    def batch(self, points, batch, family, node_caps, samples, dynamics, bounds) -> _Batch:
+    def batch(self, points, batch, family, node_caps, at_points, bounds) -> _Batch:
         if batch not in self._batches:
             index = np.flatnonzero(points.batch == batch)
             chosen = points.select(index)
             maps = family.point_maps(chosen)
-            samples_b = take_rows(samples, index)
-            self._batches[batch] = _Batch(index, maps, samples_b, None if dynamics is None else take_rows(dynamics, index),
-                                          family.caps_at_points(maps, node_caps, samples_b, bounds), chosen.velocity,
+            at = at_points.take(index)
+            self._batches[batch] = _Batch(index, maps, at, family.caps_at_points(maps, node_caps, at, bounds),
+                                          chosen.velocity,
                                           (chosen.theta == 0.0) | (chosen.theta == 1.0), chosen.positions(family.grid))
         return self._batches[batch]
 
@@ -424,15 +426,14 @@ def _rows_by_batch(batches, bounds, z_ref):
     Within a batch, the rows that do not depend on the reference profile come first, built once."""
     parts, offsets = [], []
     for b in batches:
-        fixed = reference_free(bounds, b.dynamics)
+        fixed = reference_free(bounds, b.at)
         if b.fixed_rows is None:
-            b.fixed_rows = build_rows(b.maps, b.samples, bounds, b.dynamics, velocity_rows=b.velocity,
-                                      quantities=fixed)
+            b.fixed_rows = build_rows(b.maps, b.at, bounds, velocity_rows=b.velocity, quantities=fixed)
         parts.append(b.fixed_rows)
         offsets.append(b.index[0])
         moving = set(bounds) - fixed
         if moving:
-            parts.append(build_rows(b.maps, b.samples, bounds, b.dynamics, velocity_rows=b.velocity,
+            parts.append(build_rows(b.maps, b.at, bounds, velocity_rows=b.velocity,
                                     z_reference=None if z_ref is None else z_ref[b.index], z_caps=b.caps,
                                     quantities=moving))
             offsets.append(b.index[0])
@@ -465,21 +466,19 @@ def _bounded_where_the_path_stops(node_caps, grid_s, evaluations, bounds):
     """Where q' vanishes at a node no velocity limit caps z there; cap it by the neighbouring midpoints instead
     (z at a midpoint is the mean of its nodes, so z_k ≤ 2 cap(midpoint) is implied by the velocity limit there)."""
     open_nodes = ~(node_caps < 1e20)  # HiGHS reads bounds from 1e20 on as infinite (q' ≈ 1e-16 gives 1e30)
-    if "velocity" not in bounds or not open_nodes.any():
+    if not any(limit.caps_z for limit in bounds.values()) or not open_nodes.any():
         return node_caps
-    middles, _ = evaluations.at(0.5 * (grid_s[:-1] + grid_s[1:]))
-    mid_caps = 2.0 * velocity_caps(middles.dq, bounds["velocity"])
+    mid_caps = 2.0 * velocity_caps(evaluations.at(0.5 * (grid_s[:-1] + grid_s[1:])), bounds)
     neighbours = np.minimum(np.append(mid_caps, np.inf), np.insert(mid_caps, 0, np.inf))
     return np.where(open_nodes, neighbours, node_caps)
 
 
-def _jerk_ratio(maps, x, samples, bounds):
+def _jerk_ratio(maps, x, at, bounds):
     """Largest |jerk|/limit at the rows' points for the variables x (None without a jerk limit)."""
     if "jerk" not in bounds:
         return None
-    z, dz, d2z = maps.value @ x, maps.slope @ x, maps.curvature @ x
-    jerk = joint_quantities(samples, z, dz, d2z, {"jerk"})["jerk"]
-    return float(bounds["jerk"].ratio(jerk).max())
+    motion = Motion.along(at.samples, maps.value @ x, maps.slope @ x, maps.curvature @ x)
+    return float(bounds["jerk"].ratio(bounds["jerk"].values(motion)).max())
 
 
 def _stalled(profile, torque_limited: bool):

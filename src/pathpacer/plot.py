@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InvalidInput
-from .formulations.rows import velocity_caps
+from .kinds.base import axis_caps
 from .limits import UNITS, JointBounds, Limits
 
 BINDING = 0.99          # shade where some joint is above this fraction of its limit
@@ -46,7 +46,7 @@ def velocity_limit_curve(path, s, velocity: JointBounds) -> np.ndarray:
     """The largest z = ṡ² each joint's velocity limit allows, minimised over joints, at ``s`` (M,).
 
     For q'(s) > 0 the bound is (upper / q')², for q'(s) < 0 (lower / q')²; a joint at q' = 0 allows any z."""
-    return velocity_caps(path.evaluate(np.asarray(s, dtype=float)).dq, velocity)
+    return axis_caps(path.evaluate(np.asarray(s, dtype=float)).dq, velocity.lower, velocity.upper).min(axis=1)
 
 
 def binding_masks(samples, bounds, level: float = BINDING) -> dict[str, np.ndarray]:

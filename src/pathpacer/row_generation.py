@@ -23,8 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .formulations.max_speed_lp import node_bounds
-from .formulations.rows import (VELOCITY, LinearRows, PointMaps, RowBlock, as_csr, reference_free, row_blocks,
-                                row_entries)
+from .formulations.rows import LinearRows, PointMaps, RowBlock, as_csr, reference_free, row_blocks, row_entries
 from .solvers.highs import LiveLp
 from .solvers.status import SolverOutcome, Status
 
@@ -41,8 +40,9 @@ ROW_TOLERANCE = 1e-7  # a held-out row counts as broken beyond this fraction of 
 
 @dataclass
 class _Stack:
-    """Row blocks at M points stacked point by point, (M, B, n): block b's row for point i and joint j reads
-    coef[0] z + coef[1] z' + coef[2] z'' + coef[3] within [lower, upper] (free where the block has no row)."""
+    """Row blocks at M points stacked point by point, (M, B, n): block b's row for point i and component j
+    (joint, axis …; n the widest block's) reads coef[0] z + coef[1] z' + coef[2] z'' + coef[3] within
+    [lower, upper] (free where the block has no row)."""
 
     quantity: np.ndarray   # (B,)
     coef: np.ndarray       # (4, M, B, n)
@@ -66,14 +66,15 @@ class _Stack:
         ``first_point`` + its points."""
         for block, key in zip(blocks, _keys(blocks)):
             b, i = first_slot + layout.index(key), first_point + block.points
-            self.coef[0, i, b], self.coef[1, i, b] = block.coef_z, block.coef_dz
-            self.coef[2, i, b], self.coef[3, i, b] = block.coef_d2z, block.constant
+            c = slice(0, block.coef_z.shape[1])
+            self.coef[0, i, b, c], self.coef[1, i, b, c] = block.coef_z, block.coef_dz
+            self.coef[2, i, b, c], self.coef[3, i, b, c] = block.coef_d2z, block.constant
             if block.keep is None:
-                self.lower[i, b], self.upper[i, b] = block.lower, block.upper
+                self.lower[i, b, c], self.upper[i, b, c] = block.lower, block.upper
             else:
-                self.lower[i, b] = np.where(block.keep, block.lower, -np.inf)
-                self.upper[i, b] = np.where(block.keep, block.upper, np.inf)
-            self.scale[i, b] = block.scale
+                self.lower[i, b, c] = np.where(block.keep, block.lower, -np.inf)
+                self.upper[i, b, c] = np.where(block.keep, block.upper, np.inf)
+            self.scale[i, b, c] = block.scale
 
     @classmethod
     def joined(cls, stacks: list["_Stack"]) -> "_Stack":
@@ -110,6 +111,9 @@ class RowGeneration:
         self.order_all = self.order_coarse = None  # the points, and the coarse ones, in order of s
         self.stack = self.tolerance = self.held = None
         self.fixed, self.moving, self.layout, self.n_fixed = set(), set(), [], 0
+        # the speed-like limits (joint velocity, frame speeds): their rows bound z at every point
+        self.cap_codes = [code for code, limit in enumerate(bounds.values()) if limit.caps_z]
+        self.width = 0
         self.x_reference = None
         self.last = None
         self.guessed = False  # the model starts from a guessed basis, not yet solved from
@@ -163,15 +167,14 @@ class RowGeneration:
         return LinearRows(as_csr(entries, maps.n_var), lower, upper, stack.quantity[b], j, i, stack.scale[i, b, j])
 
     def _fixed_blocks(self, batch) -> list[RowBlock]:
-        return row_blocks(batch.samples, self.bounds, batch.dynamics, velocity_rows=batch.velocity,
-                          quantities=self.fixed)
+        return row_blocks(batch.at, self.bounds, velocity_rows=batch.velocity, quantities=self.fixed)
 
     def _moving_blocks(self, batch, x_reference) -> list[RowBlock]:
         if not self.moving:
             return []
         z_reference = None if x_reference is None else batch.maps.value @ x_reference
-        return row_blocks(batch.samples, self.bounds, batch.dynamics, velocity_rows=batch.velocity,
-                          z_reference=z_reference, z_caps=batch.caps, quantities=self.moving)
+        return row_blocks(batch.at, self.bounds, velocity_rows=batch.velocity, z_reference=z_reference,
+                          z_caps=batch.caps, quantities=self.moving)
 
     def _stack(self, batches, x_reference=None, first_blocks=None) -> _Stack:
         """The stacked rows over ``batches``, batch after batch, in the plan's layout of blocks;
@@ -180,20 +183,20 @@ class RowGeneration:
         for index, batch in enumerate(batches):
             blocks = first_blocks if index == 0 and first_blocks is not None else \
                 self._fixed_blocks(batch) + self._moving_blocks(batch, x_reference)
-            stacks.append(_Stack.of(blocks, *batch.samples.dq.shape, self.layout))
+            stacks.append(_Stack.of(blocks, batch.index.size, self.width, self.layout))
         return _Stack.joined(stacks)
 
     def _plan_layout(self, batch):
         """Which quantities move with the reference, and one slot per block: the first batch (the whole path)
-        decides, so that every batch's rows stack alike. A batch without velocity rows (piecewise-linear z has
-        velocity as column bounds) still leaves their slot to the later ones (a repair's points have them)."""
-        self.fixed = reference_free(self.bounds, batch.dynamics)
+        decides, so that every batch's rows stack alike. A batch without speed rows (piecewise-linear z has the
+        speed caps as column bounds) still leaves their slots to the later ones (a repair's points have them)."""
+        self.fixed = reference_free(self.bounds, batch.at)
         self.moving = set(self.bounds) - self.fixed
         fixed, moving = self._fixed_blocks(batch), self._moving_blocks(batch, self.x_reference)
         keys = _keys(fixed)
-        if "velocity" in self.bounds and (VELOCITY, 0) not in keys:
-            keys.insert(0, (VELOCITY, 0))
+        keys = [(code, 0) for code in self.cap_codes if (code, 0) not in keys] + keys
         self.layout, self.n_fixed = keys + _keys(moving), len(keys)
+        self.width = max([b.coef_z.shape[1] for b in fixed + moving] + [batch.at.samples.dq.shape[1]])
         return fixed + moving
 
     @staticmethod
@@ -220,10 +223,10 @@ class RowGeneration:
             self.stack = _Stack.joined([self.stack, stack])
             self.tolerance = np.concatenate([self.tolerance, stack.tolerance()])
             self.held = np.concatenate([self.held, held])
-        if seed:  # the velocity rows bound z at every point, and so the objective (or the column caps do)
-            velocity = np.isfinite(self.stack.upper) & (self.stack.quantity == VELOCITY)[None, :, None]
-            self._hold(velocity & self.coarse[:, None, None])
-            if hasattr(self.family, "guess") and "velocity" in self.bounds:
+        if seed:  # the speed rows bound z at every point, and so the objective (or the column caps do)
+            caps = np.isfinite(self.stack.upper) & np.isin(self.stack.quantity, self.cap_codes)[None, :, None]
+            self._hold(caps & self.coarse[:, None, None])
+            if hasattr(self.family, "guess") and self.cap_codes:
                 self._start_from_the_velocity_caps(new[0])
 
     def _start_from_the_velocity_caps(self, batch):
@@ -237,8 +240,8 @@ class RowGeneration:
         s = batch.positions
         x = self.family.guess(s[nodes], batch.caps[nodes])
         nodes_value, excess = self._excess(x, nodes)
-        velocity = int(np.flatnonzero(self.stack.quantity == VELOCITY)[0])
-        excess[:, velocity, :] = -np.inf  # rides the caps: its velocity rows hold
+        caps = np.flatnonzero(np.isin(self.stack.quantity, self.cap_codes))
+        excess[:, caps, :] = -np.inf  # rides the caps: its speed rows hold
         M, B, n = self.stack.lower.shape
         flat = excess.reshape(nodes.size, B * n)
         worst, broken = np.zeros(M, dtype=int), np.zeros(M, dtype=bool)
@@ -252,14 +255,26 @@ class RowGeneration:
         inner = nodes[(s[nodes] > s[nodes].min()) & (s[nodes] < s[nodes].max())]
         columns, points = self.family.anchors(s[inner])
         points = inner[points]
-        b = np.where(broken[points], worst[points] // n, velocity)
-        j = np.where(broken[points], worst[points] % n, np.argmax(self.held[points, velocity, :], axis=1))
+        cap_b, cap_j = self._tightest_speed_row(points, caps)
+        b = np.where(broken[points], worst[points] // n, cap_b)
+        j = np.where(broken[points], worst[points] % n, cap_j)
         row = self.held[points, b, j]
         usable = row >= 0
         upper = value[points, b, j] >= self.stack.upper[points, b, j]
-        upper |= ~broken[points]  # a velocity row is active at its upper bound
+        upper |= ~broken[points]  # a speed row is active at its upper bound
         self.lp.start_from(columns[usable], row[usable], upper[usable])
         self.guessed = True
+
+    def _tightest_speed_row(self, points, slots):
+        """(block, component) of the held speed row with the smallest cap at each of ``points``, among the
+        blocks ``slots`` (any held row where none is)."""
+        stack = self.stack
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cap = stack.upper[points][:, slots] / stack.coef[0][points][:, slots]
+        cap = np.where((self.held[points][:, slots] >= 0) & (cap > 0), cap, np.inf)
+        flat = np.argmin(cap.reshape(points.size, -1), axis=1)
+        n = cap.shape[2]
+        return slots[flat // n], flat % n
 
     def _relinearise(self):
         """Swap every held jerk/viscous row for its tangent at the new reference, in one model change."""

@@ -6,9 +6,9 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .limits import UNITS, JointBounds
+from .kinds import Motion
 from .path import JointPath, take_rows
-from .robot import ProjectedDynamics, Robot
+from .robot import Robot
 
 DEFAULT_TOLERANCE = 1e-3        # a limit may be exceeded by at most 0.1 %
 DEFAULT_POINTS_PER_INTERVAL = 10
@@ -22,7 +22,9 @@ PEAK_SLACK = 1e-5               # a parabola's vertex this far below the thresho
 
 @dataclass(frozen=True)
 class LimitCheck:
-    """The largest utilisation of one limit on one joint (1-based): ``ratio`` = |value| / limit, at ``s`` and ``t_s``."""
+    """The largest utilisation of one limit on one of its components (a joint, an axis; 1-based): ``ratio`` =
+    |value| / limit, at ``s`` and ``t_s``. ``limit`` is its name among the plan's limits ("velocity", "linear
+    speed of frame 'tool0'"); ``label`` says what it is ("velocity of joint 3"), ``unit`` its unit."""
 
     limit: str
     joint: int
@@ -31,11 +33,13 @@ class LimitCheck:
     t_s: float
     value: float
     bound: float
+    label: str = ""
+    unit: str = ""
 
     def describe(self) -> str:
-        unit = UNITS[self.limit]
-        return (f"{self.limit} of joint {self.joint}: {self.value:.6g} {unit} against the limit {self.bound:.6g} "
-                f"{unit} ({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s")
+        label = self.label or f"{self.limit} of joint {self.joint}"
+        return (f"{label}: {self.value:.6g} {self.unit} against the limit {self.bound:.6g} {self.unit} "
+                f"({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s")
 
 
 @dataclass(frozen=True)
@@ -82,26 +86,7 @@ class VerificationReport:
         return "\n".join(lines)
 
 
-def joint_quantities(samples, z, dz, d2z, need: set[str],
-                     dynamics: ProjectedDynamics | None = None) -> dict[str, np.ndarray]:
-    """Velocity, acceleration, jerk and torque (M, n) along a path at M points of a profile (z, z', z'' each (M,)).
-
-    Torque needs the projected ``dynamics`` at the same points."""
-    root = np.sqrt(np.maximum(z, 0.0))[:, None]
-    zc, dzc, d2zc = z[:, None], dz[:, None], d2z[:, None]
-    out = {}
-    if "velocity" in need:
-        out["velocity"] = samples.dq * root
-    if "acceleration" in need:
-        out["acceleration"] = samples.ddq * zc + 0.5 * samples.dq * dzc
-    if "jerk" in need:
-        out["jerk"] = (samples.dddq * zc + 1.5 * samples.ddq * dzc + 0.5 * samples.dq * d2zc) * root
-    if "torque" in need and dynamics is not None:
-        out["torque"] = dynamics.torque(z, dz)
-    return out
-
-
-def verify(path: JointPath, profile, bounds: dict[str, JointBounds], robot: Robot | None = None,
+def verify(path: JointPath, profile, bounds: dict, robot: Robot | None = None,
            points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
            tolerance: float = DEFAULT_TOLERANCE, repair_above: float | None = None) -> VerificationReport:
     """Evaluate every limit in ``bounds`` at both ends of each interval and ``points_per_interval`` points inside
@@ -111,7 +96,9 @@ def verify(path: JointPath, profile, bounds: dict[str, JointBounds], robot: Robo
 
     Uses the path's own derivatives and the profile's own z, z', z''; the torque comes from inverse dynamics
     (batched RNEA, friction added) on the motion q, q̇, q̈ at the points, not from the projected form
-    a z' + b z + c + d √z the planner's rows use. Torque is checked only when a robot is given.
+    a z' + b z + c + d √z the planner's rows use, and a frame point's speed and acceleration from Pinocchio's
+    kinematics on that motion, not from the rows' p', p''. Torque is checked only when a robot is given.
+    ``bounds``: the imposed limits by name (``PlanResult.limits``; limit kinds, ``pathpacer.kinds``).
     ``violating_points`` lists the points (interval k, position θ) whose ratio exceeds 1 + ``repair_above``
     (default: the tolerance).
     """
@@ -123,13 +110,14 @@ class DenseCheck:
     checking another profile on the same grid (a repair round) costs only the inverse dynamics and the
     arithmetic."""
 
-    def __init__(self, path: JointPath, grid: np.ndarray, bounds: dict[str, JointBounds],
+    def __init__(self, path: JointPath, grid: np.ndarray, bounds: dict,
                  robot: Robot | None = None, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL):
-        self.bounds = bounds
         # on a coarse grid the check still samples the path finely: at least MIN_CHECK_POINTS in all
         self.points_per_interval = max(int(points_per_interval), -(-MIN_CHECK_POINTS // (grid.size - 1)) - 1)
         points_per_interval = self.points_per_interval
-        self.need = set(bounds) - ({"torque"} if robot is None else set())
+        self.bounds = {name: limit for name, limit in bounds.items()
+                       if robot is not None or not getattr(limit, "needs_robot", False)}
+        self.need = set(self.bounds)
         self.k, self.theta = check_points(path, grid, points_per_interval, robot if "torque" in self.need else None)
         self.n_extra = self.k.size - (grid.size - 1) * (points_per_interval + 2)  # points at friction reversals
         self.path, self.grid = path, grid
@@ -145,7 +133,7 @@ class DenseCheck:
         repair_above = tolerance if repair_above is None else repair_above
         at, values = self._values(profile, self.k, self.theta, self.samples)
         at_s = at.s
-        ratios = {name: self.bounds[name].ratio(value) for name, value in values.items()}
+        ratios = {name: self.bounds[name].ratio(value, at_s) for name, value in values.items()}
         k, theta = self.k, self.theta
         peak_k, peak_theta = self._peaks(ratios, repair_above)
         if peak_k.size:  # the local maxima between check points that may pass the repair threshold
@@ -154,11 +142,11 @@ class DenseCheck:
             k, theta = np.concatenate([k, peak_k]), np.concatenate([theta, peak_theta])
             at_s = np.concatenate([at.s, peak_at.s])
             values = {name: np.concatenate([values[name], peak_values[name]]) for name in values}
-            ratios = {name: np.concatenate([ratios[name], self.bounds[name].ratio(peak_values[name])])
+            ratios = {name: np.concatenate([ratios[name], self.bounds[name].ratio(peak_values[name], peak_at.s)])
                       for name in ratios}
         violating = np.zeros(k.size, dtype=bool)
         worst = {}
-        for name in sorted(values, key=list(UNITS).index):
+        for name in values:
             ratio = ratios[name]
             violating |= (ratio > 1.0 + repair_above).any(axis=1)
             i = np.argmax(ratio, axis=0)
@@ -171,22 +159,20 @@ class DenseCheck:
             limit = self.bounds[name]
             for j, (i, ratio) in enumerate(zip(index.tolist(), largest)):
                 value = values[name][i, j]
+                lower, upper = limit.bounds_at(at_s[i:i + 1])
                 checks.append(LimitCheck(name, j + 1, float(ratio), float(at_s[i]), float(t_at[i]), float(value),
-                                         float(limit.upper[j] if value >= 0 else limit.lower[j])))
+                                         float(upper[0, j] if value >= 0 else lower[0, j]),
+                                         f"{limit.quantity} of {limit.label(j)}", limit.unit_of(j)))
         return VerificationReport(tuple(checks), tolerance, self.points_per_interval, self.n_points,
                                   (k[violating], theta[violating]), peak_points=int(peak_k.size))
 
     def _values(self, profile, k, theta, samples):
         """The profile at the points (θ of intervals k) and every checked quantity there, (M, n) each."""
         at = profile.at_points(k, theta, with_time=False)
-        values = joint_quantities(samples, at.z, at.dz, at.d2z, self.need - {"torque"})
-        if self.robot is not None:
-            # one RNEA pass on the motion itself: a route to the torque independent of the rows' projection
-            z, dz = np.maximum(at.z, 0.0)[:, None], at.dz[:, None]
-            values["torque"] = self.robot.inverse_dynamics(samples.q, samples.dq * np.sqrt(z),
-                                                           samples.ddq * z + 0.5 * samples.dq * dz,
-                                                           motion_direction=samples.dq)
-        return at, values
+        # the motion itself: torque from one RNEA pass on it, frame points from Pinocchio's kinematics on it,
+        # routes independent of the rows' projections
+        motion = Motion.along(samples, at.z, at.dz, at.d2z, self.robot)
+        return at, {name: limit.values(motion) for name, limit in self.bounds.items()}
 
     def _peaks(self, ratios, repair_above: float):
         """(k, θ) of the local maxima inside intervals whose parabola through three neighbouring check points of

@@ -2,17 +2,15 @@
 
 Every limit at a point s is a function of z, z', z'' there (and √z for velocity, jerk and viscous
 friction). A profile family supplies ``PointMaps``: sparse maps from x to z, z', z'' at M points, so one
-builder serves every family. Key: q', q'', q''' are the path's s-derivatives at the points; a, b, c, d
-the projected dynamics τ = a z' + b z + c + d √z.
+builder serves every family; each limit kind (``pathpacer.kinds``, one module each) gives its rows at the
+points as ``RowBlock``s of coefficients of z, z', z'' per point and component (key: q', q'', q''' the path's
+s-derivatives, a, b, c, d the projected dynamics τ = a z' + b z + c + d √z, p', p'' a frame point's):
 
-- velocity   (q' √z)² ≤ v²            → q'² z ≤ v² (on the side of q')
-- acceleration  q'' z + ½ q' z'        within [lower, upper]
-- torque        a z' + b z + c (+ d √z) within [lower, upper]
+- velocity      (q' √z)² ≤ v²            → q'² z ≤ v² (on the side of q'); a frame point's speed ‖p'‖² z ≤ V²
+- acceleration  q'' z + ½ q' z'           within [lower, upper]; a frame point's p'' z + ½ p' z' alike
+- torque        a z' + b z + c (+ d √z)   within [lower, upper]
 - jerk          |L| √z ≤ J, L = q''' z + 3/2 q'' z' + ½ q' z''  →  ±L ≤ J/√z, with J/√z replaced by its
   tangent at the reference z̄ (convex, so the tangent lies below: conservative)
-
-√z in viscous friction is concave: its tangent at z̄ lies above it, the chord from 0 to the velocity cap
-below it; each side of the torque limit takes the bound that is conservative for it.
 """
 
 from __future__ import annotations
@@ -21,13 +19,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
-
-from ..limits import JointBounds
-from ..path import PathSamples
-from ..robot import ProjectedDynamics
-
-VELOCITY, ACCELERATION, TORQUE, JERK = 0, 1, 2, 3
-QUANTITY_NAMES = ("velocity", "acceleration", "torque", "jerk")
 
 
 @dataclass(frozen=True, eq=False)
@@ -119,8 +110,9 @@ def _canonical(m) -> sp.csr_matrix:
 class LinearRows:
     """Rows lower ≤ A x ≤ upper with A (R, n_var) sparse, and what each row stands for.
 
-    ``quantity`` (R,) one of VELOCITY … JERK, ``joint`` (R,) 0-based, ``point`` (R,) the index of the point,
-    ``scale`` (R,) the row's own unit (the limit's magnitude, in the row's units) for scaled slack.
+    ``quantity`` (R,) its limit's place among the plan's limits, ``joint`` (R,) its component there (joint,
+    axis, polygon side), 0-based, ``point`` (R,) the index of the point, ``scale`` (R,) the row's own unit (the
+    limit's magnitude, in the row's units) for scaled slack.
     """
 
     A: sp.csr_matrix
@@ -160,131 +152,43 @@ def stacked(parts: list[LinearRows], point_offsets) -> LinearRows:
                       np.concatenate([p.scale for p in parts]))
 
 
-def joint_velocity_caps(dq: np.ndarray, velocity: JointBounds) -> np.ndarray:
-    """Largest z (M, n) that keeps each joint's q' √z within its velocity limit (on the side of q'); inf where q' = 0."""
-    limit = np.where(dq >= 0, velocity.upper, -velocity.lower)
-    with np.errstate(divide="ignore"):
-        return (limit / np.abs(dq)) ** 2
+def velocity_caps(at, bounds: dict) -> np.ndarray:
+    """Largest z (M,) that every speed-like limit in ``bounds`` (joint velocity, frame speeds: the kinds with
+    ``caps_z``) allows at the points of ``at`` (kinds.AtPoints); inf where none bounds it."""
+    from ..kinds import combined_caps
+    return combined_caps(bounds, at)
 
 
-def velocity_caps(dq: np.ndarray, velocity: JointBounds | None) -> np.ndarray:
-    """Largest z (M,) that keeps every joint's q' √z within its velocity limit, at M points with q' (M, n)."""
-    if velocity is None:
-        return np.full(dq.shape[0], np.inf)
-    return joint_velocity_caps(dq, velocity).min(axis=1)
+def reference_free(bounds: dict, at) -> set[str]:
+    """The limits whose rows do not depend on the reference profile (all but jerk and viscous torque)."""
+    return {name for name, limit in bounds.items() if not limit.moves(at)}
 
 
-def reference_free(bounds: dict[str, JointBounds], dynamics: ProjectedDynamics | None) -> set[str]:
-    """The quantities whose rows do not depend on the reference profile (all but jerk and viscous torque)."""
-    viscous = dynamics is not None and bool(np.any(dynamics.d))
-    return {"velocity", "acceleration"} | (set() if viscous else {"torque"})
-
-
-def build_rows(maps: PointMaps, samples: PathSamples, bounds: dict[str, JointBounds],
-               dynamics: ProjectedDynamics | None = None, *, velocity_rows: np.ndarray | None = None,
+def build_rows(maps: PointMaps, at, bounds: dict, *, velocity_rows: np.ndarray | None = None,
                z_reference: np.ndarray | None = None, z_caps: np.ndarray | None = None,
                quantities: set[str] | None = None) -> LinearRows:
-    """All rows at the M points of ``maps`` (``samples``, ``dynamics`` evaluated there); see ``row_blocks``."""
-    return assemble(maps, row_blocks(samples, bounds, dynamics, velocity_rows=velocity_rows,
-                                     z_reference=z_reference, z_caps=z_caps, quantities=quantities))
+    """All rows at the M points of ``maps`` (``at``, a kinds.AtPoints, holds the path there); see ``row_blocks``."""
+    return assemble(maps, row_blocks(at, bounds, velocity_rows=velocity_rows, z_reference=z_reference,
+                                     z_caps=z_caps, quantities=quantities))
 
 
-def row_blocks(samples: PathSamples, bounds: dict[str, JointBounds], dynamics: ProjectedDynamics | None = None, *,
-               velocity_rows: np.ndarray | None = None, z_reference: np.ndarray | None = None,
+def row_blocks(at, bounds: dict, *, velocity_rows: np.ndarray | None = None, z_reference: np.ndarray | None = None,
                z_caps: np.ndarray | None = None, quantities: set[str] | None = None) -> list[RowBlock]:
-    """The rows at M points as blocks of (M', n) coefficients, in a fixed order for given bounds and quantities.
+    """The rows at M points as blocks of (M', c) coefficients, limit by limit in the order of ``bounds`` (each
+    block's ``quantity`` is its limit's place there), so in a fixed order for given bounds and quantities.
 
-    quantities: only the rows of these limits (default: every limit in ``bounds``).
-    velocity_rows (M,) bool: where velocity gets a row (where it is not already a column bound).
-    z_reference (M,): the previous iterate's z at the points, for the jerk and viscous linearisations;
-    without it the jerk rows are free (unbounded) and the viscous term is dropped: a first, non-conservative
-    step whose rows have the same shape as the later ones, so that a solver can warm-start from it.
-    z_caps (M,): velocity caps at the points (the chord of √z for viscous friction).
+    bounds: the imposed limits by name (limit kinds, ``pathpacer.kinds``); quantities: only the rows of these
+    (default: all). velocity_rows (M,) bool: where the speed-like limits get rows (where z is not a variable
+    already bounded by their caps). z_reference (M,): the previous iterate's z at the points, for the jerk and
+    viscous linearisations; without it the jerk rows are free (unbounded) and the viscous term is dropped: a
+    first, non-conservative step whose rows have the same shape as the later ones, so that a solver can
+    warm-start from it. z_caps (M,): the speed caps at the points (the chord of √z for viscous friction).
     """
-    M = samples.dq.shape[0]
-    zeros = np.zeros_like(samples.dq)
-    all_points = np.arange(M)
     parts: list[RowBlock] = []
-    if quantities is not None:
-        bounds = {name: limit for name, limit in bounds.items() if name in quantities}
-    if "velocity" in bounds and velocity_rows is not None and velocity_rows.any():
-        parts.append(_velocity_part(samples.dq, bounds["velocity"], np.flatnonzero(velocity_rows)))
-    if "acceleration" in bounds:
-        parts.append(_part(ACCELERATION, samples.ddq, 0.5 * samples.dq, zeros, 0.0, bounds["acceleration"],
-                           all_points))
-    if "torque" in bounds and dynamics is not None:
-        parts.extend(_torque_parts(dynamics, bounds["torque"], z_reference, z_caps, all_points))
-    if "jerk" in bounds:
-        parts.extend(_jerk_parts(samples, bounds["jerk"], z_reference, all_points))
+    for code, (name, limit) in enumerate(bounds.items()):
+        if quantities is None or name in quantities:
+            parts.extend(limit.blocks(at, code, cap_rows=velocity_rows, z_reference=z_reference, z_caps=z_caps))
     return [p for p in parts if p is not None]
-
-
-def _part(quantity, coef_z, coef_dz, coef_d2z, constant, limit: JointBounds, points, lower=None, upper=None, scale=None):
-    n = coef_z.shape[1]
-    shape = coef_z.shape
-    return RowBlock(quantity, coef_z, coef_dz, coef_d2z, np.broadcast_to(constant, shape),
-                 np.broadcast_to(limit.lower if lower is None else lower, shape),
-                 np.broadcast_to(limit.upper if upper is None else upper, shape),
-                 np.broadcast_to(np.maximum(limit.upper, -limit.lower) if scale is None else scale, shape),
-                 points) if n else None
-
-
-def _velocity_part(dq, limit: JointBounds, chosen):
-    """At each point every joint's row reads z ≤ (v_j / q'_j)²: only the joint with the smallest cap binds."""
-    dq = dq[chosen]
-    side = np.where(dq >= 0, limit.upper, -limit.lower)
-    caps = joint_velocity_caps(dq, limit)
-    j = np.argmin(caps, axis=1)
-    keep = np.isfinite(caps[np.arange(chosen.size), j])
-    chosen, j, dq, side = chosen[keep], j[keep], dq[keep], side[keep]
-    mask = np.zeros_like(dq, dtype=bool)
-    mask[np.arange(chosen.size), j] = True
-    coef_z = np.where(mask, dq**2, 0.0)   # rows of the other joints stay empty: they are dropped below
-    zero = np.zeros_like(dq)
-    part = _part(VELOCITY, coef_z, zero, zero, 0.0, limit, chosen, lower=-np.inf, upper=np.where(mask, side**2, np.inf),
-                 scale=np.maximum(limit.upper, -limit.lower) ** 2)
-    part.keep = mask
-    return part
-
-
-def _torque_parts(dyn: ProjectedDynamics, torque: JointBounds, z_reference, z_caps, points):
-    zero = np.zeros_like(dyn.a)
-    if not np.any(dyn.d):
-        return [_part(TORQUE, dyn.b, dyn.a, zero, dyn.c, torque, points)]
-    if z_reference is None:
-        over_slope = under_slope = over_offset = under_offset = zero
-    else:
-        # any tangent of √z lies above it; flooring the touch point keeps the slope moderate near z = 0
-        root = np.sqrt(np.maximum(z_reference, _floor(z_reference)))[:, None]
-        chord = np.where(np.isfinite(z_caps), 1.0 / np.sqrt(np.maximum(z_caps, 1e-300)), 0.0)[:, None]
-        d = dyn.d
-        tangent_slope, tangent_offset = d / (2.0 * root), d * root / 2.0
-        over_slope = np.where(d >= 0, tangent_slope, d * chord)
-        over_offset = np.where(d >= 0, tangent_offset, 0.0)
-        under_slope = np.where(d >= 0, d * chord, tangent_slope)
-        under_offset = np.where(d >= 0, 0.0, tangent_offset)
-    return [_part(TORQUE, dyn.b + over_slope, dyn.a, zero, dyn.c + over_offset, torque, points, lower=-np.inf),
-            _part(TORQUE, dyn.b + under_slope, dyn.a, zero, dyn.c + under_offset, torque, points, upper=np.inf)]
-
-
-def _jerk_parts(samples: PathSamples, jerk: JointBounds, z_reference, points):
-    """±L ≤ tangent of J/√z at z̄, each row scaled by z̄^{3/2}/J: ±(z̄^{3/2}/J) L + ½ z ≤ 3/2 z̄.
-
-    Without a reference the rows are there but free (no bound), so that every step has rows of one shape."""
-    free = z_reference is None
-    z_bar = np.ones((samples.dq.shape[0], 1)) if free else np.maximum(z_reference, _floor(z_reference))[:, None]
-    weight = z_bar**1.5
-    coef_z, coef_dz, coef_d2z = samples.dddq, 1.5 * samples.ddq, 0.5 * samples.dq
-    rows = []
-    for sign, limit in ((1.0, jerk.upper), (-1.0, -jerk.lower)):
-        w = sign * weight / limit
-        rows.append(_part(JERK, w * coef_z + 0.5, w * coef_dz, w * coef_d2z, 0.0, jerk, points, lower=-np.inf,
-                          upper=np.inf if free else 1.5 * z_bar, scale=z_bar))
-    return rows
-
-
-def _floor(z_reference):
-    return 1e-4 * max(float(np.max(z_reference, initial=0.0)), 1e-6)
 
 
 def assemble(maps: PointMaps, parts: list[RowBlock]) -> LinearRows:

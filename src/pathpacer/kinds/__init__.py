@@ -1,1 +1,47 @@
-"""Limit kinds: one module per kind (see base.py for what a kind holds)."""
+"""Limit kinds, one module each (``base.py`` says what a kind holds), and the registry of them.
+
+``JOINT_KINDS``: the joint limits by their ``Limits`` field (velocity, acceleration, jerk, torque);
+``FRAME_KINDS``: the frame limits by their ``FrameLimits`` field. ``resolve`` turns both into the dict of
+imposed limits, in this order, that rows, the dense check, diagnosis, plots and ``pathpacer check`` iterate
+over. Adding a kind: docs/adding-a-limit.md.
+"""
+
+from __future__ import annotations
+
+from functools import partial
+
+from .base import AtPoints, Motion, combined_caps, ratio
+from .frame_acceleration import FrameAcceleration
+from .frame_acceleration_axes import FrameAccelerationAxes
+from .frame_speed import FrameSpeed
+from .frame_velocity import FrameVelocity
+from .joint_acceleration import JointAcceleration
+from .joint_jerk import JointJerk
+from .joint_torque import JointTorque
+from .joint_velocity import JointVelocity
+
+JOINT_KINDS = {"velocity": JointVelocity, "acceleration": JointAcceleration, "jerk": JointJerk,
+               "torque": JointTorque}
+FRAME_KINDS = {"linear_speed": partial(FrameSpeed, angular=False), "angular_speed": partial(FrameSpeed, angular=True),
+               "linear_velocity": FrameVelocity, "linear_acceleration": FrameAcceleration,
+               "linear_acceleration_axes": FrameAccelerationAxes}
+
+
+def frame_kinds(limits, robot) -> list:
+    """The kinds of one ``FrameLimits`` on ``robot``, sharing one FrameKinematics."""
+    from ..frame_kinematics import FrameKinematics
+    from ..frame_limits import PathBound
+    kinematics = FrameKinematics(robot, limits.frame, limits.point)
+    out = []
+    for field in limits.imposed():
+        kind = FRAME_KINDS[field](kinematics, None)
+        lower = getattr(limits, "min_" + field, None)
+        kind.bound = PathBound(f"{kind.quantity} of {kind.where}", kind.unit, kind.components,
+                               getattr(limits, field), lower)
+        out.append(kind)
+    return out
+
+
+__all__ = ["AtPoints", "Motion", "combined_caps", "ratio", "JOINT_KINDS", "FRAME_KINDS", "frame_kinds",
+           "JointVelocity", "JointAcceleration", "JointJerk", "JointTorque", "FrameSpeed", "FrameVelocity",
+           "FrameAcceleration", "FrameAccelerationAxes"]

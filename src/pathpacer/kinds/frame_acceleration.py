@@ -13,21 +13,25 @@ from __future__ import annotations
 import numpy as np
 
 from ..formulations.rows import RowBlock
+from .frame import FrameLimit
 
 POLYGON_SIDES = 16
 
 
-class FrameAcceleration:
-    """‖p̈‖ ≤ A(s) of the point (``bound``: one component); ``sides`` m of the polygon, even, ≥ 4."""
+class FrameAcceleration(FrameLimit):
+    """‖p̈‖ ≤ A(s) [m/s²] of the point; ``sides`` m of the polygon, even, ≥ 4."""
 
-    name = "linear acceleration norm"
+    quantity = "linear acceleration norm"
+    field = "linear_acceleration"
     unit = "m/s²"
-    components = ("",)
+    cli_flag = "--max-tool-acceleration"
+    hint = "raise the frame's acceleration limit or lower the boundary speeds"
 
     def __init__(self, kinematics, bound, sides: int = POLYGON_SIDES):
         if sides < 4 or sides % 2:
             raise ValueError(f"the polygon needs an even number of sides ≥ 4, got {sides}")
-        self.kinematics, self.bound, self.sides = kinematics, bound, int(sides)
+        super().__init__(kinematics, bound)
+        self.sides = int(sides)
 
     @staticmethod
     def plane(path, points) -> tuple[np.ndarray, np.ndarray]:
@@ -43,7 +47,7 @@ class FrameAcceleration:
         coef_dz = np.stack([0.5 * speed, np.zeros_like(speed)], axis=1)
         return coef_z, coef_dz
 
-    def blocks(self, path, quantity: int, points: np.ndarray) -> list[RowBlock]:
+    def rows_along(self, path, quantity: int, points: np.ndarray) -> list[RowBlock]:
         """The inscribed polygon's rows at ``points``: m/2 + 1 sides each [m/s²]."""
         points = np.asarray(points)
         coef_z, coef_dz = self.plane(path, points)
@@ -57,6 +61,10 @@ class FrameAcceleration:
         return [RowBlock(quantity, row_z, row_dz, zero, zero, np.full(shape, -np.inf), upper,
                          np.broadcast_to(limit, shape), points)]
 
+    def blocks(self, at, quantity: int, **_):
+        path = at.frame(self.kinematics)
+        return self.rows_along(path, quantity, np.arange(path.s.size))
+
     def cone(self, path, points) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The exact constraint ‖(x₁, x₂)‖ ≤ A at ``points``: (coef_z (M', 2), coef_dz (M', 2), A (M',))."""
         points = np.asarray(points)
@@ -64,4 +72,5 @@ class FrameAcceleration:
         return coef_z, coef_dz, self.bound.at(path.s[points])[1][:, 0]
 
     def values(self, motion) -> np.ndarray:
-        return np.linalg.norm(motion.acceleration, axis=1, keepdims=True)
+        frame = motion.frame(self.kinematics) if hasattr(motion, "frame") else motion
+        return np.linalg.norm(frame.acceleration, axis=1, keepdims=True)

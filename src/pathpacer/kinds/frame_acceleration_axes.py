@@ -5,20 +5,19 @@ from __future__ import annotations
 import numpy as np
 
 from ..formulations.rows import RowBlock
-from ..frame_limits import AXES
+from .frame import FrameLimit
 
 
-class FrameAccelerationAxes:
-    """Each axis of the point's acceleration p̈ within [lower(s), upper(s)] (``bound``: 3 components)."""
+class FrameAccelerationAxes(FrameLimit):
+    """Each base axis of the point's acceleration p̈ within [lower(s), upper(s)] [m/s²]."""
 
-    name = "linear acceleration"
+    axes = True
+    quantity = "linear acceleration"
+    field = "linear_acceleration_axes"
     unit = "m/s²"
-    components = AXES
+    hint = "raise the frame's acceleration limit along that axis or lower the boundary speeds"
 
-    def __init__(self, kinematics, bound):
-        self.kinematics, self.bound = kinematics, bound
-
-    def blocks(self, path, quantity: int, points: np.ndarray) -> list[RowBlock]:
+    def rows_along(self, path, quantity: int, points: np.ndarray) -> list[RowBlock]:
         """Rows p''_i z + ½ p'_i z' within the bounds at ``points``, one per axis that is bounded [m/s²]."""
         points = np.asarray(points)
         lower, upper = self.bound.at(path.s[points])
@@ -28,5 +27,10 @@ class FrameAccelerationAxes:
         return [RowBlock(quantity, path.ddp[points], 0.5 * path.dp[points], zero, zero, lower, upper,
                          np.where(np.isnan(scale), 1.0, scale), points, keep)]
 
+    def blocks(self, at, quantity: int, **_):
+        path = at.frame(self.kinematics)
+        return self.rows_along(path, quantity, np.arange(path.s.size))
+
     def values(self, motion) -> np.ndarray:
-        return motion.acceleration
+        frame = motion.frame(self.kinematics) if hasattr(motion, "frame") else motion
+        return frame.acceleration

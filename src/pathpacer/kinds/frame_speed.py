@@ -10,26 +10,31 @@ import numpy as np
 
 from ..formulations.rows import RowBlock
 from .base import norm_caps
+from .frame import FrameLimit
 
 
-class FrameSpeed:
-    """‖v‖ ≤ V(s) of the point of ``kinematics`` (``angular``: ‖ω‖ ≤ W(s) of its frame), ``bound`` a PathBound."""
+class FrameSpeed(FrameLimit):
+    """‖v‖ ≤ V(s) [m/s] of the point of ``kinematics`` (``angular``: ‖ω‖ ≤ W(s) [rad/s] of its frame)."""
 
-    components = ("",)
+    caps_z = True
 
     def __init__(self, kinematics, bound, angular: bool = False):
-        self.kinematics, self.bound, self.angular = kinematics, bound, angular
-        self.name = "angular speed" if angular else "linear speed"
+        super().__init__(kinematics, bound)
+        self.angular = angular
+        self.quantity = "angular speed" if angular else "linear speed"
+        self.field = "angular_speed" if angular else "linear_speed"
         self.unit = "rad/s" if angular else "m/s"
+        self.cli_flag = "--max-tool-angular-speed" if angular else "--max-tool-speed"
+        self.hint = f"raise the {self.quantity} limit of the frame or lower the boundary speeds"
 
     def _rate(self, path) -> np.ndarray:
         return path.turn if self.angular else path.dp
 
-    def caps(self, path) -> np.ndarray:
+    def caps_along(self, path) -> np.ndarray:
         """Largest z (M,) at the points of ``path`` (a FramePath)."""
         return norm_caps(self._rate(path), self.bound.at(path.s)[1][:, 0])
 
-    def blocks(self, path, quantity: int, points: np.ndarray) -> list[RowBlock]:
+    def rows_along(self, path, quantity: int, points: np.ndarray) -> list[RowBlock]:
         """Rows ‖p'‖² z ≤ V² at ``points`` (indices into ``path``), in the limit's square [(m/s)²]."""
         rate, limit = self._rate(path)[points], self.bound.at(path.s[points])[1]
         square = np.sum(rate**2, axis=1, keepdims=True)
@@ -38,7 +43,19 @@ class FrameSpeed:
         return [RowBlock(quantity, square, zero, zero, zero, np.full_like(square, -np.inf), limit**2, limit**2,
                          np.asarray(points), keep)]
 
+    def caps(self, at) -> np.ndarray:
+        return self.caps_along(at.frame(self.kinematics))
+
+    def blocks(self, at, quantity: int, *, cap_rows=None, **_):
+        if cap_rows is None or not cap_rows.any():
+            return []
+        return self.rows_along(at.frame(self.kinematics), quantity, np.flatnonzero(cap_rows))
+
     def values(self, motion) -> np.ndarray:
-        """‖v‖ (or ‖ω‖) (M, 1) along a FrameMotion."""
-        vector = motion.angular_velocity if self.angular else motion.velocity
+        """‖v‖ (or ‖ω‖) (M, 1) along a Motion (or a FrameMotion)."""
+        frame = motion.frame(self.kinematics) if hasattr(motion, "frame") else motion
+        vector = frame.angular_velocity if self.angular else frame.velocity
         return np.linalg.norm(vector, axis=1, keepdims=True)
+
+    def raise_in_units(self, sigma: float, scale: float) -> float:
+        return float(np.sqrt(scale) * (np.sqrt(1.0 + sigma) - 1.0))  # rows in the limit's square

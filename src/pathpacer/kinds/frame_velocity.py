@@ -9,25 +9,25 @@ from __future__ import annotations
 import numpy as np
 
 from ..formulations.rows import RowBlock
-from ..frame_limits import AXES
 from .base import axis_caps
+from .frame import FrameLimit
 
 
-class FrameVelocity:
-    """Each axis of the point's velocity v within [lower(s), upper(s)] (``bound`` a PathBound of 3 components)."""
+class FrameVelocity(FrameLimit):
+    """Each base axis of the point's velocity v within [lower(s), upper(s)] [m/s]."""
 
-    name = "linear velocity"
+    caps_z = True
+    axes = True
+    quantity = "linear velocity"
+    field = "linear_velocity"
     unit = "m/s"
-    components = AXES
+    hint = "raise the frame's velocity limit along that axis or lower the boundary speeds"
 
-    def __init__(self, kinematics, bound):
-        self.kinematics, self.bound = kinematics, bound
-
-    def caps(self, path) -> np.ndarray:
+    def caps_along(self, path) -> np.ndarray:
         lower, upper = self.bound.at(path.s)
         return axis_caps(path.dp, lower, upper).min(axis=1)
 
-    def blocks(self, path, quantity: int, points: np.ndarray) -> list[RowBlock]:
+    def rows_along(self, path, quantity: int, points: np.ndarray) -> list[RowBlock]:
         """At each of ``points``, the row p'_i² z ≤ bound_i² of the axis with the smallest cap [(m/s)²]."""
         points = np.asarray(points)
         rate = path.dp[points]
@@ -42,5 +42,17 @@ class FrameVelocity:
         return [RowBlock(quantity, np.where(keep, rate**2, 0.0), zero, zero, zero, np.full_like(rate, -np.inf),
                          np.where(keep, side**2, np.inf), scale, points, keep)]
 
+    def caps(self, at) -> np.ndarray:
+        return self.caps_along(at.frame(self.kinematics))
+
+    def blocks(self, at, quantity: int, *, cap_rows=None, **_):
+        if cap_rows is None or not cap_rows.any():
+            return []
+        return self.rows_along(at.frame(self.kinematics), quantity, np.flatnonzero(cap_rows))
+
     def values(self, motion) -> np.ndarray:
-        return motion.velocity
+        frame = motion.frame(self.kinematics) if hasattr(motion, "frame") else motion
+        return frame.velocity
+
+    def raise_in_units(self, sigma: float, scale: float) -> float:
+        return float(np.sqrt(scale) * (np.sqrt(1.0 + sigma) - 1.0))

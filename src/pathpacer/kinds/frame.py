@@ -1,0 +1,64 @@
+"""What the frame limit kinds share: one point of one frame (``FrameKinematics``), bounds that may vary
+along the path (``frame_limits.PathBound``), components that are base axes or one norm."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..frame_limits import AXES
+from .base import ratio
+
+
+class FrameLimit:
+    """A limit on one Cartesian quantity of the point of ``kinematics``; ``bound`` a PathBound."""
+
+    caps_z = False
+    quantity = ""      # e.g. "linear speed"
+    field = ""         # its FrameLimits field, e.g. "linear_speed"
+    unit = ""
+    axes = False       # per base axis (3 components) or a norm (1)
+    hint = ""
+
+    def __init__(self, kinematics, bound):
+        self.kinematics, self.bound = kinematics, bound
+
+    @property
+    def frame(self) -> str:
+        return self.kinematics.frame if self.kinematics is not None else ""
+
+    @property
+    def where(self) -> str:
+        """"frame 'tool0'", with the point when it is not the frame's origin."""
+        point = getattr(self.kinematics, "point", np.zeros(3))
+        at = f" at ({', '.join(f'{x:g}' for x in point)}) m" if np.any(point) else ""
+        return f"frame {self.frame!r}{at}"
+
+    @property
+    def name(self) -> str:
+        return f"{self.quantity} of {self.where}"
+
+    @property
+    def components(self) -> int:
+        return 3 if self.axes else 1
+
+    def label(self, j: int) -> str:
+        return f"{self.where} along {AXES[j]}" if self.axes else self.where
+
+    def unit_of(self, j: int) -> str:
+        return self.unit
+
+    @property
+    def job_key(self) -> str:
+        return f"limits.frames[].{self.field}"
+
+    def bounds_at(self, s) -> tuple[np.ndarray, np.ndarray]:
+        return self.bound.at(s)
+
+    def ratio(self, values: np.ndarray, s) -> np.ndarray:
+        return ratio(values, *self.bound.at(s))
+
+    def moves(self, at) -> bool:
+        return False
+
+    def raise_in_units(self, sigma: float, scale: float) -> float | None:
+        return float(sigma * scale)

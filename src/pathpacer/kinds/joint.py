@@ -1,0 +1,69 @@
+"""What the joint limit kinds share: bounds per joint, constant along the path (``limits.JointBounds``)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..formulations.rows import RowBlock
+from ..limits import UNITS, JointBounds
+
+
+class JointLimit(JointBounds):
+    """A limit on one quantity of every joint, within [lower_j, upper_j]; a kind subclasses it with its rows
+    and its value along a motion."""
+
+    caps_z = False
+    hint = ""
+
+    @property
+    def quantity(self) -> str:
+        return self.name
+
+    @property
+    def job_key(self) -> str:
+        return f"limits.{self.name}"
+
+    @property
+    def cli_flag(self) -> str:
+        return f"--max-{self.name}"
+
+    @property
+    def components(self) -> int:
+        return self.upper.size
+
+    def label(self, j: int) -> str:
+        return f"joint {j + 1}"
+
+    def unit_of(self, j: int) -> str:
+        return UNITS[self.name]
+
+    def bounds_at(self, s) -> tuple[np.ndarray, np.ndarray]:
+        shape = (np.size(s), self.upper.size)
+        return np.broadcast_to(self.lower, shape), np.broadcast_to(self.upper, shape)
+
+    def ratio(self, values: np.ndarray, s=None) -> np.ndarray:
+        return np.where(values >= 0, values / self.upper, values / self.lower)
+
+    def moves(self, at) -> bool:
+        return False
+
+    def raise_in_units(self, sigma: float, scale: float) -> float | None:
+        """The raise of the limit itself from a stretch σ of its rows, ``scale`` the rows' unit."""
+        return float(sigma * scale)
+
+    def block(self, quantity, coef_z, coef_dz, coef_d2z, constant, points, lower=None, upper=None, scale=None):
+        """A RowBlock of this limit at ``points``: coefficients (M', n) per point and joint, its own bounds
+        unless others are given."""
+        if not coef_z.shape[1]:
+            return None
+        shape = coef_z.shape
+        return RowBlock(quantity, coef_z, coef_dz, coef_d2z, np.broadcast_to(constant, shape),
+                        np.broadcast_to(self.lower if lower is None else lower, shape),
+                        np.broadcast_to(self.upper if upper is None else upper, shape),
+                        np.broadcast_to(np.maximum(self.upper, -self.lower) if scale is None else scale, shape),
+                        points)
+
+
+def floor(z_reference) -> float:
+    """The least reference z used in a linearisation: keeps its slope moderate near z = 0."""
+    return 1e-4 * max(float(np.max(z_reference, initial=0.0)), 1e-6)

@@ -1,0 +1,22 @@
+"""Joint acceleration q'' z + ½ q' z' within [lower, upper]: rows linear in (z, z')."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .joint import JointLimit
+
+
+class JointAcceleration(JointLimit):
+    """Acceleration [rad/s²] of every joint."""
+
+    hint = "raise the acceleration limit or lower the boundary speeds"
+
+    def blocks(self, at, quantity: int, **_):
+        samples = at.samples
+        part = self.block(quantity, samples.ddq, 0.5 * samples.dq, np.zeros_like(samples.dq), 0.0,
+                          np.arange(samples.dq.shape[0]))
+        return [part] if part is not None else []
+
+    def values(self, motion) -> np.ndarray:
+        return motion.qdd
