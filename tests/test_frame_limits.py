@@ -164,7 +164,7 @@ def test_acceleration_plane_keeps_the_norm_so_the_cone_is_exact(tool_along):
     M = along.s.size
     z, dz = rng.uniform(0, 3, M), rng.uniform(-30, 30, M)
     kind = FrameAcceleration(None, _bound("acceleration", "m/s²", 1, 5.0))
-    coef_z, coef_dz, radius = kind.cone(along, np.arange(M))
+    coef_z, coef_dz, radius = kind.cone_along(along, np.arange(M))
     plane = coef_z * z[:, None] + coef_dz * dz[:, None]
     np.testing.assert_allclose(np.linalg.norm(plane, axis=1), np.linalg.norm(along.acceleration(z, dz), axis=1),
                                rtol=1e-12)

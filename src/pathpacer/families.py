@@ -28,6 +28,8 @@ class PiecewiseLinearFamily:
         # chain of rows (benchmarks/row_generation_ablation.py); a repair round adds to a warm model
         self.row_generation = method == "linear"
         self.n_var = grid.size
+        # a conic method takes the limits that have an exact cone (a frame point's acceleration norm) as cones
+        self.conic = method == "socp"
         if method == "socp":
             from .solvers.clarabel import solve_conic
             self.solver = solve_conic
@@ -65,9 +67,9 @@ class PiecewiseLinearFamily:
         """w with ∫ z ds = w · z at the nodes."""
         return trapezoid_weights(self.grid)
 
-    def problem(self, rows, col_caps, z_start, z_end):
+    def problem(self, rows, col_caps, z_start, z_end, cones=None):
         if self.method == "socp":
-            return build_min_time_socp(self.grid, rows, col_caps, z_start, z_end)
+            return build_min_time_socp(self.grid, rows, col_caps, z_start, z_end, cones)
         return build_max_speed_lp(trapezoid_weights(self.grid), rows, col_caps, z_start, z_end)
 
     def profile(self, x):
@@ -77,6 +79,7 @@ class PiecewiseLinearFamily:
 class BSplineFamily:
     method = "bspline"
     row_generation = True  # 61 variables meet thousands of rows: see row_generation.py
+    conic = False
     coarse_start = True    # the sequential scheme's start may leave out the rows between the nodes
 
     def __init__(self, grid: np.ndarray, n_control: int, degree: int):

@@ -11,7 +11,7 @@ from .diagnose import check_boundary_speeds, explain_infeasibility
 from .errors import Infeasible, InvalidInput, SolverFailed, VerificationFailed
 from .families import BSplineFamily, PiecewiseLinearFamily, default_control_points
 from .formulations.points import EvaluationPoints
-from .formulations.rows import PointMaps, build_rows, reference_free, stacked, velocity_caps
+from .formulations.rows import ConeRows, PointMaps, build_rows, reference_free, stacked, velocity_caps
 from .kinds import AtPoints, Motion
 from .limits import JointBounds, Limits
 from .path import JointPath, take_rows
@@ -415,8 +415,15 @@ class _RebuiltEachStep:
         return _rows_by_batch(batches, self.bounds, z_ref)
 
     def solve(self, batches, x_reference=None, coarse: bool = False):
-        """``coarse`` is for row generation; a whole problem has every row anyway."""
-        problem = self.family.problem(self.rows(batches, x_reference), self.col_caps, self.z_start, self.z_end)
+        """``coarse`` is for row generation; a whole problem has every row anyway. A conic family takes the
+        limits that have a cone exactly, in place of their rows."""
+        rows, cones = self.rows(batches, x_reference), None
+        conic = [code for code, limit in enumerate(self.bounds.values()) if hasattr(limit, "cone")]
+        if self.family.conic and conic:
+            rows = rows.select(~np.isin(rows.quantity, conic))
+            cones = ConeRows.joined([ConeRows.at_points(b.maps, *limit.cone(b.at)) for b in batches
+                                     for limit in self.bounds.values() if hasattr(limit, "cone")], self.family.n_var)
+        problem = self.family.problem(rows, self.col_caps, self.z_start, self.z_end, cones)
         return self.family.solver(problem)
 
 

@@ -12,7 +12,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .max_speed_lp import node_bounds
-from .rows import LinearRows
+from .rows import ConeRows, LinearRows
 
 
 @dataclass(frozen=True)
@@ -27,7 +27,8 @@ class ConicProgram:
 
 
 def build_min_time_socp(grid: np.ndarray, rows: LinearRows, z_caps: np.ndarray,
-                        z_start: float, z_end: float) -> ConicProgram:
+                        z_start: float, z_end: float, exact: ConeRows | None = None) -> ConicProgram:
+    """``exact``: limits taken exactly as second-order cones ‖B z‖ ≤ radius (a frame point's acceleration norm)."""
     n = grid.size
     N = n - 1
     n_var = 2 * n + N
@@ -81,6 +82,19 @@ def build_min_time_socp(grid: np.ndarray, rows: LinearRows, z_caps: np.ndarray,
         blocks_A.append(A_block)
         blocks_b.append(b_block)
     cones += [("soc", 3)] * (n + N)
+
+    if exact is not None and exact.radius.size:
+        # ‖B_i z‖ ≤ radius_i: the slack (radius_i, B_i z) in the cone, i.e. rows (0, −B_i) with b (radius_i, 0, 0)
+        K = exact.radius.size
+        stacked = sp.vstack([sp.csr_matrix((K, n_var)), -sp.hstack([exact.B, sp.csr_matrix((2 * K, n + N))])],
+                            format="csr")
+        source = np.empty(3 * K, dtype=int)  # each cone's three rows together: its lead (zero) row, its B rows
+        source[0::3], source[1::3], source[2::3] = np.arange(K), K + 2 * np.arange(K), K + 2 * np.arange(K) + 1
+        blocks_A.append(stacked[source])
+        b = np.zeros(3 * K)
+        b[0::3] = exact.radius
+        blocks_b.append(b)
+        cones += [("soc", 3)] * K
 
     A = sp.vstack(blocks_A).tocsc()
     return ConicProgram(q, A, np.concatenate(blocks_b), tuple(cones), n)

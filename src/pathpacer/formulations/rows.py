@@ -127,6 +127,34 @@ class LinearRows:
     def count(self) -> int:
         return self.A.shape[0]
 
+    def select(self, mask: np.ndarray) -> "LinearRows":
+        """The rows where ``mask`` (R,) holds."""
+        return LinearRows(self.A[mask], self.lower[mask], self.upper[mask], self.quantity[mask], self.joint[mask],
+                          self.point[mask], self.scale[mask])
+
+
+@dataclass(frozen=True)
+class ConeRows:
+    """Second-order cones ‖B_i x‖ ≤ radius_i, one per point: ``B`` (2K, n_var) sparse, rows 2i and 2i + 1 the
+    i-th cone's, ``radius`` (K,)."""
+
+    B: sp.csr_matrix
+    radius: np.ndarray
+
+    @classmethod
+    def at_points(cls, maps: "PointMaps", coef_z: np.ndarray, coef_dz: np.ndarray, radius: np.ndarray) -> "ConeRows":
+        """Cones ‖coef_z z + coef_dz z'‖ ≤ radius at the M points of ``maps``: coefficients (M, 2), radius (M,)."""
+        M = radius.size
+        point = np.repeat(np.arange(M), 2)
+        zero = np.zeros(2 * M)
+        return cls(sparse_rows(maps, point, coef_z.ravel(), coef_dz.ravel(), zero), np.asarray(radius, dtype=float))
+
+    @classmethod
+    def joined(cls, cones: list["ConeRows"], n_var: int) -> "ConeRows":
+        if not cones:
+            return cls(sp.csr_matrix((0, n_var)), np.empty(0))
+        return cls(sp.vstack([c.B for c in cones], format="csr"), np.concatenate([c.radius for c in cones]))
+
 
 @dataclass
 class RowBlock:

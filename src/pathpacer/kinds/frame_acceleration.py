@@ -65,11 +65,16 @@ class FrameAcceleration(FrameLimit):
         path = at.frame(self.kinematics)
         return self.rows_along(path, quantity, np.arange(path.s.size))
 
-    def cone(self, path, points) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def cone_along(self, path, points) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The exact constraint ‖(x₁, x₂)‖ ≤ A at ``points``: (coef_z (M', 2), coef_dz (M', 2), A (M',))."""
         points = np.asarray(points)
         coef_z, coef_dz = self.plane(path, points)
         return coef_z, coef_dz, self.bound.at(path.s[points])[1][:, 0]
+
+    def cone(self, at) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """For a conic method, in place of the polygon: ``cone_along`` at every point of ``at``."""
+        path = at.frame(self.kinematics)
+        return self.cone_along(path, np.arange(path.s.size))
 
     def values(self, motion) -> np.ndarray:
         frame = motion.frame(self.kinematics) if hasattr(motion, "frame") else motion
