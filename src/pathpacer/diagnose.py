@@ -17,6 +17,7 @@ from .formulations.max_speed_lp import LinearProgram, node_bounds
 from .formulations.rows import QUANTITY_NAMES, LinearRows
 from .limits import UNITS, JointBounds
 from .path import JointPath
+from .scaling import TimeUnit
 from .solvers.highs import solve_lp
 
 
@@ -44,11 +45,12 @@ def check_boundary_speeds(path: JointPath, bounds: dict[str, JointBounds], start
 def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: np.ndarray,
                           col_caps: np.ndarray, z_start: float, z_end: float,
                           static_torque: np.ndarray | None = None,
-                          torque: JointBounds | None = None) -> Infeasible:
+                          torque: JointBounds | None = None, time_unit: TimeUnit = TimeUnit()) -> Infeasible:
     """The Infeasible error naming the limit and joint that must give, where, and by how much.
 
     ``positions`` (M,) and ``q_at_points`` (M, n) describe the rows' points; ``col_caps`` the variables' upper
-    bounds; ``static_torque`` (M, n) gravity plus Coulomb friction there (the torque at rest) [N·m].
+    bounds; ``static_torque`` (M, n) gravity plus Coulomb friction there (the torque at rest). The rows, bounds,
+    speeds and torques are in the ``time_unit`` of the planner's problem; the error is in SI.
     """
     R, n_var = rows.A.shape
     col_lower, col_upper = node_bounds(col_caps, z_start, z_end)
@@ -66,7 +68,7 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
     tight = mine[stretch >= sigma * (1 - 1e-6) - 1e-12] if sigma > 0 else mine[[int(np.argmax(slack[mine]))]]
     worst = tight[0] if tight.size else culprit
     limit_value = float(rows.scale[worst])
-    excess = _raise_in_units(name, sigma, limit_value)
+    excess = time_unit.limit_in_si(name, _raise_in_units(name, sigma, limit_value)) if name != "jerk" else None
     s_worst = float(positions[rows.point[worst]])
     pose = q_at_points[rows.point[worst]].copy()
     where = positions[rows.point[tight]] if tight.size else np.array([s_worst])
@@ -85,7 +87,7 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
             "acceleration": "raise the acceleration limit or lower the boundary speeds",
             "velocity": "raise the velocity limit or lower the boundary speeds",
             "jerk": "raise the jerk limit or lower the boundary speeds"}[name]
-    boundary = _largest_boundary_speeds(rows, col_lower, col_upper, n_var, z_start, z_end)
+    boundary = _largest_boundary_speeds(rows, col_lower, col_upper, n_var, z_start, z_end, time_unit)
     amount = (f"the limit must rise by {excess:.4g} {unit} ({100 * sigma:.3g} %)" if excess is not None
               else f"the rows must stretch by {100 * sigma:.3g} %")
     return Infeasible(f"no speed profile satisfies the {name} limit of joint {joint + 1} for s in "
@@ -116,9 +118,8 @@ def _elastic(rows: LinearRows, hard: np.ndarray, soft: np.ndarray, col_lower, co
     inf = np.inf
     hard_rows = np.flatnonzero(hard & ~np.isin(np.arange(rows.count), soft))
     A_soft = rows.A[soft]
-    scale = rows.scale[soft]
     n_slack = 1 if shared else soft.size
-    link = sp.csr_matrix((scale, (np.arange(soft.size), np.zeros(soft.size, dtype=int) if shared
+    link = sp.csr_matrix((np.ones(soft.size), (np.arange(soft.size), np.zeros(soft.size, dtype=int) if shared
                                   else np.arange(soft.size))), shape=(soft.size, n_slack))
     A = sp.vstack([sp.hstack([rows.A[hard_rows], sp.csr_matrix((hard_rows.size, n_slack))]),
                    sp.hstack([A_soft, -link]), sp.hstack([A_soft, link])]).tocsr()
@@ -134,11 +135,12 @@ def _elastic(rows: LinearRows, hard: np.ndarray, soft: np.ndarray, col_lower, co
     if not shared:
         return slack
     Az = A_soft @ z
-    stretch = np.maximum(Az - rows.upper[soft], rows.lower[soft] - Az) / scale
+    stretch = np.maximum(Az - rows.upper[soft], rows.lower[soft] - Az)
     return float(slack[0]), stretch
 
 
-def _largest_boundary_speeds(rows: LinearRows, col_lower, col_upper, n_var, z_start, z_end) -> str:
+def _largest_boundary_speeds(rows: LinearRows, col_lower, col_upper, n_var, z_start, z_end,
+                             unit: TimeUnit) -> str:
     """", the largest start_speed the limits allow is …" for each moving end, from an LP that maximises it."""
     parts = []
     for label, index, value in (("start_speed", 0, z_start), ("end_speed", n_var - 1, z_end)):
@@ -150,5 +152,5 @@ def _largest_boundary_speeds(rows: LinearRows, col_lower, col_upper, n_var, z_st
         c[index] = 1.0
         outcome = solve_lp(LinearProgram(c, rows.A, rows.lower, rows.upper, lower, upper))
         if outcome.x is not None:
-            parts.append(f"the largest {label} the limits allow is {np.sqrt(max(outcome.x[index], 0.0)):.4g} 1/s")
+            parts.append(f"the largest {label} the limits allow is {np.sqrt(unit.z_per_s2(max(outcome.x[index], 0.0))):.4g} 1/s")
     return ("; " + " and ".join(parts)) if parts else ""

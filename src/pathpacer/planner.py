@@ -17,6 +17,7 @@ from .path import JointPath, take_rows
 from .profiles import BSplineProfile, PiecewiseLinearProfile
 from .robot import Robot
 from .row_generation import RowGeneration
+from .scaling import TimeUnit, time_unit
 from .solvers.status import Status
 from .trajectory import SampledTrajectory, Trajectory
 from .verify import (DEFAULT_POINTS_PER_INTERVAL, DEFAULT_TOLERANCE, DenseCheck, VerificationReport, friction_reversals,
@@ -130,7 +131,9 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     if method == "bspline" or row_rule == "safe":  # the paper's midpoint rule is kept as it is
         points = _with_friction_reversals(points, path, grid_s, robot, bounds)
     x, history, dense_check, outcome = None, [], None, []
-    evaluations = _Evaluations(path, robot, robot is not None and "torque" in bounds)
+    # the solvers see the problem in a time unit of its own (z of order one), the check in SI
+    unit = time_unit(path.evaluate(grid_s), bounds)
+    evaluations = _Evaluations(path, robot, robot is not None and "torque" in bounds, unit)
     state = _Problem()
     repairs: list[str] = []
     build_s = solve_s = verify_s = 0.0
@@ -139,8 +142,9 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         # a repair round linearises around the last round's profile, if that came from the sequential scheme
         reference = x if history else None
         baseline = history[-1].duration_s if history else None
-        profile, x, outcome, history, build_round = _solve(path, bounds, robot, family, points, evaluations,
-                                                           state, start_speed, end_speed, max_scp_iterations,
+        profile, x, outcome, history, build_round = _solve(path, unit.bounds(bounds), unit, family, points,
+                                                           evaluations, state, unit.seconds * start_speed,
+                                                           unit.seconds * end_speed, max_scp_iterations,
                                                            scp_tolerance, reference, baseline,
                                                            coarse_start=round_index == 0)
         build_s += build_round
@@ -259,8 +263,8 @@ class _Evaluations:
     """The path, and its projected dynamics if torque is limited, at every s asked for so far: a repair round
     evaluates only the points it adds."""
 
-    def __init__(self, path: JointPath, robot: Robot | None, with_dynamics: bool):
-        self.path, self.robot = path, robot if with_dynamics else None
+    def __init__(self, path: JointPath, robot: Robot | None, with_dynamics: bool, unit: TimeUnit = TimeUnit()):
+        self.path, self.robot, self.unit = path, robot if with_dynamics else None, unit
         self.s = np.empty(0)
         self.samples = self.dynamics = None
 
@@ -269,7 +273,7 @@ class _Evaluations:
         new = np.setdiff1d(s, self.s)
         if new.size:
             samples = self.path.evaluate(new)
-            dynamics = self.robot.project(samples) if self.robot is not None else None
+            dynamics = self.unit.dynamics(self.robot.project(samples)) if self.robot is not None else None
             order = np.argsort(np.concatenate([self.s, new]), kind="stable")
             self.s = np.concatenate([self.s, new])[order]
             self.samples = _joined(self.samples, samples, order)
@@ -288,9 +292,12 @@ def _joined(old, new, order):
     return take_rows(joined, order)
 
 
-def _solve(path, bounds, robot, family, points, evaluations, state, start_speed, end_speed, max_iter,
+def _solve(path, bounds, unit, family, points, evaluations, state, start_speed, end_speed, max_iter,
            scp_tol, x_reference=None, reference_duration=None, coarse_start=True):
     """One solve: a single LP/SOCP, or the sequential scheme when jerk limits or viscous friction are present.
+
+    ``bounds``, the speeds, the evaluations' dynamics and the variables x are in the time unit ``unit``; the
+    profile it returns is in SI.
 
     ``x_reference``: a solution of the same family to linearise around first (a repair round passes the
     previous round's); without it, the scheme starts from a solve that leaves jerk and viscous terms out.
@@ -327,13 +334,17 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
         outcomes.append(outcome)
         if outcome.status == Status.INFEASIBLE:
             raise explain_infeasibility(engine.rows(batches, x_ref), positions, at_points.q, col_caps, z_start,
-                                        z_end, None if dynamics is None else dynamics.c, bounds.get("torque"))
+                                        z_end, None if dynamics is None else dynamics.c, bounds.get("torque"),
+                                        time_unit=unit)
         if not outcome.status.usable:
             raise SolverFailed(f"{outcome.backend} could not solve the {family.method} problem "
                                f"({outcome.status.value}: {outcome.message}) on a grid of {grid_s.size - 1} intervals.")
-        x = outcome.x[:family.n_var]
+        x = outcome.x[:family.n_var].copy()
+        # the first and last variables are z at the ends, fixed: an interior-point solver meets the equality only
+        # to its tolerance (ṡ = 0.05 1/s at a rest end of a tiny motion, measured); the rows allow it exactly
+        x[0], x[-1] = z_start, z_end
         if not coarse:  # a coarse start is only a linearisation point: its profile is never used
-            profile = family.profile(x)
+            profile = family.profile(unit.z_per_s2(x))
             if profile.stalled_intervals.size:
                 raise _stalled(profile, "torque" in bounds)
         if sequential and x_ref is None and not viscous and _jerk_ratio(maps, x, at_points, bounds) <= 1.0 + 1e-9:

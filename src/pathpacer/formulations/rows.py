@@ -120,7 +120,8 @@ class LinearRows:
     """Rows lower ≤ A x ≤ upper with A (R, n_var) sparse, and what each row stands for.
 
     ``quantity`` (R,) one of VELOCITY … JERK, ``joint`` (R,) 0-based, ``point`` (R,) the index of the point,
-    ``scale`` (R,) the row's own unit (the limit's magnitude, in the row's units) for scaled slack.
+    ``scale`` (R,) the row's own unit (the limit's magnitude, in the row's units): every row is divided by it, so
+    a row's slack is in units of its limit.
     """
 
     A: sp.csr_matrix
@@ -220,13 +221,16 @@ def row_blocks(samples: PathSamples, bounds: dict[str, JointBounds], dynamics: P
 
 
 def _part(quantity, coef_z, coef_dz, coef_d2z, constant, limit: JointBounds, points, lower=None, upper=None, scale=None):
+    """A block of rows divided by ``scale`` (default: the limit's magnitude), so that every row reads in units of
+    its own limit: bounds of order one whatever the limit's size, for the solvers' absolute tolerances."""
     n = coef_z.shape[1]
+    if not n:
+        return None
     shape = coef_z.shape
-    return RowBlock(quantity, coef_z, coef_dz, coef_d2z, np.broadcast_to(constant, shape),
-                 np.broadcast_to(limit.lower if lower is None else lower, shape),
-                 np.broadcast_to(limit.upper if upper is None else upper, shape),
-                 np.broadcast_to(np.maximum(limit.upper, -limit.lower) if scale is None else scale, shape),
-                 points) if n else None
+    scale = np.broadcast_to(np.maximum(limit.upper, -limit.lower) if scale is None else scale, shape)
+    return RowBlock(quantity, coef_z / scale, coef_dz / scale, coef_d2z / scale, np.broadcast_to(constant, shape) / scale,
+                    np.broadcast_to(limit.lower if lower is None else lower, shape) / scale,
+                    np.broadcast_to(limit.upper if upper is None else upper, shape) / scale, scale, points)
 
 
 def _velocity_part(dq, limit: JointBounds, chosen):
