@@ -112,7 +112,7 @@ class LinearRows:
 
     ``quantity`` (R,) its limit's place among the plan's limits, ``joint`` (R,) its component there (joint,
     axis, polygon side), 0-based, ``point`` (R,) the index of the point, ``scale`` (R,) the row's own unit (the
-    limit's magnitude, in the row's units) for scaled slack.
+    limit's magnitude, in the row's units): every row is divided by it, so a row's slack is in units of its limit.
     """
 
     A: sp.csr_matrix
@@ -171,6 +171,14 @@ class RowBlock:
     points: np.ndarray   # (M',) which points the rows belong to
     keep: np.ndarray | None = None   # (M', n) rows to build; all when None
 
+    def in_units_of_its_limit(self) -> "RowBlock":
+        """The rows divided by ``scale``, so that every row reads in units of its own limit: bounds of order one
+        whatever the limit's size, for the solvers' absolute tolerances."""
+        scale = np.broadcast_to(self.scale, self.coef_z.shape)
+        scale = np.where(np.isfinite(scale) & (scale > 0), scale, 1.0)
+        return RowBlock(self.quantity, self.coef_z / scale, self.coef_dz / scale, self.coef_d2z / scale,
+                        self.constant / scale, self.lower / scale, self.upper / scale, scale, self.points, self.keep)
+
 
 def stacked(parts: list[LinearRows], point_offsets) -> LinearRows:
     """Rows of several point batches, one after the other; each batch's ``point`` shifted by its offset."""
@@ -211,12 +219,13 @@ def row_blocks(at, bounds: dict, *, velocity_rows: np.ndarray | None = None, z_r
     viscous linearisations; without it the jerk rows are free (unbounded) and the viscous term is dropped: a
     first, non-conservative step whose rows have the same shape as the later ones, so that a solver can
     warm-start from it. z_caps (M,): the speed caps at the points (the chord of √z for viscous friction).
+    Every row comes divided by its ``scale`` (``RowBlock.in_units_of_its_limit``).
     """
     parts: list[RowBlock] = []
     for code, (name, limit) in enumerate(bounds.items()):
         if quantities is None or name in quantities:
             parts.extend(limit.blocks(at, code, cap_rows=velocity_rows, z_reference=z_reference, z_caps=z_caps))
-    return [p for p in parts if p is not None]
+    return [p.in_units_of_its_limit() for p in parts if p is not None]
 
 
 def assemble(maps: PointMaps, parts: list[RowBlock]) -> LinearRows:

@@ -3,6 +3,8 @@ along the path (``frame_limits.PathBound``), components that are base axes or on
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 
 from ..frame_limits import AXES
@@ -18,6 +20,7 @@ class FrameLimit:
     unit = ""
     axes = False       # per base axis (3 components) or a norm (1)
     hint = ""
+    time_power = 1     # in a time unit of T seconds the limit's value is value · T^time_power
 
     def __init__(self, kinematics, bound):
         self.kinematics, self.bound = kinematics, bound
@@ -59,6 +62,11 @@ class FrameLimit:
 
     def moves(self, at) -> bool:
         return False
+
+    def in_time_unit(self, seconds: float) -> "FrameLimit":
+        scaled = copy.copy(self)
+        scaled.bound = self.bound.scaled(seconds**self.time_power)
+        return scaled
 
     def raise_in_units(self, sigma: float, scale: float) -> float | None:
         return float(sigma * scale)

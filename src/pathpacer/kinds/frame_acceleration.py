@@ -23,6 +23,7 @@ class FrameAcceleration(FrameLimit):
 
     quantity = "linear acceleration norm"
     field = "linear_acceleration"
+    time_power = 2
     unit = "m/s²"
     cli_flag = "--max-tool-acceleration"
     hint = "raise the frame's acceleration limit or lower the boundary speeds"

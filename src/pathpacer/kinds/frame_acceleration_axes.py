@@ -14,6 +14,7 @@ class FrameAccelerationAxes(FrameLimit):
     axes = True
     quantity = "linear acceleration"
     field = "linear_acceleration_axes"
+    time_power = 2
     unit = "m/s²"
     hint = "raise the frame's acceleration limit along that axis or lower the boundary speeds"
 

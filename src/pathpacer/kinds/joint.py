@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from dataclasses import replace
+
 from ..formulations.rows import RowBlock
 from ..limits import UNITS, JointBounds
 
@@ -14,6 +16,7 @@ class JointLimit(JointBounds):
 
     caps_z = False
     hint = ""
+    time_power = 0   # in a time unit of T seconds the limit's value is value · T^time_power
 
     @property
     def quantity(self) -> str:
@@ -46,6 +49,10 @@ class JointLimit(JointBounds):
 
     def moves(self, at) -> bool:
         return False
+
+    def in_time_unit(self, seconds: float) -> "JointLimit":
+        factor = seconds**self.time_power
+        return replace(self, lower=self.lower * factor, upper=self.upper * factor)
 
     def raise_in_units(self, sigma: float, scale: float) -> float | None:
         """The raise of the limit itself from a stretch σ of its rows, ``scale`` the rows' unit."""

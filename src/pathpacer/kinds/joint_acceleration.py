@@ -10,6 +10,7 @@ from .joint import JointLimit
 class JointAcceleration(JointLimit):
     """Acceleration [rad/s²] of every joint."""
 
+    time_power = 2
     hint = "raise the acceleration limit or lower the boundary speeds"
 
     def blocks(self, at, quantity: int, **_):

@@ -11,6 +11,7 @@ from .joint import JointLimit, floor
 class JointJerk(JointLimit):
     """Jerk [rad/s³] of every joint (needs a smooth profile: z'' bounded)."""
 
+    time_power = 3
     hint = "raise the jerk limit or lower the boundary speeds"
 
     def moves(self, at) -> bool:

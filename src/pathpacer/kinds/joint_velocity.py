@@ -12,6 +12,7 @@ class JointVelocity(JointLimit):
     """Velocity [rad/s] of every joint."""
 
     caps_z = True
+    time_power = 1
     hint = "raise the velocity limit or lower the boundary speeds"
 
     def joint_caps(self, dq: np.ndarray) -> np.ndarray:
