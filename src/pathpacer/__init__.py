@@ -1,6 +1,7 @@
 """pathpacer: time-optimal, limit-respecting, densely verified trajectories along a given robot path."""
 
 from . import paths, profiles, robots
+from .batch import JobRecord, plan_many
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
 from .job import Job
 from .limits import Limits
@@ -12,6 +13,6 @@ from .verify import VerificationReport, verify
 
 __version__ = "0.1.0"
 
-__all__ = ["plan", "Job", "PlanResult", "JointPath", "Limits", "Robot", "robots", "paths", "profiles", "Trajectory",
+__all__ = ["plan", "plan_many", "JobRecord", "Job", "PlanResult", "JointPath", "Limits", "Robot", "robots", "paths", "profiles", "Trajectory",
            "SampledTrajectory", "VerificationReport", "verify", "PathpacerError", "InvalidInput", "Infeasible",
            "SolverFailed", "VerificationFailed"]

@@ -1,4 +1,4 @@
-"""The ``pathpacer`` command: plan, check, plot, demo.
+"""The ``pathpacer`` command: plan, check, plot, batch, demo.
 
 ``pathpacer plan [JOB.yaml ...] [flags]`` runs job files (docs/job-file.md); every flag sets one key of
 the job and overrides the file. Without a job file the flags alone describe the job.
@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__, robots
+from .batch_cli import add_batch_parser
 from .check import DEFAULT_CONSISTENCY_TOLERANCE, DEFAULT_TOLERANCE, Finding, check_samples
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
 from .export import ROS_FORMATS, TRAJECTORY_FORMATS  # noqa: F401  (cli.TRAJECTORY_FORMATS, as before)
@@ -527,6 +528,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="Fig. 2 redrawn (default: docs/figures/paper-fig2.png)")
     b.add_argument("--quiet", action="store_true", help="print nothing but errors")
     b.set_defaults(run=cmd_bench)
+
+    add_batch_parser(commands)
 
     d = commands.add_parser("demo", help="plan, export, plot and check a default Racer3 path")
     d.add_argument("--out-dir", default="pathpacer-demo", metavar="DIR",

@@ -45,3 +45,7 @@ class VerificationFailed(PathpacerError):
         super().__init__(message)
         self.report = report
         self.result = result
+
+
+class MissingDependency(PathpacerError, ImportError):
+    """An optional package that a feature needs is not installed; the message names the install command."""

@@ -674,6 +674,10 @@ class _Reader:
     # ------------------------------------------------------------------ sections
 
     def job(self, data: dict, base: Path, source: Path | None) -> Job:
+        if "sweep" in data:
+            raise InvalidJob(f"{self.where}sweep: this file is a sweep, a template of several jobs; plan them with "
+                             f"`pathpacer batch FILE` (docs/batch.md) or expand them with pathpacer.sweep.expand.",
+                             key="sweep", expected="one job (no sweep key)", value=data["sweep"])
         self.keys(data, _TOP_KEYS, "")
         from .planner import METHODS, ROW_RULES, plan
 
