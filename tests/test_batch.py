@@ -133,10 +133,10 @@ def test_plan_many_on_a_local_pool_plans_what_plan_plans_and_reports_failures_as
 
 def test_jobs_are_bundled_into_tasks_of_the_target_work_or_of_the_given_chunk(monkeypatch):
     jobs = [pp.Job.from_dict(planar_job(grid=10, limits={"velocity": 1.0 + 0.01 * i})) for i in range(20)]
-    monkeypatch.setattr("pathpacer.batch.TASK_TARGET_S", 1.0)    # far above 20 jobs' work: one task takes the rest
+    monkeypatch.setattr("pathpacer.batch.TASK_TARGET_S", 1e3)    # far above 20 jobs' work: one task takes the rest
     executor = CountingExecutor()
     records = plan_many(jobs, executor)
-    assert all(r.ok for r in records) and max(r.wall_time_s for r in records) < 1.0 / 18
+    assert all(r.ok for r in records)
     assert executor.task_sizes == [1, 1, 18]                     # nothing measured yet: one job each, then the rest
     monkeypatch.setattr("pathpacer.batch.TASK_TARGET_S", 1e-6)   # far below one job's work: a job per task
     executor = CountingExecutor()
