@@ -39,9 +39,9 @@ def check_boundary_speeds(path: JointPath, bounds: dict, start_speed: float, end
                 lower, upper = limit.bounds_at(ends.s[index:index + 1])
                 bound = float(upper[0, j] if value >= 0 else lower[0, j])
                 unit = limit.unit_of(j)
-                raise Infeasible(f"{label} = {speed:g} 1/s makes {limit.label(j)} move at {value:.4g} {unit} at "
-                                 f"s = {ends.s[index]:g}, beyond its {limit.quantity} limit {bound:g} {unit}; the "
-                                 f"largest {label} the limits allow is {speed / ratio[index, j]:.6g} 1/s.",
+                raise Infeasible(f"{label} = {speed:g} 1/s makes {limit.label(j) or 'the path'} move at {value:.4g} "
+                                 f"{unit} at s = {ends.s[index]:g}, beyond its {limit.quantity} limit {bound:g} "
+                                 f"{unit}; the largest {label} the limits allow is {speed / ratio[index, j]:.6g} 1/s.",
                                  limit=limit.quantity, **_whose(limit, j), s_interval=(float(ends.s[index]),) * 2,
                                  s_worst=float(ends.s[index]), pose=ends.q[index].copy(),
                                  excess=float(abs(value) - abs(bound)))
@@ -103,7 +103,7 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
     boundary = _largest_boundary_speeds(rows, col_lower, col_upper, n_var, z_start, z_end, time_unit)
     amount = (f"the limit must rise by {excess:.4g} {unit} ({100 * sigma:.3g} %)" if excess is not None
               else f"the rows must stretch by {100 * sigma:.3g} %")
-    return Infeasible(f"no speed profile satisfies the {name} limit of {limit.label(joint)} for s in "
+    return Infeasible(f"no speed profile satisfies the {limit.limit_of(joint)} for s in "
                       f"[{interval[0]:.4f}, {interval[1]:.4f}]: {amount}, worst at s = {s_worst:.4f}, pose q = "
                       f"{pose_text} rad{at_rest}{boundary}; {limit.hint}.", limit=name, **_whose(limit, joint),
                       s_interval=interval, s_worst=s_worst, pose=pose, excess=excess)

@@ -93,16 +93,6 @@ class PathBound:
     upper: object
     lower: object = None
 
-    def scaled(self, factor: float) -> "PathBound":
-        """The same bound times ``factor`` (> 0): the limit in another time unit."""
-        def times(value):
-            if value is None:
-                return None
-            if callable(value):
-                return lambda s: factor * np.asarray(value(s), dtype=float)
-            return factor * np.asarray(value, dtype=float)
-        return PathBound(self.what, self.unit, self.components, times(self.upper), times(self.lower))
-
     def at(self, s) -> tuple[np.ndarray, np.ndarray]:
         """(lower, upper) (M, c) at ``s`` (M,): upper > 0 > lower (inf where an axis is free; a norm's lower
         bound is −inf: a norm is never negative)."""

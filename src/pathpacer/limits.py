@@ -37,6 +37,8 @@ class Limits:
 
     velocity [rad/s], acceleration [rad/s²], jerk [rad/s³], torque [N·m]. ``frames``: Cartesian limits of
     frame points (``FrameLimits``: speed, angular speed, velocity and acceleration), which need a robot model.
+    ``extra``: further limits as limit kinds (``pathpacer.kinds.LimitKind`` instances), imposed as they are:
+    the way to a limit pathpacer has no kind for (docs/adding-a-limit.md).
     """
 
     velocity: ArrayLike = None
@@ -48,16 +50,21 @@ class Limits:
     min_jerk: ArrayLike = None
     min_torque: ArrayLike = None
     frames: tuple = ()
+    extra: tuple = ()
 
     def __post_init__(self):
         from .frame_limits import FrameLimits
-        frames = (self.frames,) if isinstance(self.frames, FrameLimits) else self.frames
-        if frames is None or not all(isinstance(f, FrameLimits) for f in frames):
-            raise InvalidInput(f"Limits: frames must be a list of pathpacer.FrameLimits, got {self.frames!r}.")
-        object.__setattr__(self, "frames", tuple(frames))
+        from .kinds import LimitKind
+        for name, kind, what in (("frames", FrameLimits, "pathpacer.FrameLimits"),
+                                 ("extra", LimitKind, "limit kinds (pathpacer.kinds.LimitKind)")):
+            given = getattr(self, name)
+            items = (given,) if isinstance(given, kind) else given
+            if not isinstance(items, (list, tuple)) or not all(isinstance(item, kind) for item in items):
+                raise InvalidInput(f"Limits: {name} must be a list of {what}, got {given!r}.")
+            object.__setattr__(self, name, tuple(items))
         for f in fields(self):
             value = getattr(self, f.name)
-            if value is not None and f.name != "frames":
+            if value is not None and f.name not in ("frames", "extra"):
                 object.__setattr__(self, f.name, _as_float_array(value, f.name))
         for name in QUANTITIES:
             if getattr(self, name) is None and getattr(self, "min_" + name) is not None:
@@ -93,6 +100,10 @@ class Limits:
                     raise InvalidInput(f"Limits: the {kind.name} is limited twice; give each frame point's "
                                        f"limits in one FrameLimits.")
                 out[kind.name] = kind
+        for kind in self.extra:
+            if not kind.name or kind.name in out:
+                raise InvalidInput(f"Limits: an extra limit needs a name of its own, got {kind.name!r}.")
+            out[kind.name] = kind
         return out
 
     def merged_over(self, base: "Limits") -> "Limits":
@@ -102,7 +113,7 @@ class Limits:
             mine = getattr(self, name)
             values[name] = mine if mine is not None else getattr(base, name)
             values["min_" + name] = getattr(self, "min_" + name) if mine is not None else getattr(base, "min_" + name)
-        return Limits(**values, frames=self.frames + base.frames)
+        return Limits(**values, frames=self.frames + base.frames, extra=self.extra + base.extra)
 
 
 def _as_float_array(value, name: str) -> np.ndarray:

@@ -162,7 +162,7 @@ class DenseCheck:
                 lower, upper = limit.bounds_at(at_s[i:i + 1])
                 checks.append(LimitCheck(name, j + 1, float(ratio), float(at_s[i]), float(t_at[i]), float(value),
                                          float(upper[0, j] if value >= 0 else lower[0, j]),
-                                         f"{limit.quantity} of {limit.label(j)}", limit.unit_of(j)))
+                                         limit.describe(j), limit.unit_of(j)))
         return VerificationReport(tuple(checks), tolerance, self.points_per_interval, self.n_points,
                                   (k[violating], theta[violating]), peak_points=int(peak_k.size))
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from functools import partial
 
-from .base import AtPoints, Motion, combined_caps, ratio
+from .base import AtPoints, LimitKind, Motion, axis_caps, combined_caps, norm_caps, ratio
 from .frame_acceleration import FrameAcceleration
 from .frame_acceleration_axes import FrameAccelerationAxes
 from .frame_speed import FrameSpeed
@@ -42,6 +42,6 @@ def frame_kinds(limits, robot) -> list:
     return out
 
 
-__all__ = ["AtPoints", "Motion", "combined_caps", "ratio", "JOINT_KINDS", "FRAME_KINDS", "frame_kinds",
+__all__ = ["LimitKind", "AtPoints", "Motion", "axis_caps", "combined_caps", "norm_caps", "ratio", "JOINT_KINDS", "FRAME_KINDS", "frame_kinds",
            "JointVelocity", "JointAcceleration", "JointJerk", "JointTorque", "FrameSpeed", "FrameVelocity",
            "FrameAcceleration", "FrameAccelerationAxes"]

@@ -18,10 +18,76 @@ planner, the dense check, the diagnosis, the plots and ``pathpacer check`` itera
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
+
+
+class LimitKind:
+    """The base of every limit kind, with the defaults a kind overrides where it differs (see the module
+    docstring; docs/adding-a-limit.md walks through a new one). A subclass sets ``name`` (unique among a plan's
+    limits), ``quantity`` and ``unit``, and implements ``limits_at(s)`` (its bounds in SI), ``blocks`` and
+    ``values``; a bound on z alone sets ``caps_z`` and implements ``caps``."""
+
+    name = ""
+    quantity = ""
+    unit = ""
+    hint = ""
+    components = 1
+    caps_z = False          # a bound on z alone (a speed): ``caps(at)`` gives z ≤ cap at the points
+    rows_in_square = False  # its rows bound the square of the quantity (speeds: ‖p'‖² z ≤ V²)
+    time_power = 0          # in a time unit of T seconds the limit's value is value · T^time_power
+    _factor = 1.0           # that T^time_power, once in a time unit
+
+    def label(self, j: int) -> str:
+        """What component j (0-based) is: "joint 3", "frame 'tool0' along x" ("" for a single value)."""
+        return ""
+
+    def describe(self, j: int) -> str:
+        """The quantity of component j: "velocity of joint 3", "linear speed of frame 'tool0'"."""
+        label = self.label(j)
+        return f"{self.quantity} of {label}" if label else self.quantity
+
+    def limit_of(self, j: int) -> str:
+        """"torque limit of joint 2", "joint-space speed limit"."""
+        label = self.label(j)
+        return f"{self.quantity} limit of {label}" if label else f"{self.quantity} limit"
+
+    def unit_of(self, j: int) -> str:
+        return self.unit
+
+    def limits_at(self, s) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) (M, c) in SI at path parameters ``s`` (M,); −inf / inf where a side is free."""
+        raise NotImplementedError
+
+    def bounds_at(self, s) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) (M, c) at ``s``, in the kind's time unit (SI unless ``in_time_unit``)."""
+        lower, upper = self.limits_at(s)
+        return lower * self._factor, upper * self._factor
+
+    def ratio(self, values: np.ndarray, s) -> np.ndarray:
+        return ratio(values, *self.bounds_at(s))
+
+    def in_time_unit(self, seconds: float) -> "LimitKind":
+        """The same limit in a time unit of ``seconds``, for the solvers' well-scaled problem."""
+        scaled = copy.copy(self)
+        scaled._factor = self._factor * seconds**self.time_power
+        return scaled
+
+    def moves(self, at) -> bool:
+        """True if its rows depend on the reference profile (a linearisation)."""
+        return False
+
+    def caps(self, at) -> np.ndarray | None:
+        return None
+
+    def raise_in_units(self, sigma: float, scale: float) -> float | None:
+        """The raise of the limit itself from a stretch σ of its rows in units of ``scale``, the rows' unit."""
+        if self.rows_in_square:
+            return float(np.sqrt(scale) * (np.sqrt(1.0 + sigma) - 1.0))  # V² (1 + σ) = (V + ΔV)²
+        return float(sigma * scale)
 
 
 def ratio(values: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:

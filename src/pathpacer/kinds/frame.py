@@ -3,24 +3,18 @@ along the path (``frame_limits.PathBound``), components that are base axes or on
 
 from __future__ import annotations
 
-import copy
-
 import numpy as np
 
 from ..frame_limits import AXES
-from .base import ratio
+from .base import LimitKind
 
 
-class FrameLimit:
+class FrameLimit(LimitKind):
     """A limit on one Cartesian quantity of the point of ``kinematics``; ``bound`` a PathBound."""
 
-    caps_z = False
-    quantity = ""      # e.g. "linear speed"
     field = ""         # its FrameLimits field, e.g. "linear_speed"
-    unit = ""
     axes = False       # per base axis (3 components) or a norm (1)
-    hint = ""
-    time_power = 1     # in a time unit of T seconds the limit's value is value · T^time_power
+    time_power = 1
 
     def __init__(self, kinematics, bound):
         self.kinematics, self.bound = kinematics, bound
@@ -47,26 +41,9 @@ class FrameLimit:
     def label(self, j: int) -> str:
         return f"{self.where} along {AXES[j]}" if self.axes else self.where
 
-    def unit_of(self, j: int) -> str:
-        return self.unit
-
     @property
     def job_key(self) -> str:
         return f"limits.frames[].{self.field}"
 
-    def bounds_at(self, s) -> tuple[np.ndarray, np.ndarray]:
+    def limits_at(self, s) -> tuple[np.ndarray, np.ndarray]:
         return self.bound.at(s)
-
-    def ratio(self, values: np.ndarray, s) -> np.ndarray:
-        return ratio(values, *self.bound.at(s))
-
-    def moves(self, at) -> bool:
-        return False
-
-    def in_time_unit(self, seconds: float) -> "FrameLimit":
-        scaled = copy.copy(self)
-        scaled.bound = self.bound.scaled(seconds**self.time_power)
-        return scaled
-
-    def raise_in_units(self, sigma: float, scale: float) -> float | None:
-        return float(sigma * scale)

@@ -54,7 +54,7 @@ class FrameAcceleration(FrameLimit):
         coef_z, coef_dz = self.plane(path, points)
         theta = 2.0 * np.pi * np.arange(self.sides // 2 + 1) / self.sides
         normal = np.stack([np.cos(theta), np.sin(theta)])  # (2, sides)
-        limit = self.bound.at(path.s[points])[1]            # (M', 1)
+        limit = self.bounds_at(path.s[points])[1]            # (M', 1)
         row_z, row_dz = coef_z @ normal, coef_dz @ normal
         shape = row_z.shape
         zero = np.zeros(shape)
@@ -70,7 +70,7 @@ class FrameAcceleration(FrameLimit):
         """The exact constraint ‖(x₁, x₂)‖ ≤ A at ``points``: (coef_z (M', 2), coef_dz (M', 2), A (M',))."""
         points = np.asarray(points)
         coef_z, coef_dz = self.plane(path, points)
-        return coef_z, coef_dz, self.bound.at(path.s[points])[1][:, 0]
+        return coef_z, coef_dz, self.bounds_at(path.s[points])[1][:, 0]
 
     def cone(self, at) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """For a conic method, in place of the polygon: ``cone_along`` at every point of ``at``."""

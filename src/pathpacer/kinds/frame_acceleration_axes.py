@@ -21,7 +21,7 @@ class FrameAccelerationAxes(FrameLimit):
     def rows_along(self, path, quantity: int, points: np.ndarray) -> list[RowBlock]:
         """Rows p''_i z + ½ p'_i z' within the bounds at ``points``, one per axis that is bounded [m/s²]."""
         points = np.asarray(points)
-        lower, upper = self.bound.at(path.s[points])
+        lower, upper = self.bounds_at(path.s[points])
         keep = np.isfinite(lower) | np.isfinite(upper)
         zero = np.zeros_like(lower)
         scale = np.fmax(np.where(np.isfinite(upper), upper, np.nan), np.where(np.isfinite(lower), -lower, np.nan))

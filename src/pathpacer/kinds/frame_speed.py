@@ -17,6 +17,7 @@ class FrameSpeed(FrameLimit):
     """‖v‖ ≤ V(s) [m/s] of the point of ``kinematics`` (``angular``: ‖ω‖ ≤ W(s) [rad/s] of its frame)."""
 
     caps_z = True
+    rows_in_square = True
 
     def __init__(self, kinematics, bound, angular: bool = False):
         super().__init__(kinematics, bound)
@@ -32,11 +33,11 @@ class FrameSpeed(FrameLimit):
 
     def caps_along(self, path) -> np.ndarray:
         """Largest z (M,) at the points of ``path`` (a FramePath)."""
-        return norm_caps(self._rate(path), self.bound.at(path.s)[1][:, 0])
+        return norm_caps(self._rate(path), self.bounds_at(path.s)[1][:, 0])
 
     def rows_along(self, path, quantity: int, points: np.ndarray) -> list[RowBlock]:
         """Rows ‖p'‖² z ≤ V² at ``points`` (indices into ``path``), in the limit's square [(m/s)²]."""
-        rate, limit = self._rate(path)[points], self.bound.at(path.s[points])[1]
+        rate, limit = self._rate(path)[points], self.bounds_at(path.s[points])[1]
         square = np.sum(rate**2, axis=1, keepdims=True)
         zero = np.zeros_like(square)
         keep = square > 0
@@ -56,6 +57,3 @@ class FrameSpeed(FrameLimit):
         frame = motion.frame(self.kinematics) if hasattr(motion, "frame") else motion
         vector = frame.angular_velocity if self.angular else frame.velocity
         return np.linalg.norm(vector, axis=1, keepdims=True)
-
-    def raise_in_units(self, sigma: float, scale: float) -> float:
-        return float(np.sqrt(scale) * (np.sqrt(1.0 + sigma) - 1.0))  # rows in the limit's square

@@ -17,6 +17,7 @@ class FrameVelocity(FrameLimit):
     """Each base axis of the point's velocity v within [lower(s), upper(s)] [m/s]."""
 
     caps_z = True
+    rows_in_square = True
     axes = True
     quantity = "linear velocity"
     field = "linear_velocity"
@@ -24,14 +25,14 @@ class FrameVelocity(FrameLimit):
     hint = "raise the frame's velocity limit along that axis or lower the boundary speeds"
 
     def caps_along(self, path) -> np.ndarray:
-        lower, upper = self.bound.at(path.s)
+        lower, upper = self.bounds_at(path.s)
         return axis_caps(path.dp, lower, upper).min(axis=1)
 
     def rows_along(self, path, quantity: int, points: np.ndarray) -> list[RowBlock]:
         """At each of ``points``, the row p'_i² z ≤ bound_i² of the axis with the smallest cap [(m/s)²]."""
         points = np.asarray(points)
         rate = path.dp[points]
-        lower, upper = self.bound.at(path.s[points])
+        lower, upper = self.bounds_at(path.s[points])
         caps = axis_caps(rate, lower, upper)
         axis = np.argmin(caps, axis=1)
         keep = np.zeros(caps.shape, dtype=bool)
@@ -53,6 +54,3 @@ class FrameVelocity(FrameLimit):
     def values(self, motion) -> np.ndarray:
         frame = motion.frame(self.kinematics) if hasattr(motion, "frame") else motion
         return frame.velocity
-
-    def raise_in_units(self, sigma: float, scale: float) -> float:
-        return float(np.sqrt(scale) * (np.sqrt(1.0 + sigma) - 1.0))

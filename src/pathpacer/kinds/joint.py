@@ -2,21 +2,18 @@
 
 from __future__ import annotations
 
-import numpy as np
-
 from dataclasses import replace
+
+import numpy as np
 
 from ..formulations.rows import RowBlock
 from ..limits import UNITS, JointBounds
+from .base import LimitKind
 
 
-class JointLimit(JointBounds):
+class JointLimit(JointBounds, LimitKind):
     """A limit on one quantity of every joint, within [lower_j, upper_j]; a kind subclasses it with its rows
     and its value along a motion."""
-
-    caps_z = False
-    hint = ""
-    time_power = 0   # in a time unit of T seconds the limit's value is value · T^time_power
 
     @property
     def quantity(self) -> str:
@@ -47,16 +44,9 @@ class JointLimit(JointBounds):
     def ratio(self, values: np.ndarray, s=None) -> np.ndarray:
         return np.where(values >= 0, values / self.upper, values / self.lower)
 
-    def moves(self, at) -> bool:
-        return False
-
     def in_time_unit(self, seconds: float) -> "JointLimit":
         factor = seconds**self.time_power
         return replace(self, lower=self.lower * factor, upper=self.upper * factor)
-
-    def raise_in_units(self, sigma: float, scale: float) -> float | None:
-        """The raise of the limit itself from a stretch σ of its rows, ``scale`` the rows' unit."""
-        return float(sigma * scale)
 
     def block(self, quantity, coef_z, coef_dz, coef_d2z, constant, points, lower=None, upper=None, scale=None):
         """A RowBlock of this limit at ``points``: coefficients (M', n) per point and joint, its own bounds

@@ -12,6 +12,7 @@ class JointVelocity(JointLimit):
     """Velocity [rad/s] of every joint."""
 
     caps_z = True
+    rows_in_square = True
     time_power = 1
     hint = "raise the velocity limit or lower the boundary speeds"
 
@@ -47,7 +48,3 @@ class JointVelocity(JointLimit):
 
     def values(self, motion) -> np.ndarray:
         return motion.qd
-
-    def raise_in_units(self, sigma: float, scale: float) -> float:
-        """Its rows are in the limit's square: v² (1 + σ) = (v + Δv)²."""
-        return float(np.sqrt(scale) * (np.sqrt(1.0 + sigma) - 1.0))
