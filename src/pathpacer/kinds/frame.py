@@ -47,3 +47,19 @@ class FrameLimit(LimitKind):
 
     def limits_at(self, s) -> tuple[np.ndarray, np.ndarray]:
         return self.bound.at(s)
+
+    def caps(self, at) -> np.ndarray | None:
+        return self.caps_along(at.frame(self.kinematics)) if self.caps_z else None
+
+    def blocks(self, at, quantity: int, *, cap_rows=None, **_):
+        """The rows of ``rows_along`` at the points of ``at``: a speed's where ``cap_rows`` holds, others at all."""
+        path = at.frame(self.kinematics)
+        if not self.caps_z:
+            return self.rows_along(path, quantity, np.arange(path.s.size))
+        if cap_rows is None or not cap_rows.any():
+            return []
+        return self.rows_along(path, quantity, np.flatnonzero(cap_rows))
+
+    def motion_of(self, motion):
+        """The FrameMotion of the point along ``motion`` (a Motion, or a FrameMotion already)."""
+        return motion.frame(self.kinematics) if hasattr(motion, "frame") else motion

@@ -62,10 +62,6 @@ class FrameAcceleration(FrameLimit):
         return [RowBlock(quantity, row_z, row_dz, zero, zero, np.full(shape, -np.inf), upper,
                          np.broadcast_to(limit, shape), points)]
 
-    def blocks(self, at, quantity: int, **_):
-        path = at.frame(self.kinematics)
-        return self.rows_along(path, quantity, np.arange(path.s.size))
-
     def cone_along(self, path, points) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The exact constraint ‖(x₁, x₂)‖ ≤ A at ``points``: (coef_z (M', 2), coef_dz (M', 2), A (M',))."""
         points = np.asarray(points)
@@ -78,5 +74,4 @@ class FrameAcceleration(FrameLimit):
         return self.cone_along(path, np.arange(path.s.size))
 
     def values(self, motion) -> np.ndarray:
-        frame = motion.frame(self.kinematics) if hasattr(motion, "frame") else motion
-        return np.linalg.norm(frame.acceleration, axis=1, keepdims=True)
+        return np.linalg.norm(self.motion_of(motion).acceleration, axis=1, keepdims=True)

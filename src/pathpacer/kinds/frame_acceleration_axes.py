@@ -28,10 +28,5 @@ class FrameAccelerationAxes(FrameLimit):
         return [RowBlock(quantity, path.ddp[points], 0.5 * path.dp[points], zero, zero, lower, upper,
                          np.where(np.isnan(scale), 1.0, scale), points, keep)]
 
-    def blocks(self, at, quantity: int, **_):
-        path = at.frame(self.kinematics)
-        return self.rows_along(path, quantity, np.arange(path.s.size))
-
     def values(self, motion) -> np.ndarray:
-        frame = motion.frame(self.kinematics) if hasattr(motion, "frame") else motion
-        return frame.acceleration
+        return self.motion_of(motion).acceleration

@@ -44,16 +44,8 @@ class FrameSpeed(FrameLimit):
         return [RowBlock(quantity, square, zero, zero, zero, np.full_like(square, -np.inf), limit**2, limit**2,
                          np.asarray(points), keep)]
 
-    def caps(self, at) -> np.ndarray:
-        return self.caps_along(at.frame(self.kinematics))
-
-    def blocks(self, at, quantity: int, *, cap_rows=None, **_):
-        if cap_rows is None or not cap_rows.any():
-            return []
-        return self.rows_along(at.frame(self.kinematics), quantity, np.flatnonzero(cap_rows))
-
     def values(self, motion) -> np.ndarray:
         """‖v‖ (or ‖ω‖) (M, 1) along a Motion (or a FrameMotion)."""
-        frame = motion.frame(self.kinematics) if hasattr(motion, "frame") else motion
+        frame = self.motion_of(motion)
         vector = frame.angular_velocity if self.angular else frame.velocity
         return np.linalg.norm(vector, axis=1, keepdims=True)

@@ -43,14 +43,5 @@ class FrameVelocity(FrameLimit):
         return [RowBlock(quantity, np.where(keep, rate**2, 0.0), zero, zero, zero, np.full_like(rate, -np.inf),
                          np.where(keep, side**2, np.inf), scale, points, keep)]
 
-    def caps(self, at) -> np.ndarray:
-        return self.caps_along(at.frame(self.kinematics))
-
-    def blocks(self, at, quantity: int, *, cap_rows=None, **_):
-        if cap_rows is None or not cap_rows.any():
-            return []
-        return self.rows_along(at.frame(self.kinematics), quantity, np.flatnonzero(cap_rows))
-
     def values(self, motion) -> np.ndarray:
-        frame = motion.frame(self.kinematics) if hasattr(motion, "frame") else motion
-        return frame.velocity
+        return self.motion_of(motion).velocity
