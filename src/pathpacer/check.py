@@ -2,8 +2,8 @@
 
 ``check_samples`` looks only at the sampled t, q, qd, qdd (and qddd for jerk) of a file and at the robot
 model: velocity and acceleration against their limits, torque recomputed by inverse dynamics (friction
-included) against the torque limits, jerk (when asked) from the samples, and the consistency of the
-file's columns (qd against the finite-difference derivative of q).
+included) against the torque limits, jerk (when asked) from the samples, positions against the robot's
+joint ranges, and the consistency of the file's columns (qd against the finite-difference derivative of q).
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InvalidInput
-from .limits import JointBounds, Limits
+from .limits import JointBounds, Limits, unit
 from .robot import Robot
 from .trajectory import SampledTrajectory
 
@@ -42,6 +42,7 @@ class Finding:
     allowed: float
     detail: str = ""
     checked: bool = True
+    unit: str = ""     # of value and bound: rad/s … N·m, or m/s … N for a prismatic joint
 
     @property
     def passed(self) -> bool:
@@ -54,7 +55,9 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
                   consistency_tolerance: float = DEFAULT_CONSISTENCY_TOLERANCE) -> list[Finding]:
     """Check ``samples`` against ``limits`` (Limits, or a dict of JointBounds) and the ``robot`` model.
 
-    Returns one Finding per imposed limit (its most utilised joint) and one for the file's consistency.
+    Returns one Finding per imposed limit (its most utilised joint), one for the positions (with a robot whose
+    joints have ranges: ``ratio`` is |q − middle| / half the range, 1 at either end), one not checked per limit
+    left unset for some joints, and one for the file's consistency.
     A limit passes if its largest ratio is ≤ 1 + ``tolerance``. Torque is recomputed with
     ``robot.inverse_dynamics(q, qd, qdd)`` (the file's tau column is not trusted); it is skipped without
     a robot. Jerk, when imposed, is the larger of the file's qddd and the finite difference of qdd between
@@ -63,7 +66,7 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
     """
     _validate(samples, robot)
     n = samples.n_joints
-    bounds = _bounds(limits, n)
+    bounds = _bounds(limits, n, robot)
     t = np.asarray(samples.t, dtype=float)
     findings = []
     values = {"velocity": (samples.qd, ""), "acceleration": (samples.qdd, "")}
@@ -81,6 +84,12 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
             continue
         array, detail = values[name]
         findings.append(_worst(name, np.asarray(array, dtype=float), t, bounds[name], 1 + tolerance, detail))
+        unset = bounds[name].unset
+        if unset.size:
+            findings.append(Finding(name, int(unset[0]) + 1, 0.0, 0.0, 0.0, 0.0, 1 + tolerance, "no limit set for "
+                                    + ", ".join(bounds[name].label(j) for j in unset), checked=False))
+    if robot is not None:
+        findings.extend(_positions(samples, robot, 1 + tolerance))
     findings.append(_consistency(samples, bounds.get("velocity"), consistency_tolerance))
     return findings
 
@@ -113,10 +122,12 @@ def _validate(samples: SampledTrajectory, robot: Robot | None):
                            f"has {robot.n_joints}.")
 
 
-def _bounds(limits, n: int) -> dict[str, JointBounds]:
+def _bounds(limits, n: int, robot: Robot | None) -> dict[str, JointBounds]:
     if limits is None:
         return {}
     if isinstance(limits, Limits):
+        if robot is not None:
+            return limits.bounds(n, robot.joint_kinds, robot.joint_names)
         return limits.bounds(n)
     return dict(limits)
 
@@ -126,7 +137,25 @@ def _worst(name, values, t, bound: JointBounds, allowed, detail) -> Finding:
     i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
     value = float(values[i, j])
     limit = float(bound.upper[j] if value >= 0 else bound.lower[j])
-    return Finding(name, int(j) + 1, float(ratio[i, j]), float(t[i]), value, limit, allowed, detail)
+    return Finding(name, int(j) + 1, float(ratio[i, j]), float(t[i]), value, limit, allowed, detail,
+                   unit=bound.unit(int(j)))
+
+
+def _positions(samples: SampledTrajectory, robot: Robot, allowed: float) -> list[Finding]:
+    """The position finding: the joint closest to (or furthest beyond) an end of its range."""
+    lower, upper = robot.position_lower, robot.position_upper
+    ranged = np.isfinite(lower) & np.isfinite(upper)
+    if not ranged.any():
+        return []
+    middle, half = 0.5 * (lower + upper), 0.5 * (upper - lower)
+    q = np.asarray(samples.q, dtype=float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = np.where(ranged, np.abs(q - middle) / np.where(ranged, half, 1.0), 0.0)
+    i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+    value = float(q[i, j])
+    bound = float(upper[j] if value >= middle[j] else lower[j])
+    return [Finding("position", int(j) + 1, float(ratio[i, j]), float(samples.t[i]), value, bound, allowed,
+                    f"range [{lower[j]:.6g}, {upper[j]:.6g}]", unit=unit("position", robot.joint_kinds[j]))]
 
 
 def _jerk(samples: SampledTrajectory, bound: JointBounds):
@@ -161,4 +190,5 @@ def _consistency(samples: SampledTrajectory, velocity: JointBounds | None, allow
     ratio = np.abs(mismatch) / scale
     i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
     return Finding("consistency", int(j) + 1, float(ratio[i, j]), float(0.5 * (t[i] + t[i + 1])),
-                   float(mismatch[i, j]), float(scale[j]), allowed, label)
+                   float(mismatch[i, j]), float(scale[j]), allowed, label,
+                   unit=velocity.unit(int(j)) if velocity is not None else unit("velocity"))

@@ -179,9 +179,9 @@ def format_finding(finding: Finding, robot=None) -> str:
     where = f"{_joint_label(robot, finding.joint)} at t = {finding.t_s:.4f} s"
     if finding.name == "consistency":
         return (f"  {finding.name:<13}{100 * finding.ratio:8.3f} %  {where}: qd differs from the derivative of q "
-                f"by {finding.value:.3g} rad/s, relative to the {finding.detail} (allowed "
+                f"by {finding.value:.3g} {finding.unit or 'rad/s'}, relative to the {finding.detail} (allowed "
                 f"{100 * finding.allowed:g} %)  {verdict}")
-    unit = UNITS[finding.name]
+    unit = finding.unit or UNITS[finding.name]
     source = f" [{finding.detail}]" if finding.detail else ""
     return (f"  {finding.name:<13}{100 * finding.ratio:8.2f} %  {where}: {finding.value:.6g} {unit} against "
             f"{finding.bound:.6g} {unit}{source}  {verdict}")
@@ -298,7 +298,7 @@ def _run_job(job: Job, args, echo, warn) -> int:
     echo(f"largest utilisation of each limit (dense check, tolerance {100 * report.tolerance:g} %: "
          f"{'passed' if report.passed else 'FAILED'}):")
     for name, check in report.utilisation().items():
-        unit = UNITS[name]
+        unit = check.unit or UNITS[name]
         echo(f"  {name:<13}{100 * check.ratio:8.2f} %  {_joint_label(robot, check.joint)} at t = {check.t_s:.4f} s, "
              f"s = {check.s:.4f}: {check.value:.6g} {unit} against {check.bound:.6g} {unit}")
     for repair in report.repairs:
@@ -348,7 +348,6 @@ def cmd_check(args) -> int:
           f"{np.median(steps):.6g} s), {samples.n_joints} joints, robot {robot.name!r}, tolerance "
           f"{100 * args.tolerance:g} %")
     print(format_findings(findings, robot))
-    _range_warnings(samples, robot, _stderr)
     failed = [f for f in findings if not f.passed]
     if failed:
         print(f"check FAILED: {', '.join(f'{f.name} (joint {f.joint}, {100 * f.ratio:.3g} %)' for f in failed)}")

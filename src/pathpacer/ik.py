@@ -228,15 +228,17 @@ class _Kinematics:
             raise InvalidInput(f"IK: the robot {robot.name!r} has no frame {frame!r}; its frames are: {names}.")
         self.frame_id = self.model.getFrameId(frame)
         self.data = self.model.createData()
-        self.n = self.model.nv
+        self.n = robot.n_joints
+        self.robot = robot  # its planned joints' coordinates map to the model's (continuous joints, order)
 
     def pose(self, q):
-        pinocchio.framesForwardKinematics(self.model, self.data, q)
+        pinocchio.framesForwardKinematics(self.model, self.data, self.robot.configuration(q))
         placement = self.data.oMf[self.frame_id]
         return placement.translation.copy(), placement.rotation.copy()
 
     def jacobian(self, q):
-        return pinocchio.computeFrameJacobian(self.model, self.data, q, self.frame_id, _WORLD_ALIGNED)
+        return pinocchio.computeFrameJacobian(self.model, self.data, self.robot.configuration(q), self.frame_id,
+                                              _WORLD_ALIGNED)[:, self.robot.velocity_index]
 
     def singular_values(self, q):
         return np.linalg.svd(self.jacobian(q), compute_uv=False)
@@ -264,7 +266,9 @@ class _Kinematics:
 
     def classical_acceleration(self, q, v, a):
         """The frame's classical acceleration (p̈, ω̇) in world axes for joint state (q, v, a)."""
-        pinocchio.forwardKinematics(self.model, self.data, q, v, a)
+        robot = self.robot
+        pinocchio.forwardKinematics(self.model, self.data, robot.configuration(q), robot.model_velocity(v),
+                                    robot.model_velocity(a))
         return pinocchio.getFrameClassicalAcceleration(self.model, self.data, self.frame_id, _WORLD_ALIGNED).vector
 
     def path_derivatives(self, q, jac, target, k):

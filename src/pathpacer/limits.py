@@ -1,7 +1,9 @@
-"""Joint limits: velocity [rad/s], acceleration [rad/s²], jerk [rad/s³], torque [N·m].
+"""Joint limits: velocity [rad/s], acceleration [rad/s²], jerk [rad/s³], torque [N·m] (prismatic joints: m/s,
+m/s², m/s³, N).
 
 Each limit is a scalar (all joints) or one value per joint; lower bounds default to the negative
-of the upper ones. ``None`` means "not imposed".
+of the upper ones. ``None`` means "not imposed"; inside a per-joint list, ``None`` or ``inf`` leaves that
+joint's limit unset while the others hold.
 """
 
 from __future__ import annotations
@@ -13,22 +15,55 @@ import numpy as np
 from .errors import InvalidInput
 
 QUANTITIES = ("velocity", "acceleration", "jerk", "torque")
-UNITS = {"velocity": "rad/s", "acceleration": "rad/s²", "jerk": "rad/s³", "torque": "N·m"}
+#: joint kinds: a continuous joint is a revolute one without a range
+JOINT_KINDS = ("revolute", "continuous", "prismatic")
+_ANGULAR = {"position": "rad", "velocity": "rad/s", "acceleration": "rad/s²", "jerk": "rad/s³", "torque": "N·m"}
+_LINEAR = {"position": "m", "velocity": "m/s", "acceleration": "m/s²", "jerk": "m/s³", "torque": "N"}
+#: units of a revolute joint's quantities (``unit`` gives any joint's)
+UNITS = {name: _ANGULAR[name] for name in QUANTITIES}
+
+
+def unit(quantity: str, kind: str | None = "revolute") -> str:
+    """The SI unit of ``quantity`` (position, velocity, acceleration, jerk, torque) for a joint of ``kind``
+    (revolute, continuous, prismatic; None: revolute): rad … N·m, or m … N for a prismatic joint."""
+    return (_LINEAR if kind == "prismatic" else _ANGULAR)[quantity.removeprefix("min_")]
+
+
+def units(quantity: str, kinds=None) -> str:
+    """The unit of ``quantity`` for a set of joints: one unit, or both joined ("rad/s or m/s") when they differ."""
+    found = dict.fromkeys(unit(quantity, kind) for kind in (kinds or (None,)))
+    return " or ".join(found)
 
 ArrayLike = float | list | tuple | np.ndarray | None
 
 
 @dataclass(frozen=True)
 class JointBounds:
-    """Resolved bounds of one quantity: ``lower`` < 0 < ``upper``, each of shape (n_joints,)."""
+    """Resolved bounds of one quantity: ``lower`` < 0 < ``upper``, each of shape (n_joints,); ±inf where a joint's
+    limit is unset. ``kinds`` (n_joints,) the joints' kinds (revolute, continuous, prismatic) for their units."""
 
     name: str
     lower: np.ndarray
     upper: np.ndarray
+    kinds: tuple[str, ...] | None = None
+    joint_names: tuple[str, ...] | None = None
 
     def ratio(self, values: np.ndarray) -> np.ndarray:
         """|value| / limit on the side of the value's sign; > 1 means exceeded. ``values``: (..., n_joints)."""
         return np.where(values >= 0, values / self.upper, values / self.lower)
+
+    def unit(self, joint: int) -> str:
+        """The unit of this quantity for joint ``joint`` (0-based)."""
+        return unit(self.name, self.kinds[joint] if self.kinds else None)
+
+    def label(self, joint: int) -> str:
+        """"joint 3 (panda_joint3)" for joint ``joint`` (0-based)."""
+        return joint_label(joint, self.joint_names)
+
+    @property
+    def unset(self) -> np.ndarray:
+        """The joints (0-based) whose limit is unset (infinite on both sides)."""
+        return np.flatnonzero(np.isinf(self.upper) & np.isinf(self.lower))
 
 
 @dataclass(frozen=True)
@@ -65,17 +100,32 @@ class Limits:
     def imposed(self) -> tuple[str, ...]:
         return tuple(name for name in QUANTITIES if getattr(self, name) is not None)
 
-    def bounds(self, n_joints: int) -> dict[str, JointBounds]:
-        """Validated bounds of every imposed quantity, broadcast to ``n_joints``."""
+    def bounds(self, n_joints: int, kinds=None, joint_names=None) -> dict[str, JointBounds]:
+        """Validated bounds of every imposed quantity, broadcast to ``n_joints``; a quantity unset for every
+        joint is left out. ``kinds`` and ``joint_names`` (n_joints,) name units and joints in messages."""
         out = {}
+        kinds = tuple(kinds) if kinds is not None else None
         for name in self.imposed():
             upper = _broadcast(getattr(self, name), n_joints, name)
             minimum = getattr(self, "min_" + name)
             lower = -upper if minimum is None else _broadcast(minimum, n_joints, "min_" + name)
-            _check_sign(upper, name, positive=True)
-            _check_sign(lower, "min_" + name, positive=False)
-            out[name] = JointBounds(name, lower, upper)
+            _check_sign(upper, name, positive=True, kinds=kinds, joint_names=joint_names)
+            _check_sign(lower, "min_" + name, positive=False, kinds=kinds, joint_names=joint_names)
+            lower = np.where(np.isinf(upper), -np.inf, lower)  # an unset joint has no lower bound either
+            if np.all(np.isinf(upper)):
+                continue
+            out[name] = JointBounds(name, lower, upper, kinds, None if joint_names is None else tuple(joint_names))
         return out
+
+    def scaled(self, share, quantity: str) -> "Limits":
+        """These limits with ``quantity`` (both sides) multiplied by ``share`` (a number or one per joint,
+        e.g. 0.8 for 80 %); an unset joint stays unset."""
+        upper = getattr(self, quantity)
+        if upper is None:
+            raise InvalidInput(f"Limits: there is no {quantity} limit to take a share of; give the limit itself.")
+        share = np.asarray(share, dtype=float)
+        lower = getattr(self, "min_" + quantity)
+        return self.replace(**{quantity: upper * share, "min_" + quantity: None if lower is None else lower * share})
 
     def merged_over(self, base: "Limits") -> "Limits":
         """These limits where set, ``base``'s elsewhere (used to lay user limits over a robot's own)."""
@@ -88,6 +138,8 @@ class Limits:
 
 
 def _as_float_array(value, name: str) -> np.ndarray:
+    if isinstance(value, (list, tuple)):  # None in a per-joint list: that joint's limit is unset
+        value = [(-np.inf if name.startswith("min_") else np.inf) if v is None else v for v in value]
     try:
         array = np.array(value, dtype=float)
     except (TypeError, ValueError) as err:
@@ -107,16 +159,25 @@ def _broadcast(array: np.ndarray, n_joints: int, name: str) -> np.ndarray:
     return array.copy()
 
 
-def _check_sign(array: np.ndarray, name: str, positive: bool) -> np.ndarray:
-    unit = UNITS[name.removeprefix("min_")]
+def joint_label(j: int, joint_names=None) -> str:
+    """"joint 3 (panda_joint3)" for 0-based ``j``, or "joint 3" without names (or when the name says no more)."""
+    name = joint_names[j] if joint_names is not None and j < len(joint_names) else None
+    return f"joint {j + 1}" if not name or name == f"joint_{j + 1}" else f"joint {j + 1} ({name})"
+
+
+def _check_sign(array: np.ndarray, name: str, positive: bool, kinds=None, joint_names=None) -> np.ndarray:
     for j, value in enumerate(array):
-        if not np.isfinite(value):
-            raise InvalidInput(f"Limits: {name} of joint {j + 1} is {value}; give a finite number in {unit} "
-                               f"(leave the limit out, None, to not impose it).")
+        symbol = unit(name, kinds[j] if kinds else None)
+        label = joint_label(j, joint_names)
+        if np.isnan(value):
+            raise InvalidInput(f"Limits: {name} of {label} is nan; give a number in {symbol} (None or inf in "
+                               f"a per-joint list leaves that joint's limit unset).")
+        if np.isinf(value) and (value > 0) == positive:
+            continue  # that joint's limit is unset
         if positive and value <= 0:
-            raise InvalidInput(f"Limits: {name} of joint {j + 1} is {value:g} {unit}; it must be > 0 "
-                               f"(lower bounds go in min_{name}).")
+            raise InvalidInput(f"Limits: {name} of {label} is {value:g} {symbol}; it must be > 0 "
+                               f"(lower bounds go in min_{name}; None or inf leaves it unset).")
         if not positive and value >= 0:
-            raise InvalidInput(f"Limits: {name} of joint {j + 1} is {value:g} {unit}; a lower bound must be "
+            raise InvalidInput(f"Limits: {name} of {label} is {value:g} {symbol}; a lower bound must be "
                                f"< 0 so that standing still is allowed.")
     return array

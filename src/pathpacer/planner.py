@@ -12,7 +12,7 @@ from .errors import Infeasible, InvalidInput, SolverFailed, VerificationFailed
 from .families import BSplineFamily, PiecewiseLinearFamily, default_control_points
 from .formulations.points import EvaluationPoints
 from .formulations.rows import PointMaps, build_rows, reference_free, stacked, velocity_caps
-from .limits import JointBounds, Limits
+from .limits import JointBounds, Limits, joint_label, units
 from .path import JointPath, take_rows
 from .profiles import BSplineProfile, PiecewiseLinearProfile
 from .robot import Robot
@@ -90,7 +90,8 @@ class PlanResult:
     def summary(self) -> str:
         return (f"{self.method} ({self.row_rule} rows), N = {self.grid.size - 1}: duration {self.duration_s:.6f} s, "
                 f"plan {1e3 * self.total_time_s:.2f} ms (build {1e3 * self.build_time_s:.2f}, solve "
-                f"{1e3 * self.solve_time_s:.2f}, verify {1e3 * self.verify_time_s:.2f})\n" + self.report.summary())
+                f"{1e3 * self.solve_time_s:.2f}, verify {1e3 * self.verify_time_s:.2f})\n" + self.report.summary()
+                + "".join(f"\nnote: {note}" for note in self.notes))
 
 
 def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = None, method: str = "linear",
@@ -187,6 +188,7 @@ def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_ru
                                  ("on_violation", on_violation, ON_VIOLATION)):
         if value not in allowed:
             raise InvalidInput(f"plan: {name} must be one of {', '.join(map(repr, allowed))}, got {value!r}.")
+    _check_types(limits, robot)
     if robot is not None and robot.n_joints != path.n_joints:
         raise InvalidInput(f"plan: the robot {robot.name!r} has {robot.n_joints} joints but the path has "
                            f"{path.n_joints}; give one path column per robot joint.")
@@ -200,12 +202,6 @@ def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_ru
     smooth = method == "bspline"
     if robot is not None:
         own = robot.limits()
-        for quantity, values, unit in (("velocity", robot.velocity_limit, "rad/s"), ("torque", robot.effort_limit, "N·m")):
-            unset = np.flatnonzero(values <= 0)
-            if unset.size and getattr(user, quantity) is None:
-                notes.append(f"the robot gives no {quantity} limit for joint(s) "
-                             f"{', '.join(str(j + 1) for j in unset)}, so its {quantity} limits are not imposed; "
-                             f"give {quantity} limits [{unit}] to impose them.")
         if user.jerk is None and own.jerk is not None and not smooth:
             own = own.replace(jerk=None, min_jerk=None)
             notes.append(f"the robot's default jerk limit is not imposed: method {method!r} has a piecewise-"
@@ -220,10 +216,15 @@ def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_ru
     if effective.torque is not None and robot is None:
         raise InvalidInput("plan: torque limits need a robot model; pass robot=Robot.from_urdf(...) or "
                            "pathpacer.robots.racer3().")
-    bounds = effective.bounds(path.n_joints)
+    kinds = robot.joint_kinds if robot is not None else None
+    names = robot.joint_names if robot is not None else path.joint_names
+    bounds = effective.bounds(path.n_joints, kinds, names)
     if not bounds:
         raise InvalidInput("plan: no limit is imposed, so the time-optimal motion is infinitely fast; give at "
                            "least a velocity or acceleration limit.")
+    if robot is not None:
+        notes.extend(robot.notes)
+        notes.extend(unset_limit_notes(path, bounds, smooth, names, kinds))
     for name, value in (("start_speed", start_speed), ("end_speed", end_speed)):
         if not (_is_number(value) and np.isfinite(value) and value >= 0):
             raise InvalidInput(f"plan: {name} is the path speed ṡ [1/s] at that end and must be a number ≥ 0, "
@@ -236,6 +237,55 @@ def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_ru
         if not (_is_number(value) and float(value).is_integer() and value >= least):
             raise InvalidInput(f"plan: {name} must be a whole number ≥ {least}, got {value!r}.")
     return _grid(path, grid), bounds, notes
+
+
+def _check_types(limits, robot):
+    if isinstance(limits, Robot):
+        raise InvalidInput("plan: limits got a Robot; pass it as robot= (pathpacer.plan(path, robot=robot)), and "
+                           "limits (pathpacer.Limits(...)) only for limits other than the robot's own.")
+    if limits is not None and not isinstance(limits, Limits):
+        raise InvalidInput(f"plan: limits must be pathpacer.Limits (e.g. Limits(acceleration=15.0)), got "
+                           f"{type(limits).__name__}.")
+    if isinstance(robot, str):
+        raise InvalidInput(f"plan: robot must be a pathpacer.Robot, got the string {robot!r}; use "
+                           f"pathpacer.robots.{robot}() for a built-in robot or pathpacer.Robot.from_urdf(file)."
+                           if robot in ("racer3", "planar2") else
+                           f"plan: robot must be a pathpacer.Robot, got the string {robot!r}; load it with "
+                           f"pathpacer.Robot.from_urdf({robot!r}) (or pathpacer.robots.racer3()).")
+    if robot is not None and not isinstance(robot, Robot):
+        raise InvalidInput(f"plan: robot must be a pathpacer.Robot (Robot.from_urdf(file) or "
+                           f"pathpacer.robots.racer3()), got {type(robot).__name__}.")
+
+
+def unset_limit_notes(path: JointPath, bounds: dict[str, JointBounds], smooth: bool, names, kinds) -> list[str]:
+    """Notes naming each joint whose limit is unset (and asking for it where the joint moves), and each joint
+    without any acceleration limit."""
+    moving = np.abs(path.evaluate(np.linspace(path.s_start, path.s_end, 201)).dq).max(axis=0) > 0
+    notes = []
+    quantities = ("velocity", "acceleration", "torque") + (("jerk",) if smooth else ())
+    for quantity in quantities:
+        limit = bounds.get(quantity)
+        if limit is None:
+            if quantity == "acceleration":
+                notes.append("no acceleration limit on any joint: the plan accelerates as hard as the other "
+                             "limits allow; give acceleration limits (Limits(acceleration=...), --max-acceleration, "
+                             "or max_acceleration in a joint_limits.yaml).")
+            continue
+        unset = limit.unset
+        if not unset.size:
+            continue
+        labels = ", ".join(joint_label(j, names) for j in unset)
+        moved = [joint_label(j, names) for j in unset if moving[j]]
+        symbol = units(quantity, [kinds[j] for j in unset] if kinds else None)
+        if moved:
+            ask = f"; {', '.join(moved)} {'moves' if len(moved) == 1 else 'move'} along the path: give the limit [{symbol}]"
+        elif quantity == "torque":
+            ask = f"; give it [{symbol}] (a joint carries its load even where it does not move)"
+        else:
+            ask = " (not moving along this path)"
+        notes.append(f"no {quantity} limit for {labels}: unset there, every other joint's {quantity} limit is "
+                     f"imposed{ask}.")
+    return notes
 
 
 def _grid(path: JointPath, grid) -> np.ndarray:

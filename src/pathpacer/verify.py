@@ -31,11 +31,13 @@ class LimitCheck:
     t_s: float
     value: float
     bound: float
+    unit: str = ""     # of value and bound (rad/s … N·m, or m/s … N for a prismatic joint)
+    label: str = ""    # the joint, e.g. "joint 3 (panda_joint3)"
 
     def describe(self) -> str:
-        unit = UNITS[self.limit]
-        return (f"{self.limit} of joint {self.joint}: {self.value:.6g} {unit} against the limit {self.bound:.6g} "
-                f"{unit} ({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s")
+        unit = self.unit or UNITS[self.limit]
+        return (f"{self.limit} of {self.label or f'joint {self.joint}'}: {self.value:.6g} {unit} against the limit "
+                f"{self.bound:.6g} {unit} ({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s")
 
 
 @dataclass(frozen=True)
@@ -49,6 +51,7 @@ class VerificationReport:
     violating_points: tuple[np.ndarray, np.ndarray] = field(repr=False)  # (interval k, position θ in it)
     repairs: tuple[str, ...] = ()
     peak_points: int = 0  # points added at local maxima between the regular ones
+    unset: tuple[str, ...] = ()  # the limits left unset for some joint, e.g. "torque of joint 3 (panda_joint3)"
 
     @property
     def passed(self) -> bool:
@@ -78,6 +81,8 @@ class VerificationReport:
         lines = [f"dense check: {self.n_points} points ({self.points_per_interval} inside each interval and its "
                  f"ends{peaks}), tolerance {100 * self.tolerance:g} %: {'passed' if self.passed else 'FAILED'}"]
         lines += ["  " + check.describe() for check in self.utilisation().values()]
+        if self.unset:
+            lines.append(f"  not checked (no limit set): {', '.join(self.unset)}")
         lines += [f"  repair: {r}" for r in self.repairs]
         return "\n".join(lines)
 
@@ -171,10 +176,15 @@ class DenseCheck:
             limit = self.bounds[name]
             for j, (i, ratio) in enumerate(zip(index.tolist(), largest)):
                 value = values[name][i, j]
+                if np.isinf(limit.upper[j]) and np.isinf(limit.lower[j]):
+                    continue  # that joint's limit is unset: reported in ``unset``
                 checks.append(LimitCheck(name, j + 1, float(ratio), float(at_s[i]), float(t_at[i]), float(value),
-                                         float(limit.upper[j] if value >= 0 else limit.lower[j])))
+                                         float(limit.upper[j] if value >= 0 else limit.lower[j]), limit.unit(j),
+                                         limit.label(j)))
+        unset = tuple(f"{name} of {limit.label(j)}" for name, limit in self.bounds.items() if name in values
+                      for j in limit.unset)
         return VerificationReport(tuple(checks), tolerance, self.points_per_interval, self.n_points,
-                                  (k[violating], theta[violating]), peak_points=int(peak_k.size))
+                                  (k[violating], theta[violating]), peak_points=int(peak_k.size), unset=unset)
 
     def _values(self, profile, k, theta, samples):
         """The profile at the points (θ of intervals k) and every checked quantity there, (M, n) each."""

@@ -222,11 +222,19 @@ def row_blocks(samples: PathSamples, bounds: dict[str, JointBounds], dynamics: P
 def _part(quantity, coef_z, coef_dz, coef_d2z, constant, limit: JointBounds, points, lower=None, upper=None, scale=None):
     n = coef_z.shape[1]
     shape = coef_z.shape
-    return RowBlock(quantity, coef_z, coef_dz, coef_d2z, np.broadcast_to(constant, shape),
-                 np.broadcast_to(limit.lower if lower is None else lower, shape),
-                 np.broadcast_to(limit.upper if upper is None else upper, shape),
-                 np.broadcast_to(np.maximum(limit.upper, -limit.lower) if scale is None else scale, shape),
-                 points) if n else None
+    unset = limit.unset
+    if not n or unset.size == n:
+        return None
+    block = RowBlock(quantity, coef_z, coef_dz, coef_d2z, np.broadcast_to(constant, shape),
+                     np.broadcast_to(limit.lower if lower is None else lower, shape),
+                     np.broadcast_to(limit.upper if upper is None else upper, shape),
+                     np.broadcast_to(np.maximum(limit.upper, -limit.lower) if scale is None else scale, shape),
+                     points)
+    if unset.size:  # a joint whose limit is unset gets no rows
+        keep = np.ones(shape, dtype=bool)
+        keep[:, unset] = False
+        block.keep = keep
+    return block
 
 
 def _velocity_part(dq, limit: JointBounds, chosen):
@@ -243,7 +251,7 @@ def _velocity_part(dq, limit: JointBounds, chosen):
     zero = np.zeros_like(dq)
     part = _part(VELOCITY, coef_z, zero, zero, 0.0, limit, chosen, lower=-np.inf, upper=np.where(mask, side**2, np.inf),
                  scale=np.maximum(limit.upper, -limit.lower) ** 2)
-    part.keep = mask
+    part.keep = mask if part.keep is None else part.keep & mask
     return part
 
 
