@@ -147,10 +147,10 @@ def _positions(samples: SampledTrajectory, robot: Robot, allowed: float) -> list
     ranged = np.isfinite(lower) & np.isfinite(upper)
     if not ranged.any():
         return []
-    middle, half = 0.5 * (lower + upper), 0.5 * (upper - lower)
+    middle = np.where(ranged, 0.5 * (lower + upper), 0.0)
+    half = np.where(ranged, 0.5 * (upper - lower), 1.0)
     q = np.asarray(samples.q, dtype=float)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        ratio = np.where(ranged, np.abs(q - middle) / np.where(ranged, half, 1.0), 0.0)
+    ratio = np.where(ranged, np.abs(q - middle) / half, 0.0)
     i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
     value = float(q[i, j])
     bound = float(upper[j] if value >= middle[j] else lower[j])

@@ -10,6 +10,9 @@ from scipy.interpolate import make_interp_spline
 from .errors import InvalidInput
 
 
+WAYPOINT_SHAPES = ("quintic", "monotone")
+
+
 def take_rows(instance, index):
     """The same dataclass of arrays with every field indexed by ``index`` (rows picked, reordered or repeated)."""
     return type(instance)(*(getattr(instance, f.name)[index] for f in fields(instance)))
@@ -44,6 +47,11 @@ class JointPath:
             raise InvalidInput(f"JointPath: expected a scipy spline with .derivative() (CubicSpline, BSpline, "
                                f"PPoly), got {type(spline).__name__}; for an array of waypoints use "
                                f"JointPath.from_waypoints(Q).")
+        degree = _degree(spline)
+        if degree is not None and degree < 3:
+            raise InvalidInput(f"JointPath: the spline has degree {degree}; a path needs degree ≥ 3 (q' continuous "
+                               f"and q'' bounded, or every knot is a stop), e.g. make_interp_spline(s, Q, k=5) or "
+                               f"JointPath.from_waypoints(Q).")
         self._derivatives = [spline]
         for order in (1, 2, 3):
             try:
@@ -63,15 +71,24 @@ class JointPath:
         self._direction_changes = None
 
     @classmethod
-    def from_waypoints(cls, waypoints, s=None, joint_names: list[str] | None = None) -> "JointPath":
-        """Quintic interpolating spline (C⁴) through ``waypoints`` (m, n_joints) [rad].
+    def from_waypoints(cls, waypoints, s=None, joint_names: list[str] | None = None,
+                       shape: str = "quintic") -> "JointPath":
+        """An interpolating spline through ``waypoints`` (m, n_joints) [rad, or m for prismatic joints].
 
-        ``s`` (m,) gives the waypoints' parameters; by default the cumulative joint-space chord length,
-        scaled to [0, 1]. The spline's second and third derivatives vanish at both ends.
+        shape: "quintic" (C⁴, second and third derivatives zero at both ends; it may overshoot between
+        waypoints, like any smooth interpolant) or "monotone" (C³, degree 7, shape-preserving: between two
+        waypoints each joint moves only from the one value to the other, so no joint passes beyond its
+        waypoints; pathpacer.interpolants). ``s`` (m,) gives the waypoints' parameters; by default the
+        cumulative joint-space chord length, scaled to [0, 1].
         """
-        Q = np.asarray(waypoints, dtype=float)
+        if shape not in WAYPOINT_SHAPES:
+            raise InvalidInput(f"JointPath.from_waypoints: shape must be one of {', '.join(map(repr, WAYPOINT_SHAPES))}, "
+                               f"got {shape!r}.")
+        Q = np.asarray(waypoints, dtype=float) if not isinstance(waypoints, str) else np.empty(0)
         if Q.ndim == 1:
-            Q = Q[:, None]
+            raise InvalidInput(f"JointPath.from_waypoints: waypoints must be a 2-D array, one row per waypoint and one "
+                               f"column per joint, got a 1-D array of {Q.size} values; for one joint pass "
+                               f"Q[:, None], for several give the rows (m, n_joints).")
         if Q.ndim != 2 or Q.shape[0] < 2:
             raise InvalidInput(f"JointPath.from_waypoints: waypoints must be an (m, n_joints) array with m ≥ 2 rows, "
                                f"got shape {np.shape(waypoints)}.")
@@ -93,6 +110,9 @@ class JointPath:
             if s.shape != (Q.shape[0],) or not np.all(np.isfinite(s)) or np.any(np.diff(s) <= 0):
                 raise InvalidInput(f"JointPath.from_waypoints: s must be {Q.shape[0]} strictly increasing finite "
                                    f"values, one per waypoint.")
+        if shape == "monotone":
+            from .interpolants import monotone_c3
+            return cls(monotone_c3(s, Q), joint_names=joint_names)
         natural = [(2, np.zeros(Q.shape[1])), (3, np.zeros(Q.shape[1]))]
         spline = make_interp_spline(s, Q, k=5, bc_type=(natural, natural))
         return cls(spline, joint_names=joint_names)
@@ -142,6 +162,14 @@ class JointPath:
 
     def __call__(self, s) -> np.ndarray:
         return self.evaluate(np.atleast_1d(s)).q
+
+
+def _degree(spline) -> int | None:
+    """The polynomial degree of a scipy spline (BSpline: k; PPoly, BPoly, CubicSpline: from c), or None."""
+    if hasattr(spline, "k") and hasattr(spline, "t"):
+        return int(spline.k)
+    c = getattr(spline, "c", None)
+    return int(np.shape(c)[0]) - 1 if c is not None and np.ndim(c) >= 2 else None
 
 
 def _domain(spline) -> tuple[float, float]:

@@ -14,6 +14,8 @@ from .formulations.points import EvaluationPoints
 from .formulations.rows import PointMaps, build_rows, reference_free, stacked, velocity_caps
 from .limits import JointBounds, Limits, joint_label, units
 from .path import JointPath, take_rows
+from .positions import POSITION_LIMITS, PositionReport, check_positions
+from .positions import enforce as enforce_positions
 from .profiles import BSplineProfile, PiecewiseLinearProfile
 from .robot import Robot
 from .row_generation import RowGeneration
@@ -62,6 +64,7 @@ class PlanResult:
     solver_iterations: int
     scp_history: tuple[ScpIterate, ...] = ()
     notes: tuple[str, ...] = field(default=())
+    positions: PositionReport | None = None   # the joint ranges along the path (with a robot)
 
     @property
     def duration_s(self) -> float:
@@ -91,6 +94,7 @@ class PlanResult:
         return (f"{self.method} ({self.row_rule} rows), N = {self.grid.size - 1}: duration {self.duration_s:.6f} s, "
                 f"plan {1e3 * self.total_time_s:.2f} ms (build {1e3 * self.build_time_s:.2f}, solve "
                 f"{1e3 * self.solve_time_s:.2f}, verify {1e3 * self.verify_time_s:.2f})\n" + self.report.summary()
+                + ("" if self.positions is None else "\n" + self.positions.summary())
                 + "".join(f"\nnote: {note}" for note in self.notes))
 
 
@@ -98,7 +102,8 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
          grid=100, *, start_speed: float = 0.0, end_speed: float = 0.0, row_rule: str = "safe",
          tolerance: float = DEFAULT_TOLERANCE, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
          on_violation: str = "repair", max_repairs: int = 6, max_scp_iterations: int = 30,
-         scp_tolerance: float = 1e-7, control_points: int | None = None, degree: int = 3) -> PlanResult:
+         scp_tolerance: float = 1e-7, control_points: int | None = None, degree: int = 3,
+         position_limits: str = "raise") -> PlanResult:
     """Time-optimal motion along ``path`` within ``limits``.
 
     path: a JointPath. limits: Limits; with a robot, any limit left unset comes from ``robot.limits()``.
@@ -119,11 +124,22 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     ``row_rule``; its knots on grid nodes.
     max_scp_iterations, scp_tolerance: the sequential scheme for jerk and viscous friction stops when the
     duration changes by less than ``scp_tolerance`` (relative) or after ``max_scp_iterations`` steps.
+    position_limits: with a robot, the path's positions are checked against its joint ranges before planning
+    (exactly: at the path's ends and wherever a joint reverses); "raise" (InvalidInput naming joint, s and
+    excess) or "warn" (a note). Waypoints that look like degrees are refused either way.
     """
     started = time.perf_counter()
     grid_s, bounds, notes = _validated(path, limits, robot, method, grid, start_speed, end_speed, row_rule,
                                        tolerance, points_per_interval, on_violation, max_repairs,
                                        max_scp_iterations)
+    if position_limits not in POSITION_LIMITS:
+        raise InvalidInput(f"plan: position_limits must be one of {', '.join(map(repr, POSITION_LIMITS))}, got "
+                           f"{position_limits!r}.")
+    positions = None
+    if robot is not None:
+        positions = check_positions(path, robot.position_lower, robot.position_upper, robot.joint_names,
+                                    robot.joint_kinds)
+        notes.extend(enforce_positions(positions, position_limits))
     points_per_interval, max_repairs = int(points_per_interval), int(max_repairs)
     check_boundary_speeds(path, bounds, start_speed, end_speed)
     family = _family(method, grid_s, control_points, degree)
@@ -157,7 +173,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
                          f"passed the dense check, but may be slower than the optimum.")
         result = PlanResult(method, family.rows_label(row_rule), outcome[-1].status, profile, report.with_repairs(repairs),
                             Trajectory(path, profile, robot), bounds, build_s, solve_s, verify_s,
-                            time.perf_counter() - started, iterations, tuple(history), tuple(notes))
+                            time.perf_counter() - started, iterations, tuple(history), tuple(notes), positions)
         if report.passed:
             return result
         worst = report.worst.describe()

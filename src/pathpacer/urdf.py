@@ -132,6 +132,12 @@ def load_urdf(urdf_path, joints=None, locked=None) -> LoadedUrdf:
         if follower not in kinds:
             continue
         mimic.append(MimicJoint(follower, leader, multiplier, offset, modelled))
+        if leader not in kinds:  # it mimics a fixed joint, or one Pinocchio left out: nothing to follow
+            position = offset if kinds[follower] != "mimic" else None
+            if position is not None:
+                fixed[follower] = LockedJoint(follower, _kind_of(full, follower), position,
+                                              f"mimics {leader}, not a movable joint")
+            continue
         if not modelled:
             base = fixed[leader].position if leader in fixed else _default_position(full, leader)[0]
             fixed[follower] = LockedJoint(follower, _kind_of(full, follower), multiplier * base + offset,
@@ -142,10 +148,11 @@ def load_urdf(urdf_path, joints=None, locked=None) -> LoadedUrdf:
         elif leader in fixed:
             fixed[follower] = LockedJoint(follower, kinds[leader], multiplier * fixed[leader].position + offset,
                                           f"mimics {leader}")
-    for name, joint in fixed.items():
-        if joint.reason.startswith("neutral outside"):
-            notes.append(f"{name} is locked at the middle of its range, {joint.position:.6g} "
-                         f"{unit('position', joint.kind)}: its neutral position lies outside the range.")
+    moved = [f"{name} = {joint.position:.6g} {unit('position', joint.kind)}" for name, joint in fixed.items()
+             if joint.reason.startswith("neutral outside")]
+    if moved:
+        notes.append(f"locked at the middle of their ranges, since their neutral positions lie outside them: "
+                     f"{', '.join(moved)} (give locked=... for other positions).")
     reference = pinocchio.neutral(full)
     for name, joint in fixed.items():
         if kinds[name] != "mimic" and kinds[name] != "other":
