@@ -147,8 +147,8 @@ def _positions(samples: SampledTrajectory, robot: Robot, allowed: float) -> list
     ranged = np.isfinite(lower) & np.isfinite(upper)
     if not ranged.any():
         return []
-    middle = np.where(ranged, 0.5 * (lower + upper), 0.0)
-    half = np.where(ranged, 0.5 * (upper - lower), 1.0)
+    lower, upper = np.where(ranged, lower, -1.0), np.where(ranged, upper, 1.0)
+    middle, half = 0.5 * (lower + upper), 0.5 * (upper - lower)
     q = np.asarray(samples.q, dtype=float)
     ratio = np.where(ranged, np.abs(q - middle) / half, 0.0)
     i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)

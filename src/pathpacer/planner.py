@@ -31,6 +31,7 @@ ON_VIOLATION = ("repair", "raise")
 # fails: the neighbours of a failing point come close to failing too, and one round then mostly suffices
 REPAIR_AIM = 0.5
 MIN_TOLERANCE = 1e-6  # below the solvers' own accuracy no plan could pass
+MAX_GRID = 20000      # intervals; a linear plan on 4000 takes over a second, and it grows faster than N
 # relative accuracy of a duration from each backend: the SCP stops once its steps are below it
 SOLVER_PRECISION = {"linear": 1e-9, "socp": 2e-5, "bspline": 1e-9}
 
@@ -255,6 +256,13 @@ def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_ru
     return _grid(path, grid), bounds, notes
 
 
+def _check_grid_size(intervals: int):
+    if intervals > MAX_GRID:
+        raise InvalidInput(f"plan: a grid of {intervals} intervals is more than {MAX_GRID}: the problem would take "
+                           f"minutes to build and solve; the dense check verifies every limit between grid points "
+                           f"anyway, so 100 to 1000 intervals suffice (give grid=1000 at most for B-splines).")
+
+
 def _check_types(limits, robot):
     if isinstance(limits, Robot):
         raise InvalidInput("plan: limits got a Robot; pass it as robot= (pathpacer.plan(path, robot=robot)), and "
@@ -306,11 +314,14 @@ def unset_limit_notes(path: JointPath, bounds: dict[str, JointBounds], smooth: b
 
 def _grid(path: JointPath, grid) -> np.ndarray:
     if np.ndim(grid) == 0:
-        if not float(grid).is_integer() or int(grid) < 2:
+        if not _is_number(grid) or not float(grid).is_integer() or int(grid) < 2:
             raise InvalidInput(f"plan: grid must be a number of intervals ≥ 2 or an array of grid points, "
                                f"got {grid!r}.")
+        _check_grid_size(int(grid))
         return np.linspace(path.s_start, path.s_end, int(grid) + 1)
     points = np.asarray(grid, dtype=float)
+    if points.ndim == 1:
+        _check_grid_size(points.size - 1)
     if points.ndim != 1 or points.size < 3 or np.any(np.diff(points) <= 0) or not np.all(np.isfinite(points)):
         raise InvalidInput("plan: grid points must be a 1-D strictly increasing array of at least 3 finite values.")
     span = max(path.length, 1.0)

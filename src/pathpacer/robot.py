@@ -319,7 +319,8 @@ class Robot:
         coordinates = self._coordinates
         q, v, a = coordinates.configuration(q), coordinates.tangent(v), coordinates.tangent(a)
         threads = _THREADS if q.shape[1] >= _PARALLEL_FROM else 1
-        return coordinates.planned(np.asarray(pinocchio.rneaInParallel(threads, self._pool, q, v, a)))
+        tau = np.asarray(pinocchio.rneaInParallel(threads, self._pool, q, v, a)).reshape(v.shape)  # (nv,) for M = 1
+        return coordinates.planned(tau)
 
     def inverse_dynamics(self, q, qd, qdd, motion_direction=None) -> np.ndarray:
         """Joint torque (M, n) [N·m] including Coulomb and viscous friction, for states (M, n).

@@ -14,6 +14,7 @@ from .path import JointPath
 from .robot import Robot
 
 FIELDS = ("q", "qd", "qdd", "qddd", "tau")
+MAX_SAMPLES = 10_000_000   # about 4 GB for 7 joints: more is a mistake of units or step, not a trajectory
 
 
 @dataclass(frozen=True)
@@ -184,6 +185,11 @@ class Trajectory:
             raise InvalidInput(f"sample: dt_s must be a positive number of seconds, got {dt_s!r} "
                                f"(e.g. 0.001 for 1 kHz).")
         duration = self.duration_s
+        if duration / dt_s > MAX_SAMPLES:
+            raise InvalidInput(f"sample: the motion lasts {duration:.6g} s, so a sample every {dt_s:g} s gives "
+                               f"{duration / dt_s:.3g} samples, more than {MAX_SAMPLES:.0e} (memory); sample coarser "
+                               f"(dt_s ≥ {duration / MAX_SAMPLES:.3g} s) or check the limits: are they in rad/s, "
+                               f"rad/s², N·m?")
         count = int(np.floor(duration / dt_s + 1e-9))
         t = dt_s * np.arange(count + 1)
         if duration - t[-1] > 1e-9 * max(dt_s, 1.0):

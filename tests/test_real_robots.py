@@ -1,0 +1,118 @@
+"""Every arm of example-robot-data with at least six actuated revolute joints plans from its unmodified URDF
+(arm joints chosen by name, the rest locked), with a MoveIt joint_limits.yaml giving acceleration limits, and
+its sampled trajectory passes the independent check against the unmodified URDF loaded again: velocity,
+acceleration, torque (recomputed, the locked joints' weight included) and positions. The torque of the reduced
+model also equals the whole model's inverse dynamics with the locked joints held where they are locked."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio
+import pytest
+import yaml
+
+import pathpacer as pp
+from pathpacer.check import check_samples
+
+from arms import ALL, FAST
+
+ACCELERATION_PER_VELOCITY = 4.0   # [1/s]: the test files' acceleration limit, 4 × the URDF velocity limit
+
+
+def write_joint_limits(file, robot: pp.Robot, urdf_velocity) -> None:
+    """A MoveIt joint_limits.yaml with acceleration limits for the planned joints (and no change of velocity)."""
+    entries = {}
+    for name, v in zip(robot.joint_names, urdf_velocity):
+        acceleration = ACCELERATION_PER_VELOCITY * (v if np.isfinite(v) else 2.0)
+        entries[name] = {"has_velocity_limits": False, "max_velocity": 0.0,
+                         "has_acceleration_limits": True, "max_acceleration": float(acceleration)}
+    file.write_text(yaml.safe_dump({"joint_limits": entries}))
+
+
+def quiet_waypoints(robot: pp.Robot, seed: int, count: int = 4, amplitude: float = 0.3) -> np.ndarray:
+    """Waypoints around a pose where gravity needs little of the effort limits (an arm stretched out sideways may
+    not hold itself up), within the middle of every range."""
+    rng = np.random.default_rng(seed)
+    lower = np.where(np.isfinite(robot.position_lower), robot.position_lower, -np.pi)
+    upper = np.where(np.isfinite(robot.position_upper), robot.position_upper, np.pi)
+
+    def load(q):
+        zero = np.zeros_like(q)
+        return (np.abs(robot.rnea(q, zero, zero)) / robot.effort_limit).max(axis=1)
+
+    candidates = lower + (upper - lower) * rng.uniform(0.25, 0.75, size=(500, robot.n_joints))
+    centre = candidates[np.argmin(load(candidates))]
+    reach = np.minimum(amplitude, 0.2 * (upper - lower))
+    around = centre + reach * rng.uniform(-1.0, 1.0, size=(50 * count, robot.n_joints))
+    return np.vstack([centre, around[np.argsort(load(around))[:count - 1]]])
+
+
+def whole_model_torque(urdf, robot: pp.Robot, samples) -> np.ndarray:
+    """Inverse dynamics of the whole URDF model (no mimic modelling) with the locked joints at their positions and
+    mimic followers of locked leaders where they follow: the planned joints' columns."""
+    model = pinocchio.buildModelFromUrdf(str(urdf))
+    data = model.createData()
+    q0 = pinocchio.neutral(model)
+
+    def put(q, name, value):
+        joint = model.joints[model.getJointId(name)]
+        if joint.nq == 1:
+            q[joint.idx_q] = value
+        else:
+            q[joint.idx_q:joint.idx_q + 2] = np.cos(value), np.sin(value)
+
+    for locked in robot.locked:
+        if locked.kind != "other" and model.existJointName(locked.name):
+            put(q0, locked.name, locked.position)
+    ids = [model.getJointId(name) for name in robot.joint_names]
+    v_index = [model.joints[i].idx_v for i in ids]
+    out = np.empty_like(samples.q)
+    for k in range(samples.t.size):
+        q, v, a = q0.copy(), np.zeros(model.nv), np.zeros(model.nv)
+        for j, name in enumerate(robot.joint_names):
+            put(q, name, samples.q[k, j])
+        v[v_index], a[v_index] = samples.qd[k], samples.qdd[k]
+        out[k] = pinocchio.rnea(model, data, q, v, a)[v_index]
+    return out
+
+
+def _plan_and_check(case, urdf_relative, joints, tmp_path, grid=50, dt=0.004):
+    urdf = pp.robots.example_robot_data(urdf_relative)
+    plain = pp.Robot.from_urdf(urdf, joints=joints)
+    limits_file = tmp_path / f"{case}_joint_limits.yaml"
+    write_joint_limits(limits_file, plain, plain.velocity_limit)
+    robot = pp.Robot.from_urdf(urdf, joints=joints, joint_limits=limits_file)
+    assert robot.joint_names == tuple(joints)
+    assert robot.acceleration_limit is not None and np.all(np.isfinite(robot.acceleration_limit))
+    assert sum(kind in ("revolute", "continuous") for kind in robot.joint_kinds) >= 6
+    path = pp.JointPath.from_waypoints(quiet_waypoints(robot, seed=len(case)), shape="monotone",
+                                       joint_names=list(joints))
+    result = pp.plan(path, robot=robot, grid=grid)
+    assert result.report.passed and result.positions.passed
+    assert "acceleration" in result.limits
+    samples = result.sample(dt)
+    # the check, on a robot loaded again from the same unmodified files
+    again = pp.Robot.from_urdf(urdf, joints=joints, joint_limits=limits_file)
+    findings = {f.name: f for f in check_samples(samples, again, again.limits(), tolerance=2e-3)}
+    for name in ("velocity", "acceleration", "position"):
+        assert findings[name].passed, (case, findings[name])
+    if "torque" in findings:
+        assert findings["torque"].passed, (case, findings["torque"])
+    # the torque with the locked joints' weight: the whole model says the same
+    torque = whole_model_torque(urdf, robot, samples)
+    scale = np.maximum(np.abs(torque).max(axis=0), 1e-6)
+    assert np.all(np.abs(torque - samples.tau) / scale < 1e-8), case
+    return robot, result
+
+
+@pytest.mark.parametrize("case, urdf, joints", FAST, ids=[c[0] for c in FAST])
+def test_every_arm_plans_from_its_unmodified_urdf_and_passes_the_check(case, urdf, joints, tmp_path):
+    _plan_and_check(case, urdf, joints, tmp_path)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case, urdf, joints", ALL, ids=[c[0] for c in ALL])
+def test_every_arm_variant_plans_smoothly_on_finer_grids(case, urdf, joints, tmp_path):
+    robot, result = _plan_and_check(case, urdf, joints, tmp_path, grid=150, dt=0.001)
+    smooth = pp.plan(result.trajectory.path, robot=robot, method="bspline", grid=100)
+    assert smooth.report.passed
