@@ -21,3 +21,71 @@ def test_socp_on_a_tiny_motion_matches_linear_and_rests_at_the_end(amplitude):
     assert socp.duration_s == pytest.approx(linear.duration_s, rel=1e-5)
     assert socp.path_speed[-1] == 0.0 and socp.path_speed[0] == 0.0
     assert not any("reduced accuracy" in note for note in socp.notes)
+
+
+# class 2: a cubic spline's q''' jumps at its knots: rows and the dense check sit on both sides of each
+
+def _random_cubic_path(seed, bc_type):
+    from scipy.interpolate import CubicSpline
+    robot = pp.robots.racer3()
+    rng = np.random.default_rng(seed)
+    middle = 0.5 * (robot.position_lower + robot.position_upper)
+    half = np.minimum(0.25 * (robot.position_upper - robot.position_lower), 2.0)
+    m = int(rng.integers(4, 8))
+    waypoints = middle + half * rng.uniform(-1, 1, (m, 6))
+    x = np.concatenate([[0.0], np.cumsum(rng.uniform(0.05, 1.0, m - 1))])
+    return pp.JointPath(CubicSpline(x, waypoints, bc_type=bc_type)), rng
+
+
+@pytest.mark.parametrize("seed, bc_type, method", [(51, "natural", "linear"), (41, "not-a-knot", "bspline")])
+def test_limits_hold_on_both_sides_of_every_knot_of_a_cubic_path(seed, bc_type, method):
+    robot = pp.robots.racer3()
+    path, rng = _random_cubic_path(seed, bc_type)
+    grid = int(rng.integers(20, 60))
+    limits = pp.Limits(acceleration=0.5 * robot.acceleration_limit)
+    result = pp.plan(path, limits, robot=robot, method=method, grid=grid)
+    knots = path.corners()
+    assert knots.size >= 2
+    s = np.clip(np.concatenate([knots - 1e-9, knots + 1e-9]), 0.0, 1.0)
+    k = np.clip(np.searchsorted(result.grid, s, side="right") - 1, 0, result.grid.size - 2)
+    at = result.profile.at_points(k, (s - result.grid[k]) / np.diff(result.grid)[k], with_time=False)
+    samples = path.evaluate(s)
+    acceleration = samples.ddq * at.z[:, None] + 0.5 * samples.dq * at.dz[:, None]
+    # before: 100.11 % (seed 51) and 100.17 % (seed 41) at a knot, with the plan's own report passed
+    assert np.max(np.abs(acceleration) / limits.acceleration) <= 1 + 1e-3
+
+
+def test_a_spline_segment_far_shorter_than_the_path_is_refused():
+    from scipy.interpolate import CubicSpline
+    waypoints = np.array([[0.0, 0.0], [0.5, 0.2], [0.5 + 1e-9, 0.2], [1.0, -0.3]])
+    with pytest.raises(pp.InvalidInput, match="segment 2"):
+        pp.JointPath(CubicSpline([0.0, 1.0, 1.0 + 1e-7, 2.0], waypoints))
+
+
+# class 8: near-duplicate waypoints
+
+def test_near_duplicate_waypoints_are_refused_with_the_rows_named():
+    waypoints = np.array([[0.1, -1.7, 0.4], [0.9, 2.1, -0.3], [0.9 + 2.7e-10, 2.1, -0.3], [1.5, 0.2, 0.8]])
+    # before: a quintic reaching |q| in the thousands of rad through these, planned as a motion of hours
+    with pytest.raises(pp.InvalidInput, match="waypoints 2 and 3 are only 2.7e-10 rad apart"):
+        pp.JointPath.from_waypoints(waypoints)
+    # apart by a millionth of the path or more, they stay a path
+    waypoints[2, 0] = 0.9 + 1e-4
+    path = pp.JointPath.from_waypoints(waypoints)
+    assert np.abs(path(np.linspace(0, 1, 2001))).max() < 3.0
+
+
+# class 3: one Coulomb-friction convention at rest samples, in the planner and in `pathpacer check`
+
+def test_pathpacer_check_passes_pathpacers_own_plan_at_its_rest_samples(tmp_path):
+    from pathpacer.check import check_samples, passed
+    robot = pp.robots.racer3()
+    waypoints = np.array([[0, 0, 0, 0, 0, 0], [0.3, -0.2, 0.2, 0.3, 0.1, 0.2], [0.6, 0.1, -0.2, 0.5, 0.3, 0.4]])
+    result = pp.plan(pp.JointPath.from_waypoints(waypoints), robot=robot)
+    assert result.report.utilisation()["torque"].ratio > 0.999  # torque binds
+    result.sample(0.001).save(tmp_path / "plan.csv")
+    samples = pp.SampledTrajectory.load(tmp_path / "plan.csv")
+    findings = check_samples(samples, robot, robot.limits().replace(jerk=None, min_jerk=None))
+    torque = next(f for f in findings if f.name == "torque")
+    # before: 101.9 % on joint 2 at the rest sample at the end (friction taken as sign(q̇) = 0 there)
+    assert passed(findings) and torque.ratio <= 1 + 1e-3

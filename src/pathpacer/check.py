@@ -56,7 +56,8 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
 
     Returns one Finding per imposed limit (its most utilised joint) and one for the file's consistency.
     A limit passes if its largest ratio is ≤ 1 + ``tolerance``. Torque is recomputed with
-    ``robot.inverse_dynamics(q, qd, qdd)`` (the file's tau column is not trusted); it is skipped without
+    ``robot.inverse_dynamics(q, qd, qdd)`` (the file's tau column is not trusted), Coulomb friction against
+    ``travel_direction`` (at a rest sample, the direction of the motion that follows it); it is skipped without
     a robot. Jerk, when imposed, is the larger of the file's qddd and the finite difference of qdd between
     samples (what a controller stepping through the samples sees; a piecewise-linear z profile has jumps
     of qdd that its qddd column does not show).
@@ -74,7 +75,8 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
             findings.append(Finding("torque", 0, 0.0, 0.0, 0.0, 0.0, 1 + tolerance,
                                     "needs a robot model", checked=False))
         else:
-            values["torque"] = (robot.inverse_dynamics(samples.q, samples.qd, samples.qdd),
+            values["torque"] = (robot.inverse_dynamics(samples.q, samples.qd, samples.qdd,
+                                                       motion_direction=travel_direction(samples.qd)),
                                 "inverse dynamics of q, qd, qdd")
     for name in CHECK_ORDER:
         if name not in bounds or name not in values:
@@ -83,6 +85,23 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
         findings.append(_worst(name, np.asarray(array, dtype=float), t, bounds[name], 1 + tolerance, detail))
     findings.append(_consistency(samples, bounds.get("velocity"), consistency_tolerance))
     return findings
+
+
+def travel_direction(qd: np.ndarray) -> np.ndarray:
+    """The direction Coulomb friction acts against, per sample and joint (M, n): sign q̇, and where a joint rests
+    (q̇ = 0: the start or end of a motion, a stop) the direction of the motion that follows the rest, or of the
+    one before it at the end. This is the planner's convention (friction against the direction of travel along
+    the path, sign q', also at rest: the torque the drive needs to set off that way, the limit of the moving
+    torque as q̇ → 0), so that a plan and the check of its samples agree (docs/verification.md)."""
+    direction = np.sign(np.asarray(qd, dtype=float))
+    M = direction.shape[0]
+    row = np.arange(M)[:, None]
+    moving = direction != 0
+    following = np.minimum.accumulate(np.where(moving, row, M)[::-1], axis=0)[::-1]   # next moving sample, or M
+    preceding = np.maximum.accumulate(np.where(moving, row, -1), axis=0)              # last one before, or -1
+    source = np.where(following < M, following, preceding)
+    columns = np.broadcast_to(np.arange(direction.shape[1]), direction.shape)
+    return np.where(moving | (source < 0), direction, direction[np.maximum(source, 0), columns])
 
 
 def passed(findings: list[Finding]) -> bool:

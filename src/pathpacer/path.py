@@ -9,6 +9,11 @@ from scipy.interpolate import make_interp_spline
 
 from .errors import InvalidInput
 
+# a spline segment (or a waypoint chord) shorter than this fraction of the path is refused: the interpolating
+# spline through two waypoints 1e-9 of the path apart overshoots them by 1e3 times the path's size (1e7 at
+# 1e-11; measured on random 6-joint waypoints), and no grid or check resolves such a segment
+MIN_SEGMENT = 1e-6
+
 
 def take_rows(instance, index):
     """The same dataclass of arrays with every field indexed by ``index`` (rows picked, reordered or repeated)."""
@@ -61,6 +66,16 @@ class JointPath:
         self.joint_names = list(joint_names) if joint_names is not None else None
         self.spline = spline
         self._direction_changes = None
+        knots = _interior_knots(spline)
+        self._knots_s = (knots - self._x_start) / self._x_length
+        segments = np.diff(np.concatenate([[0.0], self._knots_s, [1.0]]))
+        if segments.size and segments.min() < MIN_SEGMENT:
+            k = int(np.argmin(segments))
+            edges = np.concatenate([[self._x_start], knots, [x_end]])
+            raise InvalidInput(f"JointPath: the spline's segment {k + 1}, from x = {edges[k]:.10g} to {edges[k + 1]:.10g}, "
+                               f"is {segments[k]:.3g} of its domain long, shorter than {MIN_SEGMENT:g}: such a segment "
+                               f"comes from (nearly) repeated waypoints and makes the spline overshoot; remove or merge "
+                               f"the waypoints there and build the spline again.")
 
     @classmethod
     def from_waypoints(cls, waypoints, s=None, joint_names: list[str] | None = None) -> "JointPath":
@@ -87,6 +102,13 @@ class JointPath:
                 k = repeated[0]
                 raise InvalidInput(f"JointPath.from_waypoints: waypoints {k + 1} and {k + 2} are identical; "
                                    f"remove the repeated row (a path cannot pass one point twice in a row).")
+            near = np.flatnonzero(chord < MIN_SEGMENT * chord.sum())
+            if near.size:
+                k = near[0]
+                raise InvalidInput(f"JointPath.from_waypoints: waypoints {k + 1} and {k + 2} are only "
+                                   f"{chord[k]:.3g} rad apart, {chord[k] / chord.sum():.3g} of the path's length "
+                                   f"(less than {MIN_SEGMENT:g}): the spline through them would overshoot them "
+                                   f"by far; remove one of the two rows or merge them into one.")
             s = np.concatenate([[0.0], np.cumsum(chord)]) / chord.sum()
         else:
             s = np.asarray(s, dtype=float)
@@ -112,6 +134,16 @@ class JointPath:
             else:
                 values.append(self._x_length**order * np.asarray(spline(x), dtype=float).reshape(s.size, self.n_joints))
         return PathSamples(s, *values)
+
+    def corners(self) -> np.ndarray:
+        """Parameters s (sorted) inside the path where q‴ may jump (the knots of a cubic spline, any PPoly's
+        breakpoints): there acceleration, jerk and torque have corners, which rows and the check must sit on."""
+        spline = self.spline
+        if hasattr(spline, "t") and hasattr(spline, "k"):  # BSpline: continuity C^(k - multiplicity)
+            values, counts = np.unique(spline.t[spline.k + 1:-spline.k - 1], return_counts=True)
+            smooth = spline.k - counts >= 3
+            return ((values[~smooth] - self._x_start) / self._x_length).astype(float)
+        return self._knots_s.copy()
 
     def direction_changes(self, joint: int, samples: int = 4096) -> np.ndarray:
         """Parameters s (sorted) inside the path where joint ``joint`` (0-based) reverses: q'_j changes sign.
@@ -142,6 +174,15 @@ class JointPath:
 
     def __call__(self, s) -> np.ndarray:
         return self.evaluate(np.atleast_1d(s)).q
+
+
+def _interior_knots(spline) -> np.ndarray:
+    """The distinct breakpoints strictly inside the spline's domain, in its own parameter."""
+    if hasattr(spline, "t") and hasattr(spline, "k"):
+        inner = spline.t[spline.k + 1:-spline.k - 1]
+    else:
+        inner = np.asarray(getattr(spline, "x", np.empty(0)), dtype=float)[1:-1]
+    return np.unique(np.asarray(inner, dtype=float))
 
 
 def _domain(spline) -> tuple[float, float]:

@@ -21,7 +21,7 @@ from .scaling import TimeUnit, time_unit
 from .solvers.status import Status
 from .trajectory import SampledTrajectory, Trajectory
 from .verify import (DEFAULT_POINTS_PER_INTERVAL, DEFAULT_TOLERANCE, DenseCheck, VerificationReport, friction_reversals,
-                     joint_quantities)
+                     joint_quantities, path_corners)
 
 METHODS = ("linear", "socp", "bspline")
 ROW_RULES = ("safe", "midpoint")
@@ -129,7 +129,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     family = _family(method, grid_s, control_points, degree)
     points = family.initial_points(row_rule)
     if method == "bspline" or row_rule == "safe":  # the paper's midpoint rule is kept as it is
-        points = _with_friction_reversals(points, path, grid_s, robot, bounds)
+        points = _with_one_sided_points(points, path, grid_s, robot, bounds)
     x, history, dense_check, outcome = None, [], None, []
     # the solvers see the problem in a time unit of its own (z of order one), the check in SI
     unit = time_unit(path.evaluate(grid_s), bounds)
@@ -465,10 +465,14 @@ def _family(method, grid_s, control_points, degree):
     return BSplineFamily(grid_s, int(n_control), int(degree))
 
 
-def _with_friction_reversals(points, path, grid_s, robot, bounds) -> EvaluationPoints:
-    """``points`` and both sides of every reversal of a joint with Coulomb friction, where its torque jumps: the
-    dense check looks there, and without rows there a repair round would add them."""
-    k, theta = friction_reversals(path, grid_s, robot) if "torque" in bounds else (np.empty(0, dtype=int), None)
+def _with_one_sided_points(points, path, grid_s, robot, bounds) -> EvaluationPoints:
+    """``points`` and both sides of every corner of the path (where q‴ jumps) and of every reversal of a joint
+    with Coulomb friction (where its torque jumps): the dense check looks there, and without rows there a
+    repair round would add them."""
+    k, theta = path_corners(path, grid_s)
+    if "torque" in bounds:
+        k_reversal, theta_reversal = friction_reversals(path, grid_s, robot)
+        k, theta = np.concatenate([k, k_reversal]), np.concatenate([theta, theta_reversal])
     return points.joined(EvaluationPoints(k, theta, np.ones(k.size, dtype=bool))) if k.size else points
 
 

@@ -219,13 +219,22 @@ class DenseCheck:
 
 
 def check_points(path: JointPath, grid: np.ndarray, points_per_interval: int, robot: Robot | None = None):
-    """(k, θ) of the dense check: both ends and ``points_per_interval`` points inside each interval, and with a
-    robot, both sides of each reversal of a joint with Coulomb friction (``friction_reversals``)."""
+    """(k, θ) of the dense check: both ends and ``points_per_interval`` points inside each interval, both sides
+    of every corner of the path (``path_corners``), and with a robot, both sides of each reversal of a joint with
+    Coulomb friction (``friction_reversals``)."""
     n = grid.size - 1
     u = np.linspace(0.0, 1.0, points_per_interval + 2)
     k, theta = np.repeat(np.arange(n), u.size), np.tile(u, n)
+    k_corner, theta_corner = path_corners(path, grid)
     k_extra, theta_extra = friction_reversals(path, grid, robot)
-    return np.concatenate([k, k_extra]), np.concatenate([theta, theta_extra])
+    return np.concatenate([k, k_corner, k_extra]), np.concatenate([theta, theta_corner, theta_extra])
+
+
+def path_corners(path: JointPath, grid: np.ndarray):
+    """(k, θ) on both sides of every breakpoint of the path where q‴ may jump (a cubic spline's knots): there
+    acceleration, torque and jerk have corners between which no parabola fits, and a segment shorter than the
+    check's spacing would be stepped over."""
+    return _both_sides(path.corners(), path, grid)
 
 
 def friction_reversals(path: JointPath, grid: np.ndarray, robot: Robot | None):
@@ -234,6 +243,13 @@ def friction_reversals(path: JointPath, grid: np.ndarray, robot: Robot | None):
     if robot is None or not np.any(robot.coulomb_friction):
         return np.empty(0, dtype=int), np.empty(0)
     s = np.concatenate([path.direction_changes(j) for j in np.flatnonzero(robot.coulomb_friction)])
+    return _both_sides(s, path, grid)
+
+
+def _both_sides(s, path: JointPath, grid: np.ndarray):
+    """(k, θ) of the points 1e-9 of the path length before and after each of ``s``."""
+    if s.size == 0:
+        return np.empty(0, dtype=int), np.empty(0)
     gap = 1e-9 * path.length
     s = np.clip(np.concatenate([s - gap, s + gap]), grid[0], grid[-1])
     k = np.clip(np.searchsorted(grid, s, side="right") - 1, 0, grid.size - 2)
