@@ -118,7 +118,7 @@ def time_cases(repeats):
             for v in variants:
                 with variant(v), _Solves() as solves:
                     started = time.perf_counter()
-                    result = pp.plan(path, limits, robot=robots[friction], method=method, grid=N)
+                    result = pp.plan(path, limits, robot=robots[friction], method=method, grid=N, solver="highs")
                     elapsed = time.perf_counter() - started
                 if round_index:
                     times[v].append((elapsed, result.solve_time_s))
@@ -139,8 +139,9 @@ def chain(repeats):
     out = {}
     for name in ("full", "all rows held"):
         with variant(name):
-            pp.plan(path, limits, grid=401)
-            out[name] = 1e3 * statistics.median(_timed(lambda: pp.plan(path, limits, grid=401)) for _ in range(repeats))
+            pp.plan(path, limits, grid=401, solver="highs")
+            out[name] = 1e3 * statistics.median(_timed(lambda: pp.plan(path, limits, grid=401, solver="highs"))
+                                                for _ in range(repeats))
     return out
 
 
@@ -167,15 +168,15 @@ def start_basis_sweep():
 
 def scp_changes():
     """Relative duration change of each step of the sequential scheme, not allowed to stop before 1e-15."""
-    import pathpacer.planner as planner
+    from dataclasses import replace
     robot = pp.robots.racer3(friction=False)
-    saved = planner.SOLVER_PRECISION["bspline"]
-    planner.SOLVER_PRECISION["bspline"] = 0.0  # else the scheme settles at 1e-9
+    saved = pp.solvers.BACKENDS["highs"]
+    pp.solvers.BACKENDS["highs"] = replace(saved, precision=0.0)  # else the scheme settles at 1e-9
     try:
         result = pp.plan(pp.JointPath.from_waypoints(WAYPOINTS), JERK, robot=robot, method="bspline", grid=100,
                          scp_tolerance=1e-15)
     finally:
-        planner.SOLVER_PRECISION["bspline"] = saved
+        pp.solvers.BACKENDS["highs"] = saved
     d = [h.duration_s for h in result.scp_history]
     return [abs(b - a) / b for a, b in zip(d, d[1:])]
 

@@ -1,4 +1,7 @@
-"""Two independent formulations of the same problem: the max-speed LP and the min-time SOCP."""
+"""Two independent formulations of the same problem: the max-speed LP and the min-time SOCP.
+
+The LP here is the exact one (solver="highs"); the default reachability solver's greedy optimum is held
+against both in tests/test_reachability.py."""
 
 import pytest
 from paths import random_racer3_path
@@ -7,7 +10,7 @@ import pathpacer as pp
 
 
 def _both(path, robot, **options):
-    return (pp.plan(path, robot=robot, method="linear", **options),
+    return (pp.plan(path, robot=robot, method="linear", solver="highs", **options),
             pp.plan(path, robot=robot, method="socp", **options))
 
 

@@ -111,10 +111,16 @@ def test_the_joint_derivatives_match_finite_differences_of_independently_solved_
 def test_lp_and_socp_agree_in_duration_on_each_paper_path(name, row_rule):
     robot = pp.robots.racer3()
     path = paths.paper(name)
-    lp = pp.plan(path, robot=robot, method="linear", grid=100, row_rule=row_rule)
+    lp = pp.plan(path, robot=robot, method="linear", grid=100, row_rule=row_rule, solver="highs")
     socp = pp.plan(path, robot=robot, method="socp", grid=100, row_rule=row_rule)
-    assert lp.report.passed and socp.report.passed
+    greedy = pp.plan(path, robot=robot, method="linear", grid=100, row_rule=row_rule)
+    assert lp.report.passed and socp.report.passed and greedy.report.passed
     assert lp.duration_s == pytest.approx(socp.duration_s, rel=1e-3)
+    # the default (reachability) is a feasible point of the same LP, so never faster than the min-time optimum;
+    # on these task-space paths its greedy optimum is up to 0.14 % slower than the exact LP's at N = 100
+    # (measured: path C 1.35e-3, B 1.02e-3, D 2.7e-4, A 1.4e-5), where the LP makes z alternate from node to
+    # node near joint reversals (docs/methods.md, "Reachability and the exact LP")
+    assert socp.duration_s * (1 - 2e-5) <= greedy.duration_s <= lp.duration_s * (1 + 2.5e-3)
 
 
 def _reach_along_x(z_tcp):

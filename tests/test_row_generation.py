@@ -19,7 +19,7 @@ def setting(path, robot, jerk_factor=0.5):
     limits = pp.Limits(jerk=jerk_factor * pp.robots.RACER3_JERK_LIMIT).merged_over(robot.limits())
     bounds = limits.bounds(6)
     grid = np.linspace(0.0, 1.0, N + 1)
-    family = BSplineFamily(grid, 37, 3)
+    family = BSplineFamily(grid, 37, 3, pp.solvers.BACKENDS["highs"])
     points = family.initial_points("safe")
     s = points.positions(grid)
     samples = path.evaluate(s)

@@ -1,7 +1,56 @@
+//! pathpacer's compiled hot loops. Python keeps the API, the validation, the reports and the I/O.
+
+use numpy::{PyArray1, PyReadonlyArray1};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+
+mod reachability;
+
+/// The greedy (reachability) solution z (N + 1,) of the piecewise-linear max-speed LP, and where it failed.
+///
+/// Rows ``lower[r] ≤ alpha[r] z[k] + beta[r] z[k + 1] ≤ upper[r]`` with k = ``interval[r]``; column bounds
+/// ``col_lower ≤ z ≤ col_upper`` (inf: no cap). Returns ``(z, failed)``: ``failed`` is -1 on success, the
+/// interval k whose rows (with the later ones) leave no feasible z_k, or N when the start value cannot be kept.
+#[pyfunction]
+#[pyo3(name = "reachability")]
+fn reachability_py<'py>(
+    py: Python<'py>,
+    interval: PyReadonlyArray1<'py, i64>,
+    alpha: PyReadonlyArray1<'py, f64>,
+    beta: PyReadonlyArray1<'py, f64>,
+    lower: PyReadonlyArray1<'py, f64>,
+    upper: PyReadonlyArray1<'py, f64>,
+    col_lower: PyReadonlyArray1<'py, f64>,
+    col_upper: PyReadonlyArray1<'py, f64>,
+) -> PyResult<(Bound<'py, PyArray1<f64>>, i64)> {
+    let (interval, alpha, beta) = (interval.as_slice()?, alpha.as_slice()?, beta.as_slice()?);
+    let (lower, upper) = (lower.as_slice()?, upper.as_slice()?);
+    let (col_lower, col_upper) = (col_lower.as_slice()?, col_upper.as_slice()?);
+    let n_nodes = col_lower.len();
+    if n_nodes < 2 || col_upper.len() != n_nodes {
+        return Err(PyValueError::new_err("col_lower and col_upper: one value per node, at least 2 nodes"));
+    }
+    let r = interval.len();
+    if [alpha.len(), beta.len(), lower.len(), upper.len()].iter().any(|&m| m != r) {
+        return Err(PyValueError::new_err("interval, alpha, beta, lower, upper: one value per row"));
+    }
+    if interval.iter().any(|&k| k < 0 || k as usize >= n_nodes - 1) {
+        return Err(PyValueError::new_err("interval: each row's interval must lie in 0 … N − 1"));
+    }
+    let rows = reachability::Rows { interval, alpha, beta, lower, upper };
+    let outcome = py.detach(|| reachability::solve(&rows, col_lower, col_upper));
+    let (z, failed) = match outcome {
+        Ok(z) => (z, -1),
+        Err(reachability::Failure::EmptySet(k)) => (vec![f64::NAN; n_nodes], k as i64),
+        Err(reachability::Failure::StartOutside) => (vec![f64::NAN; n_nodes], (n_nodes - 1) as i64),
+    };
+    Ok((PyArray1::from_vec(py, z), failed))
+}
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("NO_CAP", reachability::NO_CAP)?;
+    m.add_function(wrap_pyfunction!(reachability_py, m)?)?;
     Ok(())
 }

@@ -1,7 +1,8 @@
 """pathpacer: time-optimal, limit-respecting, densely verified trajectories along a given robot path."""
 
 from . import paths, profiles, robots
-from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
+from . import solvers
+from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, SolverNotFound, VerificationFailed
 from .job import Job
 from .limits import Limits
 from .path import JointPath
@@ -14,4 +15,4 @@ __version__ = "0.1.0"
 
 __all__ = ["plan", "Job", "PlanResult", "JointPath", "Limits", "Robot", "robots", "paths", "profiles", "Trajectory",
            "SampledTrajectory", "VerificationReport", "verify", "PathpacerError", "InvalidInput", "Infeasible",
-           "SolverFailed", "VerificationFailed"]
+           "SolverFailed", "SolverNotFound", "VerificationFailed", "solvers"]

@@ -11,6 +11,10 @@ class InvalidInput(PathpacerError, ValueError):
     """An argument is malformed: wrong shape, not finite, out of range. The message says which and how to fix it."""
 
 
+class SolverNotFound(InvalidInput):
+    """The solver backend asked for is not installed (or not known); the message names the install command."""
+
+
 class Infeasible(PathpacerError):
     """No speed profile satisfies the limits along the path.
 

@@ -1,6 +1,7 @@
 """Profile families: how a method's variables map to z(s), which problem it builds, which backend solves it.
 
-- ``linear``: piecewise-linear z on the grid, the max-speed LP (HiGHS); velocity as column bounds.
+- ``linear``: piecewise-linear z on the grid, the max-speed LP (reachability by default, or HiGHS); velocity as
+  column bounds.
 - ``socp``: the same z, the min-time SOCP baseline (Clarabel).
 - ``bspline``: z a clamped B-spline of the given degree and number of control points, the max-speed LP
   (HiGHS); velocity rows at the constraint points, since control points are not values of z.
@@ -15,25 +16,17 @@ from .formulations.min_time_socp import build_min_time_socp
 from .formulations.points import EvaluationPoints
 from .formulations.rows import velocity_caps
 from .profiles import BSplineBasis, BSplineProfile, PiecewiseLinearProfile, linear_point_maps
+from .solvers import Backend
 
 
 class PiecewiseLinearFamily:
     coarse_start = False  # its rows sit at the nodes already
 
-    def __init__(self, grid: np.ndarray, method: str):
+    def __init__(self, grid: np.ndarray, method: str, backend: Backend):
         self.grid = grid
         self.method = method
-        # row generation in one live HiGHS model, as for B-spline z (about 25 rows per variable here): against
-        # the whole LP held, faster at N = 1000 and with viscous friction, about even at N = 100, slower on a
-        # chain of rows (benchmarks/row_generation_ablation.py); a repair round adds to a warm model
-        self.row_generation = method == "linear"
+        self.backend = backend  # reachability (default), or HiGHS row generation, or Clarabel for the SOCP
         self.n_var = grid.size
-        if method == "socp":
-            from .solvers.clarabel import solve_conic
-            self.solver = solve_conic
-        else:
-            from .solvers.highs import solve_lp
-            self.solver = solve_lp
 
     def initial_points(self, row_rule: str) -> EvaluationPoints:
         points = EvaluationPoints.for_rule(self.grid.size - 1, row_rule)
@@ -76,19 +69,17 @@ class PiecewiseLinearFamily:
 
 class BSplineFamily:
     method = "bspline"
-    row_generation = True  # 61 variables meet thousands of rows: see row_generation.py
     coarse_start = True    # the sequential scheme's start may leave out the rows between the nodes
 
-    def __init__(self, grid: np.ndarray, n_control: int, degree: int):
-        from .solvers.highs import solve_lp
+    def __init__(self, grid: np.ndarray, n_control: int, degree: int, backend: Backend):
         self.grid = grid
+        self.backend = backend  # HiGHS row generation: 61 variables meet thousands of rows (row_generation.py)
         # knots on grid nodes: z'' has corners at knots, and so has the jerk; rows and the dense check sit at
         # the nodes, so they see every corner exactly instead of sampling around it
         spans = n_control - degree
         nodes = np.round(np.linspace(0, grid.size - 1, spans + 1)).astype(int)
         self.basis = BSplineBasis(grid[0], grid[-1], n_control, degree, breaks=grid[nodes])
         self.n_var = n_control
-        self.solver = solve_lp
 
     def rows_label(self, row_rule: str) -> str:
         """Where the rows sit, for reports (whatever row_rule)."""

@@ -48,6 +48,11 @@ class TableRow:
     passed: bool
 
 
+# the paper's problems solved exactly: its LP by HiGHS (pathpacer's default for "linear", the reachability
+# solver, reaches a slightly different optimum: docs/methods.md), its SOCP by Clarabel
+PAPER_SOLVER = {"linear": "highs", "socp": "clarabel"}
+
+
 def table_robot():
     """The Racer3 with its illustrative limits and Coulomb friction; viscous friction off, so that each
     approach is a single LP or SOCP as in the paper's table."""
@@ -59,7 +64,7 @@ def _plan_once(path, robot, method, grid, rule):
     pathpacer plans by default (repaired until the dense check passes)."""
     started = time.perf_counter()
     try:
-        result = plan(path, robot=robot, method=method, grid=grid, row_rule=rule,
+        result = plan(path, robot=robot, method=method, grid=grid, row_rule=rule, solver=PAPER_SOLVER[method],
                       on_violation="raise" if rule == "midpoint" else "repair")
     except VerificationFailed as failed:
         result = failed.result
@@ -105,7 +110,7 @@ def run_smooth(repeats=5, grid=100, control_points=61):
     """Path A: piecewise-linear vs B-spline z, without and with the Racer3's default jerk limit."""
     robot = table_robot()
     path = paths.paper("A")
-    cases = (("piecewise-linear", False, dict(method="linear")),
+    cases = (("piecewise-linear", False, dict(method="linear", solver=PAPER_SOLVER["linear"])),
              ("B-spline d=3", False, dict(method="bspline", limits=Limits(jerk=1e12), control_points=control_points)),
              ("B-spline d=3", True, dict(method="bspline", control_points=control_points)))
     rows, results = [], []

@@ -11,12 +11,12 @@ from .diagnose import check_boundary_speeds, explain_infeasibility
 from .errors import Infeasible, InvalidInput, SolverFailed, VerificationFailed
 from .families import BSplineFamily, PiecewiseLinearFamily, default_control_points
 from .formulations.points import EvaluationPoints
-from .formulations.rows import PointMaps, build_rows, reference_free, stacked, velocity_caps
+from .formulations.rows import PointMaps, velocity_caps
 from .limits import JointBounds, Limits
 from .path import JointPath, take_rows
 from .profiles import BSplineProfile, PiecewiseLinearProfile
 from .robot import Robot
-from .row_generation import RowGeneration
+from .solvers import for_method
 from .solvers.status import Status
 from .trajectory import SampledTrajectory, Trajectory
 from .verify import (DEFAULT_POINTS_PER_INTERVAL, DEFAULT_TOLERANCE, DenseCheck, VerificationReport, friction_reversals,
@@ -29,8 +29,6 @@ ON_VIOLATION = ("repair", "raise")
 # fails: the neighbours of a failing point come close to failing too, and one round then mostly suffices
 REPAIR_AIM = 0.5
 MIN_TOLERANCE = 1e-6  # below the solvers' own accuracy no plan could pass
-# relative accuracy of a duration from each backend: the SCP stops once its steps are below it
-SOLVER_PRECISION = {"linear": 1e-9, "socp": 2e-5, "bspline": 1e-9}
 
 
 @dataclass(frozen=True)
@@ -97,12 +95,16 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
          grid=100, *, start_speed: float = 0.0, end_speed: float = 0.0, row_rule: str = "safe",
          tolerance: float = DEFAULT_TOLERANCE, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
          on_violation: str = "repair", max_repairs: int = 6, max_scp_iterations: int = 30,
-         scp_tolerance: float = 1e-7, control_points: int | None = None, degree: int = 3) -> PlanResult:
+         scp_tolerance: float = 1e-7, control_points: int | None = None, degree: int = 3,
+         solver: str | None = None) -> PlanResult:
     """Time-optimal motion along ``path`` within ``limits``.
 
     path: a JointPath. limits: Limits; with a robot, any limit left unset comes from ``robot.limits()``.
-    method: "linear" (the paper's max-speed LP, HiGHS), "socp" (min-time baseline, Clarabel), or "bspline"
-    (max-speed LP over a B-spline z: smooth, the method for jerk limits).
+    method: "linear" (the paper's max-speed LP), "socp" (min-time baseline, Clarabel), or "bspline"
+    (max-speed LP over a B-spline z, HiGHS: smooth, the method for jerk limits).
+    solver: the backend by name (``pathpacer.solvers.BACKENDS``); default per method: "reachability" for
+    "linear" (compiled, O(N)), "highs" for "bspline", "clarabel" for "socp". ``solver="highs"`` solves the
+    linear method's LP exactly (the paper's optimum; docs/methods.md says where the two differ).
     grid: number of intervals N, or the grid points themselves (increasing, from path start to end).
     start_speed, end_speed: path speed ṡ [1/s] at the ends (0 = rest).
     row_rule: "safe" (rows at both ends of each interval and inside it, at most 1/300 of the path apart, and
@@ -124,8 +126,9 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
                                        tolerance, points_per_interval, on_violation, max_repairs,
                                        max_scp_iterations)
     points_per_interval, max_repairs = int(points_per_interval), int(max_repairs)
+    backend = for_method(method, solver)
     check_boundary_speeds(path, bounds, start_speed, end_speed)
-    family = _family(method, grid_s, control_points, degree)
+    family = _family(method, grid_s, control_points, degree, backend)
     points = family.initial_points(row_rule)
     if method == "bspline" or row_rule == "safe":  # the paper's midpoint rule is kept as it is
         points = _with_friction_reversals(points, path, grid_s, robot, bounds)
@@ -344,7 +347,7 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
         coarse = False
         if sequential and x_ref is not None:
             history.append(ScpIterate(outcome.objective, profile.duration_s, _jerk_ratio(maps, x, at_points, bounds)))
-            settled = max(scp_tol, SOLVER_PRECISION[family.method])
+            settled = max(scp_tol, family.backend.precision)
             previous = history[-2].duration_s if len(history) >= 2 else reference_duration
             if previous is not None:
                 change = abs(history[-1].duration_s - previous) / history[-1].duration_s
@@ -394,54 +397,13 @@ class _Problem:
 
     def engine(self, family, bounds, col_caps, z_start, z_end):
         if self._engine is None:
-            if family.row_generation:
-                self._engine = RowGeneration(family, bounds, col_caps, z_start, z_end)
-            else:
-                self._engine = _RebuiltEachStep(family, bounds, col_caps, z_start, z_end)
+            self._engine = family.backend.engine(family, bounds, col_caps, z_start, z_end)
         return self._engine
 
 
-class _RebuiltEachStep:
-    """The problem built whole for every step, for a family without row generation (the SOCP: Clarabel, an
-    interior-point method, keeps no model to add to and has no warm start)."""
-
-    def __init__(self, family, bounds, col_caps, z_start, z_end):
-        self.family, self.bounds, self.col_caps, self.z_start, self.z_end = family, bounds, col_caps, z_start, z_end
-
-    def rows(self, batches, x_reference=None):
-        z_ref = None if x_reference is None else np.concatenate([b.maps.value @ x_reference for b in batches])
-        return _rows_by_batch(batches, self.bounds, z_ref)
-
-    def solve(self, batches, x_reference=None, coarse: bool = False):
-        """``coarse`` is for row generation; a whole problem has every row anyway."""
-        problem = self.family.problem(self.rows(batches, x_reference), self.col_caps, self.z_start, self.z_end)
-        return self.family.solver(problem)
-
-
-def _rows_by_batch(batches, bounds, z_ref):
-    """The rows of each batch of points, batch after batch: a repair round's rows extend the last round's.
-
-    Within a batch, the rows that do not depend on the reference profile come first, built once."""
-    parts, offsets = [], []
-    for b in batches:
-        fixed = reference_free(bounds, b.dynamics)
-        if b.fixed_rows is None:
-            b.fixed_rows = build_rows(b.maps, b.samples, bounds, b.dynamics, velocity_rows=b.velocity,
-                                      quantities=fixed)
-        parts.append(b.fixed_rows)
-        offsets.append(b.index[0])
-        moving = set(bounds) - fixed
-        if moving:
-            parts.append(build_rows(b.maps, b.samples, bounds, b.dynamics, velocity_rows=b.velocity,
-                                    z_reference=None if z_ref is None else z_ref[b.index], z_caps=b.caps,
-                                    quantities=moving))
-            offsets.append(b.index[0])
-    return parts[0] if len(parts) == 1 else stacked(parts, offsets)
-
-
-def _family(method, grid_s, control_points, degree):
+def _family(method, grid_s, control_points, degree, backend):
     if method != "bspline":
-        return PiecewiseLinearFamily(grid_s, method)
+        return PiecewiseLinearFamily(grid_s, method, backend)
     if not (_is_number(degree) and float(degree).is_integer() and 2 <= degree <= 7):
         raise InvalidInput(f"plan: degree of the B-spline z must be a whole number from 2 to 7, got {degree!r} "
                            f"(3 gives a continuous jerk; for degree 1 use method 'linear').")
@@ -451,7 +413,7 @@ def _family(method, grid_s, control_points, degree):
         raise InvalidInput(f"plan: control_points must be a whole number from {int(degree) + 1} (degree + 1) to "
                            f"{most} (grid intervals + degree), got {control_points!r}; the knots sit on grid "
                            f"nodes, so a finer z needs a finer grid.")
-    return BSplineFamily(grid_s, int(n_control), int(degree))
+    return BSplineFamily(grid_s, int(n_control), int(degree), backend)
 
 
 def _with_friction_reversals(points, path, grid_s, robot, bounds) -> EvaluationPoints:

@@ -10,6 +10,7 @@ import scipy.sparse as sp
 
 from ..formulations.min_time_socp import ConicProgram
 from .status import SolverOutcome, Status
+from .whole import WholeProblem
 
 _STATUS = {
     "Solved": Status.OPTIMAL,
@@ -42,3 +43,8 @@ def solve_conic(problem: ConicProgram, time_limit_s: float = 60.0) -> SolverOutc
     elapsed = time.perf_counter() - start
     return SolverOutcome(status, x, float(solution.obj_val) if x is not None else np.nan, elapsed,
                          "Clarabel", name, int(solution.iterations))
+
+
+def engine(family, bounds, col_caps, z_start, z_end):
+    """The min-time SOCP built whole at every step (no warm start to keep a model for)."""
+    return WholeProblem(family, bounds, col_caps, z_start, z_end, solve_conic)

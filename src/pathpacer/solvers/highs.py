@@ -181,3 +181,12 @@ class LiveLp:
         return SolverOutcome(status, x, float(info.objective_function_value) if x is not None else np.nan,
                              time.perf_counter() - start, "HiGHS", self._highs.modelStatusToString(model_status),
                              max(int(info.simplex_iteration_count), 0))
+
+
+def engine(family, bounds, col_caps, z_start, z_end):
+    """Row generation in one live model (row_generation.py), for the max-speed LP of either family: for
+    piecewise-linear z (about 25 rows per variable), against the whole LP held, faster at N = 1000 and with
+    viscous friction, about even at N = 100, slower on a chain of rows (benchmarks/row_generation_ablation.py);
+    a repair round adds to a warm model."""
+    from ..row_generation import RowGeneration  # it builds on LiveLp above: imported here, not at the top
+    return RowGeneration(family, bounds, col_caps, z_start, z_end)

@@ -1,0 +1,268 @@
+//! Reachability analysis of the piecewise-linear max-speed LP.
+//!
+//! Variables z_0 … z_N (squared path speed at the grid nodes). Every row couples only the two nodes of one
+//! interval k: lower ≤ α z_k + β z_{k+1} ≤ upper. Each node has its column bounds z_k ∈ [col_lower, col_upper]
+//! (the first and last fixed to the boundary speeds).
+//!
+//! Backward pass: the controllable set K_k, the z_k from which some z_{k+1} ∈ K_{k+1} keeps interval k's rows,
+//! is an interval: its ends are two 2-variable LPs over (z_k, z_{k+1}), solved by Seidel's incremental
+//! algorithm. Forward pass: from z_0, each z_{k+1} is the largest value in K_{k+1} that interval k's rows
+//! allow with z_k fixed, a 1-variable problem. O(N) in all.
+
+/// A stand-in for "no cap" (a column without a velocity limit): large, but far from overflow when multiplied
+/// by a row's coefficients.
+pub const NO_CAP: f64 = 1e100;
+
+/// Relative margin by which each controllable set is shrunk after the backward pass, so that the forward pass
+/// always finds a non-empty range despite rounding in the LPs.
+const SET_MARGIN: f64 = 1e-12;
+
+/// Rounding allowed in the two-variable LPs, relative to the size of the numbers involved.
+const RELATIVE_TOLERANCE: f64 = 1e-13;
+
+/// Half-plane a·p ≤ b with |a| = 1.
+#[derive(Clone, Copy, Debug)]
+struct HalfPlane {
+    a: [f64; 2],
+    b: f64,
+}
+
+/// Why a solve stopped without a profile.
+#[derive(Debug, PartialEq)]
+pub enum Failure {
+    /// The rows of interval k (with the later ones) leave no z_k within its bounds.
+    EmptySet(usize),
+    /// z_0 = the start value lies outside K_0 (the start speed cannot be kept to the end).
+    StartOutside,
+}
+
+pub struct Rows<'a> {
+    pub interval: &'a [i64],
+    pub alpha: &'a [f64],
+    pub beta: &'a [f64],
+    pub lower: &'a [f64],
+    pub upper: &'a [f64],
+}
+
+/// Rows grouped by interval: the indices of interval k's rows are order[start[k]..start[k + 1]].
+fn group(interval: &[i64], n_intervals: usize) -> (Vec<usize>, Vec<usize>) {
+    let mut start = vec![0usize; n_intervals + 1];
+    for &k in interval {
+        start[k as usize + 1] += 1;
+    }
+    for k in 0..n_intervals {
+        start[k + 1] += start[k];
+    }
+    let mut fill = start.clone();
+    let mut order = vec![0usize; interval.len()];
+    for (r, &k) in interval.iter().enumerate() {
+        order[fill[k as usize]] = r;
+        fill[k as usize] += 1;
+    }
+    (order, start)
+}
+
+/// The half-planes of one interval's rows in (z_k, z_{k+1}); Err if a row without coefficients is broken.
+fn half_planes(rows: &Rows, indices: &[usize], out: &mut Vec<HalfPlane>) -> Result<(), ()> {
+    out.clear();
+    for &r in indices {
+        let (alpha, beta) = (rows.alpha[r], rows.beta[r]);
+        let norm = alpha.hypot(beta);
+        let (lower, upper) = (rows.lower[r], rows.upper[r]);
+        if norm == 0.0 {
+            if lower > 0.0 || upper < 0.0 {
+                return Err(());
+            }
+            continue;
+        }
+        if upper.is_finite() {
+            out.push(HalfPlane { a: [alpha / norm, beta / norm], b: upper / norm });
+        }
+        if lower.is_finite() {
+            out.push(HalfPlane { a: [-alpha / norm, -beta / norm], b: -lower / norm });
+        }
+    }
+    Ok(())
+}
+
+/// A small deterministic shuffle (Seidel's algorithm needs a random order, not a secret one).
+fn shuffle(items: &mut [HalfPlane], seed: &mut u64) {
+    for i in (1..items.len()).rev() {
+        *seed ^= *seed << 13;
+        *seed ^= *seed >> 7;
+        *seed ^= *seed << 17;
+        let j = (*seed % (i as u64 + 1)) as usize;
+        items.swap(i, j);
+    }
+}
+
+/// How far a point may lie outside a half-plane a·p ≤ b and count as inside: rounding, relative to |b| (the
+/// line's distance from the origin, so of the size of the coordinates near it).
+fn slack(b: f64) -> f64 {
+    RELATIVE_TOLERANCE * (1.0 + b.abs())
+}
+
+/// Lexicographic maximum of (c·p, c2·p) over the box [x0, x1] × [y0, y1] and the half-planes (Seidel), or None
+/// if they leave nothing. c and c2 orthonormal.
+fn lp2d(c: [f64; 2], c2: [f64; 2], bbox: [f64; 4], planes: &[HalfPlane]) -> Option<[f64; 2]> {
+    let [x0, x1, y0, y1] = bbox;
+    if x0 > x1 + slack(x1) || y0 > y1 + slack(y1) {
+        return None;
+    }
+    let pick = |lo: f64, hi: f64, up: bool| if up { hi } else { lo };
+    // the box's best corner
+    let cx = if c[0] != 0.0 { c[0] > 0.0 } else { c2[0] > 0.0 };
+    let cy = if c[1] != 0.0 { c[1] > 0.0 } else { c2[1] > 0.0 };
+    let mut p = [pick(x0, x1, cx), pick(y0, y1, cy)];
+    let boxes = [
+        HalfPlane { a: [1.0, 0.0], b: x1 },
+        HalfPlane { a: [-1.0, 0.0], b: -x0 },
+        HalfPlane { a: [0.0, 1.0], b: y1 },
+        HalfPlane { a: [0.0, -1.0], b: -y0 },
+    ];
+    for (i, h) in planes.iter().enumerate() {
+        if h.a[0] * p[0] + h.a[1] * p[1] <= h.b + slack(h.b) {
+            continue;
+        }
+        // the optimum lies on this plane's line: p0 + t d
+        let d = [-h.a[1], h.a[0]];
+        let p0 = [h.a[0] * h.b, h.a[1] * h.b];
+        let (mut t_lo, mut t_hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for g in boxes.iter().chain(planes[..i].iter()) {
+            let slope = g.a[0] * d[0] + g.a[1] * d[1];
+            let room = g.b - (g.a[0] * p0[0] + g.a[1] * p0[1]);
+            if slope.abs() <= 1e-15 {
+                if room < -slack(g.b) {
+                    return None; // parallel and on the wrong side
+                }
+            } else if slope > 0.0 {
+                t_hi = t_hi.min(room / slope);
+            } else {
+                t_lo = t_lo.max(room / slope);
+            }
+        }
+        if t_lo > t_hi {
+            // empty up to rounding: the two bounds cross by less than the tolerance along the line
+            if t_lo - t_hi > slack(h.b) {
+                return None;
+            }
+            let middle = 0.5 * (t_lo + t_hi);
+            t_lo = middle;
+            t_hi = middle;
+        }
+        let along = c[0] * d[0] + c[1] * d[1];
+        let up = if along.abs() > 1e-15 { along > 0.0 } else { c2[0] * d[0] + c2[1] * d[1] > 0.0 };
+        let t = if up { t_hi } else { t_lo };
+        if !t.is_finite() {
+            return None; // cannot happen inside a finite box
+        }
+        p = [p0[0] + t * d[0], p0[1] + t * d[1]];
+    }
+    Some(p)
+}
+
+/// The greedy profile z (N + 1) of the LP, or where it fails.
+pub fn solve(rows: &Rows, col_lower: &[f64], col_upper: &[f64]) -> Result<Vec<f64>, Failure> {
+    let n_nodes = col_lower.len();
+    let n_intervals = n_nodes - 1;
+    let (order, start) = group(rows.interval, n_intervals);
+    let cap = |k: usize| col_upper[k].min(NO_CAP);
+    // backward: K_k = [low[k], high[k]]
+    let mut low = vec![0.0; n_nodes];
+    let mut high = vec![0.0; n_nodes];
+    low[n_intervals] = col_lower[n_intervals];
+    high[n_intervals] = cap(n_intervals);
+    if low[n_intervals] > high[n_intervals] {
+        return Err(Failure::EmptySet(n_intervals - 1));
+    }
+    let mut planes = Vec::new();
+    let mut seed = 0x9E3779B97F4A7C15u64;
+    for k in (0..n_intervals).rev() {
+        let indices = &order[start[k]..start[k + 1]];
+        half_planes(rows, indices, &mut planes).map_err(|_| Failure::EmptySet(k))?;
+        shuffle(&mut planes, &mut seed);
+        let bbox = [col_lower[k], cap(k), low[k + 1], high[k + 1]];
+        let top = lp2d([1.0, 0.0], [0.0, 1.0], bbox, &planes).ok_or(Failure::EmptySet(k))?;
+        let bottom = lp2d([-1.0, 0.0], [0.0, 1.0], bbox, &planes).ok_or(Failure::EmptySet(k))?;
+        let (lo, hi) = (bottom[0].max(bbox[0]), top[0].min(bbox[1]));
+        if lo > hi {
+            return Err(Failure::EmptySet(k));
+        }
+        // shrink by a hair, so that the forward pass never meets an empty range from rounding
+        let shrink = SET_MARGIN * hi.abs().max(1e-300);
+        let (lo_m, hi_m) = (lo + shrink, hi - shrink);
+        if lo_m <= hi_m {
+            low[k] = if lo > 0.0 { lo_m } else { lo };
+            high[k] = hi_m;
+        } else {
+            low[k] = lo;
+            high[k] = hi;
+        }
+    }
+    // forward
+    let mut z = vec![0.0; n_nodes];
+    z[0] = col_lower[0];
+    if z[0] > high[0] * (1.0 + 1e-9) + 1e-300 || z[0] < low[0] * (1.0 - 1e-9) {
+        return Err(Failure::StartOutside);
+    }
+    for k in 0..n_intervals {
+        let x = z[k];
+        let (mut lo, mut hi) = (low[k + 1], high[k + 1]);
+        for &r in &order[start[k]..start[k + 1]] {
+            let (alpha, beta) = (rows.alpha[r], rows.beta[r]);
+            if beta == 0.0 {
+                continue;
+            }
+            let rest = alpha * x;
+            let (a, b) = ((rows.lower[r] - rest) / beta, (rows.upper[r] - rest) / beta);
+            let (from, to) = if beta > 0.0 { (a, b) } else { (b, a) };
+            lo = lo.max(from);
+            hi = hi.min(to);
+        }
+        // an empty range can only come from rounding here: stay inside K_{k+1}
+        z[k + 1] = hi.max(lo).clamp(low[k + 1], high[k + 1]);
+    }
+    Ok(z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(interval: &[i64], alpha: &[f64], beta: &[f64], lower: &[f64], upper: &[f64], lo: &[f64], up: &[f64]) -> Result<Vec<f64>, Failure> {
+        solve(&Rows { interval, alpha, beta, lower, upper }, lo, up)
+    }
+
+    #[test]
+    fn acceleration_limited_ramp_is_the_analytic_bang_bang() {
+        // z' = (z_{k+1} − z_k)/Δ within ±2a (s̈ = z'/2 within ±a), from rest to rest, no cap
+        let n = 10;
+        let delta = 0.1;
+        let a = 1.0;
+        let interval: Vec<i64> = (0..n as i64).collect();
+        let alpha = vec![-1.0 / delta; n];
+        let beta = vec![1.0 / delta; n];
+        let lower = vec![-2.0 * a; n];
+        let upper = vec![2.0 * a; n];
+        let mut lo = vec![0.0; n + 1];
+        let mut up = vec![f64::INFINITY; n + 1];
+        lo[0] = 0.0;
+        up[0] = 0.0;
+        lo[n] = 0.0;
+        up[n] = 0.0;
+        let z = run(&interval, &alpha, &beta, &lower, &upper, &lo, &up).unwrap();
+        for (k, &zk) in z.iter().enumerate() {
+            let s = k as f64 * delta;
+            let expect = 2.0 * a * s.min(1.0 - s);
+            assert!((zk - expect).abs() < 1e-9, "z[{k}] = {zk}, expected {expect}");
+        }
+    }
+
+    #[test]
+    fn an_unreachable_end_is_reported() {
+        // z_1 ≤ 1 but the end is fixed at 4 and z may rise by at most 1 per interval
+        let interval = [0i64, 1];
+        let z = run(&interval, &[-1.0, -1.0], &[1.0, 1.0], &[-1.0, -1.0], &[1.0, 1.0], &[0.0, 0.0, 4.0], &[0.0, 1.0, 4.0]);
+        assert!(z.is_err());
+    }
+}
