@@ -43,7 +43,7 @@ def test_the_greedy_profile_keeps_every_row_and_the_exact_lp_gains_little_on_it(
     greedy = engine.solve([batch], reference)
     rows = engine.rows([batch], reference)
     activity = rows.A @ greedy.x
-    broken = np.maximum(activity - rows.upper, rows.lower - activity) / rows.scale
+    broken = np.maximum(activity - rows.upper, rows.lower - activity)  # rows read in units of their limits
     assert broken.max() <= 1e-9, "every row holds to 1e-9 of its limit"
     assert np.all(greedy.x <= node_caps * (1 + 1e-12)) and np.all(greedy.x >= 0)
     exact = solve_lp(family.problem(rows, node_caps, 0.0, 0.0))

@@ -2,6 +2,7 @@
 
 from . import paths, profiles, robots
 from . import solvers
+from .batch import JobRecord, plan_many
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, SolverNotFound, VerificationFailed
 from .job import Job
 from .limits import Limits
@@ -13,6 +14,6 @@ from .verify import VerificationReport, verify
 
 __version__ = "0.1.0"
 
-__all__ = ["plan", "Job", "PlanResult", "JointPath", "Limits", "Robot", "robots", "paths", "profiles", "Trajectory",
+__all__ = ["plan", "plan_many", "JobRecord", "Job", "PlanResult", "JointPath", "Limits", "Robot", "robots", "paths", "profiles", "Trajectory",
            "SampledTrajectory", "VerificationReport", "verify", "PathpacerError", "InvalidInput", "Infeasible",
            "SolverFailed", "SolverNotFound", "VerificationFailed", "solvers"]
