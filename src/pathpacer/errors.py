@@ -11,6 +11,10 @@ class InvalidInput(PathpacerError, ValueError):
     """An argument is malformed: wrong shape, not finite, out of range. The message says which and how to fix it."""
 
 
+class SolverNotFound(InvalidInput):
+    """The solver backend asked for is not installed (or not known); the message names the install command."""
+
+
 class Infeasible(PathpacerError):
     """No speed profile satisfies the limits along the path.
 
@@ -45,3 +49,7 @@ class VerificationFailed(PathpacerError):
         super().__init__(message)
         self.report = report
         self.result = result
+
+
+class MissingDependency(PathpacerError, ImportError):
+    """An optional package that a feature needs is not installed; the message names the install command."""
