@@ -11,18 +11,19 @@ from .diagnose import check_boundary_speeds, explain_infeasibility
 from .errors import Infeasible, InvalidInput, SolverFailed, VerificationFailed
 from .families import BSplineFamily, PiecewiseLinearFamily, default_control_points
 from .formulations.points import EvaluationPoints
-from .formulations.rows import PointMaps, build_rows, reference_free, stacked, velocity_caps
+from .formulations.rows import PointMaps, velocity_caps
 from .limits import JointBounds, Limits, joint_label, units
 from .path import JointPath, take_rows
 from .positions import POSITION_LIMITS, PositionReport, check_positions
 from .positions import enforce as enforce_positions
 from .profiles import BSplineProfile, PiecewiseLinearProfile
 from .robot import Robot
-from .row_generation import RowGeneration
+from .scaling import TimeUnit, time_unit
+from .solvers import for_method
 from .solvers.status import Status
 from .trajectory import SampledTrajectory, Trajectory
 from .verify import (DEFAULT_POINTS_PER_INTERVAL, DEFAULT_TOLERANCE, DenseCheck, VerificationReport, friction_reversals,
-                     joint_quantities)
+                     joint_quantities, path_corners)
 
 METHODS = ("linear", "socp", "bspline")
 ROW_RULES = ("safe", "midpoint")
@@ -32,8 +33,6 @@ ON_VIOLATION = ("repair", "raise")
 REPAIR_AIM = 0.5
 MIN_TOLERANCE = 1e-6  # below the solvers' own accuracy no plan could pass
 MAX_GRID = 20000      # intervals; a linear plan on 4000 takes over a second, and it grows faster than N
-# relative accuracy of a duration from each backend: the SCP stops once its steps are below it
-SOLVER_PRECISION = {"linear": 1e-9, "socp": 2e-5, "bspline": 1e-9}
 
 
 @dataclass(frozen=True)
@@ -104,12 +103,15 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
          tolerance: float = DEFAULT_TOLERANCE, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
          on_violation: str = "repair", max_repairs: int = 6, max_scp_iterations: int = 30,
          scp_tolerance: float = 1e-7, control_points: int | None = None, degree: int = 3,
-         position_limits: str = "raise") -> PlanResult:
+         solver: str | None = None, position_limits: str = "raise") -> PlanResult:
     """Time-optimal motion along ``path`` within ``limits``.
 
     path: a JointPath. limits: Limits; with a robot, any limit left unset comes from ``robot.limits()``.
-    method: "linear" (the paper's max-speed LP, HiGHS), "socp" (min-time baseline, Clarabel), or "bspline"
-    (max-speed LP over a B-spline z: smooth, the method for jerk limits).
+    method: "linear" (the paper's max-speed LP), "socp" (min-time baseline, Clarabel), or "bspline"
+    (max-speed LP over a B-spline z, HiGHS: smooth, the method for jerk limits).
+    solver: the backend by name (``pathpacer.solvers.BACKENDS``); default per method: "reachability" for
+    "linear" (compiled, O(N)), "highs" for "bspline", "clarabel" for "socp". ``solver="highs"`` solves the
+    linear method's LP exactly (the paper's optimum; docs/methods.md says where the two differ).
     grid: number of intervals N, or the grid points themselves (increasing, from path start to end).
     start_speed, end_speed: path speed ṡ [1/s] at the ends (0 = rest).
     row_rule: "safe" (rows at both ends of each interval and inside it, at most 1/300 of the path apart, and
@@ -142,13 +144,16 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
                                     robot.joint_kinds)
         notes.extend(enforce_positions(positions, position_limits))
     points_per_interval, max_repairs = int(points_per_interval), int(max_repairs)
+    backend = for_method(method, solver)
     check_boundary_speeds(path, bounds, start_speed, end_speed)
-    family = _family(method, grid_s, control_points, degree)
+    family = _family(method, grid_s, control_points, degree, backend)
     points = family.initial_points(row_rule)
     if method == "bspline" or row_rule == "safe":  # the paper's midpoint rule is kept as it is
-        points = _with_friction_reversals(points, path, grid_s, robot, bounds)
+        points = _with_one_sided_points(points, path, grid_s, robot, bounds)
     x, history, dense_check, outcome = None, [], None, []
-    evaluations = _Evaluations(path, robot, robot is not None and "torque" in bounds)
+    # the solvers see the problem in a time unit of its own (z of order one), the check in SI
+    unit = time_unit(path.evaluate(grid_s), bounds)
+    evaluations = _Evaluations(path, robot, robot is not None and "torque" in bounds, unit)
     state = _Problem()
     repairs: list[str] = []
     build_s = solve_s = verify_s = 0.0
@@ -157,8 +162,9 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         # a repair round linearises around the last round's profile, if that came from the sequential scheme
         reference = x if history else None
         baseline = history[-1].duration_s if history else None
-        profile, x, outcome, history, build_round = _solve(path, bounds, robot, family, points, evaluations,
-                                                           state, start_speed, end_speed, max_scp_iterations,
+        profile, x, outcome, history, build_round = _solve(path, unit.bounds(bounds), unit, family, points,
+                                                           evaluations, state, unit.seconds * start_speed,
+                                                           unit.seconds * end_speed, max_scp_iterations,
                                                            scp_tolerance, reference, baseline,
                                                            coarse_start=round_index == 0)
         build_s += build_round
@@ -336,8 +342,8 @@ class _Evaluations:
     """The path, and its projected dynamics if torque is limited, at every s asked for so far: a repair round
     evaluates only the points it adds."""
 
-    def __init__(self, path: JointPath, robot: Robot | None, with_dynamics: bool):
-        self.path, self.robot = path, robot if with_dynamics else None
+    def __init__(self, path: JointPath, robot: Robot | None, with_dynamics: bool, unit: TimeUnit = TimeUnit()):
+        self.path, self.robot, self.unit = path, robot if with_dynamics else None, unit
         self.s = np.empty(0)
         self.samples = self.dynamics = None
 
@@ -346,7 +352,7 @@ class _Evaluations:
         new = np.setdiff1d(s, self.s)
         if new.size:
             samples = self.path.evaluate(new)
-            dynamics = self.robot.project(samples) if self.robot is not None else None
+            dynamics = self.unit.dynamics(self.robot.project(samples)) if self.robot is not None else None
             order = np.argsort(np.concatenate([self.s, new]), kind="stable")
             self.s = np.concatenate([self.s, new])[order]
             self.samples = _joined(self.samples, samples, order)
@@ -365,9 +371,12 @@ def _joined(old, new, order):
     return take_rows(joined, order)
 
 
-def _solve(path, bounds, robot, family, points, evaluations, state, start_speed, end_speed, max_iter,
+def _solve(path, bounds, unit, family, points, evaluations, state, start_speed, end_speed, max_iter,
            scp_tol, x_reference=None, reference_duration=None, coarse_start=True):
     """One solve: a single LP/SOCP, or the sequential scheme when jerk limits or viscous friction are present.
+
+    ``bounds``, the speeds, the evaluations' dynamics and the variables x are in the time unit ``unit``; the
+    profile it returns is in SI.
 
     ``x_reference``: a solution of the same family to linearise around first (a repair round passes the
     previous round's); without it, the scheme starts from a solve that leaves jerk and viscous terms out.
@@ -404,13 +413,17 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
         outcomes.append(outcome)
         if outcome.status == Status.INFEASIBLE:
             raise explain_infeasibility(engine.rows(batches, x_ref), positions, at_points.q, col_caps, z_start,
-                                        z_end, None if dynamics is None else dynamics.c, bounds.get("torque"))
+                                        z_end, None if dynamics is None else dynamics.c, bounds.get("torque"),
+                                        time_unit=unit)
         if not outcome.status.usable:
             raise SolverFailed(f"{outcome.backend} could not solve the {family.method} problem "
                                f"({outcome.status.value}: {outcome.message}) on a grid of {grid_s.size - 1} intervals.")
-        x = outcome.x[:family.n_var]
+        x = outcome.x[:family.n_var].copy()
+        # the first and last variables are z at the ends, fixed: an interior-point solver meets the equality only
+        # to its tolerance (ṡ = 0.05 1/s at a rest end of a tiny motion, measured); the rows allow it exactly
+        x[0], x[-1] = z_start, z_end
         if not coarse:  # a coarse start is only a linearisation point: its profile is never used
-            profile = family.profile(x)
+            profile = family.profile(unit.z_per_s2(x))
             if profile.stalled_intervals.size:
                 raise _stalled(profile, "torque" in bounds)
         if sequential and x_ref is None and not viscous and _jerk_ratio(maps, x, at_points, bounds) <= 1.0 + 1e-9:
@@ -421,7 +434,7 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
         coarse = False
         if sequential and x_ref is not None:
             history.append(ScpIterate(outcome.objective, profile.duration_s, _jerk_ratio(maps, x, at_points, bounds)))
-            settled = max(scp_tol, SOLVER_PRECISION[family.method])
+            settled = max(scp_tol, family.backend.precision)
             previous = history[-2].duration_s if len(history) >= 2 else reference_duration
             if previous is not None:
                 change = abs(history[-1].duration_s - previous) / history[-1].duration_s
@@ -471,54 +484,13 @@ class _Problem:
 
     def engine(self, family, bounds, col_caps, z_start, z_end):
         if self._engine is None:
-            if family.row_generation:
-                self._engine = RowGeneration(family, bounds, col_caps, z_start, z_end)
-            else:
-                self._engine = _RebuiltEachStep(family, bounds, col_caps, z_start, z_end)
+            self._engine = family.backend.engine(family, bounds, col_caps, z_start, z_end)
         return self._engine
 
 
-class _RebuiltEachStep:
-    """The problem built whole for every step, for a family without row generation (the SOCP: Clarabel, an
-    interior-point method, keeps no model to add to and has no warm start)."""
-
-    def __init__(self, family, bounds, col_caps, z_start, z_end):
-        self.family, self.bounds, self.col_caps, self.z_start, self.z_end = family, bounds, col_caps, z_start, z_end
-
-    def rows(self, batches, x_reference=None):
-        z_ref = None if x_reference is None else np.concatenate([b.maps.value @ x_reference for b in batches])
-        return _rows_by_batch(batches, self.bounds, z_ref)
-
-    def solve(self, batches, x_reference=None, coarse: bool = False):
-        """``coarse`` is for row generation; a whole problem has every row anyway."""
-        problem = self.family.problem(self.rows(batches, x_reference), self.col_caps, self.z_start, self.z_end)
-        return self.family.solver(problem)
-
-
-def _rows_by_batch(batches, bounds, z_ref):
-    """The rows of each batch of points, batch after batch: a repair round's rows extend the last round's.
-
-    Within a batch, the rows that do not depend on the reference profile come first, built once."""
-    parts, offsets = [], []
-    for b in batches:
-        fixed = reference_free(bounds, b.dynamics)
-        if b.fixed_rows is None:
-            b.fixed_rows = build_rows(b.maps, b.samples, bounds, b.dynamics, velocity_rows=b.velocity,
-                                      quantities=fixed)
-        parts.append(b.fixed_rows)
-        offsets.append(b.index[0])
-        moving = set(bounds) - fixed
-        if moving:
-            parts.append(build_rows(b.maps, b.samples, bounds, b.dynamics, velocity_rows=b.velocity,
-                                    z_reference=None if z_ref is None else z_ref[b.index], z_caps=b.caps,
-                                    quantities=moving))
-            offsets.append(b.index[0])
-    return parts[0] if len(parts) == 1 else stacked(parts, offsets)
-
-
-def _family(method, grid_s, control_points, degree):
+def _family(method, grid_s, control_points, degree, backend):
     if method != "bspline":
-        return PiecewiseLinearFamily(grid_s, method)
+        return PiecewiseLinearFamily(grid_s, method, backend)
     if not (_is_number(degree) and float(degree).is_integer() and 2 <= degree <= 7):
         raise InvalidInput(f"plan: degree of the B-spline z must be a whole number from 2 to 7, got {degree!r} "
                            f"(3 gives a continuous jerk; for degree 1 use method 'linear').")
@@ -528,13 +500,17 @@ def _family(method, grid_s, control_points, degree):
         raise InvalidInput(f"plan: control_points must be a whole number from {int(degree) + 1} (degree + 1) to "
                            f"{most} (grid intervals + degree), got {control_points!r}; the knots sit on grid "
                            f"nodes, so a finer z needs a finer grid.")
-    return BSplineFamily(grid_s, int(n_control), int(degree))
+    return BSplineFamily(grid_s, int(n_control), int(degree), backend)
 
 
-def _with_friction_reversals(points, path, grid_s, robot, bounds) -> EvaluationPoints:
-    """``points`` and both sides of every reversal of a joint with Coulomb friction, where its torque jumps: the
-    dense check looks there, and without rows there a repair round would add them."""
-    k, theta = friction_reversals(path, grid_s, robot) if "torque" in bounds else (np.empty(0, dtype=int), None)
+def _with_one_sided_points(points, path, grid_s, robot, bounds) -> EvaluationPoints:
+    """``points`` and both sides of every corner of the path (where q‴ jumps) and of every reversal of a joint
+    with Coulomb friction (where its torque jumps): the dense check looks there, and without rows there a
+    repair round would add them."""
+    k, theta = path_corners(path, grid_s)
+    if "torque" in bounds:
+        k_reversal, theta_reversal = friction_reversals(path, grid_s, robot)
+        k, theta = np.concatenate([k, k_reversal]), np.concatenate([theta, theta_reversal])
     return points.joined(EvaluationPoints(k, theta, np.ones(k.size, dtype=bool))) if k.size else points
 
 
