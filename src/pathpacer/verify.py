@@ -7,6 +7,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .kinds import Motion
+from .limits import UNITS
 from .path import JointPath, take_rows
 from .robot import Robot
 
@@ -33,12 +34,16 @@ class LimitCheck:
     t_s: float
     value: float
     bound: float
-    label: str = ""
-    unit: str = ""
+    unit: str = ""      # of value and bound (rad/s … N·m, m/s … N for a prismatic joint, m/s for a frame)
+    label: str = ""     # the component, e.g. "joint 3 (panda_joint3)", "frame 'tool0' along x"
+    quantity: str = ""  # what is limited, when ``limit`` (its name among the plan's limits) says more
 
     def describe(self) -> str:
-        label = self.label or f"{self.limit} of joint {self.joint}"
-        return (f"{label}: {self.value:.6g} {self.unit} against the limit {self.bound:.6g} {self.unit} "
+        quantity = self.quantity or self.limit
+        what = f"{quantity} of {self.label}" if self.label else (quantity if self.quantity else
+                                                                   f"{quantity} of joint {self.joint}")
+        unit = self.unit or UNITS.get(self.limit, "")
+        return (f"{what}: {self.value:.6g} {unit} against the limit {self.bound:.6g} {unit} "
                 f"({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s")
 
 
@@ -53,6 +58,7 @@ class VerificationReport:
     violating_points: tuple[np.ndarray, np.ndarray] = field(repr=False)  # (interval k, position θ in it)
     repairs: tuple[str, ...] = ()
     peak_points: int = 0  # points added at local maxima between the regular ones
+    unset: tuple[str, ...] = ()  # the limits left unset for some joint, e.g. "torque of joint 3 (panda_joint3)"
 
     @property
     def passed(self) -> bool:
@@ -82,6 +88,8 @@ class VerificationReport:
         lines = [f"dense check: {self.n_points} points ({self.points_per_interval} inside each interval and its "
                  f"ends{peaks}), tolerance {100 * self.tolerance:g} %: {'passed' if self.passed else 'FAILED'}"]
         lines += ["  " + check.describe() for check in self.utilisation().values()]
+        if self.unset:
+            lines.append(f"  not checked (no limit set): {', '.join(self.unset)}")
         lines += [f"  repair: {r}" for r in self.repairs]
         return "\n".join(lines)
 
@@ -160,11 +168,16 @@ class DenseCheck:
             for j, (i, ratio) in enumerate(zip(index.tolist(), largest)):
                 value = values[name][i, j]
                 lower, upper = limit.bounds_at(at_s[i:i + 1])
+                lower, upper = float(lower[0, j]), float(upper[0, j])
+                if np.isinf(upper) and np.isinf(lower):
+                    continue  # that component's limit is unset: a joint's is reported in ``unset``
                 checks.append(LimitCheck(name, j + 1, float(ratio), float(at_s[i]), float(t_at[i]), float(value),
-                                         float(upper[0, j] if value >= 0 else lower[0, j]),
-                                         limit.describe(j), limit.unit_of(j)))
+                                         upper if value >= 0 else lower, limit.unit_of(j), limit.label(j),
+                                         limit.quantity))
+        unset = tuple(f"{limit.quantity} of {limit.label(j)}" for name, limit in self.bounds.items()
+                      if name in values for j in getattr(limit, "unset", ()))
         return VerificationReport(tuple(checks), tolerance, self.points_per_interval, self.n_points,
-                                  (k[violating], theta[violating]), peak_points=int(peak_k.size))
+                                  (k[violating], theta[violating]), peak_points=int(peak_k.size), unset=unset)
 
     def _values(self, profile, k, theta, samples):
         """The profile at the points (θ of intervals k) and every checked quantity there, (M, n) each."""
@@ -205,13 +218,22 @@ class DenseCheck:
 
 
 def check_points(path: JointPath, grid: np.ndarray, points_per_interval: int, robot: Robot | None = None):
-    """(k, θ) of the dense check: both ends and ``points_per_interval`` points inside each interval, and with a
-    robot, both sides of each reversal of a joint with Coulomb friction (``friction_reversals``)."""
+    """(k, θ) of the dense check: both ends and ``points_per_interval`` points inside each interval, both sides
+    of every corner of the path (``path_corners``), and with a robot, both sides of each reversal of a joint with
+    Coulomb friction (``friction_reversals``)."""
     n = grid.size - 1
     u = np.linspace(0.0, 1.0, points_per_interval + 2)
     k, theta = np.repeat(np.arange(n), u.size), np.tile(u, n)
+    k_corner, theta_corner = path_corners(path, grid)
     k_extra, theta_extra = friction_reversals(path, grid, robot)
-    return np.concatenate([k, k_extra]), np.concatenate([theta, theta_extra])
+    return np.concatenate([k, k_corner, k_extra]), np.concatenate([theta, theta_corner, theta_extra])
+
+
+def path_corners(path: JointPath, grid: np.ndarray):
+    """(k, θ) on both sides of every breakpoint of the path where q‴ may jump (a cubic spline's knots): there
+    acceleration, torque and jerk have corners between which no parabola fits, and a segment shorter than the
+    check's spacing would be stepped over."""
+    return _both_sides(path.corners(), path, grid)
 
 
 def friction_reversals(path: JointPath, grid: np.ndarray, robot: Robot | None):
@@ -220,6 +242,13 @@ def friction_reversals(path: JointPath, grid: np.ndarray, robot: Robot | None):
     if robot is None or not np.any(robot.coulomb_friction):
         return np.empty(0, dtype=int), np.empty(0)
     s = np.concatenate([path.direction_changes(j) for j in np.flatnonzero(robot.coulomb_friction)])
+    return _both_sides(s, path, grid)
+
+
+def _both_sides(s, path: JointPath, grid: np.ndarray):
+    """(k, θ) of the points 1e-9 of the path length before and after each of ``s``."""
+    if s.size == 0:
+        return np.empty(0, dtype=int), np.empty(0)
     gap = 1e-9 * path.length
     s = np.clip(np.concatenate([s - gap, s + gap]), grid[0], grid[-1])
     k = np.clip(np.searchsorted(grid, s, side="right") - 1, 0, grid.size - 2)

@@ -7,7 +7,7 @@ from dataclasses import replace
 import numpy as np
 
 from ..formulations.rows import RowBlock
-from ..limits import UNITS, JointBounds
+from ..limits import JointBounds
 from .base import LimitKind
 
 
@@ -32,10 +32,10 @@ class JointLimit(JointBounds, LimitKind):
         return self.upper.size
 
     def label(self, j: int) -> str:
-        return f"joint {j + 1}"
+        return JointBounds.label(self, j)
 
     def unit_of(self, j: int) -> str:
-        return UNITS[self.name]
+        return self.unit(j)
 
     def bounds_at(self, s) -> tuple[np.ndarray, np.ndarray]:
         shape = (np.size(s), self.upper.size)
@@ -50,15 +50,21 @@ class JointLimit(JointBounds, LimitKind):
 
     def block(self, quantity, coef_z, coef_dz, coef_d2z, constant, points, lower=None, upper=None, scale=None):
         """A RowBlock of this limit at ``points``: coefficients (M', n) per point and joint, its own bounds
-        unless others are given."""
-        if not coef_z.shape[1]:
+        unless others are given; a joint whose limit is unset gets no rows."""
+        n = coef_z.shape[1]
+        unset = self.unset
+        if not n or unset.size == n:
             return None
         shape = coef_z.shape
-        return RowBlock(quantity, coef_z, coef_dz, coef_d2z, np.broadcast_to(constant, shape),
-                        np.broadcast_to(self.lower if lower is None else lower, shape),
-                        np.broadcast_to(self.upper if upper is None else upper, shape),
-                        np.broadcast_to(np.maximum(self.upper, -self.lower) if scale is None else scale, shape),
-                        points)
+        block = RowBlock(quantity, coef_z, coef_dz, coef_d2z, np.broadcast_to(constant, shape),
+                         np.broadcast_to(self.lower if lower is None else lower, shape),
+                         np.broadcast_to(self.upper if upper is None else upper, shape),
+                         np.broadcast_to(np.maximum(self.upper, -self.lower) if scale is None else scale, shape),
+                         points)
+        if unset.size:
+            block.keep = np.ones(shape, dtype=bool)
+            block.keep[:, unset] = False
+        return block
 
 
 def floor(z_reference) -> float:

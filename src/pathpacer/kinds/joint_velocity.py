@@ -43,7 +43,7 @@ class JointVelocity(JointLimit):
                           upper=np.where(mask, side**2, np.inf), scale=np.maximum(self.upper, -self.lower) ** 2)
         if part is None:
             return []
-        part.keep = mask
+        part.keep = mask if part.keep is None else part.keep & mask
         return [part]
 
     def values(self, motion) -> np.ndarray:
