@@ -43,3 +43,11 @@ def test_sampling_too_long_a_motion_is_refused_with_the_numbers():
         result.sample(1e-7)
     message = str(error.value)
     assert f"{result.duration_s:.6g} s" in message and "more than 1e+07" in message and "dt_s ≥" in message
+
+
+def test_a_plan_reports_its_steps_to_a_progress_callback():
+    robot = pp.robots.racer3()
+    steps: list[str] = []
+    pp.plan(pp.paths.random_joint_path(robot, seed=2), robot=robot, method="bspline", grid=60, progress=steps.append)
+    assert steps[0].startswith("solving 60 intervals, step 1 of the sequential scheme")
+    assert any(step.startswith("checking ") for step in steps)

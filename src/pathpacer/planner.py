@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field, fields
+from typing import Callable
 
 import numpy as np
 
@@ -103,7 +104,8 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
          tolerance: float = DEFAULT_TOLERANCE, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
          on_violation: str = "repair", max_repairs: int = 6, max_scp_iterations: int = 30,
          scp_tolerance: float = 1e-7, control_points: int | None = None, degree: int = 3,
-         solver: str | None = None, position_limits: str = "raise") -> PlanResult:
+         solver: str | None = None, position_limits: str = "raise",
+         progress: Callable[[str], None] | None = None) -> PlanResult:
     """Time-optimal motion along ``path`` within ``limits``.
 
     path: a JointPath. limits: Limits; with a robot, any limit left unset comes from ``robot.limits()``.
@@ -130,6 +132,8 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     position_limits: with a robot, the path's positions are checked against its joint ranges before planning
     (exactly: at the path's ends and wherever a joint reverses); "raise" (InvalidInput naming joint, s and
     excess) or "warn" (a note). Waypoints that look like degrees are refused either way.
+    progress: called with a short text at every step (each solve of the sequential scheme, each dense check
+    and repair round), for a caller that shows a long plan's progress.
     """
     started = time.perf_counter()
     grid_s, bounds, notes = _validated(path, limits, robot, method, grid, start_speed, end_speed, row_rule,
@@ -154,7 +158,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     # the solvers see the problem in a time unit of its own (z of order one), the check in SI
     unit = time_unit(path.evaluate(grid_s), bounds)
     evaluations = _Evaluations(path, robot, robot is not None and "torque" in bounds, unit)
-    state = _Problem()
+    state = _Problem(progress)
     repairs: list[str] = []
     build_s = solve_s = verify_s = 0.0
     iterations = 0
@@ -173,6 +177,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         t1 = time.perf_counter()
         if dense_check is None:
             dense_check = DenseCheck(path, grid_s, bounds, robot, points_per_interval)
+        state.say(f"checking {dense_check.n_points} points" + (f" (repair round {round_index})" if round_index else ""))
         report = dense_check(profile, tolerance, REPAIR_AIM * tolerance)
         verify_s += time.perf_counter() - t1
         if outcome[-1].status == Status.INACCURATE and not any("inaccurate" in n for n in notes):
@@ -406,8 +411,10 @@ def _solve(path, bounds, unit, family, points, evaluations, state, start_speed, 
     x_ref = x_reference if sequential else None
     # the scheme's start only gives the first linearisation point: row generation may solve it on the nodes
     coarse = sequential and x_ref is None and family.coarse_start and coarse_start
-    for _ in range(max_iter + 2 if sequential else 1):  # the start (on the nodes, then maybe on every point)
+    for step in range(max_iter + 2 if sequential else 1):  # the start (on the nodes, then maybe on every point)
         t1 = time.perf_counter()
+        state.say(f"solving {grid_s.size - 1} intervals" + (f", step {step + 1} of the sequential scheme"
+                                                            if sequential else ""))
         outcome = engine.solve(batches, x_ref, coarse)
         build_s += time.perf_counter() - t1 - outcome.solve_time_s  # rows built (or generated) on the way
         outcomes.append(outcome)
@@ -467,9 +474,14 @@ class _Problem:
     """What a plan keeps across its steps and repair rounds: its batches of points by number (a batch's rows
     change only with the reference profile), and the engine that solves over them."""
 
-    def __init__(self):
+    def __init__(self, progress: Callable[[str], None] | None = None):
         self._batches: dict[int, _Batch] = {}
         self._engine = None
+        self._progress = progress
+
+    def say(self, step: str):
+        if self._progress is not None:
+            self._progress(step)
 
     def batch(self, points, batch, family, node_caps, samples, dynamics, bounds) -> _Batch:
         if batch not in self._batches:
