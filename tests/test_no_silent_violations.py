@@ -89,3 +89,44 @@ def test_pathpacer_check_passes_pathpacers_own_plan_at_its_rest_samples(tmp_path
     torque = next(f for f in findings if f.name == "torque")
     # before: 101.9 % on joint 2 at the rest sample at the end (friction taken as sign(q̇) = 0 there)
     assert passed(findings) and torque.ratio <= 1 + 1e-3
+
+
+# class 4: Infeasible.excess works when applied
+
+def _raised(limits, robot, quantity, joint, amount):
+    effective = limits.merged_over(robot.limits().replace(jerk=None, min_jerk=None))
+    bounds = effective.bounds(robot.n_joints)[quantity]
+    upper, lower = bounds.upper.copy(), bounds.lower.copy()
+    upper[joint - 1] += amount
+    lower[joint - 1] -= amount
+    return effective.replace(**{quantity: upper, "min_" + quantity: lower})
+
+
+def test_raising_the_named_limit_by_its_excess_makes_the_job_plan_or_fail_elsewhere():
+    robot = pp.robots.racer3()
+    failures, infeasible = [], 0
+    for seed in range(16):
+        rng = np.random.default_rng(seed)
+        path = pp.paths.random_joint_path(robot, seed, int(rng.integers(3, 6)))
+        share = rng.uniform(0.05, 0.35, size=6)
+        limits = pp.Limits(torque=share * robot.effort_limit, acceleration=rng.uniform(0.3, 1.0) * robot.acceleration_limit)
+        method = ("linear", "bspline")[seed % 2]
+        kwargs = dict(robot=robot, method=method, grid=int(rng.integers(20, 60)))
+        if method == "bspline":
+            limits = limits.replace(jerk=0.5 * robot.jerk_limit)
+        try:
+            pp.plan(path, limits, **kwargs)
+            continue
+        except pp.Infeasible as err:
+            first = err
+        infeasible += 1
+        assert first.excess is not None and first.excess > 0, str(first)
+        try:
+            pp.plan(path, _raised(limits, robot, first.limit, first.joint, 1.02 * first.excess), **kwargs)
+        except pp.Infeasible as again:
+            if (again.limit, again.joint) == (first.limit, first.joint):
+                failures.append((seed, str(first)[:120], str(again)[:120]))
+    assert infeasible >= 8
+    # before: "the limit must rise by 0 N·m" (the culprit's rows were relaxed without the others) and raises
+    # that left the job infeasible on the same limit and joint
+    assert not failures

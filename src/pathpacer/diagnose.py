@@ -1,7 +1,7 @@
 """Why a plan is infeasible: which limit, which joint, where along the path, by how much.
 
-1. An elastic copy of the LP lets every row stretch by a slack σ_r ≥ 0 (in units of that row's limit) and
-   minimises Σ σ_r: the limit and joint that need the largest stretch are the culprit.
+1. An elastic copy of the LP lets the rows of every limit and joint stretch by a slack σ ≥ 0 (in units of that
+   limit) and minimises Σ σ: the limit and joint that need the largest stretch are the culprit.
 2. A second LP relaxes only the culprit's rows, all by one σ, and minimises it: σ · limit is the smallest
    raise of that joint's limit with which the job plans, and its tight rows are the worst place.
 3. With a moving boundary, a third LP finds the largest boundary speed the limits allow.
@@ -45,28 +45,44 @@ def check_boundary_speeds(path: JointPath, bounds: dict[str, JointBounds], start
 def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: np.ndarray,
                           col_caps: np.ndarray, z_start: float, z_end: float,
                           static_torque: np.ndarray | None = None,
-                          torque: JointBounds | None = None, time_unit: TimeUnit = TimeUnit()) -> Infeasible:
+                          torque: JointBounds | None = None, time_unit: TimeUnit = TimeUnit(),
+                          rows_at=None) -> Infeasible:
     """The Infeasible error naming the limit and joint that must give, where, and by how much.
 
     ``positions`` (M,) and ``q_at_points`` (M, n) describe the rows' points; ``col_caps`` the variables' upper
     bounds; ``static_torque`` (M, n) gravity plus Coulomb friction there (the torque at rest). The rows, bounds,
     speeds and torques are in the ``time_unit`` of the planner's problem; the error is in SI.
+    ``rows_at(x)``: the rows linearised at the variables x, for jerk limits and viscous friction (``rows`` then
+    leave them out): the raise is found again on the rows linearised at the diagnosis's own profile until it stops
+    growing, and since those tangents are conservative, a raise found on them is one with which the job plans.
     """
     R, n_var = rows.A.shape
     col_lower, col_upper = node_bounds(col_caps, z_start, z_end)
-    slack = _elastic(rows, np.ones(R, dtype=bool), np.arange(R), col_lower, col_upper, n_var)
-    if slack is None:
+    # one stretch σ per limit and joint (not per row: an LP of a few more columns, not of thousands)
+    pairs, labels = np.unique(np.stack([rows.quantity, rows.joint], axis=1), axis=0, return_inverse=True)
+    first = _elastic(rows, labels.ravel(), col_lower, col_upper, n_var)
+    if first is None:
         return Infeasible("no speed profile satisfies the limits, and the elastic diagnosis found no single "
                           "cause; check the boundary speeds and the torque limits against gravity.")
-    culprit = int(np.argmax(slack))
-    quantity, joint = int(rows.quantity[culprit]), int(rows.joint[culprit])
+    sigmas, x = first
+    needing = [(int(q), int(j)) for q, j in pairs[sigmas > 1e-9]]
+    culprit = (int(pairs[np.argmax(sigmas)][0]), int(pairs[np.argmax(sigmas)][1]))
+    found = _culprit_raise(rows, needing, culprit, col_lower, col_upper, n_var)
+    if found is None:
+        mine = (rows.quantity == culprit[0]) & (rows.joint == culprit[1])
+        A = rows.A[mine] @ x
+        found = (culprit, float(sigmas.max()), np.maximum(A - rows.upper[mine], rows.lower[mine] - A), x, [])
+    for _ in range(MAX_RELINEARISATIONS if rows_at is not None else 0):
+        tangent_rows = rows_at(found[3])
+        again = _culprit_raise(tangent_rows, None, found[0], col_lower, col_upper, n_var, found[4])
+        if again is None or again[1] <= found[1] * (1 + 1e-9) + 1e-12:
+            break
+        found, rows = again, tangent_rows
+    (quantity, joint), sigma, stretch, _, others = found
     name, unit = QUANTITY_NAMES[quantity], UNITS[QUANTITY_NAMES[quantity]]
     mine = np.flatnonzero((rows.quantity == quantity) & (rows.joint == joint))
-    # one σ for all of the culprit's rows: the smallest raise of that one limit that makes the job plan
-    relaxed = _elastic(rows, np.zeros(R, dtype=bool), mine, col_lower, col_upper, n_var, shared=True)
-    sigma, stretch = relaxed if relaxed is not None else (float(slack[culprit]), slack[mine])
-    tight = mine[stretch >= sigma * (1 - 1e-6) - 1e-12] if sigma > 0 else mine[[int(np.argmax(slack[mine]))]]
-    worst = tight[0] if tight.size else culprit
+    tight = mine[stretch >= sigma * (1 - 1e-6) - 1e-12] if sigma > 0 else mine[[int(np.argmax(stretch))]]
+    worst = tight[0] if tight.size else mine[0]
     limit_value = float(rows.scale[worst])
     excess = time_unit.limit_in_si(name, _raise_in_units(name, sigma, limit_value)) if name != "jerk" else None
     s_worst = float(positions[rows.point[worst]])
@@ -90,10 +106,44 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
     boundary = _largest_boundary_speeds(rows, col_lower, col_upper, n_var, z_start, z_end, time_unit)
     amount = (f"the limit must rise by {excess:.4g} {unit} ({100 * sigma:.3g} %)" if excess is not None
               else f"the rows must stretch by {100 * sigma:.3g} %")
+    also = ""
+    if others:
+        listed = ", ".join(f"{QUANTITY_NAMES[q]} of joint {j + 1}" for q, j in others[:4])
+        also = f"; that alone is not enough: {listed}{' …' if len(others) > 4 else ''} must rise too"
     return Infeasible(f"no speed profile satisfies the {name} limit of joint {joint + 1} for s in "
                       f"[{interval[0]:.4f}, {interval[1]:.4f}]: {amount}, worst at s = {s_worst:.4f}, pose q = "
-                      f"{pose_text} rad{at_rest}{boundary}; {hint}.", limit=name, joint=joint + 1,
+                      f"{pose_text} rad{at_rest}{also}{boundary}; {hint}.", limit=name, joint=joint + 1,
                       s_interval=interval, s_worst=s_worst, pose=pose, excess=excess)
+
+
+MAX_RELINEARISATIONS = 4
+
+
+def _culprit_raise(rows: LinearRows, needing, culprit, col_lower, col_upper, n_var, others=None):
+    """(culprit, σ, stretch of its rows, x, others): one σ for all rows of the culprit (a (limit, joint) pair),
+    every other row kept, minimised: the smallest raise of that one limit with which the rows hold. If no raise
+    of it alone is enough, every (limit, joint) that needed a stretch in the first elastic solve (``needing``;
+    or ``others`` of an earlier call) gets a σ of its own too, the one that must rise most becomes the culprit,
+    and ``others`` are those that must rise with it. None if even that fails."""
+    if others is not None:
+        attempts = [[culprit] + others]
+    else:
+        attempts = [[culprit], [culprit] + sorted(set(needing) - {culprit})]
+    for groups in attempts:
+        labels = np.full(rows.count, -1)
+        for g, (q, j) in enumerate(groups):
+            labels[(rows.quantity == q) & (rows.joint == j)] = g
+        solved = _elastic(rows, labels, col_lower, col_upper, n_var)
+        if solved is None:
+            continue
+        sigmas, x = solved
+        lead = int(np.argmax(sigmas))
+        mine = labels == lead
+        A = rows.A[mine] @ x
+        stretch = np.maximum(A - rows.upper[mine], rows.lower[mine] - A)
+        rest = [groups[g] for g in np.flatnonzero(sigmas > 1e-9) if g != lead]
+        return groups[lead], float(sigmas[lead]), stretch, x, rest
+    return None
 
 
 def _static_ratio(static, torque: JointBounds, joint: int) -> np.ndarray:
@@ -109,18 +159,14 @@ def _raise_in_units(name: str, sigma: float, limit_value: float) -> float | None
     return float(sigma * limit_value)
 
 
-def _elastic(rows: LinearRows, hard: np.ndarray, soft: np.ndarray, col_lower, col_upper, n_var,
-             shared: bool = False):
-    """Minimise the stretch of the ``soft`` rows (one σ each, or one ``shared`` σ) with the ``hard`` rows kept.
-
-    Returns the per-row slack (R,), or (σ, stretch of each soft row) when shared; None if even that fails.
-    """
+def _elastic(rows: LinearRows, labels: np.ndarray, col_lower, col_upper, n_var):
+    """Minimise Σ σ_g: rows with label g ≥ 0 may stretch by σ_g ≥ 0 (in units of their limit; rows sharing a
+    label share one σ), rows labelled -1 hold. Returns (σ per label, x), or None if even that fails."""
     inf = np.inf
-    hard_rows = np.flatnonzero(hard & ~np.isin(np.arange(rows.count), soft))
+    hard_rows, soft = np.flatnonzero(labels < 0), np.flatnonzero(labels >= 0)
+    n_slack = int(labels.max(initial=-1)) + 1
     A_soft = rows.A[soft]
-    n_slack = 1 if shared else soft.size
-    link = sp.csr_matrix((np.ones(soft.size), (np.arange(soft.size), np.zeros(soft.size, dtype=int) if shared
-                                  else np.arange(soft.size))), shape=(soft.size, n_slack))
+    link = sp.csr_matrix((np.ones(soft.size), (np.arange(soft.size), labels[soft])), shape=(soft.size, n_slack))
     A = sp.vstack([sp.hstack([rows.A[hard_rows], sp.csr_matrix((hard_rows.size, n_slack))]),
                    sp.hstack([A_soft, -link]), sp.hstack([A_soft, link])]).tocsr()
     lower = np.concatenate([rows.lower[hard_rows], np.full(soft.size, -inf), rows.lower[soft]])
@@ -131,12 +177,7 @@ def _elastic(rows: LinearRows, hard: np.ndarray, soft: np.ndarray, col_lower, co
     outcome = solve_lp(lp)
     if outcome.x is None:
         return None
-    z, slack = outcome.x[:n_var], outcome.x[n_var:]
-    if not shared:
-        return slack
-    Az = A_soft @ z
-    stretch = np.maximum(Az - rows.upper[soft], rows.lower[soft] - Az)
-    return float(slack[0]), stretch
+    return np.maximum(outcome.x[n_var:], 0.0), outcome.x[:n_var]
 
 
 def _largest_boundary_speeds(rows: LinearRows, col_lower, col_upper, n_var, z_start, z_end,
