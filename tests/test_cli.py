@@ -148,7 +148,7 @@ def test_non_numeric_max_velocity_item_names_the_flag_the_item_and_the_form(plan
     code, _, err = run(capsys, "plan", "--robot", "planar2", "--waypoints", planar2_waypoints,
                        "--max-velocity", "2,fast", "--out", tmp_path / "t.csv")
     assert code == 2
-    assert "--max-velocity" in err and "'fast'" in err and "comma-separated" in err
+    assert "--max-velocity, item 2: expected a positive number [rad/s], got fast" in err and "comma-separated" in err
 
 
 def test_wrong_number_of_per_joint_values_names_the_count(planar2_waypoints, tmp_path, capsys):

@@ -33,7 +33,7 @@ def test_split_time_gives_whole_seconds_and_nanoseconds_rounded_to_1_ns():
 
 
 def test_ros_document_round_trips_through_safe_load_with_exactly_the_message_fields(samples, tmp_path):
-    file = samples.save(tmp_path / "trajectory.yaml", frame_id="base_link")
+    file = samples.save(tmp_path / "trajectory.yaml", frame_id="base_link", with_effort=True)
     document = yaml.safe_load(file.read_text())
     assert list(document) == ["header", "joint_names", "points"]
     assert document["header"] == {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": "base_link"}
@@ -59,7 +59,7 @@ def test_time_from_start_reproduces_t_to_1_ns_and_the_last_point_is_exactly_the_
 
 
 def test_a_ros_document_loads_back_as_samples_that_check_passes(samples, tmp_path, capsys):
-    file = samples.save(tmp_path / "t.yaml")
+    file = samples.save(tmp_path / "t.yaml", with_effort=True)
     loaded = pp.SampledTrajectory.load(file)
     np.testing.assert_array_equal(loaded.q, samples.q)
     np.testing.assert_array_equal(loaded.tau, samples.tau)
@@ -76,6 +76,12 @@ def test_without_a_robot_effort_is_empty_and_joint_names_default_to_joint_i():
     assert message["joint_names"] == ["joint_1", "joint_2"]
     assert all(point["effort"] == [] for point in message["points"])
     assert message["header"]["frame_id"] == ""
+
+
+def test_effort_is_written_only_when_asked_for(samples, tmp_path):
+    plain = yaml.safe_load(samples.save(tmp_path / "plain.yaml").read_text())
+    assert all(point["effort"] == [] for point in plain["points"])      # what a position/velocity controller takes
+    assert pp.SampledTrajectory.load(tmp_path / "plain.yaml").tau is None
 
 
 @pytest.mark.parametrize("suffix", [".csv", ".json", ".npz", ".yaml"])

@@ -3,9 +3,6 @@
 from __future__ import annotations
 
 import json
-import sys
-import types
-
 import numpy as np
 import pytest
 import yaml
@@ -141,8 +138,13 @@ def test_a_per_joint_list_of_the_wrong_length_names_the_key_and_the_joint_count(
     (job_dict(path={"waypoints": [[0, 0], [1, 1, 1]]}), "path.waypoints[1]", ["2 joint angles"]),
     (job_dict(path={"waypoints": WAYPOINTS, "s": [0, 0.5, 0.4]}), "path.s[2]", ["> path.s[1] = 0.5"]),
     (job_dict(method="fastest"), "method", ["'linear'", "'socp'", "'fastest'"]),
-    (job_dict(grid=10.5), "grid", ["integer ≥ 2", "10.5"]),
-    (job_dict(grid=1), "grid", ["integer ≥ 2"]),
+    (job_dict(grid=10.5), "grid", ["integer from 2 to 100000", "10.5"]),
+    (job_dict(grid=1), "grid", ["integer from 2"]),
+    (job_dict(grid=1.0e308), "grid", ["integer from 2 to 100000", "1e+308"]),
+    (job_dict(grid=10**400), "grid", ["integer from 2 to 100000"]),
+    (job_dict(grid=[0.0] * 200_000), "grid", ["list of grid points"]),
+    (job_dict(output={"dt_s": 1e-12}), "output.dt_s", ["≥ 1e-06 [s]"]),
+    (job_dict(output={"rate_hz": 1e15}), "output.rate_hz", ["≤ 1e+06 [Hz]"]),
     (job_dict(tolerance=1.5), "tolerance", ["[0, 1)"]),
     (job_dict(start_speed=-1), "start_speed", ["≥ 0 [1/s]"]),
     (job_dict(row_rule="edges"), "row_rule", ["'safe'", "'midpoint'"]),
@@ -155,7 +157,7 @@ def test_a_per_joint_list_of_the_wrong_length_names_the_key_and_the_joint_count(
     (job_dict(options={"bogus": 1}), "options.bogus", ["unknown key", "on_violation"]),
     (job_dict(options={"grid": 3}), "options.grid", ["key of its own"]),
     (job_dict(output={"dt_s": 0.001, "rate_hz": 1000}), "output", ["either dt_s or rate_hz"]),
-    (job_dict(output={"rate_hz": 0}), "output.rate_hz", ["> 0 [Hz]"]),
+    (job_dict(output={"rate_hz": 0}), "output.rate_hz", ["> 0 and ≤ 1e+06 [Hz]"]),
     (job_dict(output={"trajectory": "t.txt"}), "output.trajectory", [".csv, .json, .npz, .yaml"]),
     (job_dict(output={"trajectory": ["a.csv", "b.doc"]}), "output.trajectory[1]", [".csv"]),
     (job_dict(output={"plot": "p.jpg"}), "output.plot", [".png, .pdf, .svg"]),
@@ -190,7 +192,8 @@ def test_a_missing_job_file_is_invalid_input(tmp_path):
 
 def test_a_scale_needs_a_robot_with_that_limit():
     job = pp.Job.from_dict(job_dict(limits={"jerk": {"scale": 0.5}}))
-    with pytest.raises(InvalidJob, match=r"limits.jerk.scale: the robot 'planar2' has no jerk limit of its own"):
+    with pytest.raises(InvalidJob, match=r"limits.jerk: 50% is a share of the robot's own jerk limit, but the robot 'planar2' has no "
+                                          r"jerk limit of its own"):
         job.run()
 
 
@@ -214,32 +217,13 @@ def test_task_space_paths_are_reserved_with_a_clear_message():
     assert err.key == "path.task_space" and "not supported by job files yet" in str(err)
 
 
-def test_a_named_path_without_pathpacer_paths_gives_a_clear_error(monkeypatch):
-    monkeypatch.setitem(sys.modules, "pathpacer.paths", None)       # import fails
-    monkeypatch.delattr(pp, "paths", raising=False)
-    job = pp.Job.from_dict(job_dict(path={"paper": "A"}))
-    with pytest.raises(InvalidJob, match=r"path.paper: named paths come from pathpacer.paths"):
-        job.run()
-
-
-def test_a_named_path_comes_from_pathpacer_paths_paper(monkeypatch):
-    line = pp.JointPath.from_waypoints([[0.0, 0.0], [0.5, 0.2]])
-    fake = types.ModuleType("pathpacer.paths")
-
-    def paper(name):
-        if name != "A":
-            raise KeyError(name)
-        return line
-
-    fake.paper = paper
-    fake.PAPER_PATHS = ("A",)
-    monkeypatch.setitem(sys.modules, "pathpacer.paths", fake)
-    monkeypatch.setattr(pp, "paths", fake, raising=False)
-    job = pp.Job.from_dict(job_dict(path={"paper": "A"}, limits={"velocity": 1.0, "acceleration": 4.0}))
-    assert job.build_path(job.load_robot()) is line
-    assert job.run().duration_s > 0
-    with pytest.raises(InvalidJob, match=r"path.paper: pathpacer.paths has no path 'Z' \(known: A\)"):
+def test_a_named_path_comes_from_pathpacer_paths_and_an_unknown_name_lists_the_known_ones():
+    job = pp.Job.from_dict({"robot": "racer3", "path": {"paper": "a"}, "grid": 20})
+    assert job.build_path(job.load_robot()) is pp.paths.paper("A")
+    with pytest.raises(InvalidJob, match=r"path.paper: no path 'Z'; the paper's paths are A, B, C, D"):
         pp.Job.from_dict(job_dict(path={"paper": "Z"})).run()
+    with pytest.raises(InvalidJob, match=r"path.paper: the path 'A' has 6 joints but the robot 'planar2' has 2"):
+        pp.Job.from_dict(job_dict(path={"paper": "A"})).run()
 
 
 def test_every_example_in_the_job_file_docs_is_a_valid_job():

@@ -1,5 +1,7 @@
 """Sampling at a controller's rate and the exports: exact samples, exact end, round trips."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from paths import RACER3_WAYPOINTS
@@ -50,11 +52,17 @@ def test_exports_round_trip(result, tmp_path, suffix):
         np.testing.assert_array_equal(getattr(loaded, name), getattr(samples, name))
 
 
-def test_csv_header_names_every_column_with_joints_from_one(result, tmp_path):
-    file = result.sample(0.01).save(tmp_path / "t.csv")
+def test_csv_header_names_every_column_by_its_joint_and_reads_back_by_position(result, tmp_path):
+    samples = result.sample(0.01)
+    file = samples.save(tmp_path / "t.csv")
     header = file.read_text().splitlines()[0].split(",")
-    assert header[:4] == ["t", "s", "q_1", "q_2"]
-    assert header[-1] == "tau_6" and "qddd_6" in header and len(header) == 2 + 5 * 6
+    assert header[:4] == ["t", "s", "q_joint_1", "q_joint_2"]
+    assert header[-1] == "tau_joint_6" and "qddd_joint_6" in header and len(header) == 2 + 5 * 6
+    renamed = dataclasses.replace(samples, joint_names=("base", "q_shoulder", "qd", "d_1", "wrist pos", "tool"))
+    loaded = pp.SampledTrajectory.load(renamed.save(tmp_path / "renamed.csv"))
+    assert loaded.joint_names == renamed.joint_names
+    for name in ("q", "qd", "qdd", "qddd", "tau"):
+        np.testing.assert_array_equal(getattr(loaded, name), getattr(samples, name))
 
 
 def test_without_a_robot_there_is_no_torque_column(tmp_path):

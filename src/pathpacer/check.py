@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InvalidInput
-from .limits import JointBounds, Limits
+from .limits import UNITS, JointBounds, Limits
 from .robot import Robot
 from .trajectory import SampledTrajectory
 
@@ -66,7 +66,9 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
     bounds = _bounds(limits, n)
     t = np.asarray(samples.t, dtype=float)
     findings = []
-    values = {"velocity": (samples.qd, ""), "acceleration": (samples.qdd, "")}
+    derived = getattr(samples, "derived", ())
+    values = {"velocity": (samples.qd, "derived from q: the file has no velocities" if "qd" in derived else ""),
+              "acceleration": (samples.qdd, "derived: the file has no accelerations" if "qdd" in derived else "")}
     if "jerk" in bounds:
         values["jerk"] = _jerk(samples, bounds["jerk"])
     if "torque" in bounds:
@@ -81,7 +83,11 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
             continue
         array, detail = values[name]
         findings.append(_worst(name, np.asarray(array, dtype=float), t, bounds[name], 1 + tolerance, detail))
-    findings.append(_consistency(samples, bounds.get("velocity"), consistency_tolerance))
+    if "qd" in derived:
+        findings.append(Finding("consistency", 0, 0.0, 0.0, 0.0, 0.0, consistency_tolerance,
+                                "the file has no velocities to compare with q", checked=False))
+    else:
+        findings.append(_consistency(samples, bounds.get("velocity"), consistency_tolerance))
     return findings
 
 
@@ -162,3 +168,39 @@ def _consistency(samples: SampledTrajectory, velocity: JointBounds | None, allow
     i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
     return Finding("consistency", int(j) + 1, float(ratio[i, j]), float(0.5 * (t[i] + t[i + 1])),
                    float(mismatch[i, j]), float(scale[j]), allowed, label)
+
+
+# ------------------------------------------------------------------------------------------- printing
+
+def joint_label(joint: int, joint_names=None) -> str:
+    """``joint 3`` or, when the joint has a name of its own, ``joint 3 (elbow)``; ``joint`` is 1-based."""
+    if joint_names is not None and 1 <= joint <= len(joint_names):
+        name = joint_names[joint - 1]
+        if name != f"joint_{joint}":
+            return f"joint {joint} ({name})"
+    return f"joint {joint}"
+
+
+def against(value: float, bound: float, unit: str) -> str:
+    """``10.47 rad/s against the lower limit 10.47 rad/s``: magnitudes, with the side of the limit."""
+    side = "upper" if value >= 0 else "lower"
+    return f"{abs(value):.6g} {unit} against the {side} limit {abs(bound):.6g} {unit}"
+
+
+def format_finding(finding: Finding, joint_names=None) -> str:
+    """One line of ``pathpacer check``'s printout."""
+    if not finding.checked:
+        return f"  {finding.name:<13} not checked: {finding.detail}"
+    verdict = "ok" if finding.passed else "EXCEEDED"
+    where = f"{joint_label(finding.joint, joint_names)} at t = {finding.t_s:.4f} s"
+    if finding.name == "consistency":
+        return (f"  {finding.name:<13}{100 * finding.ratio:8.3f} %  {where}: qd differs from the derivative of q "
+                f"by {abs(finding.value):.3g} rad/s, relative to the {finding.detail} (allowed "
+                f"{100 * finding.allowed:g} %)  {verdict}")
+    source = f" [{finding.detail}]" if finding.detail else ""
+    return (f"  {finding.name:<13}{100 * finding.ratio:8.2f} %  {where}: "
+            f"{against(finding.value, finding.bound, UNITS[finding.name])}{source}  {verdict}")
+
+
+def format_findings(findings, joint_names=None) -> str:
+    return "\n".join(format_finding(f, joint_names) for f in findings)

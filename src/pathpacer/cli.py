@@ -10,32 +10,33 @@ Exit codes: 0 success, 1 check failed, 2 invalid input (bad arguments, missing o
 from __future__ import annotations
 
 import argparse
+import io
 import os
 import sys
 import time
-import warnings
-import zipfile
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 from . import __version__, robots
-from .check import DEFAULT_CONSISTENCY_TOLERANCE, DEFAULT_TOLERANCE, Finding, check_samples
+from .check import (DEFAULT_CONSISTENCY_TOLERANCE, DEFAULT_TOLERANCE, against, check_samples, format_findings,
+                    joint_label)
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
 from .export import ROS_FORMATS, TRAJECTORY_FORMATS  # noqa: F401  (cli.TRAJECTORY_FORMATS, as before)
-from .job import Job, load_robot, read_waypoints
+from .inputs import (Naming, Validator, limits_over_robot, load_robot, load_trajectory, parse_limit,
+                     read_waypoints, resolve_limits)
+from .job import JOB_FORMATS, Job
 from .limits import UNITS, Limits
 from .planner import METHODS, ROW_RULES
 from .progress import Progress
-from .robot import Robot
 from .trajectory import SampledTrajectory
 
 __all__ = ["main", "check_samples", "read_waypoints", "load_robot", "load_trajectory", "format_findings",
            "FLAG_KEYS"]
 
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_INVALID, EXIT_INFEASIBLE, EXIT_SOLVER = 0, 1, 2, 3, 4
-#: The job-file key each `pathpacer plan` flag sets (docs/job-file.md lists them too).
+#: The job-file key each `pathpacer plan` flag sets (docs/job-file.md lists them too). A new flag of `plan`
+#: needs an entry here and its key in job.py; its value reaches the job as the text given (the job validates it).
 FLAG_KEYS = {"--robot": "robot.model", "--waypoints": "path.waypoints_file", "--path": "path.paper",
              "--paper-path": "path.paper",
              "--method": "method", "--grid": "grid", "--row-rule": "row_rule", "--tolerance": "tolerance",
@@ -43,6 +44,9 @@ FLAG_KEYS = {"--robot": "robot.model", "--waypoints": "path.waypoints_file", "--
              "--max-acceleration": "limits.acceleration", "--max-torque": "limits.torque",
              "--max-jerk": "limits.jerk", "--dt": "output.dt_s", "--rate-hz": "output.rate_hz",
              "--out": "output.trajectory", "--plot": "output.plot", "--frame-id": "output.frame_id"}
+#: flags whose value is a file name: made absolute from the working directory (a job file's folder must
+#: not change their meaning)
+FILE_FLAGS = ("--waypoints", "--out", "--plot")
 METHOD_HELP = {"linear": "the paper's max-speed LP, piecewise-linear z (HiGHS)",
                "socp": "the min-time SOCP baseline (Clarabel)",
                "bspline": "B-spline z, smooth: the method for jerk limits"}
@@ -52,196 +56,35 @@ LIMIT_FLAGS = {"velocity": "--max-velocity", "acceleration": "--max-acceleration
 
 # ---------------------------------------------------------------------------------------------- inputs
 
-def parse_limit(text: str):
-    """A positive number, a comma-separated per-joint list of them, or a percentage of the robot's own limit
-    ("80%", or "80%,90%,..." per joint; returned as {"scale": ...}) (argparse type of the --max-* flags)."""
-    items = [item.strip() for item in str(text).split(",")]
-    percent = [item.endswith("%") for item in items]
-    if any(percent) and not all(percent):
-        raise argparse.ArgumentTypeError(
-            f"{text!r} mixes percentages and values; give values for all joints (e.g. 3,3.5) or percentages of "
-            f"the robot's own limits for all (e.g. 80% or 80%,90%)")
-    values = []
-    for item in items:
-        number = item[:-1].strip() if item.endswith("%") else item
-        try:
-            value = float(number)
-        except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"{item!r} is not a number; expected a positive number for all joints or a comma-separated "
-                f"list of one per joint, e.g. 3 or 3,3.5,4 (or a percentage of the robot's own limit, e.g. "
-                f"80%)") from None
-        if not (np.isfinite(value) and value > 0):
-            raise argparse.ArgumentTypeError(
-                f"{item!r} must be a positive finite number (a limit applies as ± that value); expected a "
-                f"positive number or a comma-separated list of one per joint, e.g. 3 or 3,3.5,4")
-        values.append(value / 100.0 if item.endswith("%") else value)
-    value = values[0] if len(values) == 1 else values
-    return {"scale": value} if all(percent) else value
+def flag_naming(given=None) -> dict[str, str]:
+    """Job key -> flag: of the ``given`` flags only (a job file names the rest by key), or of all flags."""
+    names = {}
+    for flag, key in FLAG_KEYS.items():
+        if (given is None or flag in given) and key not in names:
+            names[key] = flag
+    return names
 
 
-def _positive(kind):
-    def convert(text):
-        try:
-            value = kind(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not a{'n integer' if kind is int else ' number'}") \
-                from None
-        if not (np.isfinite(value) and value > 0):
-            raise argparse.ArgumentTypeError(f"{text!r} must be > 0")
-        return value
-    convert.__name__ = kind.__name__
-    return convert
+def flag_limits(args, n_joints: int, robot=None, names=tuple(LIMIT_FLAGS)) -> Limits | None:
+    """The limits the --max-* flags of `check` and `plot` give (None if none), shares of the robot's own
+    limits applied; messages name the flags."""
+    naming = Naming(flags={f"limits.{name}": flag for name, flag in LIMIT_FLAGS.items()} |
+                    {"robot.model": "--robot"})
+    validator = Validator(naming)
+    specs = {name: parse_limit(getattr(args, f"max_{name}"), name, validator) for name in names
+             if getattr(args, f"max_{name}", None) is not None}
+    return resolve_limits(specs, robot, n_joints, naming)
 
 
-def _non_negative(text):
+def _fraction(text):
+    """argparse type of check's tolerances: a number in [0, 1)."""
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not (np.isfinite(value) and value >= 0):
-        raise argparse.ArgumentTypeError(f"{text!r} must be ≥ 0 and finite")
+    if not 0 <= value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a fraction in [0, 1) (0.001 = 0.1 %)")
     return value
-
-
-def user_limits(args, n_joints: int, names=("velocity", "acceleration", "torque"), robot: Robot | None = None) \
-        -> Limits | None:
-    """Limits with only the flags that were given, each checked against the number of joints; a percentage
-    ({"scale": f}) is that fraction of the robot's own limit."""
-    given = {}
-    own = robot.limits() if robot is not None else None
-    for name in names:
-        value = getattr(args, f"max_{name}", None)
-        if value is None:
-            continue
-        scale = value["scale"] if isinstance(value, dict) else None
-        count = scale if scale is not None else value
-        if isinstance(count, list) and len(count) != n_joints:
-            raise InvalidInput(f"{LIMIT_FLAGS[name]}: {len(count)} values given, but the robot has {n_joints} "
-                               f"joints; give one value per joint (comma-separated) or a single number for all.")
-        if scale is not None:
-            if own is None or getattr(own, name) is None:
-                whose = f"the robot {robot.name!r} has no {name} limit of its own" if robot is not None else \
-                    "no robot is given"
-                raise InvalidInput(f"{LIMIT_FLAGS[name]}: a percentage scales the robot's own {name} limit, but "
-                                   f"{whose}; give the limit in {UNITS[name]}.")
-            given[name] = np.asarray(getattr(own, name)) * np.asarray(scale)
-            if getattr(own, f"min_{name}") is not None:
-                given[f"min_{name}"] = np.asarray(getattr(own, f"min_{name}")) * np.asarray(scale)
-        else:
-            given[name] = value
-    return Limits(**given) if given else None
-
-
-def _check_limits(args, robot: Robot, n_joints: int) -> Limits:
-    """The limits `check` and `plot` use: the robot's own (without its jerk) under the user's flags."""
-    user = user_limits(args, n_joints, ("velocity", "acceleration", "torque", "jerk"), robot)
-    if robot is None:
-        return user
-    own = robot.limits().replace(jerk=None, min_jerk=None)
-    return (user or Limits()).merged_over(own)
-
-
-def load_trajectory(file) -> SampledTrajectory:
-    """``SampledTrajectory.load``, with any malformed content reported as InvalidInput (exit 2)."""
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")      # numpy's "empty input file": reported below instead
-            samples = SampledTrajectory.load(file)
-    except PathpacerError:
-        raise
-    except (ValueError, KeyError, IndexError, TypeError, AttributeError, EOFError, zipfile.BadZipFile) as err:
-        raise InvalidInput(f"{file}: not a readable pathpacer trajectory ({type(err).__name__}: {err}).") from None
-    for name in ("t", "q", "qd", "qdd"):
-        if getattr(samples, name, None) is None:
-            raise InvalidInput(f"{file}: not a pathpacer trajectory: {name} is missing.")
-    t = np.asarray(samples.t)
-    if t.ndim != 1 or t.size < 2 or np.ndim(samples.q) != 2 or samples.q.shape[0] != t.size:
-        raise InvalidInput(f"{file}: not a pathpacer trajectory: it needs at least 2 samples with one row of q, qd, "
-                           f"qdd per time t (t has shape {t.shape}, q {np.shape(samples.q)}).")
-    return samples
-
-
-# ---------------------------------------------------------------------------------------------- output
-
-def _joint_label(robot, joint):
-    if robot is not None and 1 <= joint <= robot.n_joints:
-        name = robot.joint_names[joint - 1]
-        if name != f"joint_{joint}":
-            return f"joint {joint} ({name})"
-    return f"joint {joint}"
-
-
-def format_finding(finding: Finding, robot=None) -> str:
-    if not finding.checked:
-        return f"  {finding.name:<13} not checked: {finding.detail}"
-    verdict = "ok" if finding.passed else "EXCEEDED"
-    where = f"{_joint_label(robot, finding.joint)} at t = {finding.t_s:.4f} s"
-    if finding.name == "consistency":
-        return (f"  {finding.name:<13}{100 * finding.ratio:8.3f} %  {where}: qd differs from the derivative of q "
-                f"by {finding.value:.3g} rad/s, relative to the {finding.detail} (allowed "
-                f"{100 * finding.allowed:g} %)  {verdict}")
-    unit = UNITS[finding.name]
-    source = f" [{finding.detail}]" if finding.detail else ""
-    return (f"  {finding.name:<13}{100 * finding.ratio:8.2f} %  {where}: {finding.value:.6g} {unit} against "
-            f"{finding.bound:.6g} {unit}{source}  {verdict}")
-
-
-def format_findings(findings, robot=None) -> str:
-    return "\n".join(format_finding(f, robot) for f in findings)
-
-
-def _range_warnings(samples: SampledTrajectory, robot: Robot, warn):
-    lower, upper = robot.position_lower, robot.position_upper
-    for j in range(samples.n_joints):
-        q = samples.q[:, j]
-        for index, outside in ((int(np.argmin(q)), q.min() < lower[j]), (int(np.argmax(q)), q.max() > upper[j])):
-            if outside:
-                warn(f"warning: {_joint_label(robot, j + 1)} reaches {q[index]:.4f} rad at t = "
-                     f"{samples.t[index]:.4f} s, outside its range [{lower[j]:g}, {upper[j]:g}] rad of "
-                     f"{robot.name!r} (pathpacer does not limit positions: change the waypoints).")
-
-
-def _stderr(message):
-    print(message, file=sys.stderr)
-
-
-# ---------------------------------------------------------------------------------------------- commands
-
-def plan_overrides(args) -> tuple[dict, dict]:
-    """The job keys the `plan` flags set (file names made absolute from the working directory), and the
-    flag that set each key (named in validation errors)."""
-    overrides, flags = {}, {}
-
-    def put(key, value, flag):
-        overrides[key] = value
-        flags[key] = flag
-
-    if args.robot is not None:
-        put("robot.model", _absolute_unless_builtin(args.robot), "--robot")
-    if args.waypoints is not None:
-        put("path", {"waypoints_file": os.path.abspath(args.waypoints)}, "--waypoints")
-    if args.paper_path is not None:
-        put("path", {"paper": args.paper_path}, "--paper-path")
-    for flag in ("--method", "--grid", "--row-rule", "--tolerance", "--start-speed", "--end-speed", "--frame-id"):
-        value = getattr(args, flag[2:].replace("-", "_"))
-        if value is not None:
-            put(FLAG_KEYS[flag], value, flag)
-    for name, flag in LIMIT_FLAGS.items():
-        value = getattr(args, f"max_{name}", None)
-        if value is not None:
-            put(f"limits.{name}", value, flag)
-    if args.dt is not None:
-        put("output.dt_s", args.dt, "--dt")
-        overrides["output.rate_hz"] = None
-    if args.rate_hz is not None:
-        put("output.rate_hz", args.rate_hz, "--rate-hz")
-        overrides["output.dt_s"] = None
-    if args.out:
-        put("output.trajectory", [os.path.abspath(f) for f in args.out], "--out")
-    if args.plot is not None:
-        put("output.plot", os.path.abspath(args.plot), "--plot")
-    return overrides, flags
 
 
 def _absolute_unless_builtin(name: str) -> str:
@@ -250,22 +93,102 @@ def _absolute_unless_builtin(name: str) -> str:
         or os.sep in name else name
 
 
+# ---------------------------------------------------------------------------------------------- output
+
+def _range_warnings(samples: SampledTrajectory, robot, warn):
+    lower, upper = robot.position_lower, robot.position_upper
+    for j in range(samples.n_joints):
+        q = samples.q[:, j]
+        for index, outside in ((int(np.argmin(q)), q.min() < lower[j]), (int(np.argmax(q)), q.max() > upper[j])):
+            if outside:
+                warn(f"warning: {joint_label(j + 1, robot.joint_names)} reaches {q[index]:.4f} rad at t = "
+                     f"{samples.t[index]:.4f} s, outside its range [{lower[j]:g}, {upper[j]:g}] rad of "
+                     f"{robot.name!r} (pathpacer does not limit positions: change the waypoints).")
+
+
+def _stderr(message):
+    print(message, file=sys.stderr)
+
+
+class _QuietOnBrokenPipe(io.TextIOBase):
+    """stdout that goes silent when its reader leaves (``pathpacer plan ... | head -1``): the command carries
+    on, writes its files and ends with its own exit code."""
+
+    def __init__(self, stream):
+        self.stream = stream
+        self.broken = False
+
+    def write(self, text):
+        if not self.broken:
+            try:
+                self.stream.write(text)
+            except BrokenPipeError:
+                self._silence()
+        return len(text)
+
+    def flush(self):
+        if not self.broken:
+            try:
+                self.stream.flush()
+            except BrokenPipeError:
+                self._silence()
+
+    def _silence(self):
+        self.broken = True
+        try:        # also for the interpreter's own flush at exit
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, self.stream.fileno())
+            os.close(devnull)
+        except (OSError, ValueError, io.UnsupportedOperation):
+            pass
+
+
+# ---------------------------------------------------------------------------------------------- commands
+
+def plan_overrides(args) -> tuple[dict, dict]:
+    """The job keys the `plan` flags set (file names made absolute from the working directory), and the
+    flag that set each key (named in messages)."""
+    overrides, given = {}, set()
+    for flag, key in FLAG_KEYS.items():
+        value = getattr(args, flag[2:].replace("-", "_"), None)
+        if value is None or flag in given or (flag == "--paper-path" and "--path" in given):
+            continue
+        if flag == "--robot":
+            value = _absolute_unless_builtin(value)
+        elif flag in FILE_FLAGS:
+            value = [os.path.abspath(f) for f in value] if isinstance(value, list) else os.path.abspath(value)
+        if key.startswith("path."):          # a path flag replaces the file's whole path
+            overrides["path"] = {key.split(".", 1)[1]: value}
+        else:
+            overrides[key] = value
+        given.add(flag)
+    if args.dt is not None:
+        overrides["output.rate_hz"] = None
+    if args.rate_hz is not None:
+        overrides["output.dt_s"] = None
+    return overrides, given
+
+
 def cmd_plan(args) -> int:
     if args.quiet and args.verbose:
         raise InvalidInput("--quiet and --verbose contradict each other; give one of them.")
-    overrides, flags = plan_overrides(args)
+    overrides, given = plan_overrides(args)
     files = list(args.jobs)
+    for file in files:
+        _check_job_file_name(file)
     if len(files) > 1:
-        shared = [flags[key] for key in ("output.trajectory", "output.plot") if key in flags]
+        shared = [flag for flag in ("--out", "--plot") if flag in given]
         if shared:
             raise InvalidInput(f"{' and '.join(shared)} with {len(files)} job files would write every job to the "
                                f"same file; give the outputs in each job file (output.trajectory, output.plot).")
     echo = (lambda *_: None) if args.quiet else print
     warn = (lambda *_: None) if args.quiet else _stderr
-    if len(files) <= 1:
-        job = Job.load(files[0], overrides, flags) if files else Job.from_dict({}, overrides=overrides,
-                                                                               flag_names=flags)
+    if not files:
+        job = Job.from_dict({}, overrides=overrides, flag_names=flag_naming())
         return _run_job(job, args, echo, warn)
+    flags = flag_naming(given)
+    if len(files) == 1:
+        return _run_job(Job.load(files[0], overrides, flags), args, echo, warn)
     # many jobs: each runs on its own; a failing job is reported and the others still run
     codes = []
     enabled = False if args.quiet else (True if args.progress else None)
@@ -285,10 +208,22 @@ def cmd_plan(args) -> int:
     return failed[0][1] if failed else EXIT_OK
 
 
+def _check_job_file_name(file: str):
+    suffix = Path(file).suffix.lower()
+    if suffix in JOB_FORMATS:
+        return
+    if suffix == ".csv":
+        raise InvalidInput(f"{file}: a CSV file is not a job file; to plan through its waypoints, give them with "
+                           f"--waypoints: pathpacer plan --robot NAME_OR_URDF --waypoints {file} --out FILE.")
+    raise InvalidInput(f"{file}: a job file is YAML or JSON ({', '.join(JOB_FORMATS)}), see docs/job-file.md; "
+                       f"waypoints go with --waypoints FILE.csv.")
+
+
 def _run_job(job: Job, args, echo, warn) -> int:
     started = time.perf_counter()
     result = job.plan(warn)
     robot = result.trajectory.robot
+    names = robot.joint_names if robot is not None else result.trajectory.path.joint_names
     robot_text = robot.name if robot is not None else "no robot"
     echo(f"{robot_text}: {job.path.describe()}, {result.method} method ({result.row_rule} rows), grid "
          f"{result.grid.size - 1}")
@@ -298,9 +233,8 @@ def _run_job(job: Job, args, echo, warn) -> int:
     echo(f"largest utilisation of each limit (dense check, tolerance {100 * report.tolerance:g} %: "
          f"{'passed' if report.passed else 'FAILED'}):")
     for name, check in report.utilisation().items():
-        unit = UNITS[name]
-        echo(f"  {name:<13}{100 * check.ratio:8.2f} %  {_joint_label(robot, check.joint)} at t = {check.t_s:.4f} s, "
-             f"s = {check.s:.4f}: {check.value:.6g} {unit} against {check.bound:.6g} {unit}")
+        echo(f"  {name:<13}{100 * check.ratio:8.2f} %  {joint_label(check.joint, names)} at t = {check.t_s:.4f} s, "
+             f"s = {check.s:.4f}: {against(check.value, check.bound, UNITS[name])}")
     for repair in report.repairs:
         echo(f"repair: {repair}")
     for note in result.notes:
@@ -314,6 +248,9 @@ def _run_job(job: Job, args, echo, warn) -> int:
             echo(f"  SCP step {step}: objective {iterate.objective:.9g}, duration {iterate.duration_s:.9f} s")
         echo(result.summary())
     samples = job.sample(result) if job.output.trajectory or robot is not None else None
+    if samples is not None and job.output.trajectory and job.output.dt_s >= result.duration_s:
+        warn(f"note: the sampling step {job.output.dt_s:g} s is not shorter than the motion "
+             f"({result.duration_s:.4g} s): the trajectory files hold its start and end only.")
     if robot is not None:
         _range_warnings(samples, robot, warn)
     for file in job.write_outputs(result, samples):
@@ -333,22 +270,28 @@ def _run_job(job: Job, args, echo, warn) -> int:
     return EXIT_OK
 
 
+def _limits_of_files(args, robot, n_joints: int) -> Limits | None:
+    """The limits `check` and `plot` use: the flags' over the robot's own (without its jerk)."""
+    return limits_over_robot(flag_limits(args, n_joints, robot), robot)
+
+
 def cmd_check(args) -> int:
-    if not (0 <= args.tolerance < 1):
-        raise InvalidInput(f"--tolerance is a fraction (0.001 = 0.1 %) in [0, 1), got {args.tolerance:g}.")
-    robot = load_robot(args.robot)
-    samples = load_trajectory(args.file)
-    if samples.n_joints != robot.n_joints:
-        raise InvalidInput(f"{args.file}: the trajectory has {samples.n_joints} joints but the robot "
-                           f"{robot.name!r} has {robot.n_joints}.")
-    limits = _check_limits(args, robot, samples.n_joints)
+    robot = load_robot(args.robot) if args.robot is not None else None
+    samples = load_trajectory(args.file, robot)
+    limits = _limits_of_files(args, robot, samples.n_joints)
+    if limits is None:
+        raise InvalidInput(f"{args.file}: nothing to check it against; give --robot NAME_OR_URDF (its own limits "
+                           f"apply) or limits (--max-velocity V, --max-acceleration A, ...).")
     findings = check_samples(samples, robot, limits, args.tolerance, args.consistency_tolerance)
     steps = np.diff(samples.t)
+    names = samples.joint_names or (robot.joint_names if robot is not None else None)
     print(f"checking {args.file}: {samples.t.size} samples over {samples.duration_s:.6f} s (dt "
-          f"{np.median(steps):.6g} s), {samples.n_joints} joints, robot {robot.name!r}, tolerance "
+          f"{np.median(steps):.6g} s), {samples.n_joints} joints, "
+          f"{f'robot {robot.name!r}' if robot is not None else 'no robot (kinematic limits only)'}, tolerance "
           f"{100 * args.tolerance:g} %")
-    print(format_findings(findings, robot))
-    _range_warnings(samples, robot, _stderr)
+    print(format_findings(findings, names))
+    if robot is not None:
+        _range_warnings(samples, robot, _stderr)
     failed = [f for f in findings if not f.passed]
     if failed:
         print(f"check FAILED: {', '.join(f'{f.name} (joint {f.joint}, {100 * f.ratio:.3g} %)' for f in failed)}")
@@ -358,18 +301,17 @@ def cmd_check(args) -> int:
 
 
 def cmd_plot(args) -> int:
+    from dataclasses import replace
+
     from .plot import check_plot_file, plot_samples
     file = Path(args.file)
     out = check_plot_file(args.out if args.out is not None else file.with_suffix(".png"))
     robot = load_robot(args.robot) if args.robot is not None else None
-    samples = load_trajectory(file)
+    samples = load_trajectory(file, robot)
     if robot is not None:
-        if samples.n_joints != robot.n_joints:
-            raise InvalidInput(f"{file}: the trajectory has {samples.n_joints} joints but the robot "
-                               f"{robot.name!r} has {robot.n_joints}.")
         samples = replace(samples, tau=robot.inverse_dynamics(samples.q, samples.qd, samples.qdd),
                           joint_names=samples.joint_names or robot.joint_names)
-    limits = _check_limits(args, robot, samples.n_joints)
+    limits = _limits_of_files(args, robot, samples.n_joints)
     plot_samples(samples, limits, out, title=f"{file.name}{f' on {robot.name}' if robot else ''}: duration "
                                              f"{samples.duration_s:.4f} s, {samples.t.size} samples")
     print(f"wrote {out}")
@@ -406,19 +348,19 @@ def _add_limit_flags(parser, jerk=False, keys=False):
     def key(name):
         return f" [limits.{name}]" if keys else ""
 
-    group.add_argument("--max-velocity", type=parse_limit, metavar="V",
+    group.add_argument("--max-velocity", metavar="V",
                        help=f"joint velocity limit [rad/s] (default: the robot's URDF velocity limits){key('velocity')}")
-    group.add_argument("--max-acceleration", type=parse_limit, metavar="A",
+    group.add_argument("--max-acceleration", metavar="A",
                        help=f"joint acceleration limit [rad/s²] (default: the robot's documented defaults, if "
                             f"any){key('acceleration')}")
-    group.add_argument("--max-torque", type=parse_limit, metavar="T",
+    group.add_argument("--max-torque", metavar="T",
                        help=f"joint torque limit [N·m] (default: the robot's URDF effort limits){key('torque')}")
     if jerk and keys:
-        group.add_argument("--max-jerk", type=parse_limit, metavar="J",
+        group.add_argument("--max-jerk", metavar="J",
                            help="joint jerk limit [rad/s³]; needs a method with a smooth speed profile (linear "
                                 "and socp refuse it, exit 2) [limits.jerk]")
     elif jerk:
-        group.add_argument("--max-jerk", type=parse_limit, metavar="J",
+        group.add_argument("--max-jerk", metavar="J",
                            help="joint jerk limit [rad/s³] (default: not checked); the jerk is the worse of the "
                                 "file's qddd and the finite difference of qdd between samples")
 
@@ -451,24 +393,24 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--method", choices=METHODS,
                    help="; ".join(f"{m}: {METHOD_HELP.get(m, 'see docs/methods.md')}" for m in METHODS)
                         + " (default: linear) [method]")
-    p.add_argument("--grid", type=_positive(int), metavar="N",
+    p.add_argument("--grid", metavar="N",
                    help="number of grid intervals along the path (default: 100) [grid]")
     _add_limit_flags(p, jerk=True, keys=True)
-    p.add_argument("--start-speed", type=_non_negative, metavar="S0",
+    p.add_argument("--start-speed", metavar="S0",
                    help="path speed ṡ at the start [1/s]; the path parameter runs from 0 to 1 (default: 0, rest) "
                         "[start_speed]")
-    p.add_argument("--end-speed", type=_non_negative, metavar="ST",
+    p.add_argument("--end-speed", metavar="ST",
                    help="path speed ṡ at the end [1/s] (default: 0, rest) [end_speed]")
     p.add_argument("--row-rule", choices=ROW_RULES,
                    help="safe: rows at both ends of each interval and inside it; midpoint: the "
                         "paper's rule (default: safe) [row_rule]")
-    p.add_argument("--tolerance", type=_non_negative, metavar="TOL",
+    p.add_argument("--tolerance", metavar="TOL",
                    help="largest relative excess of a limit on the dense check (default: 0.001 = 0.1 %%) "
                         "[tolerance]")
     rate = p.add_mutually_exclusive_group()
-    rate.add_argument("--dt", type=_positive(float), metavar="DT",
+    rate.add_argument("--dt", metavar="DT",
                       help="sampling step of the exported trajectory [s] (default: 0.001) [output.dt_s]")
-    rate.add_argument("--rate-hz", type=_positive(float), metavar="HZ",
+    rate.add_argument("--rate-hz", metavar="HZ",
                       help="sampling rate of the exported trajectory [Hz], e.g. 250 [output.rate_hz]")
     p.add_argument("--out", action="append", metavar="FILE",
                    help="exported trajectory by extension: .csv, .json, .npz, or .yaml (ROS 2 "
@@ -493,11 +435,12 @@ def build_parser() -> argparse.ArgumentParser:
                     "(without its jerk). Exit 0 if every limit is within 1 + tolerance and the file is "
                     "consistent, 1 otherwise.")
     c.add_argument("file", metavar="FILE", help="trajectory written by `pathpacer plan` (.csv, .json, .npz)")
-    c.add_argument("--robot", required=True, help=robot_help)
+    c.add_argument("--robot", help=f"{robot_help}: its own limits apply where no flag gives one, and its model "
+                                   f"recomputes the torque (without it: kinematic limits only)")
     _add_limit_flags(c, jerk=True)
-    c.add_argument("--tolerance", type=_non_negative, default=DEFAULT_TOLERANCE, metavar="TOL",
+    c.add_argument("--tolerance", type=_fraction, default=DEFAULT_TOLERANCE, metavar="TOL",
                    help="allowed relative excess of a limit (default: 0.001 = 0.1 %%)")
-    c.add_argument("--consistency-tolerance", type=_positive(float), default=DEFAULT_CONSISTENCY_TOLERANCE,
+    c.add_argument("--consistency-tolerance", type=_fraction, default=DEFAULT_CONSISTENCY_TOLERANCE,
                    metavar="C",
                    help="allowed mismatch of qd and the derivative of q, as a fraction of the velocity limit "
                         "(default: 0.01 = 1 %%). A consistent file sampled at 1 kHz stays near 0.1 %% (the "
@@ -536,6 +479,16 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    stdout = sys.stdout
+    sys.stdout = _QuietOnBrokenPipe(stdout)
+    try:
+        return _main(argv)
+    finally:
+        sys.stdout.flush()
+        sys.stdout = stdout
+
+
+def _main(argv) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)

@@ -7,7 +7,8 @@ from pathlib import Path
 import numpy as np
 
 from . import robots
-from .check import check_samples, passed
+from .check import check_samples, format_findings, passed
+from .inputs import load_trajectory, robot_limits
 from .job import Job
 
 #: A Racer3 joint path [rad], one row per waypoint: every joint moves substantially (joint 1 by 2.3 rad)
@@ -46,8 +47,6 @@ def run_demo(out_dir="pathpacer-demo", tolerance: float = 1e-3, echo=print) -> i
     """Write DEMO_WAYPOINTS and a job file (job.yaml) into ``out_dir``, run the job (the Racer3 with its own
     limits: trajectory.csv, trajectory.yaml for ROS 2, plot.png), and check the CSV as ``pathpacer check``
     does; 0 if the check passes, else 1. ``pathpacer plan out_dir/job.yaml`` replays it."""
-    from .cli import format_findings, load_trajectory  # the same printout as `pathpacer check`
-
     folder = Path(out_dir)
     folder.mkdir(parents=True, exist_ok=True)
     robot = robots.racer3()
@@ -67,11 +66,10 @@ def run_demo(out_dir="pathpacer-demo", tolerance: float = 1e-3, echo=print) -> i
     echo(f"wrote waypoints.csv, job.yaml, {', '.join(f.name for f in written)} ({1e3 * DEMO_DT_S:g} ms samples) "
          f"to {folder.resolve()}; replay with `pathpacer plan {job_file}`")
     trajectory_file = job.output.trajectory[0]
-    samples = load_trajectory(trajectory_file)
-    limits = robot.limits().replace(jerk=None, min_jerk=None)
-    findings = check_samples(samples, robot, limits, tolerance)
+    samples = load_trajectory(trajectory_file, robot)
+    findings = check_samples(samples, robot, robot_limits(robot), tolerance)
     echo(f"independent check of {trajectory_file} (as `pathpacer check {trajectory_file} --robot racer3`):")
-    echo(format_findings(findings))
+    echo(format_findings(findings, robot.joint_names))
     ok = passed(findings)
     echo("check passed" if ok else "check FAILED")
     return 0 if ok else 1

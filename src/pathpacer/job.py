@@ -12,7 +12,6 @@ Relative file names in a job file are taken from the job file's folder; in a map
 
 from __future__ import annotations
 
-import difflib
 import inspect
 import json
 import os
@@ -25,50 +24,34 @@ import numpy as np
 
 from .errors import InvalidInput
 from .export import TRAJECTORY_FORMATS
-from .limits import QUANTITIES, UNITS, Limits
+from .inputs import (MAX_GRID_INTERVALS, MAX_SAMPLES, InvalidJob, LimitSpec, Naming, RobotSpec, Validator,
+                     check_joint_count, load_robot, match_columns, paper_path, parse_limit, read_waypoints,
+                     resolve_limits, robot_model)
+from .limits import QUANTITIES, Limits
 from .path import JointPath
+
+__all__ = ["Job", "InvalidJob", "RobotSpec", "PathSpec", "LimitSpec", "OutputSpec", "read_job_file", "load_robot",
+           "read_waypoints", "resolve_limits"]
 
 JOB_FORMATS = (".yaml", ".yml", ".json")
 PLOT_FORMATS = (".png", ".pdf", ".svg")
 PATH_KINDS = ("waypoints_file", "waypoints", "paper", "task_space")
 DEFAULT_DT_S = 1e-3
+#: The shortest sampling step [s] of a trajectory file: 1 µs, far below any controller's period (ROS time is
+#: counted in ns, and a step near 1 ns would be rounded away).
+MIN_DT_S = 1e-6
 
 _TOP_KEYS = ("robot", "path", "limits", "method", "grid", "row_rule", "tolerance", "start_speed", "end_speed",
              "options", "output")
 _ROBOT_KEYS = ("model", "coulomb_friction", "viscous_friction")
 _PATH_KEYS = PATH_KINDS + ("s",)
-_LIMIT_FORM_KEYS = ("max", "min", "scale")
 _OUTPUT_KEYS = ("dt_s", "rate_hz", "trajectory", "plot", "frame_id")
 #: the plan() arguments with a key of their own; ``options`` passes any other keyword of plan() through
 _OWN_PLAN_ARGUMENTS = ("path", "limits", "robot", "method", "grid", "start_speed", "end_speed", "row_rule",
                        "tolerance")
 
 
-class InvalidJob(InvalidInput):
-    """A job file (or mapping, or CLI flag) holds a value that cannot be used.
-
-    ``key`` is the key path (``limits.velocity[3]``), ``expected`` what belongs there, ``value`` what was found.
-    """
-
-    def __init__(self, message: str, *, key: str, expected: str = "", value: Any = None):
-        super().__init__(message)
-        self.key = key
-        self.expected = expected
-        self.value = value
-
-
 # ------------------------------------------------------------------------------------------- the job
-
-@dataclass(frozen=True)
-class RobotSpec:
-    """``model``: a built-in robot name or a URDF file; friction overrides per joint (None: the model's own).
-
-    ``coulomb_friction`` [N·m], ``viscous_friction`` [N·m·s/rad]: a number for all joints or one per joint."""
-
-    model: str
-    coulomb_friction: float | tuple[float, ...] | None = None
-    viscous_friction: float | tuple[float, ...] | None = None
-
 
 @dataclass(frozen=True)
 class PathSpec:
@@ -87,16 +70,6 @@ class PathSpec:
         if self.kind == "waypoints":
             return f"{len(self.waypoints)} inline waypoints"
         return f"paper path {self.paper!r}"
-
-
-@dataclass(frozen=True)
-class LimitSpec:
-    """One quantity's limit: ``upper`` (number or per-joint tuple), optional ``lower`` (negative), or
-    ``scale`` (number or per-joint tuple) times the robot's own limit of that quantity."""
-
-    upper: float | tuple[float, ...] | None = None
-    lower: float | tuple[float, ...] | None = None
-    scale: float | tuple[float, ...] | None = None
 
 
 @dataclass(frozen=True)
@@ -131,7 +104,7 @@ class Job:
     options: Mapping[str, Any] = field(default_factory=dict)
     output: OutputSpec = field(default_factory=OutputSpec)
     source: Path | None = None
-    #: the CLI flag that set each key (named in errors), e.g. {"limits.torque": "--max-torque"}
+    #: the CLI flag of each key (errors name the flag), e.g. {"limits.torque": "--max-torque"}
     flag_names: Mapping[str, str] = field(default_factory=dict, compare=False, repr=False)
 
     # ----------------------------------------------------------------------------------- reading
@@ -156,40 +129,42 @@ class Job:
 
         ``base_dir``: folder of relative file names (default: the working directory). ``overrides``: dotted
         key paths to set before validation (``{"limits.velocity": 2.0, "output.rate_hz": None}``; None
-        removes the key); ``flag_names``: the CLI flag of each overridden key, named in its errors."""
-        reader = _Reader(source, flag_names or {})
+        removes the key); ``flag_names``: the CLI flag of each key, named in its errors instead of the key."""
+        reader = _Reader(Naming(Path(source) if source is not None else None, dict(flag_names or {})))
         if data is None:
             data = {}
         if not isinstance(data, Mapping):
             reader.fail("", "a mapping of keys (robot, path, limits, ...)", data)
         data = _with_overrides(dict(data), overrides or {})
         base = Path(base_dir) if base_dir is not None else Path.cwd()
-        job = reader.job(data, base, Path(source) if source is not None else None)
+        try:
+            job = reader.job(data, base, Path(source) if source is not None else None)
+        except RecursionError:
+            raise InvalidJob(f"{reader.naming('')}: lists or mappings nested too deeply; a job nests a few levels "
+                             f"(docs/job-file.md).", key="", expected="a job mapping") from None
         return replace(job, flag_names=dict(flag_names or {}))
+
+    @property
+    def naming(self) -> Naming:
+        """How this job's messages name its inputs (by flag where a flag set them, else by key)."""
+        return Naming(self.source, self.flag_names)
 
     # ----------------------------------------------------------------------------------- running
 
     def load_robot(self):
         """The robot of the job (with its friction overrides), or None."""
-        if self.robot is None:
-            return None
-        robot = load_robot(self.robot.model, key=self._label("robot.model"))
-        if self.robot.coulomb_friction is None and self.robot.viscous_friction is None:
-            return robot
-        for name in ("coulomb_friction", "viscous_friction"):
-            _check_joint_count(getattr(self.robot, name), robot.n_joints, f"robot.{name}",
-                               f"the robot {robot.name!r}", self._where(), self._label(f"robot.{name}"))
-        return robot.with_friction(coulomb=self.robot.coulomb_friction, viscous=self.robot.viscous_friction)
+        return load_robot(self.robot, self.naming) if self.robot is not None else None
 
     def build_path(self, robot=None, warn: Callable[[str], None] | None = None) -> JointPath:
         """The JointPath of the job (waypoints matched to the robot's joints when there is one)."""
         warn = warn or _warn
         spec = self.path
+        naming = self.naming
         names = list(robot.joint_names) if robot is not None else None
         if spec.kind == "paper":
-            return _paper_path(spec.paper, robot, self._where(), self._label("path.paper"))
+            return paper_path(spec.paper, robot, naming)
         if spec.kind == "waypoints_file":
-            waypoints, header = read_waypoints(spec.waypoints_file, key=self._label("path.waypoints_file"))
+            waypoints, header = read_waypoints(spec.waypoints_file, naming)
             if robot is not None:
                 waypoints = match_columns(waypoints, header, robot, spec.waypoints_file, warn)
             elif header is not None:
@@ -197,21 +172,24 @@ class Job:
             label = str(spec.waypoints_file)
         else:
             waypoints = np.array(spec.waypoints, dtype=float)
-            label = f"{self._where()}path.waypoints"
+            label = naming("path.waypoints")
             if robot is not None and waypoints.shape[1] != robot.n_joints:
                 raise InvalidJob(f"{label}: {waypoints.shape[1]} values per waypoint, but the robot "
                                  f"{robot.name!r} has {robot.n_joints} joints ({', '.join(robot.joint_names)}); "
                                  f"give one value per joint [rad].", key="path.waypoints",
                                  expected=f"{robot.n_joints} values per row", value=waypoints.shape[1])
         if spec.s is not None and len(spec.s) != waypoints.shape[0]:
-            raise InvalidJob(f"{self._where()}path.s: {len(spec.s)} values, but there are {waypoints.shape[0]} "
+            raise InvalidJob(f"{naming('path.s')}: {len(spec.s)} values, but there are {waypoints.shape[0]} "
                              f"waypoints in {label}; give one path parameter per waypoint.", key="path.s",
                              expected=f"{waypoints.shape[0]} values", value=list(spec.s))
         return JointPath.from_waypoints(waypoints, s=spec.s, joint_names=names)
 
-    def resolve_limits(self, robot=None) -> Limits | None:
-        """The job's limits as ``Limits`` (scales applied to the robot's own); None when the job sets none."""
-        return resolve_limits(self.limits, robot, self._where(), self._label)
+    def resolve_limits(self, robot=None, n_joints: int | None = None) -> Limits | None:
+        """The job's limits as ``Limits`` (shares applied to the robot's own); None when the job sets none."""
+        n = n_joints if n_joints is not None else robot.n_joints if robot is not None else None
+        if n is None:
+            n = self.build_path().n_joints
+        return resolve_limits(self.limits, robot, n, self.naming)
 
     def plan(self, warn: Callable[[str], None] | None = None):
         """Plan the job without writing anything; returns the PlanResult."""
@@ -220,18 +198,27 @@ class Job:
         self.check_outputs()
         robot = self.load_robot()
         path = self.build_path(robot, warn)
-        n = path.n_joints
-        for quantity, spec in self.limits.items():
-            for attribute in ("upper", "lower", "scale"):
-                suffix = {"upper": "", "lower": ".min", "scale": ".scale"}[attribute]
-                key = f"limits.{quantity}{suffix}"
-                _check_joint_count(getattr(spec, attribute), n, key,
-                                   f"the robot {robot.name!r}" if robot is not None else "the path",
-                                   self._where(), self._label(key))
-        limits = self.resolve_limits(robot)
+        limits = self.resolve_limits(robot, path.n_joints)
+        self._check_limits_fit(limits, robot)
         return plan(path, limits, robot=robot, method=self.method, grid=_grid_argument(self.grid),
                     start_speed=self.start_speed, end_speed=self.end_speed, row_rule=self.row_rule,
                     tolerance=self.tolerance, **dict(self.options))
+
+    def _check_limits_fit(self, limits: Limits | None, robot):
+        """What plan() would refuse, said in the job's (or the command line's) own terms."""
+        naming = self.naming
+        robot_form = naming.ask("robot.model", "NAME_OR_URDF")
+        if limits is None and robot is None:
+            raise InvalidJob(f"no limits to plan with: give a robot ({robot_form}), whose own limits apply, or "
+                             f"limits ({naming.ask('limits.velocity', 'V')}, "
+                             f"{naming.ask('limits.acceleration', 'A')}).", key="limits", expected="limits or a robot")
+        if limits is not None and limits.jerk is not None and self.method != "bspline":
+            raise InvalidJob(f"{naming('limits.jerk')}: a jerk limit needs a smooth speed profile, and method "
+                             f"{self.method!r} has a piecewise-linear one; give {naming.ask('method', 'bspline')}.",
+                             key="limits.jerk", expected="method bspline", value=self.method)
+        if limits is not None and limits.torque is not None and robot is None:
+            raise InvalidJob(f"{naming('limits.torque')}: a torque limit needs a robot model; give {robot_form}.",
+                             key="limits.torque", expected="a robot")
 
     def run(self, write: bool = True, warn: Callable[[str], None] | None = None):
         """Plan the job and (``write``) write its trajectory files and plot; returns the PlanResult."""
@@ -242,20 +229,41 @@ class Job:
 
     def sample(self, result):
         """The result sampled at the job's output rate (last sample exactly at the end of the motion)."""
+        count = result.duration_s / self.output.dt_s
+        if count > MAX_SAMPLES:
+            key = "output.dt_s"
+            raise InvalidJob(f"{self.naming(key)}: a step of {self.output.dt_s:g} s gives {count:.3g} samples of "
+                             f"the {result.duration_s:.4g} s motion, more than the {MAX_SAMPLES:.0e} a trajectory "
+                             f"file may hold; give a step of at least {result.duration_s / MAX_SAMPLES:.2g} s "
+                             f"(0.001 s is 1 kHz).", key=key, expected=f"at most {MAX_SAMPLES} samples",
+                             value=self.output.dt_s)
         return result.sample(self.output.dt_s)
 
     def write_outputs(self, result, samples=None) -> list[Path]:
-        """Write the trajectory files and the plot of ``result``; returns the files written."""
-        written = []
-        if self.output.trajectory:
-            samples = samples if samples is not None else self.sample(result)
-            for file in self.output.trajectory:
-                written.append(samples.save(file, frame_id=self.output.frame_id))
-        if self.output.plot is not None:
-            from .plot import plot_result
-            written.append(plot_result(result, self.output.plot,
-                                       dt_s=min(self.output.dt_s, result.duration_s / 1000)))
-        return written
+        """Write the trajectory files and the plot of ``result``; returns the files written. All or none: each
+        is written beside its final name first and renamed when all are done, so a failing one leaves no
+        other behind (and files there before stay as they were)."""
+        parts: list[tuple[Path, Path]] = []
+
+        def partial(file: Path) -> Path:
+            parts.append((file.with_name(f".pathpacer-partial-{file.name}"), file))
+            return parts[-1][0]
+
+        try:
+            if self.output.trajectory:
+                samples = samples if samples is not None else self.sample(result)
+                for file in self.output.trajectory:
+                    samples.save(partial(file), frame_id=self.output.frame_id)
+            if self.output.plot is not None:
+                from .plot import plot_result
+                plot_result(result, partial(self.output.plot), dt_s=min(self.output.dt_s, result.duration_s / 1000))
+        except BaseException:
+            for part, _ in parts:
+                part.unlink(missing_ok=True)
+            raise
+        for part, file in parts:
+            os.replace(part, file)
+        return [file for _, file in parts]
 
     def check_outputs(self):
         """Fail before planning if an output folder does not exist."""
@@ -263,9 +271,12 @@ class Job:
         if self.output.plot is not None:
             files.append(("output.plot", self.output.plot))
         for key, file in files:
+            if file.is_dir():
+                raise InvalidJob(f"{self.naming(key)}: {str(file)!r} is a folder; give a file name.", key=key,
+                                 expected="a file name", value=str(file))
             if not file.parent.is_dir():
-                raise InvalidJob(f"{self._where()}{self._label(key)}: the folder {str(file.parent)!r} of "
-                                 f"{str(file)!r} does not exist; create it or write elsewhere.", key=key,
+                raise InvalidJob(f"{self.naming(key)}: the folder {str(file.parent)!r} of {str(file)!r} does not "
+                                 f"exist; create it or write elsewhere.", key=key,
                                  expected="a file in an existing folder", value=str(file))
 
     # ----------------------------------------------------------------------------------- writing the job
@@ -289,16 +300,8 @@ class Job:
         if self.path.s is not None:
             path["s"] = list(self.path.s)
         out["path"] = path
-        limits = {}
-        for quantity, spec in self.limits.items():
-            if spec.scale is not None:
-                limits[quantity] = {"scale": _plain(spec.scale)}
-            elif spec.lower is not None:
-                limits[quantity] = {"max": _plain(spec.upper), "min": _plain(spec.lower)}
-            else:
-                limits[quantity] = _plain(spec.upper)
-        if limits:
-            out["limits"] = limits
+        if self.limits:
+            out["limits"] = {quantity: spec.plain() for quantity, spec in self.limits.items()}
         out.update(method=self.method, grid=_plain(self.grid), row_rule=self.row_rule, tolerance=self.tolerance,
                    start_speed=self.start_speed, end_speed=self.end_speed)
         if self.options:
@@ -329,12 +332,6 @@ class Job:
     def replace(self, **changes) -> "Job":
         return replace(self, **changes)
 
-    def _where(self) -> str:
-        return f"{self.source}: " if self.source is not None else ""
-
-    def _label(self, key: str) -> str:
-        return _flag_label(key, self.flag_names)
-
 
 # ------------------------------------------------------------------------------------------- file reading
 
@@ -342,210 +339,31 @@ def read_job_file(file) -> Any:
     """The parsed content of a job file: JSON for .json, YAML otherwise (JSON is valid YAML too)."""
     file = Path(file)
     try:
-        text = file.read_text()
+        text = file.read_text(encoding="utf-8-sig")
     except UnicodeDecodeError as err:
         raise InvalidInput(f"{file}: not a text (YAML or JSON) file: {err}") from None
-    if file.suffix.lower() == ".json":
-        try:
-            return json.loads(text)
-        except json.JSONDecodeError as err:
-            raise InvalidInput(f"{file}, line {err.lineno}, column {err.colno}: not valid JSON: {err.msg}.") \
-                from None
-    import yaml
     try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        where = f", line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
-        problem = getattr(err, "problem", None) or str(err)
-        raise InvalidInput(f"{file}{where}: not valid YAML: {problem}.") from None
-
-
-def load_robot(spec, key: str = "--robot", base_dir=None):
-    """A built-in robot by name (``pathpacer.robots.BUILT_IN``) or a URDF file by path."""
-    from . import robots
-    from .robot import Robot
-
-    name = str(spec).strip()
-    if name.lower() in robots.BUILT_IN:
-        return robots.BUILT_IN[name.lower()]()
-    file = Path(name) if base_dir is None or Path(name).is_absolute() else Path(base_dir) / name
-    if file.is_file():
-        return Robot.from_urdf(file)
-    known = ", ".join(robots.BUILT_IN)
-    if name.lower().endswith(".urdf") or os.sep in name or "/" in name:
-        raise InvalidInput(f"{key}: no URDF file at {str(file)!r}; give the path of a URDF file or a built-in robot "
-                           f"name ({known}).")
-    raise InvalidInput(f"{key}: unknown robot {name!r}; give a built-in name ({known}) or the path of a "
-                       f"URDF file.")
-
-
-def _split(line: str) -> list[str]:
-    separator = "," if "," in line else ";" if ";" in line else None
-    cells = [cell.strip() for cell in (line.split(separator) if separator else line.split())]
-    if len(cells) > 1 and cells[-1] == "":     # a trailing separator
-        cells = cells[:-1]
-    return cells
-
-
-def _is_number(cell: str) -> bool:
-    try:
-        float(cell)
-    except ValueError:
-        return False
-    return True
-
-
-def read_waypoints(file, key: str = "--waypoints") -> tuple[np.ndarray, list[str] | None]:
-    """Waypoints (m, n) [rad] from a CSV file, one row per waypoint and one column per joint, and the joint
-    names of its header line (a first line that does not parse as numbers), or None without a header.
-
-    Blank lines and lines starting with '#' are skipped; cells are separated by commas (or semicolons,
-    or white space)."""
-    file = Path(file)
-    if not file.is_file():
-        problem = "is not a file" if file.exists() else "does not exist"
-        raise InvalidInput(f"{key}: the waypoint file {str(file)!r} {problem}.")
-    try:
-        text = file.read_text()
-    except UnicodeDecodeError as err:
-        raise InvalidInput(f"{file}: not a text (CSV) file: {err}") from None
-    lines = [(number, line) for number, line in enumerate(text.splitlines(), start=1)
-             if line.strip() and not line.lstrip().startswith("#")]
-    if not lines:
-        raise InvalidInput(f"{file}: the waypoint file is empty; give one row per waypoint and one column per "
-                           f"joint [rad].")
-    names = None
-    first = _split(lines[0][1])
-    if not all(_is_number(cell) for cell in first):
-        names = first
-        lines = lines[1:]
-        if any(not name for name in names):
-            raise InvalidInput(f"{file}: the header line has an empty joint name: {','.join(names)}.")
-    rows = []
-    width = len(names) if names else None
-    for number, line in lines:
-        cells = _split(line)
-        if width is None:
-            width = len(cells)
-        if len(cells) != width:
-            what = "the header has" if names else "the first row has"
-            raise InvalidInput(f"{file}, line {number}: {len(cells)} values, but {what} {width}; give one "
-                               f"value per joint in every row.")
-        row = []
-        for column, cell in enumerate(cells, start=1):
+        if file.suffix.lower() == ".json":
             try:
-                row.append(float(cell))
-            except ValueError:
-                raise InvalidInput(f"{file}, line {number}, column {column}: {cell!r} is not a number; "
-                                   f"waypoints are joint angles in rad.") from None
-        rows.append(row)
-    if len(rows) < 2:
-        raise InvalidInput(f"{file}: {len(rows)} waypoint row(s); a path needs at least 2.")
-    return np.array(rows, dtype=float), names
-
-
-def match_columns(waypoints, names, robot, file, warn: Callable[[str], None]):
-    """Reorder the columns to the robot's joint order when the header names the robot's joints."""
-    n = robot.n_joints
-    if waypoints.shape[1] != n:
-        raise InvalidInput(f"{file}: {waypoints.shape[1]} joint columns, but the robot {robot.name!r} has {n} "
-                           f"joints ({', '.join(robot.joint_names)}); give one column per joint.")
-    if names is None or list(names) == list(robot.joint_names):
-        return waypoints
-    if sorted(names) == sorted(robot.joint_names):
-        order = [names.index(name) for name in robot.joint_names]
-        warn(f"note: the header of {file} lists the robot's joints in another order; columns reordered to "
-             f"{', '.join(robot.joint_names)}.")
-        return waypoints[:, order]
-    warn(f"warning: the header names of {file} ({', '.join(names)}) are not the joint names of "
-         f"{robot.name!r} ({', '.join(robot.joint_names)}); columns are taken in order.")
-    return waypoints
-
-
-def resolve_limits(specs: Mapping[str, LimitSpec], robot, where: str = "",
-                   label: Callable[[str], str] = lambda key: key) -> Limits | None:
-    """``Limits`` from per-quantity specs; a ``scale`` multiplies the robot's own limit of that quantity."""
-    if not specs:
-        return None
-    own = robot.limits() if robot is not None else None
-    values: dict[str, Any] = {}
-    for quantity, spec in specs.items():
-        if spec.scale is not None:
-            key = label(f"limits.{quantity}.scale")
-            if robot is None:
-                raise InvalidJob(f"{where}{key}: a scale of the robot's own {quantity} limit needs a robot; give "
-                                 f"the robot key, or the limit itself in {UNITS[quantity]}.", key=key,
-                                 expected="a robot", value=_plain(spec.scale))
-            base_upper, base_lower = getattr(own, quantity), getattr(own, f"min_{quantity}")
-            if base_upper is None:
-                raise InvalidJob(f"{where}{key}: the robot {robot.name!r} has no {quantity} limit of its own to "
-                                 f"scale; give the limit itself in {UNITS[quantity]}.", key=key,
-                                 expected=f"a {quantity} limit in {UNITS[quantity]}", value=_plain(spec.scale))
-            scale = np.asarray(spec.scale, dtype=float)
-            values[quantity] = np.asarray(base_upper, dtype=float) * scale
-            if base_lower is not None:
-                values[f"min_{quantity}"] = np.asarray(base_lower, dtype=float) * scale
-        else:
-            values[quantity] = spec.upper
-            if spec.lower is not None:
-                values[f"min_{quantity}"] = spec.lower
-    return Limits(**values)
+                return json.loads(text)
+            except json.JSONDecodeError as err:
+                raise InvalidInput(f"{file}, line {err.lineno}, column {err.colno}: not valid JSON: {err.msg}.") \
+                    from None
+        import yaml
+        try:
+            return yaml.safe_load(text)
+        except yaml.YAMLError as err:
+            mark = getattr(err, "problem_mark", None)
+            where = f", line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+            problem = getattr(err, "problem", None) or str(err)
+            raise InvalidInput(f"{file}{where}: not valid YAML: {problem}.") from None
+    except RecursionError:
+        raise InvalidInput(f"{file}: lists or mappings nested too deeply to read; a job file nests a few levels "
+                           f"(docs/job-file.md).") from None
 
 
 def _warn(message: str):
     warnings.warn(message, stacklevel=3)
-
-
-def _check_joint_count(value, n: int, key: str, owner: str, where: str, label: str | None = None):
-    if isinstance(value, tuple) and len(value) != n:
-        label = label or key
-        raise InvalidJob(f"{where}{label}: {len(value)} values given, but {owner} has {n} joints; give one value "
-                         f"per joint or a single number for all.", key=key, expected=f"1 or {n} values",
-                         value=list(value))
-
-
-def _paper_path(name: str, robot, where: str, label: str = "path.paper") -> JointPath:
-    try:
-        from . import paths as named_paths
-    except ImportError:
-        raise InvalidJob(f"{where}{label}: named paths come from pathpacer.paths, which this installation "
-                         f"of pathpacer does not have; give waypoints or waypoints_file instead.",
-                         key="path.paper", expected="a named path of pathpacer.paths", value=name) from None
-    paper = getattr(named_paths, "paper", None)
-    if paper is None:
-        raise InvalidJob(f"{where}{label}: pathpacer.paths has no paper() function in this version; give "
-                         f"waypoints or waypoints_file instead.", key="path.paper",
-                         expected="a named path of pathpacer.paths", value=name)
-    try:
-        accepts_robot = "robot" in inspect.signature(paper).parameters
-    except (TypeError, ValueError):
-        accepts_robot = False
-    try:
-        path = paper(name, robot=robot) if accepts_robot and robot is not None else paper(name)
-    except (KeyError, ValueError, LookupError) as err:
-        known = _known_paper_names(named_paths)
-        detail = "" if known else f": {err}"
-        raise InvalidJob(f"{where}{label}: pathpacer.paths has no path {name!r}"
-                         f"{f' (known: {known})' if known else ''}{detail}.", key="path.paper",
-                         expected=f"one of {known}" if known else "a named path", value=name) from None
-    if not isinstance(path, JointPath):
-        raise InvalidJob(f"{where}{label}: pathpacer.paths.paper({name!r}) gives a {type(path).__name__}, "
-                         f"not a JointPath; job files plan joint paths only in this version.", key="path.paper",
-                         expected="a named joint path", value=name)
-    if robot is not None and path.n_joints != robot.n_joints:
-        raise InvalidJob(f"{where}{label}: the path {name!r} has {path.n_joints} joints but the robot "
-                         f"{robot.name!r} has {robot.n_joints}.", key="path.paper",
-                         expected=f"a path of {robot.n_joints} joints", value=name)
-    return path
-
-
-def _known_paper_names(module) -> str:
-    for attribute in ("PAPER_PATHS", "NAMES", "PATHS"):
-        names = getattr(module, attribute, None)
-        if isinstance(names, (Mapping, tuple, list)):
-            return ", ".join(map(str, names))
-    return ""
 
 
 def _grid_argument(grid):
@@ -558,14 +376,6 @@ def _plain(value):
     if isinstance(value, np.ndarray):
         return value.tolist()
     return value
-
-
-def _flag_label(key: str, flag_names: Mapping[str, str]) -> str:
-    """``key``, or ``--flag (key)`` when a CLI flag set it (or the section holding it)."""
-    for dotted, flag in flag_names.items():
-        if key == dotted or key.startswith(dotted + ".") or key.startswith(dotted + "["):
-            return f"{flag} ({key})"
-    return key
 
 
 def _with_overrides(data: dict, overrides: Mapping[str, Any]) -> dict:
@@ -595,81 +405,9 @@ def _with_overrides(data: dict, overrides: Mapping[str, Any]) -> dict:
 
 # ------------------------------------------------------------------------------------------- validation
 
-class _Reader:
-    """Validates a job mapping; every error names the key path, the expectation and the value."""
-
-    def __init__(self, source, flag_names: Mapping[str, str]):
-        self.where = f"{source}: " if source is not None else ""
-        self.flag_names = dict(flag_names)
-
-    def label(self, key: str) -> str:
-        return _flag_label(key, self.flag_names)
-
-    def fail(self, key: str, expected: str, value, hint: str = ""):
-        shown = repr(value)
-        if len(shown) > 80:
-            shown = shown[:77] + "..."
-        label = self.label(key) if key else "the job"
-        raise InvalidJob(f"{self.where}{label}: expected {expected}, got {shown}{hint}.", key=key,
-                         expected=expected, value=value)
-
-    def keys(self, mapping: Mapping, allowed: tuple[str, ...], prefix: str):
-        for key in mapping:
-            if key not in allowed:
-                close = difflib.get_close_matches(str(key), allowed, n=1)
-                full = f"{prefix}{key}"
-                suggestion = f"; did you mean {prefix}{close[0]!r}?" if close else ""
-                raise InvalidJob(f"{self.where}{self.label(full)}: unknown key{suggestion} (known keys here: "
-                                 f"{', '.join(allowed)}).", key=full, expected=f"one of {', '.join(allowed)}",
-                                 value=key)
-
-    # ------------------------------------------------------------------ scalars
-
-    def number(self, value, key: str, expected: str, low=None, high=None, low_open=False, high_open=False):
-        if isinstance(value, bool) or value is None:
-            self.fail(key, expected, value)
-        if isinstance(value, str):
-            try:
-                value = float(value.strip())
-            except ValueError:
-                self.fail(key, expected, value)
-        if not isinstance(value, (int, float, np.integer, np.floating)):
-            self.fail(key, expected, value)
-        number = float(value)
-        if not np.isfinite(number):
-            self.fail(key, expected, value)
-        if low is not None and (number < low or (low_open and number == low)):
-            self.fail(key, expected, value)
-        if high is not None and (number > high or (high_open and number == high)):
-            self.fail(key, expected, value)
-        return number
-
-    def text(self, value, key: str, expected: str) -> str:
-        if not isinstance(value, str) or not value.strip():
-            self.fail(key, expected, value)
-        return value.strip()
-
-    def choice(self, value, key: str, allowed) -> str:
-        if not isinstance(value, str) or value not in allowed:
-            self.fail(key, f"one of {', '.join(map(repr, allowed))}", value)
-        return value
-
-    def file(self, value, key: str, base: Path, formats=None) -> Path:
-        name = self.text(value, key, "a file name (a string)")
-        file = Path(os.path.expanduser(name))
-        if not file.is_absolute():
-            file = base / file
-        if formats is not None and file.suffix.lower() not in formats:
-            self.fail(key, f"a file name ending in {', '.join(formats)}", value)
-        return file
-
-    def per_joint(self, value, key: str, expected: str, **bounds):
-        """A number, or a list of numbers (one per joint): float or tuple of floats."""
-        if isinstance(value, (list, tuple)):
-            if not value:
-                self.fail(key, f"{expected}, or a non-empty list of them (one per joint)", value)
-            return tuple(self.number(item, f"{key}[{i}]", expected, **bounds) for i, item in enumerate(value))
-        return self.number(value, key, f"{expected} (or a list of them, one per joint)", **bounds)
+class _Reader(Validator):
+    """Validates a job mapping; every error names the key path (or the flag that set it), the expectation and
+    the value."""
 
     # ------------------------------------------------------------------ sections
 
@@ -704,7 +442,7 @@ class _Reader:
 
     def robot(self, value, base: Path) -> RobotSpec:
         if isinstance(value, str):
-            return RobotSpec(self._model(value, "robot", base))
+            return RobotSpec(self._model(value, "robot.model", base))
         if not isinstance(value, Mapping):
             self.fail("robot", "a built-in robot name or URDF file (a string), or a mapping with model and "
                       "friction overrides", value)
@@ -718,14 +456,7 @@ class _Reader:
         return RobotSpec(self._model(value["model"], "robot.model", base), **friction)
 
     def _model(self, value, key: str, base: Path) -> str:
-        from . import robots
-        name = self.text(value, key, "a built-in robot name or the path of a URDF file (a string)")
-        if name.lower() in robots.BUILT_IN:
-            return name.lower()
-        file = Path(os.path.expanduser(name))
-        file = file if file.is_absolute() else base / file
-        looks_like_a_file = name.lower().endswith(".urdf") or "/" in name or os.sep in name
-        return str(file) if file.is_file() or looks_like_a_file else name
+        return robot_model(self.text(value, key, "a built-in robot name or the path of a URDF file (a string)"), base)
 
     def path(self, value, base: Path) -> PathSpec:
         if not isinstance(value, Mapping):
@@ -736,7 +467,7 @@ class _Reader:
             self.fail("path", "exactly one of path.waypoints_file, path.waypoints, path.paper", dict(value))
         kind = kinds[0]
         if kind == "task_space":
-            raise InvalidJob(f"{self.where}path.task_space: task-space paths are not supported by job files yet; "
+            raise InvalidJob(f"{self.naming('path.task_space')}: task-space paths are not supported by job files yet; "
                              f"give joint waypoints (path.waypoints or path.waypoints_file) or a named path "
                              f"(path.paper).", key="path.task_space", expected="not supported yet",
                              value=value["task_space"])
@@ -786,49 +517,20 @@ class _Reader:
         out = {}
         for quantity in QUANTITIES:
             if value.get(quantity) is not None:
-                out[quantity] = self.limit(value[quantity], quantity)
+                out[quantity] = parse_limit(value[quantity], quantity, self)
         return out
 
-    def limit(self, value, quantity: str) -> LimitSpec:
-        key = f"limits.{quantity}"
-        unit = UNITS[quantity]
-        positive = f"a positive number [{unit}]"
-        if isinstance(value, str) and value.strip().endswith("%"):
-            percent = self.number(value.strip()[:-1], key, "a percentage of the robot's own limit, e.g. '80%'",
-                                  low=0.0, low_open=True)
-            return LimitSpec(scale=percent / 100.0)
-        if isinstance(value, Mapping):
-            self.keys(value, _LIMIT_FORM_KEYS, f"{key}.")
-            if "scale" in value:
-                if len(value) > 1:
-                    self.fail(key, "either {scale: ...} or {max: ..., min: ...}, not both", dict(value))
-                return LimitSpec(scale=self.per_joint(value["scale"], f"{key}.scale",
-                                                      "a positive factor of the robot's own limit (0.8 = 80 %)",
-                                                      low=0.0, low_open=True))
-            if "max" not in value:
-                self.fail(f"{key}.max", positive, None)
-            upper = self.per_joint(value["max"], f"{key}.max", positive, low=0.0, low_open=True)
-            lower = None
-            if value.get("min") is not None:
-                lower = self.per_joint(value["min"], f"{key}.min", f"a negative number [{unit}]", high=0.0,
-                                       high_open=True)
-            return LimitSpec(upper=upper, lower=lower)
-        return LimitSpec(upper=self.per_joint(value, key, positive, low=0.0, low_open=True))
-
     def grid(self, value):
+        expected = f"a number of intervals (an integer from 2 to {MAX_GRID_INTERVALS}) or a list of grid points"
         if isinstance(value, (list, tuple)):
+            if not 3 <= len(value) <= MAX_GRID_INTERVALS + 1:
+                self.fail("grid", expected, value)
             points = tuple(self.number(x, f"grid[{i}]", "a grid point (a number)") for i, x in enumerate(value))
-            if len(points) < 3:
-                self.fail("grid", "a number of intervals ≥ 2, or a list of at least 3 grid points", value)
             for i in range(1, len(points)):
                 if points[i] <= points[i - 1]:
                     self.fail(f"grid[{i}]", f"a value > grid[{i - 1}] = {points[i - 1]:g} (increasing)", value[i])
             return points
-        number = self.number(value, "grid", "a number of intervals (an integer ≥ 2) or a list of grid points",
-                             low=2.0)
-        if not number.is_integer():
-            self.fail("grid", "a number of intervals (an integer ≥ 2) or a list of grid points", value)
-        return int(number)
+        return self.integer(value, "grid", expected, low=2, high=MAX_GRID_INTERVALS)
 
     def options(self, value, plan) -> dict:
         if not isinstance(value, Mapping):
@@ -837,7 +539,7 @@ class _Reader:
                         if name not in _OWN_PLAN_ARGUMENTS and parameter.kind is not parameter.VAR_KEYWORD)
         for key in value:
             if key in _OWN_PLAN_ARGUMENTS:
-                raise InvalidJob(f"{self.where}{self.label(f'options.{key}')}: {key} has a key of its own; write "
+                raise InvalidJob(f"{self.naming(f'options.{key}')}: {key} has a key of its own; write "
                                  f"it as {key}: at the top level of the job.", key=f"options.{key}",
                                  expected=f"one of {', '.join(allowed)}", value=key)
         self.keys(value, allowed, "options.")
@@ -854,11 +556,12 @@ class _Reader:
             self.fail("output", "either dt_s or rate_hz, not both",
                       {"dt_s": value["dt_s"], "rate_hz": value["rate_hz"]})
         if value.get("dt_s") is not None:
-            changes["dt_s"] = self.number(value["dt_s"], "output.dt_s", "a sampling step > 0 [s], e.g. 0.001",
-                                          low=0.0, low_open=True)
+            changes["dt_s"] = self.number(value["dt_s"], "output.dt_s", f"a sampling step ≥ {MIN_DT_S:g} [s], e.g. "
+                                          f"0.001", low=MIN_DT_S)
         if value.get("rate_hz") is not None:
             changes["dt_s"] = 1.0 / self.number(value["rate_hz"], "output.rate_hz",
-                                                "a sampling rate > 0 [Hz], e.g. 1000", low=0.0, low_open=True)
+                                                f"a sampling rate > 0 and ≤ {1 / MIN_DT_S:g} [Hz], e.g. 1000",
+                                                low=0.0, low_open=True, high=1.0 / MIN_DT_S)
         trajectory = value.get("trajectory")
         if trajectory is not None:
             files = trajectory if isinstance(trajectory, (list, tuple)) else [trajectory]

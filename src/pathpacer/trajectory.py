@@ -2,150 +2,73 @@
 
 from __future__ import annotations
 
-import csv
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from . import export
 from .errors import InvalidInput
 from .path import JointPath
 from .robot import Robot
 
-FIELDS = ("q", "qd", "qdd", "qddd", "tau")
+FIELDS = export.FIELDS
 
 
 @dataclass(frozen=True)
 class SampledTrajectory:
     """Samples of a motion: ``t`` (M,) [s], ``s`` (M,) path parameter, and (M, n_joints) arrays ``q`` [rad],
-    ``qd`` [rad/s], ``qdd`` [rad/s²], ``qddd`` [rad/s³], ``tau`` [N·m] (None without a robot)."""
+    ``qd`` [rad/s], ``qdd`` [rad/s²], ``qddd`` [rad/s³], ``tau`` [N·m] (None without a robot). At a single
+    time (``Trajectory.at_time(0.5)``) ``t`` and ``s`` are numbers and the others (n_joints,) arrays.
+
+    ``derived``: the fields a loaded file had no column for, computed from its positions (finite differences)."""
 
     t: np.ndarray
     s: np.ndarray
     q: np.ndarray
     qd: np.ndarray
     qdd: np.ndarray
-    qddd: np.ndarray
+    qddd: np.ndarray | None = None
     tau: np.ndarray | None = None
     joint_names: tuple[str, ...] | None = None
+    derived: tuple[str, ...] = ()
 
     @property
     def n_joints(self) -> int:
-        return self.q.shape[1]
+        return self.q.shape[-1]
 
     @property
     def duration_s(self) -> float:
         return float(self.t[-1] - self.t[0])
 
-    def columns(self) -> list[str]:
-        n = self.n_joints
-        present = [f for f in FIELDS if getattr(self, f) is not None]
-        return ["t", "s"] + [f"{f}_{j + 1}" for f in present for j in range(n)]
-
-    def table(self) -> np.ndarray:
-        present = [getattr(self, f) for f in FIELDS if getattr(self, f) is not None]
-        return np.column_stack([self.t, self.s, *present])
-
-    def save(self, file, *, frame_id: str = "") -> Path:
-        """Write by extension: .csv, .json, .npz, or .yaml/.yml (a ROS 2 trajectory_msgs/JointTrajectory
-        document, whose header carries ``frame_id``; see pathpacer.export)."""
-        from .export import ROS_FORMATS, TRAJECTORY_FORMATS, write_joint_trajectory
-
-        file = Path(file)
-        suffix = file.suffix.lower()
-        if suffix in ROS_FORMATS:
-            return write_joint_trajectory(self, file, frame_id=frame_id)
-        writer = {".csv": self.to_csv, ".json": self.to_json, ".npz": self.to_npz}.get(suffix)
-        if writer is None:
-            raise InvalidInput(f"output file {str(file)!r}: unknown extension {file.suffix!r}; use "
-                               f"{', '.join(TRAJECTORY_FORMATS)}.")
-        writer(file)
-        return file
-
-    def to_ros_yaml(self, file, frame_id: str = "") -> None:
-        """The ROS 2 JointTrajectory document (pathpacer.export.write_joint_trajectory)."""
-        from .export import write_joint_trajectory
-        write_joint_trajectory(self, file, frame_id=frame_id)
-
-    def to_csv(self, file) -> None:
-        """Header ``t,s,q_1..q_n,qd_1..,qdd_1..,qddd_1..,tau_1..`` (tau only with a robot), one row per sample."""
-        with open(file, "w", newline="") as handle:
-            handle.write(",".join(self.columns()) + "\n")
-            np.savetxt(handle, self.table(), delimiter=",", fmt="%.17g")
-
-    def to_json(self, file) -> None:
-        document = {"joint_names": list(self.joint_names) if self.joint_names else None,
-                    "units": {"t": "s", "q": "rad", "qd": "rad/s", "qdd": "rad/s^2", "qddd": "rad/s^3",
-                              "tau": "N*m"},
-                    "t": self.t.tolist(), "s": self.s.tolist()}
-        for f in FIELDS:
-            value = getattr(self, f)
-            document[f] = None if value is None else value.tolist()
-        Path(file).write_text(json.dumps(document))
-
-    def to_npz(self, file) -> None:
-        arrays = {f: getattr(self, f) for f in ("t", "s") + FIELDS if getattr(self, f) is not None}
-        if self.joint_names:
-            arrays["joint_names"] = np.array(self.joint_names)
-        np.savez(file, **arrays)
+    def save(self, file, *, frame_id: str = "", with_effort: bool = False) -> Path:
+        """Write by extension: .csv, .json, .npz, .yaml/.yml (a ROS 2 trajectory_msgs/JointTrajectory
+        document, whose header carries ``frame_id``; ``effort`` only ``with_effort``) or .goal.yaml (a
+        control_msgs/action/FollowJointTrajectory goal); see pathpacer.export."""
+        return export.write_trajectory(self, file, frame_id=frame_id, with_effort=with_effort)
 
     @classmethod
     def load(cls, file) -> "SampledTrajectory":
-        """Read a trajectory written by ``save`` (.csv, .json, .npz, or a ROS JointTrajectory .yaml/.yml)."""
+        """Read a trajectory file (any format of ``save``, and the CSV shapes of other tools' exports, see
+        pathpacer.export); every problem with the file is an InvalidInput naming it."""
+        import zipfile
         file = Path(file)
         if not file.is_file():
-            raise InvalidInput(f"trajectory file {str(file)!r} does not exist.")
+            problem = "is not a file" if file.exists() else "does not exist"
+            raise InvalidInput(f"trajectory file {str(file)!r} {problem}.")
         try:
-            return cls._load(file)
-        except (ValueError, KeyError, IndexError, TypeError, AttributeError, OSError) as err:
-            raise InvalidInput(f"trajectory file {str(file)!r} cannot be read as a pathpacer trajectory: {err}") from err
-
-    @classmethod
-    def _load(cls, file: Path) -> "SampledTrajectory":
-        suffix = file.suffix.lower()
-        if suffix == ".npz":
-            data = np.load(file)
-            names = tuple(str(x) for x in data["joint_names"]) if "joint_names" in data else None
-            return cls(**{k: data[k] for k in ("t", "s") + FIELDS if k in data}, joint_names=names)
-        if suffix == ".json":
-            data = json.loads(file.read_text())
-            arrays = {k: None if data.get(k) is None else np.asarray(data[k], dtype=float) for k in ("t", "s") + FIELDS}
-            missing = [k for k in ("t", "s", "q", "qd", "qdd") if arrays[k] is None]
-            if missing:
-                raise KeyError(f"no {', '.join(missing)} in the file")
-            names = tuple(data["joint_names"]) if data.get("joint_names") else None
-            return cls(**arrays, joint_names=names)
-        if suffix == ".csv":
-            return cls._from_csv(file)
-        from .export import ROS_FORMATS, TRAJECTORY_FORMATS, read_joint_trajectory
-        if suffix in ROS_FORMATS:
-            return read_joint_trajectory(file)
-        raise InvalidInput(f"trajectory file {str(file)!r}: unknown extension {file.suffix!r}; use "
-                           f"{', '.join(TRAJECTORY_FORMATS)}.")
-
-    @classmethod
-    def _from_csv(cls, file: Path) -> "SampledTrajectory":
-        with open(file, newline="") as handle:
-            header = next(csv.reader(handle), None)
-        if not header or header[:2] != ["t", "s"]:
-            raise InvalidInput(f"{file}: not a pathpacer trajectory CSV (its header must start with 't,s').")
-        try:
-            table = np.loadtxt(file, delimiter=",", skiprows=1, ndmin=2)
-        except ValueError as err:
-            raise InvalidInput(f"{file}: cannot read the numbers: {err}") from err
-        if table.shape[0] == 0:
-            raise InvalidInput(f"{file}: the file has a header but no samples.")
-        columns = {name: i for i, name in enumerate(header)}
-        n = sum(1 for name in header if name.startswith("q_"))
-        arrays = {"t": table[:, 0], "s": table[:, 1]}
-        for f in FIELDS:
-            names = [f"{f}_{j + 1}" for j in range(n)]
-            if all(name in columns for name in names):
-                arrays[f] = table[:, [columns[name] for name in names]]
-            elif f not in ("qddd", "tau"):     # qddd is absent from files read from ROS documents
-                raise InvalidInput(f"{file}: columns {names[0]}..{names[-1]} are missing.")
-        return cls(**arrays)
+            samples = cls(**export.read_trajectory(file))
+        except InvalidInput:
+            raise
+        except (ValueError, KeyError, IndexError, TypeError, AttributeError, OSError, EOFError,
+                UnicodeDecodeError, zipfile.BadZipFile) as err:
+            raise InvalidInput(f"{file}: not a readable trajectory ({type(err).__name__}: {err}).") from None
+        t = np.asarray(samples.t)
+        if t.ndim != 1 or t.size < 2 or any(np.shape(getattr(samples, name)) != (t.size, samples.n_joints)
+                                            for name in ("q", "qd", "qdd")):
+            raise InvalidInput(f"{file}: not a trajectory: it needs at least 2 samples with one row of q, qd, qdd "
+                               f"per time t (t has shape {t.shape}, q {np.shape(samples.q)}).")
+        return samples
 
 
 class Trajectory:
@@ -164,9 +87,22 @@ class Trajectory:
     def duration_s(self) -> float:
         return self.profile.duration_s
 
-    def at_time(self, t) -> SampledTrajectory:
-        """The motion at times ``t`` (M,) [s], clipped to [0, duration]."""
+    def at_time(self, t, clip: bool = False) -> SampledTrajectory:
+        """The motion at times ``t`` [s]: an array (M,) gives (M, n_joints) arrays, a number gives (n_joints,)
+        arrays. A time outside [0, duration] raises InvalidInput, unless ``clip`` (then it is moved to the
+        nearer end: the robot stands there)."""
+        scalar = np.ndim(t) == 0
         t = np.atleast_1d(np.asarray(t, dtype=float))
+        if t.ndim != 1 or not np.all(np.isfinite(t)):
+            raise InvalidInput(f"at_time: t must be a number or a 1-D array of finite times [s], got shape "
+                               f"{t.shape}.")
+        duration = self.duration_s
+        outside = (t < 0) | (t > duration)
+        if outside.any() and not clip:
+            first = float(t[np.flatnonzero(outside)[0]])
+            raise InvalidInput(f"at_time: t = {first:g} s is outside the motion [0, {duration:g}] s; pass "
+                               f"clip=True to get the end states there.")
+        t = np.clip(t, 0.0, duration)
         s, sd, sdd, sddd = self.profile.at_time(t)
         p = self.path.evaluate(s)
         sd, sdd, sddd = sd[:, None], sdd[:, None], sddd[:, None]
@@ -176,7 +112,10 @@ class Trajectory:
         tau = self.robot.inverse_dynamics(p.q, qd, qdd, p.dq) if self.robot is not None else None
         names = tuple(self.path.joint_names) if self.path.joint_names else (
             self.robot.joint_names if self.robot is not None else None)
-        return SampledTrajectory(np.clip(t, 0, self.duration_s), s, p.q, qd, qdd, qddd, tau, names)
+        if scalar:
+            return SampledTrajectory(float(t[0]), float(s[0]), p.q[0], qd[0], qdd[0], qddd[0],
+                                     None if tau is None else tau[0], names)
+        return SampledTrajectory(t, s, p.q, qd, qdd, qddd, tau, names)
 
     def sample(self, dt_s: float) -> SampledTrajectory:
         """Samples every ``dt_s`` [s] from 0; the last sample lands exactly on the end of the motion."""
@@ -186,7 +125,7 @@ class Trajectory:
         duration = self.duration_s
         count = int(np.floor(duration / dt_s + 1e-9))
         t = dt_s * np.arange(count + 1)
-        if duration - t[-1] > 1e-9 * max(dt_s, 1.0):
+        if (count == 0 and duration > 0) or duration - t[-1] > 1e-9 * max(dt_s, 1.0):   # count 0: dt > duration
             t = np.append(t, duration)
         else:
             t[-1] = duration

@@ -1,0 +1,514 @@
+"""The entry layer: what a user hands to pathpacer, read in one place for the command line and job files.
+
+- **naming**: ``Naming`` says each input the way the user wrote it: by the flag that set it on the command
+  line, else by its key in the job file (``job.yaml: limits.velocity[3]``);
+- **values**: ``Validator`` checks numbers, per-joint lists, choices and file names, and every failure is an
+  ``InvalidJob`` (an ``InvalidInput``) naming the input, what belongs there and what was found;
+- **robots**: ``RobotSpec`` and ``load_robot`` (a built-in name or a URDF file, with the URDF parser's own
+  reason when the file is malformed);
+- **limits**: ``LimitSpec`` (a number, a per-joint list, ``{max, min}``, or a share such as ``"80%"`` of the
+  robot's own limit, for every limit the robot has), ``parse_limit`` and ``resolve_limits``;
+- **files**: ``read_waypoints`` (waypoint CSV files), ``paper_path`` (the paper's named paths) and
+  ``load_trajectory`` (any trajectory file ``pathpacer check`` and ``plot`` read).
+
+The layer imports the core (robots, limits, paths, trajectories) and nothing above it: the CLI and job files
+import it, never the other way round.
+"""
+
+from __future__ import annotations
+
+import difflib
+import os
+import re
+import sys
+import tempfile
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Mapping
+
+import numpy as np
+
+from .errors import InvalidInput
+from .limits import QUANTITIES, UNITS, Limits
+from .path import JointPath
+
+#: Largest number of grid intervals a job may ask for: far beyond any useful grid (N = 1000 is already fine),
+#: small enough that the problem fits in memory.
+MAX_GRID_INTERVALS = 100_000
+#: Largest number of trajectory samples a job may ask for (dt against the motion's duration): 10⁸ samples of
+#: a 6-joint robot are ~30 GB of CSV.
+MAX_SAMPLES = 10_000_000
+
+
+class InvalidJob(InvalidInput):
+    """An input (a job key, a CLI flag, a file) holds a value that cannot be used.
+
+    ``key`` is the job key path (``limits.velocity[3]``), ``expected`` what belongs there, ``value`` what was found.
+    """
+
+    def __init__(self, message: str, *, key: str, expected: str = "", value: Any = None):
+        super().__init__(message)
+        self.key = key
+        self.expected = expected
+        self.value = value
+
+
+# ------------------------------------------------------------------------------------------- naming
+
+@dataclass(frozen=True)
+class Naming:
+    """How messages name an input: ``flags`` maps job keys to the CLI flag that sets them (a key inside a
+    flag's section, ``limits.velocity[2]``, takes the flag too); any other key is named as it is, after the
+    job ``file`` it comes from."""
+
+    file: Path | None = None
+    flags: Mapping[str, str] = field(default_factory=dict)
+
+    def flag(self, key: str) -> str | None:
+        for dotted, flag in self.flags.items():
+            if key == dotted or key.startswith(dotted + ".") or key.startswith(dotted + "["):
+                return flag
+        return None
+
+    def __call__(self, key: str) -> str:
+        """The input as the user wrote it: ``--max-velocity`` (``--max-velocity, item 2`` for one value of a
+        list), ``job.yaml: limits.velocity`` or ``limits.velocity``."""
+        flag = self.flag(key)
+        if flag is not None:
+            item = re.search(r"\[(\d+)\]", key)
+            return f"{flag}, item {int(item.group(1)) + 1}" if item else flag
+        label = key or "the job"
+        return f"{self.file}: {label}" if self.file is not None else label
+
+    def ask(self, key: str, form: str = "") -> str:
+        """How to give ``key``: ``--robot NAME`` (the flag and ``form``) or ``robot.model: NAME`` (the key)."""
+        flag = self.flag(key)
+        if flag is not None:
+            return f"{flag} {form}".rstrip()
+        return f"{key}: {form}" if form else f"the key {key}"
+
+
+# ------------------------------------------------------------------------------------------- values
+
+class Validator:
+    """Checks single values; every failure names the input (``naming``), the expectation and the value."""
+
+    def __init__(self, naming: Naming | None = None):
+        self.naming = naming or Naming()
+
+    def fail(self, key: str, expected: str, value, hint: str = ""):
+        shown = value.strip() if isinstance(value, str) and self.naming.flag(key) else repr(value)
+        if len(shown) > 80:
+            shown = shown[:77] + "..."
+        raise InvalidJob(f"{self.naming(key)}: expected {expected}, got {shown}{hint}.", key=key,
+                         expected=expected, value=value)
+
+    def keys(self, mapping: Mapping, allowed: tuple[str, ...], prefix: str):
+        """Every key of ``mapping`` must be one of ``allowed``; an unknown one gets a did-you-mean."""
+        for key in mapping:
+            if key not in allowed:
+                close = difflib.get_close_matches(str(key), allowed, n=1)
+                full = f"{prefix}{key}"
+                suggestion = f"; did you mean {prefix}{close[0]!r}?" if close else ""
+                raise InvalidJob(f"{self.naming(full)}: unknown key{suggestion} (known keys here: "
+                                 f"{', '.join(allowed)}).", key=full, expected=f"one of {', '.join(allowed)}",
+                                 value=key)
+
+    def number(self, value, key: str, expected: str, low=None, high=None, low_open=False, high_open=False,
+               hint: str = ""):
+        given = value
+        if isinstance(value, bool) or value is None:
+            self.fail(key, expected, given, hint)
+        if isinstance(value, str):
+            try:
+                value = float(value.strip())
+            except ValueError:
+                self.fail(key, expected, given, hint)
+        if not isinstance(value, (int, float, np.integer, np.floating)):
+            self.fail(key, expected, given, hint)
+        try:
+            number = float(value)
+        except OverflowError:          # an int beyond the floats
+            self.fail(key, expected, given, hint)
+        if not np.isfinite(number):
+            self.fail(key, expected, given, hint)
+        if low is not None and (number < low or (low_open and number == low)):
+            self.fail(key, expected, given, hint)
+        if high is not None and (number > high or (high_open and number == high)):
+            self.fail(key, expected, given, hint)
+        return number
+
+    def integer(self, value, key: str, expected: str, low: int, high: int) -> int:
+        number = self.number(value, key, expected, low=low, high=high)
+        if not number.is_integer():
+            self.fail(key, expected, value)
+        return int(number)
+
+    def text(self, value, key: str, expected: str) -> str:
+        if not isinstance(value, str) or not value.strip():
+            self.fail(key, expected, value)
+        return value.strip()
+
+    def choice(self, value, key: str, allowed) -> str:
+        if not isinstance(value, str) or value not in allowed:
+            self.fail(key, f"one of {', '.join(map(repr, allowed))}", value)
+        return value
+
+    def file(self, value, key: str, base: Path, formats=None) -> Path:
+        name = self.text(value, key, "a file name (a string)")
+        file = Path(os.path.expanduser(name))
+        if not file.is_absolute():
+            file = base / file
+        if formats is not None and file.suffix.lower() not in formats:
+            self.fail(key, f"a file name ending in {', '.join(formats)}", value)
+        return file
+
+    def per_joint(self, value, key: str, expected: str, **bounds):
+        """A number, or a list of numbers (one per joint), or such a list as comma-separated text
+        ("2,3.5"): a float or a tuple of floats."""
+        if isinstance(value, str) and "," in value:
+            value = [item.strip() for item in value.split(",")]
+        if isinstance(value, (list, tuple)):
+            if not value:
+                self.fail(key, f"{expected}, or a non-empty list of them (one per joint)", value)
+            return tuple(self.number(item, f"{key}[{i}]", expected, **bounds) for i, item in enumerate(value))
+        return self.number(value, key, f"{expected} (or a list of them, one per joint)", **bounds)
+
+
+def check_joint_count(value, n: int, key: str, owner: str, naming: Naming):
+    """A per-joint tuple must have one value per joint of ``owner`` (a robot or a path)."""
+    if isinstance(value, tuple) and len(value) != n:
+        raise InvalidJob(f"{naming(key)}: {len(value)} values given, but {owner} has {n} joints; give one value "
+                         f"per joint or a single number for all.", key=key, expected=f"1 or {n} values",
+                         value=list(value))
+
+
+# ------------------------------------------------------------------------------------------- robots
+
+@dataclass(frozen=True)
+class RobotSpec:
+    """``model``: a built-in robot name or a URDF file; friction overrides per joint (None: the model's own).
+
+    ``coulomb_friction`` [N·m], ``viscous_friction`` [N·m·s/rad]: a number for all joints or one per joint."""
+
+    model: str
+    coulomb_friction: float | tuple[float, ...] | None = None
+    viscous_friction: float | tuple[float, ...] | None = None
+
+
+def robot_model(name: str, base: Path) -> str:
+    """A built-in robot name as it is (lower case), anything else that looks like a file relative to ``base``."""
+    from . import robots
+    if name.lower() in robots.BUILT_IN:
+        return name.lower()
+    file = Path(os.path.expanduser(name))
+    file = file if file.is_absolute() else Path(base) / file
+    looks_like_a_file = name.lower().endswith(".urdf") or "/" in name or os.sep in name
+    return str(file) if file.is_file() or looks_like_a_file else name
+
+
+def load_robot(spec: RobotSpec | str, naming: Naming | None = None, key: str = "robot.model"):
+    """The Robot of ``spec`` (a RobotSpec, a built-in name or a URDF file), with its friction overrides."""
+    from . import robots
+    from .robot import Robot
+
+    naming = naming or Naming(flags={"robot.model": "--robot"})
+    spec = spec if isinstance(spec, RobotSpec) else RobotSpec(str(spec).strip())
+    name = spec.model
+    known = ", ".join(robots.BUILT_IN)
+    if name.lower() in robots.BUILT_IN:
+        robot = robots.BUILT_IN[name.lower()]()
+    elif Path(name).is_file():
+        with _native_stderr() as captured:
+            try:
+                robot, error = Robot.from_urdf(name), None
+            except InvalidInput as err:
+                robot, error = None, err
+        if error is not None:
+            reason = _urdf_reason(captured())
+            raise InvalidJob(f"{naming(key)}: {name} is not a URDF file pathpacer can read"
+                             f"{f': {reason}' if reason else f' ({error})'}; fix the file or give a built-in "
+                             f"robot ({known}).", key=key, expected="a readable URDF file", value=name) from None
+    elif name.lower().endswith(".urdf") or os.sep in name or "/" in name:
+        raise InvalidJob(f"{naming(key)}: no URDF file at {name!r}; give the path of a URDF file or a built-in "
+                         f"robot name ({known}).", key=key, expected="a URDF file", value=name)
+    else:
+        raise InvalidJob(f"{naming(key)}: unknown robot {name!r}; give a built-in name ({known}) or the path of a "
+                         f"URDF file.", key=key, expected=f"one of {known} or a URDF file", value=name)
+    if spec.coulomb_friction is None and spec.viscous_friction is None:
+        return robot
+    for attribute in ("coulomb_friction", "viscous_friction"):
+        check_joint_count(getattr(spec, attribute), robot.n_joints, f"robot.{attribute}",
+                          f"the robot {robot.name!r}", naming)
+    return robot.with_friction(coulomb=spec.coulomb_friction, viscous=spec.viscous_friction)
+
+
+@contextmanager
+def _native_stderr():
+    """Capture what native code (urdfdom, through console_bridge) writes to the process's stderr, so that its
+    reason can be put into pathpacer's own message instead of appearing above it; yields a function that
+    returns the captured text."""
+    text = {"value": ""}
+    try:
+        sys.stderr.flush()
+        saved = os.dup(2)
+    except (OSError, ValueError, AttributeError):     # no real stderr (some embedded interpreters)
+        yield lambda: ""
+        return
+    with tempfile.TemporaryFile(mode="w+b") as sink:
+        os.dup2(sink.fileno(), 2)
+        try:
+            yield lambda: text["value"]
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            sink.seek(0)
+            text["value"] = sink.read().decode("utf-8", "replace")
+
+
+def _urdf_reason(native_output: str) -> str:
+    lines = [re.sub(r"\x1b\[[0-9;]*m", "", line).strip() for line in native_output.splitlines()]
+    lines = [line.removeprefix("Error:").strip() for line in lines if line]
+    lines = [line for line in lines if not line.startswith("at line")]
+    return "; ".join(dict.fromkeys(lines))
+
+
+# ------------------------------------------------------------------------------------------- limits
+
+@dataclass(frozen=True)
+class LimitSpec:
+    """One quantity's limit: ``upper`` (number or per-joint tuple), optional ``lower`` (negative), or
+    ``scale`` (number or per-joint tuple) times the robot's own limit of that quantity."""
+
+    upper: float | tuple[float, ...] | None = None
+    lower: float | tuple[float, ...] | None = None
+    scale: float | tuple[float, ...] | None = None
+
+    def plain(self):
+        """The spec as job-file data: a number or list, ``{max, min}``, or ``{scale}``."""
+        if self.scale is not None:
+            return {"scale": _plain(self.scale)}
+        if self.lower is not None:
+            return {"max": _plain(self.upper), "min": _plain(self.lower)}
+        return _plain(self.upper)
+
+
+def parse_limit(value, quantity: str, validator: Validator, key: str | None = None) -> LimitSpec:
+    """A LimitSpec from a user's value: a positive number; a list of them or comma-separated text ("2,3.5"),
+    one per joint; a share of the robot's own limit ("80%", "80%,90%", or ``{scale: 0.8}``); or
+    ``{max: ..., min: ...}`` (asymmetric)."""
+    key = key or f"limits.{quantity}"
+    unit = UNITS[quantity]
+    positive = f"a positive number [{unit}]"
+    forms = f" (a limit is one number for all joints, a comma-separated list with one per joint such as 3,3.5,4, " \
+            f"or a share of the robot's own limit such as 80%)"
+    items = value.split(",") if isinstance(value, str) else value if isinstance(value, (list, tuple)) else None
+    if items is not None and any(isinstance(item, str) and item.strip().endswith("%") for item in items):
+        if not all(isinstance(item, str) and item.strip().endswith("%") for item in items):
+            validator.fail(key, f"percentages for all joints (80% or 80%,90%,...) or values in {unit} for all, "
+                                f"not both", value)
+        shares = [validator.number(item.strip()[:-1], key if len(items) == 1 else f"{key}[{i}]",
+                                   "a percentage > 0 of the robot's own limit, e.g. 80%", low=0.0, low_open=True)
+                  for i, item in enumerate(items)]
+        scale = [share / 100.0 for share in shares]
+        return LimitSpec(scale=scale[0] if len(scale) == 1 else tuple(scale))
+    if isinstance(value, Mapping):
+        validator.keys(value, ("max", "min", "scale"), f"{key}.")
+        if "scale" in value:
+            if len(value) > 1:
+                validator.fail(key, "either {scale: ...} or {max: ..., min: ...}, not both", dict(value))
+            return LimitSpec(scale=validator.per_joint(value["scale"], f"{key}.scale",
+                                                       "a positive factor of the robot's own limit (0.8 = 80 %)",
+                                                       low=0.0, low_open=True))
+        if "max" not in value:
+            validator.fail(f"{key}.max", positive, None)
+        upper = validator.per_joint(value["max"], f"{key}.max", positive, low=0.0, low_open=True)
+        lower = None
+        if value.get("min") is not None:
+            lower = validator.per_joint(value["min"], f"{key}.min", f"a negative number [{unit}]", high=0.0,
+                                        high_open=True)
+        return LimitSpec(upper=upper, lower=lower)
+    return LimitSpec(upper=validator.per_joint(value, key, positive, low=0.0, low_open=True, hint=forms))
+
+
+def resolve_limits(specs: Mapping[str, LimitSpec], robot, n_joints: int, naming: Naming | None = None) \
+        -> Limits | None:
+    """``Limits`` from per-quantity specs, each checked against the number of joints; a ``scale`` multiplies
+    the robot's own limit of that quantity (upper and lower). None when ``specs`` is empty."""
+    naming = naming or Naming()
+    if not specs:
+        return None
+    owner = f"the robot {robot.name!r}" if robot is not None else "the path"
+    own = robot.limits() if robot is not None else None
+    values: dict[str, Any] = {}
+    for quantity, spec in specs.items():
+        for attribute, suffix in (("upper", ""), ("lower", ".min"), ("scale", "")):
+            check_joint_count(getattr(spec, attribute), n_joints, f"limits.{quantity}{suffix}", owner, naming)
+        if spec.scale is None:
+            values[quantity] = spec.upper
+            if spec.lower is not None:
+                values[f"min_{quantity}"] = spec.lower
+            continue
+        key = f"limits.{quantity}"
+        base_upper = getattr(own, quantity) if own is not None else None
+        if base_upper is None:
+            whose = (f"the robot {robot.name!r} has no {quantity} limit of its own" if robot is not None
+                     else f"no robot is given ({naming.ask('robot.model', 'NAME_OR_URDF')})")
+            share = ",".join(f"{100 * f:g}%" for f in np.atleast_1d(spec.scale))
+            raise InvalidJob(f"{naming(key)}: {share} is a share of the robot's own {quantity} limit, but {whose}; "
+                             f"give the limit itself in {UNITS[quantity]}.", key=key,
+                             expected=f"a {quantity} limit in {UNITS[quantity]}", value=_plain(spec.scale))
+        scale = np.asarray(spec.scale, dtype=float)
+        values[quantity] = np.asarray(base_upper, dtype=float) * scale
+        base_lower = getattr(own, f"min_{quantity}")
+        if base_lower is not None:
+            values[f"min_{quantity}"] = np.asarray(base_lower, dtype=float) * scale
+    return Limits(**values)
+
+
+def robot_limits(robot, jerk: bool = False) -> Limits | None:
+    """The robot's own limits as a check or a plot applies them: jerk only when asked (``jerk``), since a
+    documented jerk default is the planner's business for smooth profiles, not a property of any motion."""
+    if robot is None:
+        return None
+    own = robot.limits()
+    return own if jerk else own.replace(jerk=None, min_jerk=None)
+
+
+def limits_over_robot(user: Limits | None, robot) -> Limits | None:
+    """``user`` limits where given, the robot's own (``robot_limits``) elsewhere."""
+    own = robot_limits(robot)
+    if own is None:
+        return user
+    return (user or Limits()).merged_over(own)
+
+
+# ------------------------------------------------------------------------------------------- path files
+
+def read_waypoints(file, naming: Naming | None = None, key: str = "path.waypoints_file") \
+        -> tuple[np.ndarray, list[str] | None]:
+    """Waypoints (m, n) [rad] from a CSV file, one row per waypoint and one column per joint, and the joint
+    names of its header line (a first line with no number in it), or None without a header.
+
+    Blank lines and lines starting with '#' are skipped; cells are separated by commas (or semicolons, or
+    white space); a UTF-8 byte-order mark (as spreadsheet programs write it) is ignored."""
+    naming = naming or Naming(flags={key: "--waypoints"})
+    file = Path(file)
+    if not file.is_file():
+        problem = "is not a file" if file.exists() else "does not exist"
+        raise InvalidJob(f"{naming(key)}: the waypoint file {str(file)!r} {problem}.", key=key,
+                         expected="an existing CSV file", value=str(file))
+    try:
+        text = file.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError as err:
+        raise InvalidInput(f"{file}: not a text (CSV) file: {err}") from None
+    lines = [(number, line) for number, line in enumerate(text.splitlines(), start=1)
+             if line.strip() and not line.lstrip().startswith("#")]
+    if not lines:
+        raise InvalidInput(f"{file}: the waypoint file is empty; give one row per waypoint and one column per "
+                           f"joint [rad].")
+    names = None
+    first = _split(lines[0][1])
+    numbers = [_is_number(cell) for cell in first]
+    if not any(numbers):
+        names = first
+        lines = lines[1:]
+        if any(not name for name in names):
+            raise InvalidInput(f"{file}: the header line has an empty joint name: {','.join(names)}.")
+        if len(set(names)) < len(names):
+            twice = sorted({name for name in names if names.count(name) > 1})
+            raise InvalidInput(f"{file}: the header line names {', '.join(twice)} more than once; give each "
+                               f"joint's name once.")
+    rows = []
+    width = len(names) if names else None
+    for number, line in lines:
+        cells = _split(line)
+        if width is None:
+            width = len(cells)
+        if len(cells) != width:
+            what = "the header has" if names else "the first row has"
+            raise InvalidInput(f"{file}, line {number}: {len(cells)} values, but {what} {width}; give one "
+                               f"value per joint in every row.")
+        row = []
+        for column, cell in enumerate(cells, start=1):
+            value = float(cell) if _is_number(cell) else None
+            if value is None or not np.isfinite(value):
+                header = " (a header line holds joint names only, no numbers)" if number == lines[0][0] \
+                    and names is None and any(numbers) else ""
+                raise InvalidInput(f"{file}, line {number}, column {column}: {cell!r} is not a finite number; "
+                                   f"waypoints are joint angles in rad{header}.")
+            row.append(value)
+        rows.append(row)
+    if len(rows) < 2:
+        raise InvalidInput(f"{file}: {len(rows)} waypoint row(s); a path needs at least 2.")
+    return np.array(rows, dtype=float), names
+
+
+def _split(line: str) -> list[str]:
+    separator = "," if "," in line else ";" if ";" in line else None
+    cells = [cell.strip() for cell in (line.split(separator) if separator else line.split())]
+    if len(cells) > 1 and cells[-1] == "":     # a trailing separator
+        cells = cells[:-1]
+    return cells
+
+
+def _is_number(cell: str) -> bool:
+    try:
+        float(cell)
+    except ValueError:
+        return False
+    return True
+
+
+def match_columns(waypoints, names, robot, file, warn: Callable[[str], None]):
+    """Reorder the columns to the robot's joint order when the header names the robot's joints."""
+    n = robot.n_joints
+    if waypoints.shape[1] != n:
+        raise InvalidInput(f"{file}: {waypoints.shape[1]} joint columns, but the robot {robot.name!r} has {n} "
+                           f"joints ({', '.join(robot.joint_names)}); give one column per joint.")
+    if names is None or list(names) == list(robot.joint_names):
+        return waypoints
+    if sorted(names) == sorted(robot.joint_names):
+        order = [names.index(name) for name in robot.joint_names]
+        warn(f"note: the header of {file} lists the robot's joints in another order; columns reordered to "
+             f"{', '.join(robot.joint_names)}.")
+        return waypoints[:, order]
+    warn(f"warning: the header names of {file} ({', '.join(names)}) are not the joint names of "
+         f"{robot.name!r} ({', '.join(robot.joint_names)}); columns are taken in order.")
+    return waypoints
+
+
+def paper_path(name: str, robot, naming: Naming | None = None, key: str = "path.paper") -> JointPath:
+    """One of the paper's named paths (``pathpacer.paths.paper``), checked against the robot's joints."""
+    from . import paths
+    naming = naming or Naming()
+    if str(name).strip().upper() not in paths.NAMES:
+        raise InvalidJob(f"{naming(key)}: no path {name!r}; the paper's paths are {', '.join(paths.NAMES)}.",
+                         key=key, expected=f"one of {', '.join(paths.NAMES)}", value=name)
+    path = paths.paper(name)
+    if robot is not None and path.n_joints != robot.n_joints:
+        raise InvalidJob(f"{naming(key)}: the path {name!r} has {path.n_joints} joints but the robot "
+                         f"{robot.name!r} has {robot.n_joints}.", key=key,
+                         expected=f"a path of {robot.n_joints} joints", value=name)
+    return path
+
+
+def load_trajectory(file, robot=None):
+    """A trajectory file as SampledTrajectory (``SampledTrajectory.load``), checked against the robot's joints;
+    every problem with the file is an InvalidInput naming it."""
+    from .trajectory import SampledTrajectory
+
+    samples = SampledTrajectory.load(file)
+    if robot is not None and samples.n_joints != robot.n_joints:
+        raise InvalidInput(f"{file}: the trajectory has {samples.n_joints} joints but the robot {robot.name!r} "
+                           f"has {robot.n_joints}.")
+    return samples
+
+
+def _plain(value):
+    if isinstance(value, tuple):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    return value
