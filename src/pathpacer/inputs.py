@@ -59,8 +59,8 @@ class InvalidJob(InvalidInput):
 @dataclass(frozen=True)
 class Naming:
     """How messages name an input: ``flags`` maps job keys to the CLI flag that sets them (a key inside a
-    flag's section, ``limits.velocity[2]``, takes the flag too); any other key is named as it is, after the
-    job ``file`` it comes from."""
+    flag's section, ``limits.velocity[2]``, takes the flag too), or to another source's name (``sweep``: then
+    ``job.yaml: sweep (limits.torque)``); any other key is named as it is, after the job ``file`` it comes from."""
 
     file: Path | None = None
     flags: Mapping[str, str] = field(default_factory=dict)
@@ -75,10 +75,10 @@ class Naming:
         """The input as the user wrote it: ``--max-velocity`` (``--max-velocity, item 2`` for one value of a
         list), ``job.yaml: limits.velocity`` or ``limits.velocity``."""
         flag = self.flag(key)
-        if flag is not None:
+        if flag is not None and flag.startswith("-"):
             item = re.search(r"\[(\d+)\]", key)
             return f"{flag}, item {int(item.group(1)) + 1}" if item else flag
-        label = key or "the job"
+        label = f"{flag} ({key})" if flag is not None else key or "the job"     # e.g. "sweep (limits.torque)"
         return f"{self.file}: {label}" if self.file is not None else label
 
     def ask(self, key: str, form: str = "") -> str:
