@@ -37,7 +37,8 @@ def write_csv(folder, text, name="w.csv", encoding="utf-8"):
 # ------------------------------------------------------------------------------------------- structure
 
 def _imports() -> dict[str, set[str]]:
-    """Module -> the pathpacer modules it imports (at any depth of the file: function-level imports too)."""
+    """Module -> the pathpacer modules it imports (at any depth of the file: function-level imports too), the
+    package's own __init__ left out."""
     modules = {".".join(f.relative_to(PACKAGE.parent).with_suffix("").parts).removesuffix(".__init__"): f
                for f in PACKAGE.rglob("*.py")}
     graph = {}
@@ -50,7 +51,8 @@ def _imports() -> dict[str, set[str]]:
                 target = ".".join(parts[:len(parts) - node.level + 1] + ([node.module] if node.module else []))
                 submodules = [f"{target}.{a.name}" for a in node.names if f"{target}.{a.name}" in modules]
                 graph[name] |= set(submodules) if len(submodules) == len(node.names) else {target, *submodules}
-        graph[name] = {m for m in graph[name] if m in modules and m != name}
+        # the package itself (``from . import __version__``) is no module's dependency
+        graph[name] = {m for m in graph[name] if m in modules and m not in (name, "pathpacer")}
     return graph
 
 

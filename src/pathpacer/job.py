@@ -413,7 +413,7 @@ class _Reader(Validator):
 
     def job(self, data: dict, base: Path, source: Path | None) -> Job:
         if "sweep" in data:
-            raise InvalidJob(f"{self.where}sweep: this file is a sweep, a template of several jobs; plan them with "
+            raise InvalidJob(f"{self.naming('sweep')}: this file is a sweep, a template of several jobs; plan them with "
                              f"`pathpacer batch FILE` (docs/batch.md) or expand them with pathpacer.sweep.expand.",
                              key="sweep", expected="one job (no sweep key)", value=data["sweep"])
         self.keys(data, _TOP_KEYS, "")
