@@ -2,8 +2,8 @@
 
 ``check_samples`` looks only at the sampled t, q, qd, qdd (and qddd for jerk) of a file and at the robot
 model: velocity and acceleration against their limits, torque recomputed by inverse dynamics (friction
-included) against the torque limits, jerk (when asked) from the samples, and the consistency of the
-file's columns (qd against the finite-difference derivative of q).
+included) against the torque limits, jerk (when asked) from the samples, positions against the robot's
+joint ranges, and the consistency of the file's columns (qd against the finite-difference derivative of q).
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InvalidInput
-from .limits import UNITS, JointBounds, Limits
+from .limits import UNITS, JointBounds, Limits, joint_label, unit
 from .robot import Robot
 from .trajectory import SampledTrajectory
 
@@ -42,6 +42,7 @@ class Finding:
     allowed: float
     detail: str = ""
     checked: bool = True
+    unit: str = ""     # of value and bound: rad/s … N·m, or m/s … N for a prismatic joint
 
     @property
     def passed(self) -> bool:
@@ -54,7 +55,9 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
                   consistency_tolerance: float = DEFAULT_CONSISTENCY_TOLERANCE) -> list[Finding]:
     """Check ``samples`` against ``limits`` (Limits, or a dict of JointBounds) and the ``robot`` model.
 
-    Returns one Finding per imposed limit (its most utilised joint) and one for the file's consistency.
+    Returns one Finding per imposed limit (its most utilised joint), one for the positions (with a robot whose
+    joints have ranges: ``ratio`` is |q − middle| / half the range, 1 at either end), one not checked per limit
+    left unset for some joints, and one for the file's consistency.
     A limit passes if its largest ratio is ≤ 1 + ``tolerance``. Torque is recomputed with
     ``robot.inverse_dynamics(q, qd, qdd)`` (the file's tau column is not trusted), Coulomb friction against
     ``travel_direction`` (at a rest sample, the direction of the motion that follows it); it is skipped without
@@ -64,7 +67,7 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
     """
     _validate(samples, robot)
     n = samples.n_joints
-    bounds = _bounds(limits, n)
+    bounds = _bounds(limits, n, robot)
     t = np.asarray(samples.t, dtype=float)
     findings = []
     derived = getattr(samples, "derived", ())
@@ -85,6 +88,12 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
             continue
         array, detail = values[name]
         findings.append(_worst(name, np.asarray(array, dtype=float), t, bounds[name], 1 + tolerance, detail))
+        unset = bounds[name].unset
+        if unset.size:
+            findings.append(Finding(name, int(unset[0]) + 1, 0.0, 0.0, 0.0, 0.0, 1 + tolerance, "no limit set for "
+                                    + ", ".join(bounds[name].label(j) for j in unset), checked=False))
+    if robot is not None:
+        findings.extend(_positions(samples, robot, 1 + tolerance))
     if "qd" in derived:
         findings.append(Finding("consistency", 0, 0.0, 0.0, 0.0, 0.0, consistency_tolerance,
                                 "the file has no velocities to compare with q", checked=False))
@@ -138,10 +147,12 @@ def _validate(samples: SampledTrajectory, robot: Robot | None):
                            f"has {robot.n_joints}.")
 
 
-def _bounds(limits, n: int) -> dict[str, JointBounds]:
+def _bounds(limits, n: int, robot: Robot | None) -> dict[str, JointBounds]:
     if limits is None:
         return {}
     if isinstance(limits, Limits):
+        if robot is not None:
+            return limits.bounds(n, robot.joint_kinds, robot.joint_names)
         return limits.bounds(n)
     return dict(limits)
 
@@ -151,7 +162,25 @@ def _worst(name, values, t, bound: JointBounds, allowed, detail) -> Finding:
     i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
     value = float(values[i, j])
     limit = float(bound.upper[j] if value >= 0 else bound.lower[j])
-    return Finding(name, int(j) + 1, float(ratio[i, j]), float(t[i]), value, limit, allowed, detail)
+    return Finding(name, int(j) + 1, float(ratio[i, j]), float(t[i]), value, limit, allowed, detail,
+                   unit=bound.unit(int(j)))
+
+
+def _positions(samples: SampledTrajectory, robot: Robot, allowed: float) -> list[Finding]:
+    """The position finding: the joint closest to (or furthest beyond) an end of its range."""
+    lower, upper = robot.position_lower, robot.position_upper
+    ranged = np.isfinite(lower) & np.isfinite(upper)
+    if not ranged.any():
+        return []
+    lower, upper = np.where(ranged, lower, -1.0), np.where(ranged, upper, 1.0)
+    middle, half = 0.5 * (lower + upper), 0.5 * (upper - lower)
+    q = np.asarray(samples.q, dtype=float)
+    ratio = np.where(ranged, np.abs(q - middle) / half, 0.0)
+    i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+    value = float(q[i, j])
+    bound = float(upper[j] if value >= middle[j] else lower[j])
+    return [Finding("position", int(j) + 1, float(ratio[i, j]), float(samples.t[i]), value, bound, allowed,
+                    f"range [{lower[j]:.6g}, {upper[j]:.6g}]", unit=unit("position", robot.joint_kinds[j]))]
 
 
 def _jerk(samples: SampledTrajectory, bound: JointBounds):
@@ -186,19 +215,11 @@ def _consistency(samples: SampledTrajectory, velocity: JointBounds | None, allow
     ratio = np.abs(mismatch) / scale
     i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
     return Finding("consistency", int(j) + 1, float(ratio[i, j]), float(0.5 * (t[i] + t[i + 1])),
-                   float(mismatch[i, j]), float(scale[j]), allowed, label)
+                   float(mismatch[i, j]), float(scale[j]), allowed, label,
+                   unit=velocity.unit(int(j)) if velocity is not None else unit("velocity"))
 
 
 # ------------------------------------------------------------------------------------------- printing
-
-def joint_label(joint: int, joint_names=None) -> str:
-    """``joint 3`` or, when the joint has a name of its own, ``joint 3 (elbow)``; ``joint`` is 1-based."""
-    if joint_names is not None and 1 <= joint <= len(joint_names):
-        name = joint_names[joint - 1]
-        if name != f"joint_{joint}":
-            return f"joint {joint} ({name})"
-    return f"joint {joint}"
-
 
 def against(value: float, bound: float, unit: str) -> str:
     """``10.47 rad/s against the lower limit 10.47 rad/s``: magnitudes, with the side of the limit."""
@@ -211,14 +232,17 @@ def format_finding(finding: Finding, joint_names=None) -> str:
     if not finding.checked:
         return f"  {finding.name:<13} not checked: {finding.detail}"
     verdict = "ok" if finding.passed else "EXCEEDED"
-    where = f"{joint_label(finding.joint, joint_names)} at t = {finding.t_s:.4f} s"
+    where = f"{joint_label(finding.joint - 1, joint_names)} at t = {finding.t_s:.4f} s"
     if finding.name == "consistency":
         return (f"  {finding.name:<13}{100 * finding.ratio:8.3f} %  {where}: qd differs from the derivative of q "
-                f"by {abs(finding.value):.3g} rad/s, relative to the {finding.detail} (allowed "
+                f"by {abs(finding.value):.3g} {finding.unit or 'rad/s'}, relative to the {finding.detail} (allowed "
                 f"{100 * finding.allowed:g} %)  {verdict}")
     source = f" [{finding.detail}]" if finding.detail else ""
+    if finding.name == "position":     # signed: a range need not be symmetric about 0
+        return (f"  {finding.name:<13}{100 * finding.ratio:8.2f} %  {where}: {finding.value:.6g} {finding.unit}, "
+                f"the end of its range at {finding.bound:.6g} {finding.unit}{source}  {verdict}")
     return (f"  {finding.name:<13}{100 * finding.ratio:8.2f} %  {where}: "
-            f"{against(finding.value, finding.bound, UNITS[finding.name])}{source}  {verdict}")
+            f"{against(finding.value, finding.bound, finding.unit or UNITS[finding.name])}{source}  {verdict}")
 
 
 def format_findings(findings, joint_names=None) -> str:

@@ -20,14 +20,13 @@ import numpy as np
 
 from . import __version__, robots
 from .batch_cli import add_batch_parser
-from .check import (DEFAULT_CONSISTENCY_TOLERANCE, DEFAULT_TOLERANCE, against, check_samples, format_findings,
-                    joint_label)
+from .check import DEFAULT_CONSISTENCY_TOLERANCE, DEFAULT_TOLERANCE, against, check_samples, format_findings
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
 from .export import ROS_FORMATS, TRAJECTORY_FORMATS  # noqa: F401  (cli.TRAJECTORY_FORMATS, as before)
 from .inputs import (Naming, Validator, limits_over_robot, load_robot, load_trajectory, parse_limit,
                      read_waypoints, resolve_limits)
 from .job import JOB_FORMATS, Job
-from .limits import UNITS, Limits
+from .limits import UNITS, Limits, joint_label
 from .planner import METHODS, ROW_RULES
 from .progress import Progress
 from .trajectory import SampledTrajectory
@@ -102,7 +101,7 @@ def _range_warnings(samples: SampledTrajectory, robot, warn):
         q = samples.q[:, j]
         for index, outside in ((int(np.argmin(q)), q.min() < lower[j]), (int(np.argmax(q)), q.max() > upper[j])):
             if outside:
-                warn(f"warning: {joint_label(j + 1, robot.joint_names)} reaches {q[index]:.4f} rad at t = "
+                warn(f"warning: {joint_label(j, robot.joint_names)} reaches {q[index]:.4f} rad at t = "
                      f"{samples.t[index]:.4f} s, outside its range [{lower[j]:g}, {upper[j]:g}] rad of "
                      f"{robot.name!r} (pathpacer does not limit positions: change the waypoints).")
 
@@ -234,8 +233,8 @@ def _run_job(job: Job, args, echo, warn) -> int:
     echo(f"largest utilisation of each limit (dense check, tolerance {100 * report.tolerance:g} %: "
          f"{'passed' if report.passed else 'FAILED'}):")
     for name, check in report.utilisation().items():
-        echo(f"  {name:<13}{100 * check.ratio:8.2f} %  {joint_label(check.joint, names)} at t = {check.t_s:.4f} s, "
-             f"s = {check.s:.4f}: {against(check.value, check.bound, UNITS[name])}")
+        echo(f"  {name:<13}{100 * check.ratio:8.2f} %  {joint_label(check.joint - 1, names)} at t = "
+             f"{check.t_s:.4f} s, s = {check.s:.4f}: {against(check.value, check.bound, check.unit or UNITS[name])}")
     for repair in report.repairs:
         echo(f"repair: {repair}")
     for note in result.notes:
@@ -291,8 +290,6 @@ def cmd_check(args) -> int:
           f"{f'robot {robot.name!r}' if robot is not None else 'no robot (kinematic limits only)'}, tolerance "
           f"{100 * args.tolerance:g} %")
     print(format_findings(findings, names))
-    if robot is not None:
-        _range_warnings(samples, robot, _stderr)
     failed = [f for f in findings if not f.passed]
     if failed:
         print(f"check FAILED: {', '.join(f'{f.name} (joint {f.joint}, {100 * f.ratio:.3g} %)' for f in failed)}")

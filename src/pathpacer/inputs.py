@@ -36,9 +36,6 @@ from .path import JointPath
 #: Largest number of grid intervals a job may ask for: far beyond any useful grid (N = 1000 is already fine),
 #: small enough that the problem fits in memory.
 MAX_GRID_INTERVALS = 100_000
-#: Largest number of trajectory samples a job may ask for (dt against the motion's duration): 10⁸ samples of
-#: a 6-joint robot are ~30 GB of CSV.
-MAX_SAMPLES = 10_000_000
 
 
 class InvalidJob(InvalidInput):

@@ -24,11 +24,12 @@ import numpy as np
 
 from .errors import InvalidInput
 from .export import TRAJECTORY_FORMATS
-from .inputs import (MAX_GRID_INTERVALS, MAX_SAMPLES, InvalidJob, LimitSpec, Naming, RobotSpec, Validator,
+from .inputs import (MAX_GRID_INTERVALS, InvalidJob, LimitSpec, Naming, RobotSpec, Validator,
                      check_joint_count, load_robot, match_columns, paper_path, parse_limit, read_waypoints,
                      resolve_limits, robot_model)
 from .limits import QUANTITIES, Limits
 from .path import JointPath
+from .trajectory import MAX_SAMPLES
 
 __all__ = ["Job", "InvalidJob", "RobotSpec", "PathSpec", "LimitSpec", "OutputSpec", "read_job_file", "load_robot",
            "read_waypoints", "resolve_limits"]

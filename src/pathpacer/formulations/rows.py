@@ -227,10 +227,21 @@ def _part(quantity, coef_z, coef_dz, coef_d2z, constant, limit: JointBounds, poi
     if not n:
         return None
     shape = coef_z.shape
+    unset = limit.unset
+    if unset.size == n:
+        return None
     scale = np.broadcast_to(np.maximum(limit.upper, -limit.lower) if scale is None else scale, shape)
-    return RowBlock(quantity, coef_z / scale, coef_dz / scale, coef_d2z / scale, np.broadcast_to(constant, shape) / scale,
-                    np.broadcast_to(limit.lower if lower is None else lower, shape) / scale,
-                    np.broadcast_to(limit.upper if upper is None else upper, shape) / scale, scale, points)
+    if unset.size:  # a joint whose limit is unset gets no rows (and unit scale, so that its slots stay finite)
+        scale = np.where(np.isinf(scale), 1.0, scale)
+    block = RowBlock(quantity, coef_z / scale, coef_dz / scale, coef_d2z / scale,
+                     np.broadcast_to(constant, shape) / scale,
+                     np.broadcast_to(limit.lower if lower is None else lower, shape) / scale,
+                     np.broadcast_to(limit.upper if upper is None else upper, shape) / scale, scale, points)
+    if unset.size:
+        keep = np.ones(shape, dtype=bool)
+        keep[:, unset] = False
+        block.keep = keep
+    return block
 
 
 def _velocity_part(dq, limit: JointBounds, chosen):
@@ -247,7 +258,7 @@ def _velocity_part(dq, limit: JointBounds, chosen):
     zero = np.zeros_like(dq)
     part = _part(VELOCITY, coef_z, zero, zero, 0.0, limit, chosen, lower=-np.inf, upper=np.where(mask, side**2, np.inf),
                  scale=np.maximum(limit.upper, -limit.lower) ** 2)
-    part.keep = mask
+    part.keep = mask if part.keep is None else part.keep & mask
     return part
 
 
