@@ -1,9 +1,10 @@
 //! pathpacer's compiled hot loops. Python keeps the API, the validation, the reports and the I/O.
 
-use numpy::{PyArray1, PyReadonlyArray1};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
+mod path;
 mod reachability;
 
 /// The greedy (reachability) solution z (N + 1,) of the piecewise-linear max-speed LP, and where it failed.
@@ -47,10 +48,42 @@ fn reachability_py<'py>(
     Ok((PyArray1::from_vec(py, z), failed))
 }
 
+/// q, q′, q″, q‴ (each (M, n)) of a path given as piecewise polynomials, at ``s`` (M,); x = x_start + length s.
+///
+/// ``breaks`` (P + 1,) and ``coef`` (k + 1, P, n) as scipy's PPoly (highest power first, local to each piece's
+/// start); derivatives with respect to s (scaled by length^order).
+#[pyfunction]
+#[pyo3(name = "evaluate_path")]
+fn evaluate_path_py<'py>(
+    py: Python<'py>,
+    breaks: PyReadonlyArray1<'py, f64>,
+    coef: PyReadonlyArray3<'py, f64>,
+    s: PyReadonlyArray1<'py, f64>,
+    x_start: f64,
+    length: f64,
+) -> PyResult<[Bound<'py, PyArray2<f64>>; 4]> {
+    let shape = coef.shape().to_vec();
+    let (breaks, coef, s) = (breaks.as_slice()?, coef.as_slice()?, s.as_slice()?);
+    if breaks.len() < 2 || shape[1] != breaks.len() - 1 || shape[0] == 0 {
+        return Err(PyValueError::new_err("coef must be (k + 1, P, n) for P + 1 breaks"));
+    }
+    let path = path::PiecewisePolynomial { breaks, coef, degree: shape[0] - 1, n_joints: shape[2] };
+    let size = s.len() * shape[2];
+    let mut out = [vec![0.0; size], vec![0.0; size], vec![0.0; size], vec![0.0; size]];
+    {
+        let [a, b, c, d] = &mut out;
+        py.detach(|| path.evaluate(s, x_start, length, [a, b, c, d]));
+    }
+    let [a, b, c, d] = out;
+    let shaped = |v: Vec<f64>| PyArray1::from_vec(py, v).reshape([s.len(), shape[2]]);
+    Ok([shaped(a)?, shaped(b)?, shaped(c)?, shaped(d)?])
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("NO_CAP", reachability::NO_CAP)?;
     m.add_function(wrap_pyfunction!(reachability_py, m)?)?;
+    m.add_function(wrap_pyfunction!(evaluate_path_py, m)?)?;
     Ok(())
 }

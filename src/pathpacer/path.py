@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields
 
 import numpy as np
-from scipy.interpolate import make_interp_spline
+from scipy.interpolate import PPoly, make_interp_spline
 
+from . import _core
 from .errors import InvalidInput
 
 # a spline segment (or a waypoint chord) shorter than this fraction of the path is refused: the interpolating
@@ -66,6 +68,7 @@ class JointPath:
         self.joint_names = list(joint_names) if joint_names is not None else None
         self.spline = spline
         self._direction_changes = None
+        self._pieces = None
         knots = _interior_knots(spline)
         self._knots_s = (knots - self._x_start) / self._x_length
         segments = np.diff(np.concatenate([[0.0], self._knots_s, [1.0]]))
@@ -124,8 +127,12 @@ class JointPath:
         return self.s_end - self.s_start
 
     def evaluate(self, s) -> PathSamples:
-        """q, q', q'', q''' at every ``s`` (M,) in [0, 1], in one vectorised call per derivative."""
-        s = np.asarray(s, dtype=float)
+        """q, q', q'', q''' at every ``s`` (M,) in [0, 1]: from the spline's pieces as polynomials, converted once
+        (compiled, rust/src/path.rs), or for a spline of another kind by one vectorised call per derivative."""
+        s = np.ascontiguousarray(s, dtype=float).reshape(-1)
+        pieces = self._polynomial_pieces()
+        if pieces is not None:
+            return PathSamples(s, *_core.evaluate_path(*pieces, s, self._x_start, self._x_length))
         x = self._x_start + self._x_length * s
         values = []
         for order, spline in enumerate(self._derivatives):
@@ -134,6 +141,14 @@ class JointPath:
             else:
                 values.append(self._x_length**order * np.asarray(spline(x), dtype=float).reshape(s.size, self.n_joints))
         return PathSamples(s, *values)
+
+    def _polynomial_pieces(self):
+        """(breaks (P + 1,), coefficients (k + 1, P, n)) of the spline in scipy's PPoly layout (powers of x − break,
+        highest first), made once; None for a spline that is neither a BSpline nor a PPoly."""
+        if self._pieces is None:
+            self._pieces = _polynomial_pieces(self.spline, self._derivatives, self._x_start,
+                                              self._x_start + self._x_length, self.n_joints) or ()
+        return self._pieces or None
 
     def corners(self) -> np.ndarray:
         """Parameters s (sorted) inside the path where q‴ may jump (the knots of a cubic spline, any PPoly's
@@ -174,6 +189,24 @@ class JointPath:
 
     def __call__(self, s) -> np.ndarray:
         return self.evaluate(np.atleast_1d(s)).q
+
+
+def _polynomial_pieces(spline, derivatives, x_start, x_end, n_joints):
+    """The pieces of ``JointPath._polynomial_pieces``, or None if the spline is of another kind."""
+    if isinstance(spline, PPoly):
+        c = np.asarray(spline.c, dtype=float)
+        return np.ascontiguousarray(spline.x, dtype=float), np.ascontiguousarray(c.reshape(*c.shape[:2], n_joints))
+    if not (hasattr(spline, "t") and hasattr(spline, "k")):
+        return None
+    k = int(spline.k)
+    breaks = np.unique(np.concatenate([[x_start], _interior_knots(spline), [x_end]]))
+    # the Taylor coefficients at each piece's start, q^(d)(x_i) / d!, right-sided (a BSpline is evaluated on
+    # [t_i, t_i+1)): a degree-k spline is a degree-k polynomial on each piece, so they are exact
+    at, coef = breaks[:-1], np.empty((k + 1, breaks.size - 1, n_joints))
+    for d in range(k + 1):
+        derivative = derivatives[d] if d < len(derivatives) and derivatives[d] is not None else spline.derivative(d)
+        coef[k - d] = np.asarray(derivative(at), dtype=float).reshape(at.size, n_joints) / math.factorial(d)
+    return breaks, coef
 
 
 def _interior_knots(spline) -> np.ndarray:
