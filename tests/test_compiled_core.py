@@ -22,14 +22,14 @@ def test_the_extension_is_built_from_this_crate():
 
 
 @pytest.mark.parametrize("kind", ["quintic waypoints", "cubic spline", "bspline degree 3, one joint",
-                                  "bspline degree 2 on [-1, 2]"])
+                                  "bspline degree 4 on [-1, 2]"])
 def test_the_compiled_path_evaluation_agrees_with_scipys_derivatives(kind):
     rng = np.random.default_rng(4)
     spline = {"quintic waypoints": lambda: pp.JointPath.from_waypoints(rng.random((7, 6))).spline,
               "cubic spline": lambda: CubicSpline(np.linspace(0, 3, 6), rng.random((6, 2))),
               "bspline degree 3, one joint": lambda: make_interp_spline(np.linspace(0, 1, 9), rng.random(9), k=3),
-              "bspline degree 2 on [-1, 2]": lambda: make_interp_spline(np.linspace(-1, 2, 9), rng.random((9, 3)),
-                                                                        k=2)}[kind]()
+              "bspline degree 4 on [-1, 2]": lambda: make_interp_spline(np.linspace(-1, 2, 9), rng.random((9, 3)),
+                                                                        k=4)}[kind]()
     path = pp.JointPath(spline)
     s = np.concatenate([rng.random(500), [0.0, 1.0], path.corners()])  # breakpoints: the piece starting there
     compiled = path.evaluate(s)
