@@ -131,6 +131,25 @@ def test_plan_many_on_a_local_pool_plans_what_plan_plans_and_reports_failures_as
     assert "missing.csv" in records[-1].message and records[-1].exit_code == 2
 
 
+def test_a_process_of_the_local_pool_killed_during_a_batch_loses_no_job(tmp_path):
+    jobs = [(f"v{i}", pp.Job.from_dict(planar_job(limits={"velocity": 1.0 + 0.1 * i},
+                                                  output={"rate_hz": 100, "trajectory": "t.csv"})))
+            for i in range(16)]
+    killed = []
+
+    def kill_the_first_worker(record):
+        if not killed:
+            killed.append(int(record.worker.rsplit(":", 1)[1]))
+            os.kill(killed[0], signal.SIGKILL)
+
+    records = plan_many(jobs, workers=2, chunk=2, out_dir=tmp_path, on_record=kill_the_first_worker)
+    assert killed and [r.job_id for r in records] == [job_id for job_id, _ in jobs]
+    assert all(r.ok and Path(r.outputs[0]).is_file() for r in records), [r.message for r in records if not r.ok]
+    assert len({r.worker for r in records}) >= 3                   # a new pool took over the lost tasks
+    direct = pp.Job.from_dict(planar_job(limits={"velocity": 1.5})).plan()
+    assert records[5].duration_s == pytest.approx(direct.duration_s, rel=1e-12)
+
+
 def test_jobs_are_bundled_into_tasks_of_the_target_work_or_of_the_given_chunk(monkeypatch):
     jobs = [pp.Job.from_dict(planar_job(grid=10, limits={"velocity": 1.0 + 0.01 * i})) for i in range(20)]
     monkeypatch.setattr("pathpacer.batch.TASK_TARGET_S", 1e3)    # far above 20 jobs' work: one task takes the rest
@@ -253,7 +272,7 @@ def test_parquet_needs_pyarrow_and_dask_needs_the_cluster_extra(tmp_path, capsys
 @pytest.fixture(scope="module")
 def dask_client():
     """A LocalCluster of two worker processes (one thread each) on localhost, with pathpacer imported."""
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
                                   host="127.0.0.1") as cluster, distributed.Client(cluster) as client:
         client.run(lambda: __import__("pathpacer.batch"))
         yield client

@@ -24,7 +24,7 @@ import statistics
 import tempfile
 import time
 from collections import deque
-from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, BrokenExecutor, Executor, Future, ProcessPoolExecutor, wait
 from contextlib import nullcontext
 from dataclasses import dataclass, field, fields, replace
 from enum import Enum
@@ -236,14 +236,15 @@ def _output_clash(job: Job) -> str:
 # ------------------------------------------------------------------------------------------- planning
 
 def plan_many(jobs, executor=None, *, chunk: int | None = None,
-              progress: bool | Callable[[int], Progress] = True, out_dir=None,
-              force: bool = False, on_record: Callable[[JobRecord], None] | None = None) -> list[JobRecord]:
+              progress: bool | Callable[[int], Progress] = True, out_dir=None, force: bool = False,
+              on_record: Callable[[JobRecord], None] | None = None, workers: int | None = None) -> list[JobRecord]:
     """Plan many jobs; one ``JobRecord`` per job, in the order of ``jobs``. Never raises for a job's failure.
 
     jobs: job files, folders of job files, ``Job``s or ``(job_id, Job)`` pairs; a job file with a ``sweep``
     stands for all its jobs (pathpacer.sweep). executor: any ``concurrent.futures.Executor``, a Dask
-    ``Client`` (its executor is used, with ``TASK_RETRIES``), or None for a local process pool with one
-    process per core. chunk: jobs per task (default: enough for ``TASK_TARGET_S`` of work each).
+    ``Client`` (its executor is used, with ``TASK_RETRIES``), or None for a local process pool of ``workers``
+    processes (default: one per core; if one of them dies, the pool is replaced and the jobs of its lost tasks
+    go again). chunk: jobs per task (default: enough for ``TASK_TARGET_S`` of work each).
     progress: a bar on stderr when it is a terminal, or a function of the number of jobs that gives the
     ``Progress`` to advance. out_dir: a folder for
     the outputs (``out_dir/<key>/``: the trajectory files and plot the job names, job.yaml, record.json);
@@ -280,10 +281,11 @@ def plan_many(jobs, executor=None, *, chunk: int | None = None,
         if not groups:
             return list(records)
         own = executor is None
-        executor = local_pool() if own else _as_executor(executor)
+        executors = [local_pool(workers) if own else _as_executor(executor)]
         try:
             first = [(key, entries[indices[0]][1]) for key, indices in groups.items()]
-            for (key, job), record, files in _run(executor, first, chunk, write=store is not None):
+            renew = (lambda: local_pool(workers)) if own else None
+            for (key, job), record, files in _run(executors, renew, first, chunk, write=store is not None):
                 outputs: tuple[str, ...] = ()
                 if store is not None and record.status in STORED:
                     outputs = tuple(str(f) for f in store.save(key, replace(record, job_id="").to_dict(), files,
@@ -293,7 +295,8 @@ def plan_many(jobs, executor=None, *, chunk: int | None = None,
                                           reused=n > 0))
         finally:
             if own:
-                executor.shutdown(wait=True, cancel_futures=True)
+                for pool in executors:
+                    pool.shutdown(wait=True, cancel_futures=True)
     return list(records)
 
 
@@ -306,28 +309,54 @@ def _as_executor(executor) -> Executor:
     return executor
 
 
-def _run(executor: Executor, jobs: list[tuple[str, Job]], chunk: int | None, write: bool):
+def _run(executors: list[Executor], renew: Callable[[], Executor] | None, jobs: list[tuple[str, Job]],
+         chunk: int | None, write: bool):
     """Yield ``((key, job), record, files)`` as tasks complete, keeping ``TASKS_PER_WORKER`` tasks per worker
-    in flight, each of ``chunk`` jobs or sized from the latest jobs' wall times."""
-    queue = deque(jobs)
-    running: dict[Future, list[tuple[str, Job]]] = {}
+    in flight, each of ``chunk`` jobs or sized from the latest jobs' wall times.
+
+    ``executors[-1]`` is the one in use. A local pool breaks when one of its processes dies (killed, out of
+    memory, a crash in native code): ``renew()`` then gives a new one (appended to ``executors``) and the jobs
+    of the lost tasks go again, one per task, each at most TASK_RETRIES more times."""
+    queue = deque((item, 0) for item in jobs)          # (job, failed attempts)
+    running: dict[Future, tuple[Executor, list]] = {}
     wall_times: deque[float] = deque(maxlen=TIMING_WINDOW)
-    workers = _worker_count(executor)
+    workers = _worker_count(executors[-1])
     try:
         while queue or running:
-            capacity = workers()
+            executor, capacity = executors[-1], workers()
             while queue and len(running) < TASKS_PER_WORKER * capacity:
-                size = chunk or _task_size(wall_times, len(queue), capacity)
-                bundle = [queue.popleft() for _ in range(min(size, len(queue)))]
-                running[executor.submit(_plan_bundle, [job for _, job in bundle], write)] = bundle
+                size = 1 if queue[0][1] else chunk or _task_size(wall_times, len(queue), capacity)
+                bundle = [queue.popleft()]
+                while len(bundle) < size and queue and not queue[0][1]:
+                    bundle.append(queue.popleft())
+                try:
+                    future = executor.submit(_plan_bundle, [job for (_, job), _ in bundle], write)
+                except BrokenExecutor as err:    # broken by a task that ended just now: handled below
+                    future = Future()
+                    future.set_exception(err)
+                running[future] = (executor, bundle)
             done, _ = wait(list(running), return_when=FIRST_COMPLETED)
             for future in done:
-                bundle = running.pop(future)
+                used, bundle = running.pop(future)
                 try:
                     outcomes = future.result()
-                except Exception as err:      # the task itself failed: a lost worker beyond Dask's retries, a
-                    outcomes = [_lost(err, job) for _, job in bundle]      # broken pool
-                for item, (record, files) in zip(bundle, outcomes):
+                except BrokenExecutor as err:
+                    if renew is None:
+                        outcomes = [_lost(err, job) for (_, job), _ in bundle]
+                    else:
+                        if used is executors[-1]:
+                            used.shutdown(wait=False, cancel_futures=True)
+                            executors.append(renew())
+                            workers = _worker_count(executors[-1])
+                        for item, attempts in bundle:
+                            if attempts < TASK_RETRIES:
+                                queue.appendleft((item, attempts + 1))
+                            else:
+                                yield (item, *_lost(err, item[1], attempts + 1))
+                        continue
+                except Exception as err:      # the task itself failed: a worker lost beyond Dask's retries, ...
+                    outcomes = [_lost(err, job) for (_, job), _ in bundle]
+                for (item, _), (record, files) in zip(bundle, outcomes):
                     if record.status is not JobStatus.ERROR:
                         wall_times.append(record.wall_time_s)
                     yield item, record, files
@@ -360,10 +389,11 @@ def _worker_count(executor: Executor) -> Callable[[], int]:
     return count
 
 
-def _lost(err: Exception, job: Job) -> tuple[JobRecord, dict]:
+def _lost(err: Exception, job: Job, attempts: int = 1) -> tuple[JobRecord, dict]:
+    tries = f" in each of its {attempts} attempts" if attempts > 1 else ""
     return JobRecord("", JobStatus.ERROR, source=str(job.source or ""),
-                     message=f"the task planning this job failed ({type(err).__name__}: {err}); run the batch "
-                             f"again to plan it"), {}
+                     message=f"the task planning this job failed{tries} ({type(err).__name__}: {err}); run the "
+                             f"batch again to plan it, or plan the job alone with `pathpacer plan` to see why"), {}
 
 
 # ------------------------------------------------------------------------------------------- on a worker

@@ -11,7 +11,7 @@ import os
 import sys
 from pathlib import Path
 
-from .batch import SerialExecutor, check_table_file, local_pool, machine_workers, plan_many, write_table
+from .batch import SerialExecutor, check_table_file, machine_workers, plan_many, write_table
 from .cluster import ADDRESS_VARIABLE, connect, describe
 from .errors import InvalidInput
 from .progress import Progress
@@ -73,24 +73,22 @@ def cmd_batch(args) -> int:
     results = check_table_file(args.results if args.results is not None else out_dir / "results.csv")
     address = args.scheduler or (os.environ.get(ADDRESS_VARIABLE) if args.workers is None else None)
     client = connect(address, label="--scheduler" if args.scheduler else f"${ADDRESS_VARIABLE}") if address else None
+    workers = args.workers or machine_workers()
     if client is not None:
         executor, where = client, describe(client)
-    elif args.workers == 1:
+    elif workers == 1:
         executor, where = SerialExecutor(), "this process"
     else:
-        workers = args.workers or machine_workers()
-        executor, where = local_pool(workers), f"a local pool of {workers} process{'es' * (workers != 1)}"
+        executor, where = None, f"a local pool of {workers} processes"
     enabled = False if args.quiet else (True if args.progress else None)
     try:
         echo(f"planning on {where}; outputs in {out_dir}/")
         records = plan_many(args.jobs, executor, chunk=args.chunk, out_dir=out_dir, force=args.force,
-                            progress=lambda total: Progress(total, "planning", enabled=enabled,
-                                                            delay_s=0.0 if args.progress else 0.5))
+                            workers=workers, progress=lambda total: Progress(total, "planning", enabled=enabled,
+                                                                             delay_s=0.0 if args.progress else 0.5))
     finally:
         if client is not None:
             client.close()
-        else:
-            executor.shutdown(wait=True, cancel_futures=True)
     write_table(records, results)
     failed = [r for r in records if not r.ok]
     for record in failed[:SHOWN_FAILURES]:

@@ -1,0 +1,241 @@
+"""Throughput of batch planning against the number of workers: serial, a local process pool, a Dask LocalCluster.
+
+1000 jobs (``--jobs``) of the Racer3 benchmark path (benchmarks/plan_speed.py), each with its own random
+limits (velocity, acceleration and torque each a seeded random share of 60-100 % of the robot's own), method
+``linear``, N = 100, planned by ``pathpacer.plan_many`` with nothing written (the planning alone), and once
+more with every job's trajectory exported (CSV at 250 Hz into an output folder, as ``pathpacer batch`` does).
+Each executor is started and warmed up first (its start-up is reported apart); then the timed runs go round
+the executors in turn, ``--repeats`` times, and the median of each is reported, so that the machine's noise
+hits all of them alike. The per-task overhead is the time per task of 2000 empty tasks through each executor,
+and the difference between one job per task and the default bundles.
+
+    .venv/bin/python benchmarks/batch_throughput.py [--jobs 1000] [--workers 1,2] [--repeats 3]
+        [--out docs/batch.md] [--figure docs/figures/batch-throughput.png] [--json results.json]
+
+Prints a Markdown report; ``--out`` rewrites its section of that file.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import json
+import shlex
+import statistics
+import sys
+import tempfile
+import time
+from concurrent.futures import Executor, wait
+from pathlib import Path
+
+import numpy as np
+from plan_speed import WAYPOINTS
+from report_sections import machine, write_section
+
+import pathpacer
+from pathpacer.batch import TASK_TARGET_S, SerialExecutor, local_pool, plan_many
+
+SEED = 20240601
+SHARES = (0.6, 1.0)
+EMPTY_TASKS = 2000
+
+
+def make_jobs(count: int, seed: int = SEED) -> list[tuple[str, pathpacer.Job]]:
+    rng = np.random.default_rng(seed)
+    jobs = []
+    for i in range(count):
+        shares = rng.uniform(*SHARES, size=3)
+        limits = {name: {"scale": float(share)} for name, share in zip(("velocity", "acceleration", "torque"), shares)}
+        jobs.append((f"job-{i:04d}", pathpacer.Job.from_dict({
+            "robot": "racer3", "path": {"waypoints": WAYPOINTS.tolist()}, "method": "linear", "grid": 100,
+            "limits": limits, "output": {"rate_hz": 250, "trajectory": "trajectory.csv"}})))
+    return jobs
+
+
+class Counting(Executor):
+    """An executor that counts the tasks it passes on (and looks like the one it wraps to plan_many)."""
+
+    def __init__(self, inner):
+        self.inner, self.tasks = inner, 0
+
+    def __getattr__(self, name):            # _max_workers of a pool, _client of a Dask executor
+        return getattr(self.inner, name)
+
+    def submit(self, fn, /, *args, **kwargs):
+        self.tasks += 1
+        return self.inner.submit(fn, *args, **kwargs)
+
+
+def _empty(_):
+    return None
+
+
+def empty_task_time(executor) -> float:
+    """Seconds per task of EMPTY_TASKS tasks that do nothing, all submitted at once."""
+    started = time.perf_counter()
+    wait([executor.submit(_empty, i) for i in range(EMPTY_TASKS)])
+    return (time.perf_counter() - started) / EMPTY_TASKS
+
+
+def start_executors(workers: list[int]):
+    """name -> (executor, workers, start-up seconds to the first planned job), and what to close at the end."""
+    from distributed import Client, LocalCluster
+
+    executors, closers = {"serial": (SerialExecutor(), 1, 0.0)}, []
+    warm = make_jobs(8, seed=1)
+    for n in workers:
+        started = time.perf_counter()
+        pool = local_pool(n)
+        plan_many(warm[:2 * n], pool, progress=False)
+        executors[f"pool-{n}"] = (pool, n, time.perf_counter() - started)
+        closers.append(pool.shutdown)
+        started = time.perf_counter()
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
+                               host="127.0.0.1")
+        client = Client(cluster)
+        dask = client.get_executor(pure=False, retries=2)
+        plan_many(warm[:2 * n], dask, progress=False)
+        executors[f"dask-{n}"] = (dask, n, time.perf_counter() - started)
+        closers += [client.close, cluster.close]
+    plan_many(warm[:2], SerialExecutor(), progress=False)
+    return executors, closers
+
+
+def timed(jobs, executor, chunk=None, out_dir=None) -> dict:
+    counting = Counting(executor)
+    started = time.perf_counter()
+    records = plan_many(jobs, counting, chunk=chunk, progress=False, out_dir=out_dir, force=True)
+    elapsed = time.perf_counter() - started
+    if not all(r.ok for r in records):
+        raise SystemExit(f"a job failed: {next(r for r in records if not r.ok).message}")
+    return {"elapsed_s": elapsed, "jobs_per_s": len(jobs) / elapsed, "tasks": counting.tasks,
+            "durations": [r.duration_s for r in records],
+            "wall_median_s": statistics.median(r.wall_time_s for r in records),
+            "plan_median_s": statistics.median(r.plan_time_s for r in records)}
+
+
+def run(count: int, workers: list[int], repeats: int) -> dict:
+    jobs = make_jobs(count)
+    executors, closers = start_executors(workers)
+    cases = [(name, name, None, False) for name in executors]
+    cases += [(f"dask-{n} one job per task", f"dask-{n}", 1, False) for n in workers]
+    cases += [(f"pool-{n} one job per task", f"pool-{n}", 1, False) for n in workers]
+    cases += [(f"{name} + CSV outputs", name, None, True) for name in ("serial", f"pool-{max(workers)}",
+                                                                       f"dask-{max(workers)}")]
+    runs: dict[str, list[dict]] = {name: [] for name, *_ in cases}
+    try:
+        overhead = {name: empty_task_time(executor) for name, (executor, _, _) in executors.items()
+                    if name != "serial"}
+        with tempfile.TemporaryDirectory() as folder:
+            for round_index in range(repeats):
+                for name, executor_name, chunk, outputs in cases:
+                    out_dir = Path(folder) / f"{round_index}-{len(runs[name])}" if outputs else None
+                    runs[name].append(timed(jobs, executors[executor_name][0], chunk, out_dir))
+                    print(f"round {round_index + 1}/{repeats} {name}: {runs[name][-1]['jobs_per_s']:.1f} jobs/s",
+                          file=sys.stderr)
+    finally:
+        for close in reversed(closers):
+            close()
+    reference = runs["serial"][0]["durations"]
+    same = all(np.allclose(r["durations"], reference, rtol=1e-12, atol=0) for rs in runs.values() for r in rs)
+    summary = {}
+    for name, executor_name, chunk, outputs in cases:
+        rs = runs[name]
+        summary[name] = {"executor": executor_name, "workers": executors[executor_name][1], "chunk": chunk,
+                         "outputs": outputs, "start_s": executors[executor_name][2],
+                         "jobs_per_s_median": statistics.median(r["jobs_per_s"] for r in rs),
+                         "jobs_per_s_all": [r["jobs_per_s"] for r in rs],
+                         "tasks": statistics.median(r["tasks"] for r in rs),
+                         "wall_median_s": statistics.median(r["wall_median_s"] for r in rs),
+                         "plan_median_s": statistics.median(r["plan_median_s"] for r in rs)}
+    return {"jobs": count, "workers": workers, "repeats": repeats, "summary": summary, "empty_task_s": overhead,
+            "same_durations": same, "task_target_s": TASK_TARGET_S}
+
+
+def markdown(data: dict, command: str, figure: str | None) -> str:
+    s = data["summary"]
+    serial = s["serial"]["jobs_per_s_median"]
+    info = data["machine"]
+    lines = [
+        "## Throughput against workers", "",
+        f"Measured by `{command}` on {_dt.date.today().isoformat()} ({info['cpu']}, {info['cpu_count']} cores, "
+        f"load average {', '.join(f'{x:.1f}' for x in info['load_average'])} at the start: a shared machine; "
+        f"Python {info['python']}, pathpacer {info['pathpacer']}). {data['jobs']} jobs of the Racer3 benchmark "
+        f"path, each with random limits (velocity, acceleration, torque at 60-100 % of the robot's own), "
+        f"`linear`, N = 100; medians of {data['repeats']} runs taken in turn. Every executor gave the same "
+        f"durations to the last digit: {'yes' if data['same_durations'] else 'NO'}.", "",
+        "| executor | workers | jobs per task | jobs/s | × serial | tasks | start-up [s] |",
+        "|---|---:|---|---:|---:|---:|---:|"]
+    for name, row in s.items():
+        chunk = "1" if row["chunk"] == 1 else "bundled (default)"
+        lines.append(f"| {name} | {row['workers']} | {chunk} | {row['jobs_per_s_median']:.1f} | "
+                     f"{row['jobs_per_s_median'] / serial:.2f} | {row['tasks']:.0f} | {row['start_s']:.2f} |")
+    lines += ["", f"A job's wall time on its worker (median, planning alone, serial): "
+                  f"{1e3 * s['serial']['wall_median_s']:.1f} ms, of which `plan` "
+                  f"{1e3 * s['serial']['plan_median_s']:.1f} ms. Start-up: from creating the executor to its first "
+                  f"planned jobs (worker processes importing pathpacer).", "",
+              "Per-task overhead, from the time per task of "
+              f"{EMPTY_TASKS} empty tasks submitted at once: " + ", ".join(
+                  f"{name} {1e3 * t:.2f} ms" for name, t in data["empty_task_s"].items()) + "."]
+    for n in data["workers"]:
+        one, bundled = s.get(f"dask-{n} one job per task"), s.get(f"dask-{n}")
+        if one and bundled and one["tasks"] > bundled["tasks"]:
+            per_task = (data["jobs"] / one["jobs_per_s_median"] - data["jobs"] / bundled["jobs_per_s_median"]) / \
+                (one["tasks"] - bundled["tasks"]) * n
+            lines.append(f"With Dask and {n} worker{'s' * (n > 1)}, one job per task costs "
+                         f"{1e3 * per_task:.2f} ms more per task (worker time) than the default bundles of "
+                         f"≥ {1e3 * data['task_target_s']:.0f} ms ({one['tasks']:.0f} against "
+                         f"{bundled['tasks']:.0f} tasks).")
+    if figure:
+        lines += ["", f"![throughput against workers]({Path(figure).relative_to('docs') if figure.startswith('docs/') else figure})"]
+    return "\n".join(lines) + "\n"
+
+
+def draw(data: dict, file: str):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    s = data["summary"]
+    fig, ax = plt.subplots(figsize=(6.4, 3.8))
+    workers = data["workers"]
+    ax.axhline(s["serial"]["jobs_per_s_median"], color="0.4", linestyle=":", label="serial (this process)")
+    for label, pattern, style in (("process pool", "pool-{}", "o-"), ("Dask LocalCluster", "dask-{}", "s-"),
+                                  ("Dask, one job per task", "dask-{} one job per task", "s--"),
+                                  ("process pool, one job per task", "pool-{} one job per task", "o--")):
+        ax.plot(workers, [s[pattern.format(n)]["jobs_per_s_median"] for n in workers], style, label=label)
+    ax.set_xlabel("workers (processes, one thread each)")
+    ax.set_ylabel("jobs/s (median)")
+    ax.set_xticks(workers)
+    ax.set_ylim(bottom=0)
+    ax.set_title(f"{data['jobs']} Racer3 jobs, linear, N = 100, on {data['machine']['cpu_count']} cores")
+    ax.legend(loc="center left", bbox_to_anchor=(1.02, 0.5), fontsize="small")
+    fig.tight_layout()
+    fig.savefig(file, dpi=110)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--jobs", type=int, default=1000, help="number of jobs (default 1000)")
+    parser.add_argument("--workers", default="1,2", help="comma-separated worker counts (default 1,2)")
+    parser.add_argument("--repeats", type=int, default=3, help="timed runs of each executor (default 3)")
+    parser.add_argument("--out", help="rewrite the 'batch_throughput' section of this Markdown file")
+    parser.add_argument("--figure", help="also draw the throughput against workers into this PNG")
+    parser.add_argument("--json", help="also write all figures to this JSON file")
+    args = parser.parse_args(argv)
+    workers = [int(w) for w in args.workers.split(",") if w.strip()]
+    data = run(args.jobs, workers, args.repeats)
+    data["machine"] = machine(("numpy", "scipy", "highspy", "pin", "distributed"))
+    command = "python benchmarks/batch_throughput.py " + shlex.join(argv if argv is not None else sys.argv[1:])
+    text = markdown(data, command.strip(), args.figure)
+    print(text)
+    if args.figure:
+        draw(data, args.figure)
+    if args.out:
+        write_section(Path(args.out), "batch_throughput", text)
+    if args.json:
+        Path(args.json).write_text(json.dumps(data, indent=1, default=float))
+
+
+if __name__ == "__main__":
+    main()
