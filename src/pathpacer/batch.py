@@ -153,8 +153,8 @@ def machine_workers() -> int:
 
 
 def local_pool(workers: int | None = None) -> ProcessPoolExecutor:
-    """A process pool of ``workers`` processes (default: one per core). On Linux and macOS its processes come
-    from a fork server that has imported pathpacer, so they start in milliseconds without inheriting threads."""
+    """A process pool of ``workers`` processes (default: one per core). Where there is a fork server (Linux,
+    macOS) its processes are forked from one that has imported pathpacer once, and inherit no threads."""
     methods = multiprocessing.get_all_start_methods()
     context = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
     if "forkserver" in methods:
@@ -244,16 +244,16 @@ def plan_many(jobs, executor=None, *, chunk: int | None = None,
     stands for all its jobs (pathpacer.sweep). executor: any ``concurrent.futures.Executor``, a Dask
     ``Client`` (its executor is used, with ``TASK_RETRIES``), or None for a local process pool of ``workers``
     processes (default: one per core; if one of them dies, the pool is replaced and the jobs of its lost tasks
-    go again). chunk: jobs per task (default: enough for ``TASK_TARGET_S`` of work each).
-    progress: a bar on stderr when it is a terminal, or a function of the number of jobs that gives the
-    ``Progress`` to advance. out_dir: a folder for
-    the outputs (``out_dir/<key>/``: the trajectory files and plot the job names, job.yaml, record.json);
-    without it nothing is written. force: plan jobs whose complete outputs are already in ``out_dir``.
-    on_record: called with each record as it arrives (in the order of completion).
+    go again). chunk: jobs per task (default: enough for ``TASK_TARGET_S`` of work each). progress: a bar on
+    stderr when it is a terminal, or a function of the number of jobs that gives the ``Progress`` to advance.
+    out_dir: a folder for the outputs (``out_dir/<key>/``: the trajectory files and plot the job names,
+    job.yaml, record.json); without it nothing is written. force: plan jobs whose complete outputs are
+    already in ``out_dir``. on_record: called with each record as it arrives (in the order of completion).
     """
-    if chunk is not None and (not isinstance(chunk, int) or chunk < 1):
-        raise InvalidInput(f"chunk: expected a number of jobs per task ≥ 1, got {chunk!r}.")
-    entries = _expanded(jobs)
+    for name, value in (("chunk", chunk), ("workers", workers)):
+        if value is not None and (isinstance(value, bool) or not isinstance(value, int) or value < 1):
+            raise InvalidInput(f"{name}: expected a whole number ≥ 1, got {value!r}.")
+    entries = _expanded([jobs] if isinstance(jobs, (str, os.PathLike, Job)) else jobs)
     store = JobStore(out_dir) if out_dir is not None else None
     records: list[JobRecord | None] = [None] * len(entries)
     groups: dict[str, list[int]] = {}          # content hash -> entries that are that job
