@@ -9,6 +9,14 @@ from scipy.interpolate import make_interp_spline
 
 from .errors import InvalidInput
 
+# a spline segment (or a waypoint chord) shorter than this fraction of the path is refused: the interpolating
+# spline through two waypoints 1e-9 of the path apart overshoots them by 1e3 times the path's size (1e7 at
+# 1e-11; measured on random 6-joint waypoints), and no grid or check resolves such a segment
+MIN_SEGMENT = 1e-6
+
+
+WAYPOINT_SHAPES = ("quintic", "monotone")
+
 
 def take_rows(instance, index):
     """The same dataclass of arrays with every field indexed by ``index`` (rows picked, reordered or repeated)."""
@@ -44,6 +52,11 @@ class JointPath:
             raise InvalidInput(f"JointPath: expected a scipy spline with .derivative() (CubicSpline, BSpline, "
                                f"PPoly), got {type(spline).__name__}; for an array of waypoints use "
                                f"JointPath.from_waypoints(Q).")
+        degree = _degree(spline)
+        if degree is not None and degree < 3:
+            raise InvalidInput(f"JointPath: the spline has degree {degree}; a path needs degree ≥ 3 (q' continuous "
+                               f"and q'' bounded, or every knot is a stop), e.g. make_interp_spline(s, Q, k=5) or "
+                               f"JointPath.from_waypoints(Q).")
         self._derivatives = [spline]
         for order in (1, 2, 3):
             try:
@@ -61,17 +74,36 @@ class JointPath:
         self.joint_names = list(joint_names) if joint_names is not None else None
         self.spline = spline
         self._direction_changes = None
+        knots = _interior_knots(spline)
+        self._knots_s = (knots - self._x_start) / self._x_length
+        segments = np.diff(np.concatenate([[0.0], self._knots_s, [1.0]]))
+        if segments.size and segments.min() < MIN_SEGMENT:
+            k = int(np.argmin(segments))
+            edges = np.concatenate([[self._x_start], knots, [x_end]])
+            raise InvalidInput(f"JointPath: the spline's segment {k + 1}, from x = {edges[k]:.10g} to {edges[k + 1]:.10g}, "
+                               f"is {segments[k]:.3g} of its domain long, shorter than {MIN_SEGMENT:g}: such a segment "
+                               f"comes from (nearly) repeated waypoints and makes the spline overshoot; remove or merge "
+                               f"the waypoints there and build the spline again.")
 
     @classmethod
-    def from_waypoints(cls, waypoints, s=None, joint_names: list[str] | None = None) -> "JointPath":
-        """Quintic interpolating spline (C⁴) through ``waypoints`` (m, n_joints) [rad].
+    def from_waypoints(cls, waypoints, s=None, joint_names: list[str] | None = None,
+                       shape: str = "quintic") -> "JointPath":
+        """An interpolating spline through ``waypoints`` (m, n_joints) [rad, or m for prismatic joints].
 
-        ``s`` (m,) gives the waypoints' parameters; by default the cumulative joint-space chord length,
-        scaled to [0, 1]. The spline's second and third derivatives vanish at both ends.
+        shape: "quintic" (C⁴, second and third derivatives zero at both ends; it may overshoot between
+        waypoints, like any smooth interpolant) or "monotone" (C³, degree 7, shape-preserving: between two
+        waypoints each joint moves only from the one value to the other, so no joint passes beyond its
+        waypoints; pathpacer.interpolants). ``s`` (m,) gives the waypoints' parameters; by default the
+        cumulative joint-space chord length, scaled to [0, 1].
         """
-        Q = np.asarray(waypoints, dtype=float)
+        if shape not in WAYPOINT_SHAPES:
+            raise InvalidInput(f"JointPath.from_waypoints: shape must be one of {', '.join(map(repr, WAYPOINT_SHAPES))}, "
+                               f"got {shape!r}.")
+        Q = np.asarray(waypoints, dtype=float) if not isinstance(waypoints, str) else np.empty(0)
         if Q.ndim == 1:
-            Q = Q[:, None]
+            raise InvalidInput(f"JointPath.from_waypoints: waypoints must be a 2-D array, one row per waypoint and one "
+                               f"column per joint, got a 1-D array of {Q.size} values; for one joint pass "
+                               f"Q[:, None], for several give the rows (m, n_joints).")
         if Q.ndim != 2 or Q.shape[0] < 2:
             raise InvalidInput(f"JointPath.from_waypoints: waypoints must be an (m, n_joints) array with m ≥ 2 rows, "
                                f"got shape {np.shape(waypoints)}.")
@@ -87,12 +119,22 @@ class JointPath:
                 k = repeated[0]
                 raise InvalidInput(f"JointPath.from_waypoints: waypoints {k + 1} and {k + 2} are identical; "
                                    f"remove the repeated row (a path cannot pass one point twice in a row).")
+            near = np.flatnonzero(chord < MIN_SEGMENT * chord.sum())
+            if near.size:
+                k = near[0]
+                raise InvalidInput(f"JointPath.from_waypoints: waypoints {k + 1} and {k + 2} are only "
+                                   f"{chord[k]:.3g} rad apart, {chord[k] / chord.sum():.3g} of the path's length "
+                                   f"(less than {MIN_SEGMENT:g}): the spline through them would overshoot them "
+                                   f"by far; remove one of the two rows or merge them into one.")
             s = np.concatenate([[0.0], np.cumsum(chord)]) / chord.sum()
         else:
             s = np.asarray(s, dtype=float)
             if s.shape != (Q.shape[0],) or not np.all(np.isfinite(s)) or np.any(np.diff(s) <= 0):
                 raise InvalidInput(f"JointPath.from_waypoints: s must be {Q.shape[0]} strictly increasing finite "
                                    f"values, one per waypoint.")
+        if shape == "monotone":
+            from .interpolants import monotone_c3
+            return cls(monotone_c3(s, Q), joint_names=joint_names)
         natural = [(2, np.zeros(Q.shape[1])), (3, np.zeros(Q.shape[1]))]
         spline = make_interp_spline(s, Q, k=5, bc_type=(natural, natural))
         return cls(spline, joint_names=joint_names)
@@ -112,6 +154,16 @@ class JointPath:
             else:
                 values.append(self._x_length**order * np.asarray(spline(x), dtype=float).reshape(s.size, self.n_joints))
         return PathSamples(s, *values)
+
+    def corners(self) -> np.ndarray:
+        """Parameters s (sorted) inside the path where q‴ may jump (the knots of a cubic spline, any PPoly's
+        breakpoints): there acceleration, jerk and torque have corners, which rows and the check must sit on."""
+        spline = self.spline
+        if hasattr(spline, "t") and hasattr(spline, "k"):  # BSpline: continuity C^(k - multiplicity)
+            values, counts = np.unique(spline.t[spline.k + 1:-spline.k - 1], return_counts=True)
+            smooth = spline.k - counts >= 3
+            return ((values[~smooth] - self._x_start) / self._x_length).astype(float)
+        return self._knots_s.copy()
 
     def direction_changes(self, joint: int, samples: int = 4096) -> np.ndarray:
         """Parameters s (sorted) inside the path where joint ``joint`` (0-based) reverses: q'_j changes sign.
@@ -142,6 +194,23 @@ class JointPath:
 
     def __call__(self, s) -> np.ndarray:
         return self.evaluate(np.atleast_1d(s)).q
+
+
+def _degree(spline) -> int | None:
+    """The polynomial degree of a scipy spline (BSpline: k; PPoly, BPoly, CubicSpline: from c), or None."""
+    if hasattr(spline, "k") and hasattr(spline, "t"):
+        return int(spline.k)
+    c = getattr(spline, "c", None)
+    return int(np.shape(c)[0]) - 1 if c is not None and np.ndim(c) >= 2 else None
+
+
+def _interior_knots(spline) -> np.ndarray:
+    """The distinct breakpoints strictly inside the spline's domain, in its own parameter."""
+    if hasattr(spline, "t") and hasattr(spline, "k"):
+        inner = spline.t[spline.k + 1:-spline.k - 1]
+    else:
+        inner = np.asarray(getattr(spline, "x", np.empty(0)), dtype=float)[1:-1]
+    return np.unique(np.asarray(inner, dtype=float))
 
 
 def _domain(spline) -> tuple[float, float]:

@@ -11,17 +11,19 @@ from .diagnose import check_boundary_speeds, explain_infeasibility
 from .errors import Infeasible, InvalidInput, SolverFailed, VerificationFailed
 from .families import BSplineFamily, PiecewiseLinearFamily, default_control_points
 from .formulations.points import EvaluationPoints
-from .formulations.rows import PointMaps, build_rows, reference_free, stacked, velocity_caps
-from .limits import JointBounds, Limits
+from .formulations.rows import PointMaps, velocity_caps
+from .limits import JointBounds, Limits, joint_label, units
 from .path import JointPath, take_rows
+from .positions import POSITION_LIMITS, PositionReport, check_positions
+from .positions import enforce as enforce_positions
 from .profiles import BSplineProfile, PiecewiseLinearProfile
 from .robot import Robot
-from .row_generation import RowGeneration
 from .scaling import TimeUnit, time_unit
+from .solvers import for_method
 from .solvers.status import Status
 from .trajectory import SampledTrajectory, Trajectory
 from .verify import (DEFAULT_POINTS_PER_INTERVAL, DEFAULT_TOLERANCE, DenseCheck, VerificationReport, friction_reversals,
-                     joint_quantities)
+                     joint_quantities, path_corners)
 
 METHODS = ("linear", "socp", "bspline")
 ROW_RULES = ("safe", "midpoint")
@@ -30,8 +32,7 @@ ON_VIOLATION = ("repair", "raise")
 # fails: the neighbours of a failing point come close to failing too, and one round then mostly suffices
 REPAIR_AIM = 0.5
 MIN_TOLERANCE = 1e-6  # below the solvers' own accuracy no plan could pass
-# relative accuracy of a duration from each backend: the SCP stops once its steps are below it
-SOLVER_PRECISION = {"linear": 1e-9, "socp": 2e-5, "bspline": 1e-9}
+MAX_GRID = 20000      # intervals; a linear plan on 4000 takes over a second, and it grows faster than N
 
 
 @dataclass(frozen=True)
@@ -63,6 +64,7 @@ class PlanResult:
     solver_iterations: int
     scp_history: tuple[ScpIterate, ...] = ()
     notes: tuple[str, ...] = field(default=())
+    positions: PositionReport | None = None   # the joint ranges along the path (with a robot)
 
     @property
     def duration_s(self) -> float:
@@ -91,19 +93,25 @@ class PlanResult:
     def summary(self) -> str:
         return (f"{self.method} ({self.row_rule} rows), N = {self.grid.size - 1}: duration {self.duration_s:.6f} s, "
                 f"plan {1e3 * self.total_time_s:.2f} ms (build {1e3 * self.build_time_s:.2f}, solve "
-                f"{1e3 * self.solve_time_s:.2f}, verify {1e3 * self.verify_time_s:.2f})\n" + self.report.summary())
+                f"{1e3 * self.solve_time_s:.2f}, verify {1e3 * self.verify_time_s:.2f})\n" + self.report.summary()
+                + ("" if self.positions is None else "\n" + self.positions.summary())
+                + "".join(f"\nnote: {note}" for note in self.notes))
 
 
 def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = None, method: str = "linear",
          grid=100, *, start_speed: float = 0.0, end_speed: float = 0.0, row_rule: str = "safe",
          tolerance: float = DEFAULT_TOLERANCE, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
          on_violation: str = "repair", max_repairs: int = 6, max_scp_iterations: int = 30,
-         scp_tolerance: float = 1e-7, control_points: int | None = None, degree: int = 3) -> PlanResult:
+         scp_tolerance: float = 1e-7, control_points: int | None = None, degree: int = 3,
+         solver: str | None = None, position_limits: str = "raise") -> PlanResult:
     """Time-optimal motion along ``path`` within ``limits``.
 
     path: a JointPath. limits: Limits; with a robot, any limit left unset comes from ``robot.limits()``.
-    method: "linear" (the paper's max-speed LP, HiGHS), "socp" (min-time baseline, Clarabel), or "bspline"
-    (max-speed LP over a B-spline z: smooth, the method for jerk limits).
+    method: "linear" (the paper's max-speed LP), "socp" (min-time baseline, Clarabel), or "bspline"
+    (max-speed LP over a B-spline z, HiGHS: smooth, the method for jerk limits).
+    solver: the backend by name (``pathpacer.solvers.BACKENDS``); default per method: "reachability" for
+    "linear" (compiled, O(N)), "highs" for "bspline", "clarabel" for "socp". ``solver="highs"`` solves the
+    linear method's LP exactly (the paper's optimum; docs/methods.md says where the two differ).
     grid: number of intervals N, or the grid points themselves (increasing, from path start to end).
     start_speed, end_speed: path speed ṡ [1/s] at the ends (0 = rest).
     row_rule: "safe" (rows at both ends of each interval and inside it, at most 1/300 of the path apart, and
@@ -119,17 +127,29 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     ``row_rule``; its knots on grid nodes.
     max_scp_iterations, scp_tolerance: the sequential scheme for jerk and viscous friction stops when the
     duration changes by less than ``scp_tolerance`` (relative) or after ``max_scp_iterations`` steps.
+    position_limits: with a robot, the path's positions are checked against its joint ranges before planning
+    (exactly: at the path's ends and wherever a joint reverses); "raise" (InvalidInput naming joint, s and
+    excess) or "warn" (a note). Waypoints that look like degrees are refused either way.
     """
     started = time.perf_counter()
     grid_s, bounds, notes = _validated(path, limits, robot, method, grid, start_speed, end_speed, row_rule,
                                        tolerance, points_per_interval, on_violation, max_repairs,
                                        max_scp_iterations)
+    if position_limits not in POSITION_LIMITS:
+        raise InvalidInput(f"plan: position_limits must be one of {', '.join(map(repr, POSITION_LIMITS))}, got "
+                           f"{position_limits!r}.")
+    positions = None
+    if robot is not None:
+        positions = check_positions(path, robot.position_lower, robot.position_upper, robot.joint_names,
+                                    robot.joint_kinds)
+        notes.extend(enforce_positions(positions, position_limits))
     points_per_interval, max_repairs = int(points_per_interval), int(max_repairs)
+    backend = for_method(method, solver)
     check_boundary_speeds(path, bounds, start_speed, end_speed)
-    family = _family(method, grid_s, control_points, degree)
+    family = _family(method, grid_s, control_points, degree, backend)
     points = family.initial_points(row_rule)
     if method == "bspline" or row_rule == "safe":  # the paper's midpoint rule is kept as it is
-        points = _with_friction_reversals(points, path, grid_s, robot, bounds)
+        points = _with_one_sided_points(points, path, grid_s, robot, bounds)
     x, history, dense_check, outcome = None, [], None, []
     # the solvers see the problem in a time unit of its own (z of order one), the check in SI
     unit = time_unit(path.evaluate(grid_s), bounds)
@@ -160,7 +180,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
                          f"passed the dense check, but may be slower than the optimum.")
         result = PlanResult(method, family.rows_label(row_rule), outcome[-1].status, profile, report.with_repairs(repairs),
                             Trajectory(path, profile, robot), bounds, build_s, solve_s, verify_s,
-                            time.perf_counter() - started, iterations, tuple(history), tuple(notes))
+                            time.perf_counter() - started, iterations, tuple(history), tuple(notes), positions)
         if report.passed:
             return result
         worst = report.worst.describe()
@@ -191,6 +211,7 @@ def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_ru
                                  ("on_violation", on_violation, ON_VIOLATION)):
         if value not in allowed:
             raise InvalidInput(f"plan: {name} must be one of {', '.join(map(repr, allowed))}, got {value!r}.")
+    _check_types(limits, robot)
     if robot is not None and robot.n_joints != path.n_joints:
         raise InvalidInput(f"plan: the robot {robot.name!r} has {robot.n_joints} joints but the path has "
                            f"{path.n_joints}; give one path column per robot joint.")
@@ -204,12 +225,6 @@ def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_ru
     smooth = method == "bspline"
     if robot is not None:
         own = robot.limits()
-        for quantity, values, unit in (("velocity", robot.velocity_limit, "rad/s"), ("torque", robot.effort_limit, "N·m")):
-            unset = np.flatnonzero(values <= 0)
-            if unset.size and getattr(user, quantity) is None:
-                notes.append(f"the robot gives no {quantity} limit for joint(s) "
-                             f"{', '.join(str(j + 1) for j in unset)}, so its {quantity} limits are not imposed; "
-                             f"give {quantity} limits [{unit}] to impose them.")
         if user.jerk is None and own.jerk is not None and not smooth:
             own = own.replace(jerk=None, min_jerk=None)
             notes.append(f"the robot's default jerk limit is not imposed: method {method!r} has a piecewise-"
@@ -224,10 +239,15 @@ def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_ru
     if effective.torque is not None and robot is None:
         raise InvalidInput("plan: torque limits need a robot model; pass robot=Robot.from_urdf(...) or "
                            "pathpacer.robots.racer3().")
-    bounds = effective.bounds(path.n_joints)
+    kinds = robot.joint_kinds if robot is not None else None
+    names = robot.joint_names if robot is not None else path.joint_names
+    bounds = effective.bounds(path.n_joints, kinds, names)
     if not bounds:
         raise InvalidInput("plan: no limit is imposed, so the time-optimal motion is infinitely fast; give at "
                            "least a velocity or acceleration limit.")
+    if robot is not None:
+        notes.extend(robot.notes)
+        notes.extend(unset_limit_notes(path, bounds, smooth, names, kinds))
     for name, value in (("start_speed", start_speed), ("end_speed", end_speed)):
         if not (_is_number(value) and np.isfinite(value) and value >= 0):
             raise InvalidInput(f"plan: {name} is the path speed ṡ [1/s] at that end and must be a number ≥ 0, "
@@ -242,13 +262,72 @@ def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_ru
     return _grid(path, grid), bounds, notes
 
 
+def _check_grid_size(intervals: int):
+    if intervals > MAX_GRID:
+        raise InvalidInput(f"plan: a grid of {intervals} intervals is more than {MAX_GRID}: the problem would take "
+                           f"minutes to build and solve; the dense check verifies every limit between grid points "
+                           f"anyway, so 100 to 1000 intervals suffice (give grid=1000 at most for B-splines).")
+
+
+def _check_types(limits, robot):
+    if isinstance(limits, Robot):
+        raise InvalidInput("plan: limits got a Robot; pass it as robot= (pathpacer.plan(path, robot=robot)), and "
+                           "limits (pathpacer.Limits(...)) only for limits other than the robot's own.")
+    if limits is not None and not isinstance(limits, Limits):
+        raise InvalidInput(f"plan: limits must be pathpacer.Limits (e.g. Limits(acceleration=15.0)), got "
+                           f"{type(limits).__name__}.")
+    if isinstance(robot, str):
+        raise InvalidInput(f"plan: robot must be a pathpacer.Robot, got the string {robot!r}; use "
+                           f"pathpacer.robots.{robot}() for a built-in robot or pathpacer.Robot.from_urdf(file)."
+                           if robot in ("racer3", "planar2") else
+                           f"plan: robot must be a pathpacer.Robot, got the string {robot!r}; load it with "
+                           f"pathpacer.Robot.from_urdf({robot!r}) (or pathpacer.robots.racer3()).")
+    if robot is not None and not isinstance(robot, Robot):
+        raise InvalidInput(f"plan: robot must be a pathpacer.Robot (Robot.from_urdf(file) or "
+                           f"pathpacer.robots.racer3()), got {type(robot).__name__}.")
+
+
+def unset_limit_notes(path: JointPath, bounds: dict[str, JointBounds], smooth: bool, names, kinds) -> list[str]:
+    """Notes naming each joint whose limit is unset (and asking for it where the joint moves), and each joint
+    without any acceleration limit."""
+    moving = np.abs(path.evaluate(np.linspace(path.s_start, path.s_end, 201)).dq).max(axis=0) > 0
+    notes = []
+    quantities = ("velocity", "acceleration", "torque") + (("jerk",) if smooth else ())
+    for quantity in quantities:
+        limit = bounds.get(quantity)
+        if limit is None:
+            if quantity == "acceleration":
+                notes.append("no acceleration limit on any joint: the plan accelerates as hard as the other "
+                             "limits allow; give acceleration limits (Limits(acceleration=...), --max-acceleration, "
+                             "or max_acceleration in a joint_limits.yaml).")
+            continue
+        unset = limit.unset
+        if not unset.size:
+            continue
+        labels = ", ".join(joint_label(j, names) for j in unset)
+        moved = [joint_label(j, names) for j in unset if moving[j]]
+        symbol = units(quantity, [kinds[j] for j in unset] if kinds else None)
+        if moved:
+            ask = f"; {', '.join(moved)} {'moves' if len(moved) == 1 else 'move'} along the path: give the limit [{symbol}]"
+        elif quantity == "torque":
+            ask = f"; give it [{symbol}] (a joint carries its load even where it does not move)"
+        else:
+            ask = " (not moving along this path)"
+        notes.append(f"no {quantity} limit for {labels}: unset there, every other joint's {quantity} limit is "
+                     f"imposed{ask}.")
+    return notes
+
+
 def _grid(path: JointPath, grid) -> np.ndarray:
     if np.ndim(grid) == 0:
-        if not float(grid).is_integer() or int(grid) < 2:
+        if not _is_number(grid) or not float(grid).is_integer() or int(grid) < 2:
             raise InvalidInput(f"plan: grid must be a number of intervals ≥ 2 or an array of grid points, "
                                f"got {grid!r}.")
+        _check_grid_size(int(grid))
         return np.linspace(path.s_start, path.s_end, int(grid) + 1)
     points = np.asarray(grid, dtype=float)
+    if points.ndim == 1:
+        _check_grid_size(points.size - 1)
     if points.ndim != 1 or points.size < 3 or np.any(np.diff(points) <= 0) or not np.all(np.isfinite(points)):
         raise InvalidInput("plan: grid points must be a 1-D strictly increasing array of at least 3 finite values.")
     span = max(path.length, 1.0)
@@ -355,7 +434,7 @@ def _solve(path, bounds, unit, family, points, evaluations, state, start_speed, 
         coarse = False
         if sequential and x_ref is not None:
             history.append(ScpIterate(outcome.objective, profile.duration_s, _jerk_ratio(maps, x, at_points, bounds)))
-            settled = max(scp_tol, SOLVER_PRECISION[family.method])
+            settled = max(scp_tol, family.backend.precision)
             previous = history[-2].duration_s if len(history) >= 2 else reference_duration
             if previous is not None:
                 change = abs(history[-1].duration_s - previous) / history[-1].duration_s
@@ -405,54 +484,13 @@ class _Problem:
 
     def engine(self, family, bounds, col_caps, z_start, z_end):
         if self._engine is None:
-            if family.row_generation:
-                self._engine = RowGeneration(family, bounds, col_caps, z_start, z_end)
-            else:
-                self._engine = _RebuiltEachStep(family, bounds, col_caps, z_start, z_end)
+            self._engine = family.backend.engine(family, bounds, col_caps, z_start, z_end)
         return self._engine
 
 
-class _RebuiltEachStep:
-    """The problem built whole for every step, for a family without row generation (the SOCP: Clarabel, an
-    interior-point method, keeps no model to add to and has no warm start)."""
-
-    def __init__(self, family, bounds, col_caps, z_start, z_end):
-        self.family, self.bounds, self.col_caps, self.z_start, self.z_end = family, bounds, col_caps, z_start, z_end
-
-    def rows(self, batches, x_reference=None):
-        z_ref = None if x_reference is None else np.concatenate([b.maps.value @ x_reference for b in batches])
-        return _rows_by_batch(batches, self.bounds, z_ref)
-
-    def solve(self, batches, x_reference=None, coarse: bool = False):
-        """``coarse`` is for row generation; a whole problem has every row anyway."""
-        problem = self.family.problem(self.rows(batches, x_reference), self.col_caps, self.z_start, self.z_end)
-        return self.family.solver(problem)
-
-
-def _rows_by_batch(batches, bounds, z_ref):
-    """The rows of each batch of points, batch after batch: a repair round's rows extend the last round's.
-
-    Within a batch, the rows that do not depend on the reference profile come first, built once."""
-    parts, offsets = [], []
-    for b in batches:
-        fixed = reference_free(bounds, b.dynamics)
-        if b.fixed_rows is None:
-            b.fixed_rows = build_rows(b.maps, b.samples, bounds, b.dynamics, velocity_rows=b.velocity,
-                                      quantities=fixed)
-        parts.append(b.fixed_rows)
-        offsets.append(b.index[0])
-        moving = set(bounds) - fixed
-        if moving:
-            parts.append(build_rows(b.maps, b.samples, bounds, b.dynamics, velocity_rows=b.velocity,
-                                    z_reference=None if z_ref is None else z_ref[b.index], z_caps=b.caps,
-                                    quantities=moving))
-            offsets.append(b.index[0])
-    return parts[0] if len(parts) == 1 else stacked(parts, offsets)
-
-
-def _family(method, grid_s, control_points, degree):
+def _family(method, grid_s, control_points, degree, backend):
     if method != "bspline":
-        return PiecewiseLinearFamily(grid_s, method)
+        return PiecewiseLinearFamily(grid_s, method, backend)
     if not (_is_number(degree) and float(degree).is_integer() and 2 <= degree <= 7):
         raise InvalidInput(f"plan: degree of the B-spline z must be a whole number from 2 to 7, got {degree!r} "
                            f"(3 gives a continuous jerk; for degree 1 use method 'linear').")
@@ -462,13 +500,17 @@ def _family(method, grid_s, control_points, degree):
         raise InvalidInput(f"plan: control_points must be a whole number from {int(degree) + 1} (degree + 1) to "
                            f"{most} (grid intervals + degree), got {control_points!r}; the knots sit on grid "
                            f"nodes, so a finer z needs a finer grid.")
-    return BSplineFamily(grid_s, int(n_control), int(degree))
+    return BSplineFamily(grid_s, int(n_control), int(degree), backend)
 
 
-def _with_friction_reversals(points, path, grid_s, robot, bounds) -> EvaluationPoints:
-    """``points`` and both sides of every reversal of a joint with Coulomb friction, where its torque jumps: the
-    dense check looks there, and without rows there a repair round would add them."""
-    k, theta = friction_reversals(path, grid_s, robot) if "torque" in bounds else (np.empty(0, dtype=int), None)
+def _with_one_sided_points(points, path, grid_s, robot, bounds) -> EvaluationPoints:
+    """``points`` and both sides of every corner of the path (where q‴ jumps) and of every reversal of a joint
+    with Coulomb friction (where its torque jumps): the dense check looks there, and without rows there a
+    repair round would add them."""
+    k, theta = path_corners(path, grid_s)
+    if "torque" in bounds:
+        k_reversal, theta_reversal = friction_reversals(path, grid_s, robot)
+        k, theta = np.concatenate([k, k_reversal]), np.concatenate([theta, theta_reversal])
     return points.joined(EvaluationPoints(k, theta, np.ones(k.size, dtype=bool))) if k.size else points
 
 
