@@ -2,17 +2,22 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields
 
 import numpy as np
-from scipy.interpolate import make_interp_spline
+from scipy.interpolate import PPoly, make_interp_spline
 
+from . import _core
 from .errors import InvalidInput
 
 # a spline segment (or a waypoint chord) shorter than this fraction of the path is refused: the interpolating
 # spline through two waypoints 1e-9 of the path apart overshoots them by 1e3 times the path's size (1e7 at
 # 1e-11; measured on random 6-joint waypoints), and no grid or check resolves such a segment
 MIN_SEGMENT = 1e-6
+
+
+WAYPOINT_SHAPES = ("quintic", "monotone")
 
 
 def take_rows(instance, index):
@@ -49,6 +54,11 @@ class JointPath:
             raise InvalidInput(f"JointPath: expected a scipy spline with .derivative() (CubicSpline, BSpline, "
                                f"PPoly), got {type(spline).__name__}; for an array of waypoints use "
                                f"JointPath.from_waypoints(Q).")
+        degree = _degree(spline)
+        if degree is not None and degree < 3:
+            raise InvalidInput(f"JointPath: the spline has degree {degree}; a path needs degree ≥ 3 (q' continuous "
+                               f"and q'' bounded, or every knot is a stop), e.g. make_interp_spline(s, Q, k=5) or "
+                               f"JointPath.from_waypoints(Q).")
         self._derivatives = [spline]
         for order in (1, 2, 3):
             try:
@@ -66,6 +76,7 @@ class JointPath:
         self.joint_names = list(joint_names) if joint_names is not None else None
         self.spline = spline
         self._direction_changes = None
+        self._pieces = None
         knots = _interior_knots(spline)
         self._knots_s = (knots - self._x_start) / self._x_length
         segments = np.diff(np.concatenate([[0.0], self._knots_s, [1.0]]))
@@ -78,15 +89,24 @@ class JointPath:
                                f"the waypoints there and build the spline again.")
 
     @classmethod
-    def from_waypoints(cls, waypoints, s=None, joint_names: list[str] | None = None) -> "JointPath":
-        """Quintic interpolating spline (C⁴) through ``waypoints`` (m, n_joints) [rad].
+    def from_waypoints(cls, waypoints, s=None, joint_names: list[str] | None = None,
+                       shape: str = "quintic") -> "JointPath":
+        """An interpolating spline through ``waypoints`` (m, n_joints) [rad, or m for prismatic joints].
 
-        ``s`` (m,) gives the waypoints' parameters; by default the cumulative joint-space chord length,
-        scaled to [0, 1]. The spline's second and third derivatives vanish at both ends.
+        shape: "quintic" (C⁴, second and third derivatives zero at both ends; it may overshoot between
+        waypoints, like any smooth interpolant) or "monotone" (C³, degree 7, shape-preserving: between two
+        waypoints each joint moves only from the one value to the other, so no joint passes beyond its
+        waypoints; pathpacer.interpolants). ``s`` (m,) gives the waypoints' parameters; by default the
+        cumulative joint-space chord length, scaled to [0, 1].
         """
-        Q = np.asarray(waypoints, dtype=float)
+        if shape not in WAYPOINT_SHAPES:
+            raise InvalidInput(f"JointPath.from_waypoints: shape must be one of {', '.join(map(repr, WAYPOINT_SHAPES))}, "
+                               f"got {shape!r}.")
+        Q = np.asarray(waypoints, dtype=float) if not isinstance(waypoints, str) else np.empty(0)
         if Q.ndim == 1:
-            Q = Q[:, None]
+            raise InvalidInput(f"JointPath.from_waypoints: waypoints must be a 2-D array, one row per waypoint and one "
+                               f"column per joint, got a 1-D array of {Q.size} values; for one joint pass "
+                               f"Q[:, None], for several give the rows (m, n_joints).")
         if Q.ndim != 2 or Q.shape[0] < 2:
             raise InvalidInput(f"JointPath.from_waypoints: waypoints must be an (m, n_joints) array with m ≥ 2 rows, "
                                f"got shape {np.shape(waypoints)}.")
@@ -115,6 +135,9 @@ class JointPath:
             if s.shape != (Q.shape[0],) or not np.all(np.isfinite(s)) or np.any(np.diff(s) <= 0):
                 raise InvalidInput(f"JointPath.from_waypoints: s must be {Q.shape[0]} strictly increasing finite "
                                    f"values, one per waypoint.")
+        if shape == "monotone":
+            from .interpolants import monotone_c3
+            return cls(monotone_c3(s, Q), joint_names=joint_names)
         natural = [(2, np.zeros(Q.shape[1])), (3, np.zeros(Q.shape[1]))]
         spline = make_interp_spline(s, Q, k=5, bc_type=(natural, natural))
         return cls(spline, joint_names=joint_names)
@@ -124,8 +147,12 @@ class JointPath:
         return self.s_end - self.s_start
 
     def evaluate(self, s) -> PathSamples:
-        """q, q', q'', q''' at every ``s`` (M,) in [0, 1], in one vectorised call per derivative."""
-        s = np.asarray(s, dtype=float)
+        """q, q', q'', q''' at every ``s`` (M,) in [0, 1]: from the spline's pieces as polynomials, converted once
+        (compiled, rust/src/path.rs), or for a spline of another kind by one vectorised call per derivative."""
+        s = np.ascontiguousarray(s, dtype=float).reshape(-1)
+        pieces = self._polynomial_pieces()
+        if pieces is not None:
+            return PathSamples(s, *_core.evaluate_path(*pieces, s, self._x_start, self._x_length))
         x = self._x_start + self._x_length * s
         values = []
         for order, spline in enumerate(self._derivatives):
@@ -134,6 +161,14 @@ class JointPath:
             else:
                 values.append(self._x_length**order * np.asarray(spline(x), dtype=float).reshape(s.size, self.n_joints))
         return PathSamples(s, *values)
+
+    def _polynomial_pieces(self):
+        """(breaks (P + 1,), coefficients (k + 1, P, n)) of the spline in scipy's PPoly layout (powers of x − break,
+        highest first), made once; None for a spline that is neither a BSpline nor a PPoly."""
+        if self._pieces is None:
+            self._pieces = _polynomial_pieces(self.spline, self._derivatives, self._x_start,
+                                              self._x_start + self._x_length, self.n_joints) or ()
+        return self._pieces or None
 
     def corners(self) -> np.ndarray:
         """Parameters s (sorted) inside the path where q‴ may jump (the knots of a cubic spline, any PPoly's
@@ -174,6 +209,32 @@ class JointPath:
 
     def __call__(self, s) -> np.ndarray:
         return self.evaluate(np.atleast_1d(s)).q
+
+
+def _polynomial_pieces(spline, derivatives, x_start, x_end, n_joints):
+    """The pieces of ``JointPath._polynomial_pieces``, or None if the spline is of another kind."""
+    if isinstance(spline, PPoly):
+        c = np.asarray(spline.c, dtype=float)
+        return np.ascontiguousarray(spline.x, dtype=float), np.ascontiguousarray(c.reshape(*c.shape[:2], n_joints))
+    if not (hasattr(spline, "t") and hasattr(spline, "k")):
+        return None
+    k = int(spline.k)
+    breaks = np.unique(np.concatenate([[x_start], _interior_knots(spline), [x_end]]))
+    # the Taylor coefficients at each piece's start, q^(d)(x_i) / d!, right-sided (a BSpline is evaluated on
+    # [t_i, t_i+1)): a degree-k spline is a degree-k polynomial on each piece, so they are exact
+    at, coef = breaks[:-1], np.empty((k + 1, breaks.size - 1, n_joints))
+    for d in range(k + 1):
+        derivative = derivatives[d] if d < len(derivatives) and derivatives[d] is not None else spline.derivative(d)
+        coef[k - d] = np.asarray(derivative(at), dtype=float).reshape(at.size, n_joints) / math.factorial(d)
+    return breaks, coef
+
+
+def _degree(spline) -> int | None:
+    """The polynomial degree of a scipy spline (BSpline: k; PPoly, BPoly, CubicSpline: from c), or None."""
+    if hasattr(spline, "k") and hasattr(spline, "t"):
+        return int(spline.k)
+    c = getattr(spline, "c", None)
+    return int(np.shape(c)[0]) - 1 if c is not None and np.ndim(c) >= 2 else None
 
 
 def _interior_knots(spline) -> np.ndarray:
