@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InvalidInput
-from .limits import JointBounds, Limits, unit
+from .limits import UNITS, JointBounds, Limits, joint_label, unit
 from .robot import Robot
 from .trajectory import SampledTrajectory
 
@@ -70,7 +70,9 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
     bounds = _bounds(limits, n, robot)
     t = np.asarray(samples.t, dtype=float)
     findings = []
-    values = {"velocity": (samples.qd, ""), "acceleration": (samples.qdd, "")}
+    derived = getattr(samples, "derived", ())
+    values = {"velocity": (samples.qd, "derived from q: the file has no velocities" if "qd" in derived else ""),
+              "acceleration": (samples.qdd, "derived: the file has no accelerations" if "qdd" in derived else "")}
     if "jerk" in bounds:
         values["jerk"] = _jerk(samples, bounds["jerk"])
     if "torque" in bounds:
@@ -92,7 +94,11 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
                                     + ", ".join(bounds[name].label(j) for j in unset), checked=False))
     if robot is not None:
         findings.extend(_positions(samples, robot, 1 + tolerance))
-    findings.append(_consistency(samples, bounds.get("velocity"), consistency_tolerance))
+    if "qd" in derived:
+        findings.append(Finding("consistency", 0, 0.0, 0.0, 0.0, 0.0, consistency_tolerance,
+                                "the file has no velocities to compare with q", checked=False))
+    else:
+        findings.append(_consistency(samples, bounds.get("velocity"), consistency_tolerance))
     return findings
 
 
@@ -211,3 +217,33 @@ def _consistency(samples: SampledTrajectory, velocity: JointBounds | None, allow
     return Finding("consistency", int(j) + 1, float(ratio[i, j]), float(0.5 * (t[i] + t[i + 1])),
                    float(mismatch[i, j]), float(scale[j]), allowed, label,
                    unit=velocity.unit(int(j)) if velocity is not None else unit("velocity"))
+
+
+# ------------------------------------------------------------------------------------------- printing
+
+def against(value: float, bound: float, unit: str) -> str:
+    """``10.47 rad/s against the lower limit 10.47 rad/s``: magnitudes, with the side of the limit."""
+    side = "upper" if value >= 0 else "lower"
+    return f"{abs(value):.6g} {unit} against the {side} limit {abs(bound):.6g} {unit}"
+
+
+def format_finding(finding: Finding, joint_names=None) -> str:
+    """One line of ``pathpacer check``'s printout."""
+    if not finding.checked:
+        return f"  {finding.name:<13} not checked: {finding.detail}"
+    verdict = "ok" if finding.passed else "EXCEEDED"
+    where = f"{joint_label(finding.joint - 1, joint_names)} at t = {finding.t_s:.4f} s"
+    if finding.name == "consistency":
+        return (f"  {finding.name:<13}{100 * finding.ratio:8.3f} %  {where}: qd differs from the derivative of q "
+                f"by {abs(finding.value):.3g} {finding.unit or 'rad/s'}, relative to the {finding.detail} (allowed "
+                f"{100 * finding.allowed:g} %)  {verdict}")
+    source = f" [{finding.detail}]" if finding.detail else ""
+    if finding.name == "position":     # signed: a range need not be symmetric about 0
+        return (f"  {finding.name:<13}{100 * finding.ratio:8.2f} %  {where}: {finding.value:.6g} {finding.unit}, "
+                f"the end of its range at {finding.bound:.6g} {finding.unit}{source}  {verdict}")
+    return (f"  {finding.name:<13}{100 * finding.ratio:8.2f} %  {where}: "
+            f"{against(finding.value, finding.bound, finding.unit or UNITS[finding.name])}{source}  {verdict}")
+
+
+def format_findings(findings, joint_names=None) -> str:
+    return "\n".join(format_finding(f, joint_names) for f in findings)
