@@ -1,5 +1,7 @@
 """B-spline speed profiles and jerk limits by sequential LPs."""
 
+import importlib
+
 import numpy as np
 import pytest
 from paths import RACER3_WAYPOINTS, random_racer3_path
@@ -147,13 +149,16 @@ def test_a_forty_times_denser_check_finds_no_jerk_beyond_the_tolerance(seed):
 
 
 @pytest.mark.parametrize("seed", [None, 1])
-def test_the_check_finds_the_peaks_between_its_points_that_a_forty_times_denser_check_finds(seed):
+def test_the_check_finds_the_peaks_between_its_points_that_a_forty_times_denser_check_finds(seed, monkeypatch):
     path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS) if seed is None else random_racer3_path(seed)
     result = pp.plan(path, pp.Limits(jerk=0.5 * JERK), robot=ROBOT, method="bspline", grid=100)
     # peaks looked for wherever a limit may pass 100 % between the check points (the planner: 100.05 %)
     checked = pp.verify(path, result.profile, result.limits, ROBOT, repair_above=0.0)
     fine = pp.verify(path, result.profile, result.limits, ROBOT, points_per_interval=400, repair_above=0.0)
-    regular = pp.verify(path, result.profile, result.limits, ROBOT, repair_above=10.0)  # no peak looked for
+    # the regular points alone: no window counts as near a peak (the check also looks beside each limit's largest
+    # point whatever the threshold, so a high threshold alone no longer turns the peak search off)
+    monkeypatch.setattr(importlib.import_module("pathpacer.verify"), "PEAK_RISE", -np.inf)
+    regular = pp.verify(path, result.profile, result.limits, ROBOT, repair_above=10.0)
     assert checked.peak_points > 0
     assert regular.worst.ratio < checked.worst.ratio - 1e-5, "the largest peak lies between the regular points"
     assert checked.worst.ratio == pytest.approx(fine.worst.ratio, abs=1e-6)

@@ -44,3 +44,22 @@ def test_the_compiled_path_evaluation_agrees_with_scipys_derivatives(kind):
 
 def spline_degree(spline):
     return spline.k if hasattr(spline, "k") else spline.c.shape[0] - 1
+
+
+@pytest.mark.parametrize("seed, method, grid, torque_share", [(0, "linear", 100, None), (1, "linear", 37, 0.5),
+                                                             (2, "bspline", 60, None)])
+def test_the_compiled_dense_check_gives_the_reference_checks_report(seed, method, grid, torque_share):
+    from pathpacer.verify import DenseCheck
+    robot = pp.robots.racer3()  # Coulomb and viscous friction: points on both sides of every reversal too
+    limits = None if torque_share is None else pp.Limits(torque=torque_share * robot.effort_limit)
+    result = pp.plan(pp.paths.random_joint_path(robot, seed), limits, robot=robot, grid=grid, method=method)
+    check = DenseCheck(result.trajectory.path, result.grid, result.limits, robot, 10)
+    # the repair threshold at 0.05 % and far below the limits: many peaks and violating points to agree on
+    for repair_above in (5e-4, -0.2):
+        compiled = check(result.profile, 1e-3, repair_above)
+        reference = check(result.profile, 1e-3, repair_above, compiled=False)
+        assert compiled.summary() == reference.summary()
+        assert compiled.peak_points == reference.peak_points > 0
+        assert [c.ratio for c in compiled.checks] == [c.ratio for c in reference.checks]
+        for a, b in zip(compiled.violating_points, reference.violating_points):
+            np.testing.assert_array_equal(a, b)

@@ -1,10 +1,13 @@
 //! pathpacer's compiled hot loops. Python keeps the API, the validation, the reports and the I/O.
 
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray3, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
+mod check;
 mod path;
+
+use check::joint_quantities;
 mod reachability;
 
 /// The greedy (reachability) solution z (N + 1,) of the piecewise-linear max-speed LP, and where it failed.
@@ -79,11 +82,87 @@ fn evaluate_path_py<'py>(
     Ok([shaped(a)?, shaped(b)?, shaped(c)?, shaped(d)?])
 }
 
+type Bounds<'py> = Option<(PyReadonlyArray1<'py, f64>, PyReadonlyArray1<'py, f64>)>;
+
+/// The dense check's arithmetic at M points (rust/src/check.rs): returns ``(largest, violating, peaks)``.
+///
+/// ``dq``, ``ddq``, ``dddq`` (M, n): the path's derivatives there; ``z``, ``dz``, ``d2z`` (M,): the profile.
+/// ``velocity``, ``acceleration``, ``jerk``: (lower, upper) per joint, or None if not checked; ``torque``:
+/// (values (M, n), lower, upper) or None. ``largest``: per checked quantity in that order, (index (n,), ratio
+/// (n,), value (n,)); ``violating`` (M,): a ratio above ``repair_threshold``; ``peaks``: k + θ of the vertices
+/// between the first ``n_regular`` points (``per`` to an interval) above ``above`` where a window reaches ``near``,
+/// and above each joint's largest ratio where a window comes within ``rise`` of it.
+#[pyfunction]
+#[pyo3(name = "check_limits")]
+#[allow(clippy::too_many_arguments)]
+fn check_limits_py<'py>(
+    py: Python<'py>,
+    dq: PyReadonlyArray2<'py, f64>,
+    ddq: PyReadonlyArray2<'py, f64>,
+    dddq: PyReadonlyArray2<'py, f64>,
+    z: PyReadonlyArray1<'py, f64>,
+    dz: PyReadonlyArray1<'py, f64>,
+    d2z: PyReadonlyArray1<'py, f64>,
+    velocity: Bounds<'py>,
+    acceleration: Bounds<'py>,
+    jerk: Bounds<'py>,
+    torque: Option<(PyReadonlyArray2<'py, f64>, PyReadonlyArray1<'py, f64>, PyReadonlyArray1<'py, f64>)>,
+    repair_threshold: f64,
+    n_regular: usize,
+    per: usize,
+    near: f64,
+    above: f64,
+    rise: f64,
+) -> PyResult<(Vec<(Bound<'py, PyArray1<usize>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)>, Bound<'py, PyArray1<bool>>, Bound<'py, PyArray1<f64>>)> {
+    let n = dq.shape()[1];
+    let (dq_s, ddq_s, dddq_s) = (dq.as_slice()?, ddq.as_slice()?, dddq.as_slice()?);
+    let (z, dz, d2z) = (z.as_slice()?, dz.as_slice()?, d2z.as_slice()?);
+    let m = z.len();
+    if dq_s.len() != m * n || ddq_s.len() != m * n || dddq_s.len() != m * n || dz.len() != m || d2z.len() != m
+        || n_regular > m
+    {
+        return Err(PyValueError::new_err("dq, ddq, dddq (M, n) and z, dz, d2z (M,) must match"));
+    }
+    let want = [velocity.is_some(), acceleration.is_some(), jerk.is_some()];
+    let computed = joint_quantities(dq_s, ddq_s, dddq_s, z, dz, d2z, n, want);
+    let mut quantities = Vec::new();
+    let sides = [&velocity, &acceleration, &jerk];
+    let mut slices = Vec::new();
+    for (side, values) in sides.iter().zip(computed.iter()) {
+        if let Some((lower, upper)) = side {
+            slices.push((values.as_slice(), lower.as_slice()?, upper.as_slice()?));
+        }
+    }
+    if let Some((values, lower, upper)) = &torque {
+        let values = values.as_slice()?;
+        if values.len() != m * n {
+            return Err(PyValueError::new_err("torque values must be (M, n)"));
+        }
+        slices.push((values, lower.as_slice()?, upper.as_slice()?));
+    }
+    for (values, lower, upper) in slices {
+        if lower.len() != n || upper.len() != n {
+            return Err(PyValueError::new_err("bounds: one per joint"));
+        }
+        quantities.push(check::Quantity { values, lower, upper });
+    }
+    let (best, violating, found) = py.detach(|| {
+        let (best, violating) = check::largest(&quantities, m, n, repair_threshold);
+        (best, violating, check::peaks(&quantities, n_regular, per, n, near, above, rise))
+    });
+    let best = best
+        .into_iter()
+        .map(|b| (PyArray1::from_vec(py, b.index), PyArray1::from_vec(py, b.ratio), PyArray1::from_vec(py, b.value)))
+        .collect();
+    Ok((best, PyArray1::from_vec(py, violating), PyArray1::from_vec(py, found)))
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("NO_CAP", reachability::NO_CAP)?;
     m.add_function(wrap_pyfunction!(reachability_py, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate_path_py, m)?)?;
+    m.add_function(wrap_pyfunction!(check_limits_py, m)?)?;
     Ok(())
 }

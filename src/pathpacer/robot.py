@@ -14,9 +14,11 @@ from .limits import Limits
 from .path import PathSamples
 
 
-# batches this large run on all cores (at most 4); below it, threads cost more than they save
-_THREADS = max(1, min(4, os.cpu_count() or 1))
-_PARALLEL_FROM = 256
+# rneaInParallel on a loaded 2-core machine: 1 thread ~0.8 µs per state (UR5, Racer3), 2 threads a flat 8-22 ms
+# per call now and then, whatever the batch, and slower at 3000-10000 states too (benchmarks/peers.py's machine,
+# docs/benchmarks.md): one thread there; with more cores, all of them (at most 4) for batches this large
+_THREADS = max(1, min(4, os.cpu_count() or 1)) if (os.cpu_count() or 1) > 2 else 1
+_PARALLEL_FROM = 4096
 
 
 @dataclass(frozen=True)

@@ -6,10 +6,12 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from . import _core
 from .limits import UNITS, JointBounds
-from .path import JointPath, take_rows
+from .path import JointPath
 from .robot import ProjectedDynamics, Robot
 
+COMPILED_QUANTITIES = {"velocity", "acceleration", "jerk", "torque"}  # what rust/src/check.rs computes
 DEFAULT_TOLERANCE = 1e-3        # a limit may be exceeded by at most 0.1 %
 DEFAULT_POINTS_PER_INTERVAL = 10
 MIN_CHECK_POINTS = 1000         # the interpolation error between check points falls with their spacing
@@ -139,15 +141,21 @@ class DenseCheck:
         self.n_extra = self.k.size - (grid.size - 1) * (points_per_interval + 2)  # points at friction reversals
         self.path, self.grid = path, grid
         s = grid[self.k] + np.diff(grid)[self.k] * self.theta
-        # neighbouring intervals share their end node: evaluate the path there once
-        unique_s, inverse = np.unique(s, return_inverse=True)
-        self.n_points = int(unique_s.size)
-        self.samples = take_rows(path.evaluate(unique_s), inverse)
+        # neighbouring intervals share their end node: it counts once (evaluating it twice costs less than
+        # gathering the rows of one evaluation)
+        self.n_points = int(np.unique(s).size)
+        self.samples = path.evaluate(s)
         self.robot = robot if "torque" in self.need else None
+        self._sides = {name: (np.ascontiguousarray(bounds[name].lower, dtype=float),
+                              np.ascontiguousarray(bounds[name].upper, dtype=float)) for name in self.need}
 
-    def __call__(self, profile, tolerance: float = DEFAULT_TOLERANCE,
-                 repair_above: float | None = None) -> VerificationReport:
+    def __call__(self, profile, tolerance: float = DEFAULT_TOLERANCE, repair_above: float | None = None,
+                 compiled: bool = True) -> VerificationReport:
+        """The report for ``profile``: its arithmetic compiled (rust/src/check.rs), or with ``compiled=False``
+        in numpy (the reference the compiled check is tested against)."""
         repair_above = tolerance if repair_above is None else repair_above
+        if compiled and self.need <= COMPILED_QUANTITIES:
+            return self._compiled(profile, tolerance, repair_above)
         at, values = self._values(profile, self.k, self.theta, self.samples)
         at_s = at.s
         ratios = {name: self.bounds[name].ratio(value) for name, value in values.items()}
@@ -167,24 +175,67 @@ class DenseCheck:
             ratio = ratios[name]
             violating |= (ratio > 1.0 + repair_above).any(axis=1)
             i = np.argmax(ratio, axis=0)
-            worst[name] = (i, ratio[i, np.arange(i.size)])
+            columns = np.arange(i.size)
+            worst[name] = (i, ratio[i, columns], values[name][i, columns])
+        return self._report(profile, tolerance, k, theta, at_s, worst, violating, peak_k.size)
+
+    def _compiled(self, profile, tolerance, repair_above) -> VerificationReport:
+        at = profile.at_points(self.k, self.theta, with_time=False)
+        per = self.points_per_interval + 2
+        worst, violating, keys = self._limits(at, self.samples, repair_above, self.k.size - self.n_extra, per)
+        k, theta, at_s = self.k, self.theta, at.s
+        if keys.size:  # the local maxima between check points that may pass the repair threshold
+            peak_k = np.floor(keys).astype(int)
+            peak_theta = keys - peak_k
+            peak_at = profile.at_points(peak_k, peak_theta, with_time=False)
+            peak_worst, peak_violating, _ = self._limits(peak_at, self.path.evaluate(peak_at.s), repair_above, 0, 0)
+            for name, (index, ratio, value) in peak_worst.items():
+                higher = ratio > worst[name][1]  # strictly: on a tie the regular point, as argmax over both
+                worst[name] = tuple(np.where(higher, new, old) for new, old in
+                                    zip((index + k.size, ratio, value), worst[name]))
+            k, theta = np.concatenate([k, peak_k]), np.concatenate([theta, peak_theta])
+            at_s = np.concatenate([at_s, peak_at.s])
+            violating = np.concatenate([violating, peak_violating])
+        return self._report(profile, tolerance, k, theta, at_s, worst, violating, keys.size)
+
+    def _limits(self, at, samples, repair_above, n_regular, per):
+        """The compiled arithmetic at the points of ``at`` (with the path's ``samples`` there): per checked
+        quantity (index, ratio, value) of each joint's largest ratio, the points above the repair threshold, and
+        the peaks (k + θ) to look at between the first ``n_regular`` points (``per`` to an interval)."""
+        torque = None
+        if self.robot is not None:
+            z, dz = np.maximum(at.z, 0.0)[:, None], at.dz[:, None]
+            values = self.robot.inverse_dynamics(samples.q, samples.dq * np.sqrt(z),
+                                                 samples.ddq * z + 0.5 * samples.dq * dz, motion_direction=samples.dq)
+            torque = (np.ascontiguousarray(values, dtype=float), *self._sides["torque"])
+        names = [name for name in UNITS if name in self.need]
+        largest, violating, keys = _core.check_limits(
+            samples.dq, samples.ddq, samples.dddq, np.ascontiguousarray(at.z, dtype=float),
+            np.ascontiguousarray(at.dz, dtype=float), np.ascontiguousarray(at.d2z, dtype=float),
+            *(self._sides.get(name) for name in ("velocity", "acceleration", "jerk")), torque,
+            1.0 + repair_above, n_regular, per, 1.0 + repair_above - PEAK_RISE, 1.0 + repair_above - PEAK_SLACK,
+            PEAK_RISE)
+        return dict(zip(names, (tuple(np.asarray(a) for a in best) for best in largest))), violating, keys
+
+    def _report(self, profile, tolerance, k, theta, at_s, worst, violating, n_peaks) -> VerificationReport:
+        """The report from each checked quantity's (index, ratio, value) of every joint's largest ratio among
+        the points (k, θ) at ``at_s``."""
         # the time law is the costly part of the profile: evaluate it only where the report needs it
-        where = np.unique(np.concatenate([i for i, _ in worst.values()] or [np.empty(0, dtype=int)]))
+        where = np.unique(np.concatenate([i for i, _, _ in worst.values()] or [np.empty(0, dtype=int)]))
         t_at = dict(zip(where.tolist(), profile.at_points(k[where], theta[where]).t)) if where.size else {}
         checks = []
-        for name, (index, largest) in worst.items():
+        for name, (index, largest, values) in worst.items():
             limit = self.bounds[name]
-            for j, (i, ratio) in enumerate(zip(index.tolist(), largest)):
-                value = values[name][i, j]
+            for j, (i, ratio, value) in enumerate(zip(index.tolist(), largest, values)):
                 if np.isinf(limit.upper[j]) and np.isinf(limit.lower[j]):
                     continue  # that joint's limit is unset: reported in ``unset``
                 checks.append(LimitCheck(name, j + 1, float(ratio), float(at_s[i]), float(t_at[i]), float(value),
                                          float(limit.upper[j] if value >= 0 else limit.lower[j]), limit.unit(j),
                                          limit.label(j)))
-        unset = tuple(f"{name} of {limit.label(j)}" for name, limit in self.bounds.items() if name in values
+        unset = tuple(f"{name} of {limit.label(j)}" for name, limit in self.bounds.items() if name in worst
                       for j in limit.unset)
         return VerificationReport(tuple(checks), tolerance, self.points_per_interval, self.n_points,
-                                  (k[violating], theta[violating]), peak_points=int(peak_k.size), unset=unset)
+                                  (k[violating], theta[violating]), peak_points=int(n_peaks), unset=unset)
 
     def _values(self, profile, k, theta, samples):
         """The profile at the points (θ of intervals k) and every checked quantity there, (M, n) each."""
@@ -204,14 +255,21 @@ class DenseCheck:
         at the parabola's vertex, so that a peak between check points is not missed by the interpolation error
         (docs/verification.md). A vertex may lie up to half a spacing either side of
         the middle point, or up to the interval's end from the first and last inner points. Only check points
-        within PEAK_RISE of the threshold can be near such a peak."""
+        within PEAK_RISE of the threshold can be near such a peak. The same holds for the peaks that may rise
+        above the largest check point of their limit and joint: they are evaluated too, so that the check's
+        maxima agree with a 40× denser check's (benchmarks/check_density.py)."""
         if not ratios:
             return np.empty(0, dtype=int), np.empty(0)
         n_regular, per = self.k.size - self.n_extra, self.points_per_interval + 2
         ratio = np.concatenate([r[:n_regular] for r in ratios.values()], axis=1)
         ratio = ratio.reshape(-1, per, ratio.shape[1])  # (interval, point in it, limit and joint)
         highest = np.maximum(np.maximum(ratio[:, :-2], ratio[:, 1:-1]), ratio[:, 2:])
-        interval, m, column = np.nonzero(highest > 1.0 + repair_above - PEAK_RISE)  # m + 1: the middle point
+        # peaks that may pass the repair threshold, and those that may rise above their limit's largest check
+        # point (so that the check's maxima are exact to the parabola's error, not the spacing's)
+        largest = ratio.max(axis=(0, 1))
+        near = np.minimum(1.0 + repair_above - PEAK_RISE, largest - PEAK_RISE)
+        above = np.minimum(1.0 + repair_above - PEAK_SLACK, largest)
+        interval, m, column = np.nonzero(highest > near)  # m + 1: the middle point
         left, middle, right = (ratio[interval, m + shift, column] for shift in range(3))
         bend, rising = left - 2.0 * middle + right, left - right
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -220,7 +278,7 @@ class DenseCheck:
         lowest = np.where(m == 0, -1.0, -0.5)
         farthest = np.where(m == per - 3, 1.0, 0.5)
         # strictly inside: a vertex on a node is the node's own check point (on both sides of it)
-        peak = (bend < 0) & (offset > lowest) & (offset < farthest) & (top > 1.0 + repair_above - PEAK_SLACK)
+        peak = (bend < 0) & (offset > lowest) & (offset < farthest) & (top > above[column])
         if not peak.any():
             return np.empty(0, dtype=int), np.empty(0)
         key = np.unique(interval[peak] + (m[peak] + 1 + offset[peak]) / (per - 1))  # k + θ names the point
