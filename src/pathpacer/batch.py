@@ -229,7 +229,7 @@ def _output_clash(job: Job) -> str:
     clashes = sorted({name for name in names if names.count(name) > 1} | {"record.json", "job.yaml"} & set(names))
     if not clashes:
         return ""
-    return (f"{job._where()}output: a batch writes every output of a job into one folder, so their file names "
+    return (f"{job.naming('output')}: a batch writes every output of a job into one folder, so their file names "
             f"must differ and not be record.json or job.yaml: {', '.join(clashes)}; rename them.")
 
 
