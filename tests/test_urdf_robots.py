@@ -247,3 +247,20 @@ def test_prismatic_joints_are_reported_in_metres_and_newtons():
     findings = check_samples(result.sample(0.002), robot, robot.limits().replace(velocity=[None] * 7 + [0.01]))
     assert next(f for f in findings if f.name == "velocity").unit == "m/s"
     assert pp.limits.unit("jerk", "prismatic") == "m/s³" and pp.limits.unit("torque", "continuous") == "N·m"
+
+
+def test_exports_and_plots_say_metres_for_prismatic_joints(tmp_path):
+    robot = pp.Robot.from_urdf(PANDA_URDF, joints=PANDA_ARM + ["panda_finger_joint1"])
+    waypoints = np.column_stack([PANDA_WAYPOINTS, [0.0, 0.03, 0.01]])
+    result = pp.plan(pp.JointPath.from_waypoints(waypoints, shape="monotone"), pp.Limits(acceleration=5.0),
+                     robot=robot, grid=30)
+    samples = result.sample(0.01)
+    assert samples.joint_kinds[-1] == "prismatic"
+    samples.save(tmp_path / "t.json")
+    units = yaml.safe_load((tmp_path / "t.json").read_text())["units"]
+    assert units["q"] == ["rad"] * 7 + ["m"] and units["tau"][-1] == "N" and units["qdd"][0] == "rad/s^2"
+    samples.save(tmp_path / "t.yaml")
+    assert "(m, m/s, m/s^2, N for prismatic joints)" in (tmp_path / "t.yaml").read_text().splitlines()[0]
+    from pathpacer.plot import plot_samples
+    plot_samples(samples, None, tmp_path / "t.png")     # unlimited panels labelled "rad/s or m/s"
+    assert pp.limits.units("velocity", samples.joint_kinds) == "rad/s or m/s"

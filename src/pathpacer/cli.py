@@ -14,6 +14,7 @@ import io
 import os
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -25,11 +26,10 @@ from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, Veri
 from .export import ROS_FORMATS, TRAJECTORY_FORMATS  # noqa: F401  (cli.TRAJECTORY_FORMATS, as before)
 from .inputs import (Naming, Validator, limits_over_robot, load_robot, load_trajectory, parse_limit,
                      read_waypoints, resolve_limits)
-from .job import JOB_FORMATS, Job
+from .job import JOB_FORMATS, Job, robot_spec
 from .limits import UNITS, Limits, joint_label
 from .planner import METHODS, ROW_RULES
 from .progress import Progress
-from .trajectory import SampledTrajectory
 
 __all__ = ["main", "check_samples", "read_waypoints", "load_robot", "load_trajectory", "format_findings",
            "FLAG_KEYS"]
@@ -43,10 +43,15 @@ FLAG_KEYS = {"--robot": "robot.model", "--waypoints": "path.waypoints_file", "--
              "--start-speed": "start_speed", "--end-speed": "end_speed", "--max-velocity": "limits.velocity",
              "--max-acceleration": "limits.acceleration", "--max-torque": "limits.torque",
              "--max-jerk": "limits.jerk", "--dt": "output.dt_s", "--rate-hz": "output.rate_hz",
-             "--out": "output.trajectory", "--plot": "output.plot", "--frame-id": "output.frame_id"}
+             "--out": "output.trajectory", "--plot": "output.plot", "--frame-id": "output.frame_id",
+             **{flag: f"robot.{key}" for flag, key in (("--joints", "joints"), ("--lock", "locked"),
+                                                        ("--joint-limits", "joint_limits"), ("--payload", "payload"),
+                                                        ("--gravity", "gravity"), ("--base-rpy", "base_rpy"))}}
+#: the robot flags of `plan` that `check` and `plot` take too
+ROBOT_FLAGS = ("--joints", "--lock", "--joint-limits", "--payload", "--gravity", "--base-rpy")
 #: flags whose value is a file name: made absolute from the working directory (a job file's folder must
 #: not change their meaning)
-FILE_FLAGS = ("--waypoints", "--out", "--plot")
+FILE_FLAGS = ("--waypoints", "--out", "--plot", "--joint-limits")
 METHOD_HELP = {"linear": "the paper's max-speed LP, piecewise-linear z (HiGHS)",
                "socp": "the min-time SOCP baseline (Clarabel)",
                "bspline": "B-spline z, smooth: the method for jerk limits"}
@@ -94,17 +99,6 @@ def _absolute_unless_builtin(name: str) -> str:
 
 
 # ---------------------------------------------------------------------------------------------- output
-
-def _range_warnings(samples: SampledTrajectory, robot, warn):
-    lower, upper = robot.position_lower, robot.position_upper
-    for j in range(samples.n_joints):
-        q = samples.q[:, j]
-        for index, outside in ((int(np.argmin(q)), q.min() < lower[j]), (int(np.argmax(q)), q.max() > upper[j])):
-            if outside:
-                warn(f"warning: {joint_label(j, robot.joint_names)} reaches {q[index]:.4f} rad at t = "
-                     f"{samples.t[index]:.4f} s, outside its range [{lower[j]:g}, {upper[j]:g}] rad of "
-                     f"{robot.name!r} (pathpacer does not limit positions: change the waypoints).")
-
 
 def _stderr(message):
     print(message, file=sys.stderr)
@@ -227,6 +221,8 @@ def _run_job(job: Job, args, echo, warn) -> int:
     robot_text = robot.name if robot is not None else "no robot"
     echo(f"{robot_text}: {job.path.describe()}, {result.method} method ({result.row_rule} rows), grid "
          f"{result.grid.size - 1}")
+    if robot is not None and (robot.locked or robot.mimic or args.verbose):
+        echo(robot.describe())
     echo(f"duration: {result.duration_s:.6f} s")
     echo(f"plan time: {1e3 * result.total_time_s:.2f} ms (solve {1e3 * result.solve_time_s:.2f} ms)")
     report = result.report
@@ -251,8 +247,6 @@ def _run_job(job: Job, args, echo, warn) -> int:
     if samples is not None and job.output.trajectory and job.output.dt_s >= result.duration_s:
         warn(f"note: the sampling step {job.output.dt_s:g} s is not shorter than the motion "
              f"({result.duration_s:.4g} s): the trajectory files hold its start and end only.")
-    if robot is not None:
-        _range_warnings(samples, robot, warn)
     for file in job.write_outputs(result, samples):
         if file.suffix.lower() in ROS_FORMATS:
             echo(f"wrote {file}: ROS 2 trajectory_msgs/JointTrajectory, {samples.t.size} points every "
@@ -270,13 +264,36 @@ def _run_job(job: Job, args, echo, warn) -> int:
     return EXIT_OK
 
 
+def _robot_of_flags(args, file=None):
+    """The robot of `check` or `plot`: --robot with the robot flags; without --joints, a URDF's joints named by the
+    trajectory file (when it names fewer than the URDF has) are the planned ones, the rest locked."""
+    given = {flag: getattr(args, flag[2:].replace("-", "_")) for flag in ROBOT_FLAGS}
+    given = {flag: value for flag, value in given.items() if value is not None}
+    if args.robot is None:
+        if given:
+            raise InvalidInput(f"{', '.join(given)} describe the robot: give --robot NAME_OR_URDF too.")
+        return None
+    value = {"model": args.robot, **{FLAG_KEYS[flag].split(".", 1)[1]: v for flag, v in given.items()}}
+    naming = Naming(flags={FLAG_KEYS[flag]: flag for flag in ROBOT_FLAGS} | {"robot.model": "--robot"})
+    spec = robot_spec(value, naming)
+    robot = load_robot(spec, naming)
+    if file is not None and spec.joints is None and Path(spec.model).is_file():
+        names = load_trajectory(file).joint_names
+        if names and tuple(names) != robot.joint_names and set(names) <= set(robot.joint_names) | {
+                j.name for j in robot.locked}:
+            robot = load_robot(replace(spec, joints=tuple(names)), naming)
+            _stderr(f"note: {file} names the joints {', '.join(names)}: those are planned, the other joints of "
+                    f"{robot.name!r} locked (give --joints to choose others).")
+    return robot
+
+
 def _limits_of_files(args, robot, n_joints: int) -> Limits | None:
     """The limits `check` and `plot` use: the flags' over the robot's own (without its jerk)."""
     return limits_over_robot(flag_limits(args, n_joints, robot), robot)
 
 
 def cmd_check(args) -> int:
-    robot = load_robot(args.robot) if args.robot is not None else None
+    robot = _robot_of_flags(args, args.file)
     samples = load_trajectory(args.file, robot)
     limits = _limits_of_files(args, robot, samples.n_joints)
     if limits is None:
@@ -304,11 +321,11 @@ def cmd_plot(args) -> int:
     from .plot import check_plot_file, plot_samples
     file = Path(args.file)
     out = check_plot_file(args.out if args.out is not None else file.with_suffix(".png"))
-    robot = load_robot(args.robot) if args.robot is not None else None
+    robot = _robot_of_flags(args, file)
     samples = load_trajectory(file, robot)
     if robot is not None:
         samples = replace(samples, tau=robot.inverse_dynamics(samples.q, samples.qd, samples.qdd),
-                          joint_names=samples.joint_names or robot.joint_names)
+                          joint_names=samples.joint_names or robot.joint_names, joint_kinds=robot.joint_kinds)
     limits = _limits_of_files(args, robot, samples.n_joints)
     plot_samples(samples, limits, out, title=f"{file.name}{f' on {robot.name}' if robot else ''}: duration "
                                              f"{samples.duration_s:.4f} s, {samples.t.size} samples")
@@ -363,6 +380,32 @@ def _add_limit_flags(parser, jerk=False, keys=False):
                                 "file's qddd and the finite difference of qdd between samples")
 
 
+def _add_robot_flags(parser, keys=False):
+    group = parser.add_argument_group("the robot from a URDF (joints chosen by name, the rest locked; docs/robots.md)")
+
+    def key(name):
+        return f" [robot.{name}]" if keys else ""
+
+    group.add_argument("--joints", metavar="NAME,NAME,...",
+                       help=f"the joints to plan, in the path's column order; every other joint is locked (default: "
+                            f"all; `check` and `plot` take the trajectory file's joint names){key('joints')}")
+    group.add_argument("--lock", metavar="NAME=POS,...",
+                       help=f"positions of locked joints [rad, or m if prismatic] (default: their neutral "
+                            f"position){key('locked')}")
+    group.add_argument("--joint-limits", metavar="FILE.yaml",
+                       help=f"a MoveIt joint_limits.yaml: acceleration and jerk limits (and velocity, effort, "
+                            f"positions) over the URDF's{key('joint_limits')}")
+    group.add_argument("--payload", metavar="KG[,X,Y,Z]",
+                       help=f"a payload's mass [kg] and centre of mass [m] in the link of the last planned "
+                            f"joint{key('payload')}")
+    mounting = group.add_mutually_exclusive_group()
+    mounting.add_argument("--gravity", metavar="GX,GY,GZ",
+                          help=f"gravity in the robot's base frame [m/s²] (default 0,0,-9.81){key('gravity')}")
+    mounting.add_argument("--base-rpy", metavar="R,P,Y",
+                          help=f"the base's roll, pitch, yaw in the world [rad]: 3.14159,0,0 on a ceiling, "
+                               f"1.5708,0,0 on a wall{key('base_rpy')}")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="pathpacer", description="Time-optimal, limit-respecting trajectories along a given robot joint path.",
@@ -382,6 +425,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("jobs", nargs="*", metavar="JOB", help="job files (.yaml, .yml, .json); several run one by one "
                                                           "with a progress bar on a terminal")
     p.add_argument("--robot", help=f"{robot_help} [robot.model]")
+    _add_robot_flags(p, keys=True)
     source = p.add_mutually_exclusive_group()
     source.add_argument("--waypoints", metavar="FILE.csv",
                         help="one row per waypoint, one column per joint [rad]; optional header line of joint "
@@ -435,6 +479,7 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("file", metavar="FILE", help="trajectory written by `pathpacer plan` (.csv, .json, .npz)")
     c.add_argument("--robot", help=f"{robot_help}: its own limits apply where no flag gives one, and its model "
                                    f"recomputes the torque (without it: kinematic limits only)")
+    _add_robot_flags(c)
     _add_limit_flags(c, jerk=True)
     c.add_argument("--tolerance", type=_fraction, default=DEFAULT_TOLERANCE, metavar="TOL",
                    help="allowed relative excess of a limit (default: 0.001 = 0.1 %%)")
@@ -450,6 +495,7 @@ def build_parser() -> argparse.ArgumentParser:
     g = commands.add_parser("plot", help="plot an exported trajectory (velocity, acceleration, torque over time)")
     g.add_argument("file", metavar="FILE", help="trajectory written by `pathpacer plan` (.csv, .json, .npz)")
     g.add_argument("--robot", help=f"{robot_help}: its limits normalise the plot and its model gives the torque")
+    _add_robot_flags(g)
     _add_limit_flags(g, jerk=True)
     g.add_argument("--out", metavar="FILE.png", help="plot file (default: FILE with the extension .png)")
     g.set_defaults(run=cmd_plot)

@@ -15,7 +15,7 @@ import scipy.sparse as sp
 from .errors import Infeasible
 from .formulations.max_speed_lp import LinearProgram, node_bounds
 from .formulations.rows import QUANTITY_NAMES, LinearRows
-from .limits import UNITS, JointBounds
+from .limits import JointBounds, joint_label, unit, units
 from .path import JointPath
 from .scaling import TimeUnit
 from .solvers.highs import solve_lp
@@ -34,8 +34,9 @@ def check_boundary_speeds(path: JointPath, bounds: dict[str, JointBounds], start
         if ratio[j] > 1.0:
             largest = speed / ratio.max()
             bound = velocity.upper[j] if qd[j] >= 0 else velocity.lower[j]
-            raise Infeasible(f"{label} = {speed:g} 1/s makes joint {j + 1} move at {qd[j]:.4g} rad/s at "
-                             f"s = {ends.s[index]:g}, beyond its velocity limit {bound:g} rad/s; the largest "
+            symbol = velocity.unit(j)
+            raise Infeasible(f"{label} = {speed:g} 1/s makes {velocity.label(j)} move at {qd[j]:.4g} {symbol} at "
+                             f"s = {ends.s[index]:g}, beyond its velocity limit {bound:g} {symbol}; the largest "
                              f"{label} the limits allow is {largest:.6g} 1/s.",
                              limit="velocity", joint=j + 1, s_interval=(float(ends.s[index]),) * 2,
                              s_worst=float(ends.s[index]), pose=ends.q[index].copy(),
@@ -46,7 +47,7 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
                           col_caps: np.ndarray, z_start: float, z_end: float,
                           static_torque: np.ndarray | None = None,
                           torque: JointBounds | None = None, time_unit: TimeUnit = TimeUnit(),
-                          rows_at=None) -> Infeasible:
+                          rows_at=None, kinds=None, joint_names=None) -> Infeasible:
     """The Infeasible error naming the limit and joint that must give, where, and by how much.
 
     ``positions`` (M,) and ``q_at_points`` (M, n) describe the rows' points; ``col_caps`` the variables' upper
@@ -55,6 +56,7 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
     ``rows_at(x)``: the rows linearised at the variables x, for jerk limits and viscous friction (``rows`` then
     leave them out): the raise is found again on the rows linearised at the diagnosis's own profile until it stops
     growing, and since those tangents are conservative, a raise found on them is one with which the job plans.
+    ``kinds`` and ``joint_names`` (n,) name the joints and their units (prismatic: m, N).
     """
     R, n_var = rows.A.shape
     col_lower, col_upper = node_bounds(col_caps, z_start, z_end)
@@ -79,7 +81,8 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
             break
         found, rows = again, tangent_rows
     (quantity, joint), sigma, stretch, _, others = found
-    name, unit = QUANTITY_NAMES[quantity], UNITS[QUANTITY_NAMES[quantity]]
+    name = QUANTITY_NAMES[quantity]
+    unit_of = unit(name, kinds[joint] if kinds else None)
     mine = np.flatnonzero((rows.quantity == quantity) & (rows.joint == joint))
     tight = mine[stretch >= sigma * (1 - 1e-6) - 1e-12] if sigma > 0 else mine[[int(np.argmax(stretch))]]
     worst = tight[0] if tight.size else mine[0]
@@ -104,15 +107,16 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
             "velocity": "raise the velocity limit or lower the boundary speeds",
             "jerk": "raise the jerk limit or lower the boundary speeds"}[name]
     boundary = _largest_boundary_speeds(rows, col_lower, col_upper, n_var, z_start, z_end, time_unit)
-    amount = (f"the limit must rise by {excess:.4g} {unit} ({100 * sigma:.3g} %)" if excess is not None
+    amount = (f"the limit must rise by {excess:.4g} {unit_of} ({100 * sigma:.3g} %)" if excess is not None
               else f"the rows must stretch by {100 * sigma:.3g} %")
     also = ""
     if others:
-        listed = ", ".join(f"{QUANTITY_NAMES[q]} of joint {j + 1}" for q, j in others[:4])
+        listed = ", ".join(f"{QUANTITY_NAMES[q]} of {joint_label(j, joint_names)}" for q, j in others[:4])
         also = f"; that alone is not enough: {listed}{' …' if len(others) > 4 else ''} must rise too"
-    return Infeasible(f"no speed profile satisfies the {name} limit of joint {joint + 1} for s in "
+    return Infeasible(f"no speed profile satisfies the {name} limit of {joint_label(joint, joint_names)} for s in "
                       f"[{interval[0]:.4f}, {interval[1]:.4f}]: {amount}, worst at s = {s_worst:.4f}, pose q = "
-                      f"{pose_text} rad{at_rest}{also}{boundary}; {hint}.", limit=name, joint=joint + 1,
+                      f"{pose_text} {units('position', kinds)}{at_rest}{also}{boundary}; {hint}.", limit=name,
+                      joint=joint + 1,
                       s_interval=interval, s_worst=s_worst, pose=pose, excess=excess)
 
 

@@ -36,6 +36,7 @@ from typing import Callable
 import numpy as np
 
 from .errors import InvalidInput
+from .limits import unit, units
 
 ROS_FORMATS = (".yaml", ".yml")
 GOAL_SUFFIX = ".goal.yaml"
@@ -222,8 +223,24 @@ def _complete(fields: dict, file) -> dict:
 
 # ------------------------------------------------------------------------------------------- JSON, NPZ
 
+def field_units(kinds=None) -> dict:
+    """The JSON document's units: one per field, or per joint (a list) where prismatic joints (m, N) are among
+    revolute ones."""
+    if not kinds or "prismatic" not in kinds:
+        return dict(UNITS)
+    quantities = {"q": "position", "qd": "velocity", "qdd": "acceleration", "qddd": "jerk", "tau": "torque"}
+    ascii_unit = {"²": "^2", "³": "^3", "·": "*"}
+    out = {"t": "s"}
+    for field, quantity in quantities.items():
+        per_joint = [unit(quantity, kind).translate(str.maketrans(ascii_unit)) for kind in kinds]
+        out[field] = per_joint[0] if len(set(per_joint)) == 1 else per_joint
+    return out
+
+
 def write_json(samples, file):
-    document = {"joint_names": list(samples.joint_names) if samples.joint_names else None, "units": UNITS,
+    kinds = getattr(samples, "joint_kinds", None)
+    document = {"joint_names": list(samples.joint_names) if samples.joint_names else None,
+                "units": field_units(kinds), "joint_kinds": list(kinds) if kinds else None,
                 "t": np.asarray(samples.t).tolist(), "s": np.asarray(samples.s).tolist()}
     for f in FIELDS:
         value = getattr(samples, f)
@@ -314,25 +331,28 @@ def follow_joint_trajectory_goal(samples, frame_id: str = "", with_effort: bool 
             "component_goal_tolerance": [], "goal_time_tolerance": {"sec": 0, "nanosec": 0}}
 
 
-def _dump_ros(document: dict, file, title: str):
+def _dump_ros(document: dict, file, title: str, kinds=None):
     yaml, dumper, _ = _yaml()
+    names = {"position": "positions", "velocity": "velocities", "acceleration": "accelerations", "torque": "effort"}
+    text = ", ".join(f"{field} [{units(quantity, kinds).replace('²', '^2').replace('·', '*')}]"
+                     for quantity, field in names.items())
     with open(file, "w") as handle:
-        handle.write(f"# {title} written by pathpacer: positions [rad], velocities [rad/s], accelerations "
-                     f"[rad/s^2], effort [N*m]\n")
+        handle.write(f"# {title} written by pathpacer: {text}"
+                     + (" (m, m/s, m/s^2, N for prismatic joints)" if kinds and "prismatic" in kinds else "") + "\n")
         yaml.dump(document, handle, Dumper=dumper, sort_keys=False, default_flow_style=None, width=1 << 16)
 
 
 def write_joint_trajectory(samples, file, frame_id: str = "", with_effort: bool = False) -> Path:
     """Write the JointTrajectory document of ``samples`` as YAML (floats at full precision)."""
     _dump_ros(joint_trajectory_message(samples, frame_id, with_effort=with_effort), file,
-              "trajectory_msgs/msg/JointTrajectory")
+              "trajectory_msgs/msg/JointTrajectory", getattr(samples, "joint_kinds", None))
     return Path(file)
 
 
 def write_goal(samples, file, frame_id: str = "", with_effort: bool = False) -> Path:
     """Write the FollowJointTrajectory goal of ``samples`` as YAML (``examples/send_trajectory.py`` sends it)."""
     _dump_ros(follow_joint_trajectory_goal(samples, frame_id, with_effort), file,
-              "control_msgs/action/FollowJointTrajectory goal")
+              "control_msgs/action/FollowJointTrajectory goal", getattr(samples, "joint_kinds", None))
     return Path(file)
 
 

@@ -30,7 +30,7 @@ from typing import Any, Callable, Mapping
 import numpy as np
 
 from .errors import InvalidInput
-from .limits import QUANTITIES, UNITS, Limits
+from .limits import QUANTITIES, UNITS, Limits, units
 from .path import JointPath
 
 #: Largest number of grid intervals a job may ask for: far beyond any useful grid (N = 1000 is already fine),
@@ -184,14 +184,60 @@ def check_joint_count(value, n: int, key: str, owner: str, naming: Naming):
 # ------------------------------------------------------------------------------------------- robots
 
 @dataclass(frozen=True)
+class PayloadSpec:
+    """A payload (``Robot.with_payload``): ``mass_kg``, centre of mass ``com_m`` (x, y, z) [m] and rotational
+    ``inertia`` (six numbers ixx, ixy, ixz, iyy, iyz, izz [kg·m²], or None: a point mass) in ``frame`` (None:
+    the link of the last planned joint)."""
+
+    mass_kg: float
+    com_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    inertia: tuple[float, ...] | None = None
+    frame: str | None = None
+
+    def plain(self):
+        out = {"mass_kg": self.mass_kg, "com_m": list(self.com_m)}
+        if self.inertia is not None:
+            out["inertia"] = list(self.inertia)
+        if self.frame is not None:
+            out["frame"] = self.frame
+        return out
+
+
+@dataclass(frozen=True)
 class RobotSpec:
     """``model``: a built-in robot name or a URDF file; friction overrides per joint (None: the model's own).
 
-    ``coulomb_friction`` [N·m], ``viscous_friction`` [N·m·s/rad]: a number for all joints or one per joint."""
+    ``coulomb_friction`` [N·m], ``viscous_friction`` [N·m·s/rad]: a number for all joints or one per joint.
+    URDF files only: ``joints`` the joints to plan (the rest locked), ``locked`` ((name, position), ...) [rad or
+    m], ``joint_limits`` a MoveIt joint_limits.yaml (``Robot.from_urdf``). Any robot: ``payload``, and
+    ``gravity`` (x, y, z) [m/s²] in the base frame or ``base_rpy`` (roll, pitch, yaw) [rad] of the base in the
+    world, for wall or ceiling mountings."""
 
     model: str
     coulomb_friction: float | tuple[float, ...] | None = None
     viscous_friction: float | tuple[float, ...] | None = None
+    joints: tuple[str, ...] | None = None
+    locked: tuple[tuple[str, float], ...] | None = None
+    joint_limits: str | None = None
+    payload: PayloadSpec | None = None
+    gravity: tuple[float, float, float] | None = None
+    base_rpy: tuple[float, float, float] | None = None
+
+    def plain(self):
+        """The spec as job-file data: the model's name alone, or a mapping."""
+        out: dict[str, Any] = {"model": self.model}
+        for name in ("coulomb_friction", "viscous_friction", "gravity", "base_rpy"):
+            if getattr(self, name) is not None:
+                out[name] = _plain(getattr(self, name))
+        if self.joints is not None:
+            out["joints"] = list(self.joints)
+        if self.locked is not None:
+            out["locked"] = dict(self.locked)
+        if self.joint_limits is not None:
+            out["joint_limits"] = self.joint_limits
+        if self.payload is not None:
+            out["payload"] = self.payload.plain()
+        return out if len(out) > 1 else self.model
 
 
 def robot_model(name: str, base: Path) -> str:
@@ -214,14 +260,25 @@ def load_robot(spec: RobotSpec | str, naming: Naming | None = None, key: str = "
     spec = spec if isinstance(spec, RobotSpec) else RobotSpec(str(spec).strip())
     name = spec.model
     known = ", ".join(robots.BUILT_IN)
+    urdf_only = [key for key in ("joints", "locked", "joint_limits") if getattr(spec, key) is not None]
     if name.lower() in robots.BUILT_IN:
+        if urdf_only:
+            raise InvalidJob(f"{naming(f'robot.{urdf_only[0]}')}: the built-in robot {name!r} plans all its joints "
+                             f"with its own limits; joints, locked and joint_limits apply to URDF files.",
+                             key=f"robot.{urdf_only[0]}", expected="a URDF robot", value=name)
         robot = robots.BUILT_IN[name.lower()]()
     elif Path(name).is_file():
+        options = {"joints": spec.joints, "locked": dict(spec.locked) if spec.locked is not None else None,
+                   "joint_limits": spec.joint_limits}
         with _native_stderr() as captured:
             try:
-                robot, error = Robot.from_urdf(name), None
+                robot, error = Robot.from_urdf(name, **options), None
             except InvalidInput as err:
                 robot, error = None, err
+        if error is not None and urdf_only and "is not a URDF" not in str(error):
+            key = _robot_key_of(str(error), spec)
+            raise InvalidJob(f"{naming(key)}: {str(error).removeprefix('Robot.from_urdf: ')}", key=key,
+                             expected="joints of the URDF", value=getattr(spec, key.split('.')[-1], None)) from None
         if error is not None:
             reason = _urdf_reason(captured())
             raise InvalidJob(f"{naming(key)}: {name} is not a URDF file pathpacer can read"
@@ -233,12 +290,33 @@ def load_robot(spec: RobotSpec | str, naming: Naming | None = None, key: str = "
     else:
         raise InvalidJob(f"{naming(key)}: unknown robot {name!r}; give a built-in name ({known}) or the path of a "
                          f"URDF file.", key=key, expected=f"one of {known} or a URDF file", value=name)
-    if spec.coulomb_friction is None and spec.viscous_friction is None:
-        return robot
-    for attribute in ("coulomb_friction", "viscous_friction"):
-        check_joint_count(getattr(spec, attribute), robot.n_joints, f"robot.{attribute}",
-                          f"the robot {robot.name!r}", naming)
-    return robot.with_friction(coulomb=spec.coulomb_friction, viscous=spec.viscous_friction)
+    if spec.coulomb_friction is not None or spec.viscous_friction is not None:
+        for attribute in ("coulomb_friction", "viscous_friction"):
+            check_joint_count(getattr(spec, attribute), robot.n_joints, f"robot.{attribute}",
+                              f"the robot {robot.name!r}", naming)
+        robot = robot.with_friction(coulomb=spec.coulomb_friction, viscous=spec.viscous_friction)
+    try:
+        if spec.payload is not None:
+            robot = robot.with_payload(spec.payload.mass_kg, spec.payload.com_m, spec.payload.inertia,
+                                       spec.payload.frame)
+        if spec.gravity is not None:
+            robot = robot.with_gravity(spec.gravity)
+        if spec.base_rpy is not None:
+            robot = robot.mounted(spec.base_rpy)
+    except InvalidInput as err:
+        key = "robot.payload" if "payload" in str(err) else "robot.gravity" if spec.gravity else "robot.base_rpy"
+        raise InvalidJob(f"{naming(key)}: {err}", key=key, expected="a payload or mounting the robot takes",
+                         value=None) from None
+    return robot
+
+
+def _robot_key_of(message: str, spec: RobotSpec) -> str:
+    """The robot key a loading error is about (joints, locked or joint_limits)."""
+    if spec.joint_limits is not None and (Path(spec.joint_limits).name in message or message.startswith("joint limits")):
+        return "robot.joint_limits"
+    if spec.locked is not None and ("locked" in message or "lock " in message):
+        return "robot.locked"
+    return "robot.joints"
 
 
 @contextmanager
@@ -353,8 +431,11 @@ def resolve_limits(specs: Mapping[str, LimitSpec], robot, n_joints: int, naming:
             whose = (f"the robot {robot.name!r} has no {quantity} limit of its own" if robot is not None
                      else f"no robot is given ({naming.ask('robot.model', 'NAME_OR_URDF')})")
             share = ",".join(f"{100 * f:g}%" for f in np.atleast_1d(spec.scale))
+            file = (f", or a joint_limits.yaml that gives it ({naming.ask('robot.joint_limits', 'FILE.yaml')})"
+                    if robot is not None and quantity in ("acceleration", "jerk") else "")
             raise InvalidJob(f"{naming(key)}: {share} is a share of the robot's own {quantity} limit, but {whose}; "
-                             f"give the limit itself in {UNITS[quantity]}.", key=key,
+                             f"give the limit itself in {units(quantity, robot.joint_kinds if robot else None)}"
+                             f"{file}.", key=key,
                              expected=f"a {quantity} limit in {UNITS[quantity]}", value=_plain(spec.scale))
         scale = np.asarray(spec.scale, dtype=float)
         values[quantity] = np.asarray(base_upper, dtype=float) * scale
@@ -459,8 +540,14 @@ def _is_number(cell: str) -> bool:
 
 
 def match_columns(waypoints, names, robot, file, warn: Callable[[str], None]):
-    """Reorder the columns to the robot's joint order when the header names the robot's joints."""
+    """Take the robot's planned joints' columns by the header's names (reordered, other joints' columns left out),
+    or the columns in order when the header does not name them."""
     n = robot.n_joints
+    if names is not None and set(robot.joint_names) <= set(names) and len(names) > n:
+        extra = [name for name in names if name not in robot.joint_names]
+        warn(f"note: {file} has columns for joints that are not planned ({', '.join(extra)}); the planned joints' "
+             f"columns are taken by name: {', '.join(robot.joint_names)}.")
+        return waypoints[:, [list(names).index(name) for name in robot.joint_names]]
     if waypoints.shape[1] != n:
         raise InvalidInput(f"{file}: {waypoints.shape[1]} joint columns, but the robot {robot.name!r} has {n} "
                            f"joints ({', '.join(robot.joint_names)}); give one column per joint.")

@@ -24,7 +24,7 @@ import numpy as np
 
 from .errors import InvalidInput
 from .export import TRAJECTORY_FORMATS
-from .inputs import (MAX_GRID_INTERVALS, InvalidJob, LimitSpec, Naming, RobotSpec, Validator,
+from .inputs import (MAX_GRID_INTERVALS, InvalidJob, LimitSpec, Naming, PayloadSpec, RobotSpec, Validator,
                      check_joint_count, load_robot, match_columns, paper_path, parse_limit, read_waypoints,
                      resolve_limits, robot_model)
 from .limits import QUANTITIES, Limits
@@ -44,7 +44,9 @@ MIN_DT_S = 1e-6
 
 _TOP_KEYS = ("robot", "path", "limits", "method", "grid", "row_rule", "tolerance", "start_speed", "end_speed",
              "options", "output")
-_ROBOT_KEYS = ("model", "coulomb_friction", "viscous_friction")
+_ROBOT_KEYS = ("model", "coulomb_friction", "viscous_friction", "joints", "locked", "joint_limits", "payload",
+               "gravity", "base_rpy")
+_PAYLOAD_KEYS = ("mass_kg", "com_m", "inertia", "frame")
 _PATH_KEYS = PATH_KINDS + ("s",)
 _OUTPUT_KEYS = ("dt_s", "rate_hz", "trajectory", "plot", "frame_id")
 #: the plan() arguments with a key of their own; ``options`` passes any other keyword of plan() through
@@ -286,11 +288,7 @@ class Job:
         """A plain mapping (file names absolute) that ``Job.from_dict`` turns back into this job."""
         out: dict[str, Any] = {}
         if self.robot is not None:
-            robot = {"model": self.robot.model}
-            for name in ("coulomb_friction", "viscous_friction"):
-                if getattr(self.robot, name) is not None:
-                    robot[name] = _plain(getattr(self.robot, name))
-            out["robot"] = robot if len(robot) > 1 else self.robot.model
+            out["robot"] = self.robot.plain()
         path: dict[str, Any] = {}
         if self.path.kind == "waypoints_file":
             path["waypoints_file"] = str(self.path.waypoints_file)
@@ -379,6 +377,12 @@ def _plain(value):
     return value
 
 
+def robot_spec(value, naming: Naming | None = None, base_dir=None) -> RobotSpec:
+    """A validated RobotSpec from the ``robot`` key's value (a name, or a mapping of the keys in docs/job-file.md);
+    relative file names from ``base_dir`` (default: the working directory)."""
+    return _Reader(naming or Naming()).robot(value, Path(base_dir) if base_dir is not None else Path.cwd())
+
+
 def _with_overrides(data: dict, overrides: Mapping[str, Any]) -> dict:
     """``data`` with each dotted key of ``overrides`` set (None removes it); nested mappings are copied."""
     for dotted, value in overrides.items():
@@ -454,11 +458,84 @@ class _Reader(Validator):
         self.keys(value, _ROBOT_KEYS, "robot.")
         if "model" not in value:
             self.fail("robot.model", "a built-in robot name or the path of a URDF file", None)
-        friction = {}
+        options = {}
         for name, unit in (("coulomb_friction", "N·m"), ("viscous_friction", "N·m·s/rad")):
             if value.get(name) is not None:
-                friction[name] = self.per_joint(value[name], f"robot.{name}", f"a number ≥ 0 [{unit}]", low=0.0)
-        return RobotSpec(self._model(value["model"], "robot.model", base), **friction)
+                options[name] = self.per_joint(value[name], f"robot.{name}", f"a number ≥ 0 [{unit}]", low=0.0)
+        if value.get("joints") is not None:
+            options["joints"] = self.names(value["joints"], "robot.joints")
+        if value.get("locked") is not None:
+            options["locked"] = self.locked(value["locked"])
+        if value.get("joint_limits") is not None:
+            file = self.file(value["joint_limits"], "robot.joint_limits", base, (".yaml", ".yml"))
+            if not file.is_file():
+                self.fail("robot.joint_limits", "an existing MoveIt joint_limits.yaml", str(file))
+            options["joint_limits"] = str(file)
+        if value.get("payload") is not None:
+            options["payload"] = self.payload(value["payload"])
+        for name, what in (("gravity", "gravity x, y, z in the robot's base frame [m/s²]"),
+                           ("base_rpy", "the base's roll, pitch, yaw in the world [rad]")):
+            if value.get(name) is not None:
+                options[name] = self.triple(value[name], f"robot.{name}", what)
+        if "gravity" in options and "base_rpy" in options:
+            self.fail("robot.base_rpy", "either gravity or base_rpy (the mounting gives the gravity)",
+                      value["base_rpy"])
+        return RobotSpec(self._model(value["model"], "robot.model", base), **options)
+
+    def names(self, value, key: str) -> tuple[str, ...]:
+        """Joint names: a list, or comma-separated text."""
+        if isinstance(value, str):
+            value = [item.strip() for item in value.split(",") if item.strip()]
+        if not isinstance(value, (list, tuple)) or not value or not all(isinstance(v, str) and v for v in value):
+            self.fail(key, "joint names of the URDF, a list or comma-separated (e.g. panda_joint1,panda_joint2)",
+                      value)
+        return tuple(value)
+
+    def locked(self, value) -> tuple[tuple[str, float], ...]:
+        """Locked positions: a mapping name → position [rad or m], or text "name=0.1,other=0"."""
+        if isinstance(value, str):
+            pairs = [item.split("=", 1) for item in value.split(",") if item.strip()]
+            if not all(len(pair) == 2 for pair in pairs):
+                self.fail("robot.locked", "NAME=POSITION pairs, comma-separated (e.g. finger_joint1=0.02)", value)
+            value = {name.strip(): position for name, position in pairs}
+        if not isinstance(value, Mapping) or not value:
+            self.fail("robot.locked", "a mapping of joint names to positions [rad or m]", value)
+        return tuple((str(name), self.number(position, f"robot.locked.{name}", "a position [rad or m]"))
+                     for name, position in value.items())
+
+    def triple(self, value, key: str, what: str) -> tuple[float, float, float]:
+        numbers = self.per_joint(value, key, f"three numbers: {what}")
+        if not isinstance(numbers, tuple) or len(numbers) != 3:
+            self.fail(key, f"three numbers: {what}", value)
+        return numbers
+
+    def payload(self, value) -> PayloadSpec:
+        """A payload: its mass [kg] alone, "MASS,X,Y,Z" (mass and centre of mass), or a mapping."""
+        if isinstance(value, str) or isinstance(value, (int, float)) and not isinstance(value, bool):
+            numbers = self.per_joint(value, "robot.payload", "a mass > 0 [kg], or mass,x,y,z (centre of mass [m])")
+            numbers = numbers if isinstance(numbers, tuple) else (numbers,)
+            if len(numbers) not in (1, 4):
+                self.fail("robot.payload", "a mass [kg], or mass,x,y,z with the centre of mass [m]", value)
+            value = {"mass_kg": numbers[0], "com_m": list(numbers[1:]) or [0.0, 0.0, 0.0]}
+        if not isinstance(value, Mapping):
+            self.fail("robot.payload", "a mapping with mass_kg, com_m, inertia, frame (or the mass alone)", value)
+        self.keys(value, _PAYLOAD_KEYS, "robot.payload.")
+        if "mass_kg" not in value:
+            self.fail("robot.payload.mass_kg", "the payload's mass > 0 [kg]", None)
+        mass = self.number(value["mass_kg"], "robot.payload.mass_kg", "the payload's mass > 0 [kg]", low=0.0,
+                           low_open=True)
+        com = self.triple(value.get("com_m", [0.0, 0.0, 0.0]), "robot.payload.com_m",
+                          "the centre of mass x, y, z in the frame [m]")
+        inertia = None
+        if value.get("inertia") is not None:
+            inertia = self.per_joint(value["inertia"], "robot.payload.inertia",
+                                     "six numbers ixx, ixy, ixz, iyy, iyz, izz [kg·m²]")
+            if not isinstance(inertia, tuple) or len(inertia) != 6:
+                self.fail("robot.payload.inertia", "six numbers ixx, ixy, ixz, iyy, iyz, izz [kg·m²]",
+                          value["inertia"])
+        frame = self.text(value["frame"], "robot.payload.frame", "a frame (link) name") \
+            if value.get("frame") is not None else None
+        return PayloadSpec(mass, com, inertia, frame)
 
     def _model(self, value, key: str, base: Path) -> str:
         return robot_model(self.text(value, key, "a built-in robot name or the path of a URDF file (a string)"), base)

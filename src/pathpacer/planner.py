@@ -422,7 +422,9 @@ def _solve(path, bounds, unit, family, points, evaluations, state, start_speed, 
             raise explain_infeasibility(engine.rows(batches, x_ref), positions, at_points.q, col_caps, z_start,
                                         z_end, None if dynamics is None else dynamics.c, bounds.get("torque"),
                                         time_unit=unit,
-                                        rows_at=(lambda x: engine.rows(batches, x)) if sequential else None)
+                                        rows_at=(lambda x: engine.rows(batches, x)) if sequential else None,
+                                        kinds=next(iter(bounds.values())).kinds,
+                                        joint_names=next(iter(bounds.values())).joint_names)
         if not outcome.status.usable:
             raise SolverFailed(f"{outcome.backend} could not solve the {family.method} problem "
                                f"({outcome.status.value}: {outcome.message}) on a grid of {grid_s.size - 1} intervals.")

@@ -14,7 +14,7 @@ import numpy as np
 
 from .errors import InvalidInput
 from .formulations.rows import velocity_caps
-from .limits import UNITS, JointBounds, Limits
+from .limits import JointBounds, Limits, units
 
 BINDING = 0.99          # shade where some joint is above this fraction of its limit
 #: binding stretches closer than this fraction of the plotted span are drawn as one (a piecewise-linear z
@@ -180,7 +180,7 @@ def _time_panels(axes, samples, bounds, panels):
             ax.set_title(f"{label}, divided by its limit (largest {100 * worst:.1f} %)", fontsize=10)
         else:
             shown = values
-            ax.set_ylabel(f"{quantity} [{UNITS[quantity]}]")
+            ax.set_ylabel(f"{quantity} [{units(quantity, getattr(samples, 'joint_kinds', None))}]")
             ax.set_title(f"{label} (no limit imposed)", fontsize=10)
         for j in range(samples.n_joints):
             ax.plot(t, shown[:, j], lw=1.2, color=f"C{j % 10}", label=names[j])

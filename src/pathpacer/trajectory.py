@@ -19,7 +19,8 @@ MAX_SAMPLES = 10_000_000   # about 4 GB for 7 joints: more is a mistake of units
 @dataclass(frozen=True)
 class SampledTrajectory:
     """Samples of a motion: ``t`` (M,) [s], ``s`` (M,) path parameter, and (M, n_joints) arrays ``q`` [rad],
-    ``qd`` [rad/s], ``qdd`` [rad/s²], ``qddd`` [rad/s³], ``tau`` [N·m] (None without a robot). At a single
+    ``qd`` [rad/s], ``qdd`` [rad/s²], ``qddd`` [rad/s³], ``tau`` [N·m] (None without a robot; a prismatic joint,
+    ``joint_kinds``, in m, m/s, m/s², m/s³, N). At a single
     time (``Trajectory.at_time(0.5)``) ``t`` and ``s`` are numbers and the others (n_joints,) arrays.
 
     ``derived``: the fields a loaded file had no column for, computed from its positions (finite differences)."""
@@ -33,6 +34,7 @@ class SampledTrajectory:
     tau: np.ndarray | None = None
     joint_names: tuple[str, ...] | None = None
     derived: tuple[str, ...] = ()
+    joint_kinds: tuple[str, ...] | None = None   # revolute, continuous, prismatic (m, m/s, …, N); None: revolute
 
     @property
     def n_joints(self) -> int:
@@ -113,10 +115,11 @@ class Trajectory:
         tau = self.robot.inverse_dynamics(p.q, qd, qdd, p.dq) if self.robot is not None else None
         names = tuple(self.path.joint_names) if self.path.joint_names else (
             self.robot.joint_names if self.robot is not None else None)
+        kinds = self.robot.joint_kinds if self.robot is not None else None
         if scalar:
             return SampledTrajectory(float(t[0]), float(s[0]), p.q[0], qd[0], qdd[0], qddd[0],
-                                     None if tau is None else tau[0], names)
-        return SampledTrajectory(t, s, p.q, qd, qdd, qddd, tau, names)
+                                     None if tau is None else tau[0], names, joint_kinds=kinds)
+        return SampledTrajectory(t, s, p.q, qd, qdd, qddd, tau, names, joint_kinds=kinds)
 
     def sample(self, dt_s: float) -> SampledTrajectory:
         """Samples every ``dt_s`` [s] from 0; the last sample lands exactly on the end of the motion."""
