@@ -6,10 +6,11 @@ limits (velocity, acceleration and torque each a seeded random share of 60-100 %
 more with every job's trajectory exported (CSV at 250 Hz into an output folder, as ``pathpacer batch`` does).
 Each executor is started and warmed up first (its start-up is reported apart); then the timed runs go round
 the executors in turn, ``--repeats`` times, and the median of each is reported, so that the machine's noise
-hits all of them alike. The per-task overhead is the time per task of 2000 empty tasks through each executor,
-and the difference between one job per task and the default bundles.
+hits all of them alike. The same again for 1000 short jobs (no robot, N = 20), where the cost of a task shows:
+one job per task against the default bundles. The per-task overhead is the time per task of 2000 empty tasks
+through each executor.
 
-    .venv/bin/python benchmarks/batch_throughput.py [--jobs 1000] [--workers 1,2] [--repeats 3]
+    .venv/bin/python benchmarks/batch_throughput.py [--jobs 1000] [--workers 1,2,3] [--repeats 3]
         [--out docs/batch.md] [--figure docs/figures/batch-throughput.png] [--json results.json]
 
 Prints a Markdown report; ``--out`` rewrites its section of that file.
@@ -20,6 +21,7 @@ from __future__ import annotations
 import argparse
 import datetime as _dt
 import json
+import os
 import shlex
 import statistics
 import sys
@@ -33,7 +35,7 @@ from plan_speed import WAYPOINTS
 from report_sections import machine, write_section
 
 import pathpacer
-from pathpacer.batch import TASK_TARGET_S, SerialExecutor, local_pool, plan_many
+from pathpacer.batch import TASK_TARGET_S, SerialExecutor, local_pool, machine_workers, plan_many
 
 SEED = 20240601
 SHARES = (0.6, 1.0)
@@ -41,6 +43,8 @@ EMPTY_TASKS = 2000
 
 
 def make_jobs(count: int, seed: int = SEED) -> list[tuple[str, pathpacer.Job]]:
+    """The Racer3 benchmark path with random limits: velocity, acceleration and torque each at a random share
+    of the robot's own; linear, N = 100; a trajectory CSV at 250 Hz when outputs are written."""
     rng = np.random.default_rng(seed)
     jobs = []
     for i in range(count):
@@ -50,6 +54,16 @@ def make_jobs(count: int, seed: int = SEED) -> list[tuple[str, pathpacer.Job]]:
             "robot": "racer3", "path": {"waypoints": WAYPOINTS.tolist()}, "method": "linear", "grid": 100,
             "limits": limits, "output": {"rate_hz": 250, "trajectory": "trajectory.csv"}})))
     return jobs
+
+
+def make_short_jobs(count: int, seed: int = SEED) -> list[tuple[str, pathpacer.Job]]:
+    """Short jobs, to see the cost of a task: the same path without a robot (random velocity and acceleration
+    limits only), N = 20."""
+    rng = np.random.default_rng(seed)
+    return [(f"short-{i:04d}", pathpacer.Job.from_dict({
+        "path": {"waypoints": WAYPOINTS.tolist()}, "method": "linear", "grid": 20,
+        "limits": {"velocity": float(rng.uniform(2.0, 4.0)), "acceleration": float(rng.uniform(15.0, 30.0))}}))
+        for i in range(count)]
 
 
 class Counting(Executor):
@@ -115,34 +129,40 @@ def timed(jobs, executor, chunk=None, out_dir=None) -> dict:
 
 
 def run(count: int, workers: list[int], repeats: int) -> dict:
-    jobs = make_jobs(count)
+    workloads = {"racer3": make_jobs(count), "short": make_short_jobs(count)}
     executors, closers = start_executors(workers)
-    cases = [(name, name, None, False) for name in executors]
-    cases += [(f"dask-{n} one job per task", f"dask-{n}", 1, False) for n in workers]
-    cases += [(f"pool-{n} one job per task", f"pool-{n}", 1, False) for n in workers]
-    cases += [(f"{name} + CSV outputs", name, None, True) for name in ("serial", f"pool-{max(workers)}",
-                                                                       f"dask-{max(workers)}")]
+    widest = max(workers, key=lambda n: (n <= machine_workers(), n))          # the most workers the cores hold
+    # (name, workload, executor, jobs per task, outputs)
+    cases = [(name, "racer3", name, None, False) for name in executors]
+    cases += [(f"dask-{n} one job per task", "racer3", f"dask-{n}", 1, False) for n in workers]
+    cases += [(f"{name} + CSV outputs", "racer3", name, None, True) for name in ("serial", f"pool-{widest}",
+                                                                                 f"dask-{widest}")]
+    cases.append(("short: serial", "short", "serial", None, False))
+    for name in (f"pool-{widest}", f"dask-{widest}"):
+        cases += [(f"short: {name}", "short", name, None, False),
+                  (f"short: {name} one job per task", "short", name, 1, False)]
     runs: dict[str, list[dict]] = {name: [] for name, *_ in cases}
     try:
         overhead = {name: empty_task_time(executor) for name, (executor, _, _) in executors.items()
                     if name != "serial"}
         with tempfile.TemporaryDirectory() as folder:
             for round_index in range(repeats):
-                for name, executor_name, chunk, outputs in cases:
+                for name, workload, executor_name, chunk, outputs in cases:
                     out_dir = Path(folder) / f"{round_index}-{len(runs[name])}" if outputs else None
-                    runs[name].append(timed(jobs, executors[executor_name][0], chunk, out_dir))
+                    runs[name].append(timed(workloads[workload], executors[executor_name][0], chunk, out_dir))
                     print(f"round {round_index + 1}/{repeats} {name}: {runs[name][-1]['jobs_per_s']:.1f} jobs/s",
                           file=sys.stderr)
     finally:
         for close in reversed(closers):
             close()
-    reference = runs["serial"][0]["durations"]
-    same = all(np.allclose(r["durations"], reference, rtol=1e-12, atol=0) for rs in runs.values() for r in rs)
+    same = all(np.allclose(r["durations"], runs["serial" if workload == "racer3" else "short: serial"][0]["durations"],
+                           rtol=1e-12, atol=0)
+               for name, workload, *_ in cases for r in runs[name])
     summary = {}
-    for name, executor_name, chunk, outputs in cases:
+    for name, workload, executor_name, chunk, outputs in cases:
         rs = runs[name]
-        summary[name] = {"executor": executor_name, "workers": executors[executor_name][1], "chunk": chunk,
-                         "outputs": outputs, "start_s": executors[executor_name][2],
+        summary[name] = {"workload": workload, "executor": executor_name, "workers": executors[executor_name][1],
+                         "chunk": chunk, "outputs": outputs, "start_s": executors[executor_name][2],
                          "jobs_per_s_median": statistics.median(r["jobs_per_s"] for r in rs),
                          "jobs_per_s_all": [r["jobs_per_s"] for r in rs],
                          "tasks": statistics.median(r["tasks"] for r in rs),
@@ -154,41 +174,50 @@ def run(count: int, workers: list[int], repeats: int) -> dict:
 
 def markdown(data: dict, command: str, figure: str | None) -> str:
     s = data["summary"]
-    serial = s["serial"]["jobs_per_s_median"]
     info = data["machine"]
     lines = [
         "## Throughput against workers", "",
         f"Measured by `{command}` on {_dt.date.today().isoformat()} ({info['cpu']}, {info['cpu_count']} cores, "
-        f"load average {', '.join(f'{x:.1f}' for x in info['load_average'])} at the start: a shared machine; "
-        f"Python {info['python']}, pathpacer {info['pathpacer']}). {data['jobs']} jobs of the Racer3 benchmark "
-        f"path, each with random limits (velocity, acceleration, torque at 60-100 % of the robot's own), "
-        f"`linear`, N = 100; medians of {data['repeats']} runs taken in turn. Every executor gave the same "
-        f"durations to the last digit: {'yes' if data['same_durations'] else 'NO'}.", "",
-        "| executor | workers | jobs per task | jobs/s | × serial | tasks | start-up [s] |",
-        "|---|---:|---|---:|---:|---:|---:|"]
-    for name, row in s.items():
-        chunk = "1" if row["chunk"] == 1 else "bundled (default)"
-        lines.append(f"| {name} | {row['workers']} | {chunk} | {row['jobs_per_s_median']:.1f} | "
-                     f"{row['jobs_per_s_median'] / serial:.2f} | {row['tasks']:.0f} | {row['start_s']:.2f} |")
-    lines += ["", f"A job's wall time on its worker (median, planning alone, serial): "
-                  f"{1e3 * s['serial']['wall_median_s']:.1f} ms, of which `plan` "
-                  f"{1e3 * s['serial']['plan_median_s']:.1f} ms. Start-up: from creating the executor to its first "
-                  f"planned jobs (worker processes importing pathpacer).", "",
-              "Per-task overhead, from the time per task of "
+        f"load average {', '.join(f'{x:.1f}' for x in info['load_average'])} at the start, "
+        f"{', '.join(f'{x:.1f}' for x in data['load_average_after'])} at the end: a shared machine; "
+        f"Python {info['python']}, pathpacer {info['pathpacer']}, distributed "
+        f"{info['versions'].get('distributed')}). {data['jobs']} jobs of the Racer3 benchmark path "
+        f"(benchmarks/plan_speed.py), each with random limits (velocity, acceleration, torque at 60-100 % of the "
+        f"robot's own), `linear`, N = 100, planned by `plan_many` with nothing written unless the row says so; "
+        f"workers are processes with one thread each; medians of {data['repeats']} runs, all cases taken in turn "
+        f"in each round. Every executor gave the same durations to the last digit: "
+        f"{'yes' if data['same_durations'] else 'NO'}.", ""]
+    lines += _table(s, "racer3")
+    serial = s["serial"]
+    lines += ["", f"A job on its worker (median, serial): {1e3 * serial['wall_median_s']:.1f} ms, of which `plan` "
+                  f"{1e3 * serial['plan_median_s']:.1f} ms; such jobs are longer than the {1e3 * data['task_target_s']:.0f} "
+                  f"ms a task should carry, so the default sends one job per task here too. Start-up: from "
+                  f"creating the executor to its first planned jobs (worker processes starting and importing "
+                  f"pathpacer).", ""]
+    if figure:
+        lines += [f"![throughput against workers]({Path(figure).relative_to('docs') if figure.startswith('docs/') else figure})", ""]
+    short = s["short: serial"]
+    lines += [f"**Short jobs** (the same path without a robot: random velocity and acceleration limits only, "
+              f"N = 20; {1e3 * short['wall_median_s']:.1f} ms a job), where the cost of a task shows:", ""]
+    lines += _table(s, "short")
+    lines += ["", "Per-task overhead, from the time per task of "
               f"{EMPTY_TASKS} empty tasks submitted at once: " + ", ".join(
                   f"{name} {1e3 * t:.2f} ms" for name, t in data["empty_task_s"].items()) + "."]
-    for n in data["workers"]:
-        one, bundled = s.get(f"dask-{n} one job per task"), s.get(f"dask-{n}")
-        if one and bundled and one["tasks"] > bundled["tasks"]:
-            per_task = (data["jobs"] / one["jobs_per_s_median"] - data["jobs"] / bundled["jobs_per_s_median"]) / \
-                (one["tasks"] - bundled["tasks"]) * n
-            lines.append(f"With Dask and {n} worker{'s' * (n > 1)}, one job per task costs "
-                         f"{1e3 * per_task:.2f} ms more per task (worker time) than the default bundles of "
-                         f"≥ {1e3 * data['task_target_s']:.0f} ms ({one['tasks']:.0f} against "
-                         f"{bundled['tasks']:.0f} tasks).")
-    if figure:
-        lines += ["", f"![throughput against workers]({Path(figure).relative_to('docs') if figure.startswith('docs/') else figure})"]
     return "\n".join(lines) + "\n"
+
+
+def _table(s: dict, workload: str) -> list[str]:
+    serial = next(row for row in s.values() if row["workload"] == workload and row["executor"] == "serial"
+                  and not row["outputs"])["jobs_per_s_median"]
+    lines = ["| executor | workers | jobs per task | jobs/s | × serial | tasks | start-up [s] |",
+             "|---|---:|---|---:|---:|---:|---:|"]
+    for name, row in s.items():
+        if row["workload"] != workload:
+            continue
+        chunk = "1" if row["chunk"] == 1 else "default"
+        lines.append(f"| {name} | {row['workers']} | {chunk} | {row['jobs_per_s_median']:.1f} | "
+                     f"{row['jobs_per_s_median'] / serial:.2f} | {row['tasks']:.0f} | {row['start_s']:.2f} |")
+    return lines
 
 
 def draw(data: dict, file: str):
@@ -201,8 +230,7 @@ def draw(data: dict, file: str):
     workers = data["workers"]
     ax.axhline(s["serial"]["jobs_per_s_median"], color="0.4", linestyle=":", label="serial (this process)")
     for label, pattern, style in (("process pool", "pool-{}", "o-"), ("Dask LocalCluster", "dask-{}", "s-"),
-                                  ("Dask, one job per task", "dask-{} one job per task", "s--"),
-                                  ("process pool, one job per task", "pool-{} one job per task", "o--")):
+                                  ("Dask, one job per task", "dask-{} one job per task", "s--")):
         ax.plot(workers, [s[pattern.format(n)]["jobs_per_s_median"] for n in workers], style, label=label)
     ax.set_xlabel("workers (processes, one thread each)")
     ax.set_ylabel("jobs/s (median)")
@@ -217,15 +245,17 @@ def draw(data: dict, file: str):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--jobs", type=int, default=1000, help="number of jobs (default 1000)")
-    parser.add_argument("--workers", default="1,2", help="comma-separated worker counts (default 1,2)")
+    parser.add_argument("--workers", default="1,2,3", help="comma-separated worker counts (default 1,2,3)")
     parser.add_argument("--repeats", type=int, default=3, help="timed runs of each executor (default 3)")
     parser.add_argument("--out", help="rewrite the 'batch_throughput' section of this Markdown file")
     parser.add_argument("--figure", help="also draw the throughput against workers into this PNG")
     parser.add_argument("--json", help="also write all figures to this JSON file")
     args = parser.parse_args(argv)
     workers = [int(w) for w in args.workers.split(",") if w.strip()]
+    before = machine(("numpy", "scipy", "highspy", "pin", "distributed"))
     data = run(args.jobs, workers, args.repeats)
-    data["machine"] = machine(("numpy", "scipy", "highspy", "pin", "distributed"))
+    data["machine"] = before
+    data["load_average_after"] = os.getloadavg()
     command = "python benchmarks/batch_throughput.py " + shlex.join(argv if argv is not None else sys.argv[1:])
     text = markdown(data, command.strip(), args.figure)
     print(text)
