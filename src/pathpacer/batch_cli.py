@@ -7,6 +7,7 @@ with ``--scheduler`` (or ``DASK_SCHEDULER_ADDRESS``); writes each job's outputs 
 
 from __future__ import annotations
 
+import argparse
 import os
 import sys
 from pathlib import Path
@@ -54,7 +55,6 @@ def add_batch_parser(commands):
 
 
 def _count(text: str) -> int:
-    import argparse
     try:
         value = int(text)
     except ValueError:
