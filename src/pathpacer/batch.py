@@ -275,7 +275,7 @@ def plan_many(jobs, executor=None, *, chunk: int | None = None,
             key = job_key(job)
             stored = store.load(key) if store is not None and not force else None
             if stored is not None and JobStatus(stored["status"]) in STORED:
-                finish(index, replace(JobRecord.from_dict(stored), job_id=job_id, reused=True))
+                finish(index, replace(JobRecord.from_dict(stored), job_id=job_id, source=source, reused=True))
             else:
                 groups.setdefault(key, []).append(index)
         if not groups:
@@ -291,7 +291,8 @@ def plan_many(jobs, executor=None, *, chunk: int | None = None,
                     outputs = tuple(str(f) for f in store.save(key, replace(record, job_id="").to_dict(), files,
                                                                job))
                 for n, index in enumerate(groups[key]):
-                    finish(index, replace(record, job_id=entries[index][0], key=key, outputs=outputs,
+                    job_id, _, source = entries[index]
+                    finish(index, replace(record, job_id=job_id, source=source, key=key, outputs=outputs,
                                           reused=n > 0))
         finally:
             if own:
