@@ -210,7 +210,7 @@ def _file_jobs(file: Path) -> list[tuple[str, Job | InvalidInput, str]]:
         return [(label, InvalidInput(f"job file {label!r} {problem}."), label)]
     base = file.resolve().parent
     try:
-        variants = expand(read_job_file(file), base_dir=base, where=f"{file}: ")
+        variants = expand(read_job_file(file), base_dir=base, file=file)
     except InvalidInput as err:
         return [(label, err, label)]
     out = []
