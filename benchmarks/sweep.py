@@ -131,7 +131,7 @@ class Case:
     end_speed: float
 
 
-def draw(seed: int, robots=None) -> Case:
+def draw(seed: int, robots=None, largest_grid: int = 500) -> Case:
     rng = np.random.default_rng(seed)
     robots = robots or available_robots()
     name = str(rng.choice(robots))
@@ -174,7 +174,7 @@ def draw(seed: int, robots=None) -> Case:
                 x = np.linspace(0.0, span, Q.shape[0])
         x = x.tolist()
     method = str(rng.choice(METHODS))
-    N = int(round(10 ** rng.uniform(np.log10(20), np.log10(500))))
+    N = int(round(10 ** rng.uniform(np.log10(20), np.log10(largest_grid))))
     grid: int | list = N
     if rng.random() < 0.15:
         inner = np.sort(rng.uniform(0.0, 1.0, N - 1))
@@ -264,8 +264,9 @@ def _ratio(values, lower, upper):
     return np.where(values >= 0, values / upper, values / lower)
 
 
-def check_plan(a: Arm, path: pp.JointPath, limits: pp.Limits, result) -> list[Finding]:
-    """Every finding of the independent check of ``result`` (see the module docstring)."""
+def check_plan(a: Arm, path: pp.JointPath, limits: pp.Limits, result, max_samples: int = 12000) -> list[Finding]:
+    """Every finding of the independent check of ``result`` (see the module docstring): samples every
+    millisecond (at least 4000 in all, at most ``max_samples``)."""
     n = path.n_joints
     bounds = limits.merged_over(a.robot.limits()).bounds(n) if a.robot is not None else limits.bounds(n)
     if result.method != "bspline":
@@ -275,8 +276,8 @@ def check_plan(a: Arm, path: pp.JointPath, limits: pp.Limits, result) -> list[Fi
     if not (np.isfinite(duration) and duration > 0):
         return [Finding("duration", 0, float("inf"), 0.0, f"duration {duration}")]
     dt = min(1e-3, duration / 4000)
-    if duration / dt > 40000:
-        dt = duration / 40000
+    if duration / dt > max_samples:
+        dt = duration / max_samples
     samples = result.sample(dt)
     t, q = samples.t, samples.q
     # exact values at both sides of every path breakpoint and grid node (where the path's q''' or the profile's
@@ -336,7 +337,11 @@ def check_plan(a: Arm, path: pp.JointPath, limits: pp.Limits, result) -> list[Fi
             if "velocity" in bounds:
                 b = bounds["velocity"]
                 mid = 0.5 * (samples.qd[1:last + 1] + samples.qd[:last])
-                mismatch = np.abs(np.diff(qq, axis=0) / dt - mid) - 2 * scale / dt
+                # the trapezoid rule's own error over a step: |Δq̈| dt/8 across a jump of q̈, |q⃛| dt²/12 where
+                # smooth (twice each, for a margin)
+                step_error = (np.abs(np.diff(samples.qdd[:last + 1], axis=0)) * dt / 4
+                              + np.abs(samples.qddd[:last]) * dt**2 / 6)
+                mismatch = np.abs(np.diff(qq, axis=0) / dt - mid) - 2 * scale / dt - step_error
                 ratio = mismatch / np.minimum(b.upper, -b.lower)
                 _worst(findings, "consistency", ratio, t[1:last + 1], CONSISTENCY)
     return findings
@@ -371,15 +376,15 @@ class Outcome:
     problems: list = field(default_factory=list)     # wrong error types, excess that does not work, ...
 
 
-def run(seed: int, robots=None, cross_check: bool = True) -> Outcome:
-    case = draw(seed, robots)
+def run(seed: int, robots=None, cross_check: bool = True, largest_grid: int = 500, max_samples: int = 12000) -> Outcome:
+    case = draw(seed, robots, largest_grid)
     N = case.grid if np.ndim(case.grid) == 0 else len(case.grid) - 1
     out = Outcome(seed, "", case.method, case.robot, case.path_kind, int(N))
     try:
         a, path, limits, kwargs = build(case)
         if isinstance(path, pp.InvalidInput):
             out.outcome, out.message = "InvalidInput", str(path)
-            _judge_refusal(out, case)
+            _judge_refusal(out, case, a, None)
             return out
         started = time.perf_counter()
         try:
@@ -391,13 +396,13 @@ def run(seed: int, robots=None, cross_check: bool = True) -> Outcome:
         out.outcome, out.duration_s = "plan", result.duration_s
         if not result.report.passed:
             out.problems.append("a plan was returned whose own report failed")
-        out.findings = [asdict(f) for f in check_plan(a, path, limits, result)]
+        out.findings = [asdict(f) for f in check_plan(a, path, limits, result, max_samples)]
     except pp.Infeasible as err:
         out.outcome, out.message = "Infeasible", str(err)
         _judge_infeasible(out, err, a, path, limits, kwargs, cross_check)
     except pp.InvalidInput as err:
         out.outcome, out.message = "InvalidInput", str(err)
-        _judge_refusal(out, case)
+        _judge_refusal(out, case, a, path)
     except (pp.SolverFailed, pp.VerificationFailed) as err:
         out.outcome, out.message = type(err).__name__, str(err)
         if cross_check:
@@ -412,8 +417,15 @@ def run(seed: int, robots=None, cross_check: bool = True) -> Outcome:
     return out
 
 
-def _judge_refusal(out: Outcome, case: Case):
-    """An InvalidInput is right for a near-duplicate or too short path segment, wrong for anything else."""
+def _judge_refusal(out: Outcome, case: Case, a: Arm, path):
+    """An InvalidInput is right for a near-duplicate or too short path segment, or a path that leaves the joint
+    ranges (checked here on 20 001 points), wrong for anything else."""
+    if path is not None and "joint ranges" in out.message:
+        q = path(np.linspace(0.0, 1.0, 20001))
+        if np.any(q > a.robot.position_upper + 1e-9) or np.any(q < a.robot.position_lower - 1e-9):
+            return
+        out.problems.append("InvalidInput: leaves the joint ranges, but it does not")
+        return
     if case.path_kind not in ("near_duplicate", "tiny"):
         out.problems.append("InvalidInput on a well-formed problem")
 

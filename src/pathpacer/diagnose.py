@@ -22,11 +22,15 @@ from .solvers.highs import solve_lp
 
 
 def check_boundary_speeds(path: JointPath, bounds: dict[str, JointBounds], start_speed: float, end_speed: float):
-    """Raise Infeasible if a boundary path speed alone drives a joint over its velocity limit."""
+    """Raise Infeasible if a boundary path speed alone drives a joint over its velocity limit, or, for a joint
+    that rests at that end of the path (q' = 0: a clamped spline), over its acceleration limit (q̈ = q'' ṡ² there,
+    whatever s̈)."""
+    ends = path.evaluate(np.array([path.s_start, path.s_end]))
+    scale = float(np.abs(path.evaluate(np.linspace(path.s_start, path.s_end, 17)).dq).max())
+    _check_resting_joints(ends, bounds.get("acceleration"), start_speed, end_speed, scale)
     velocity = bounds.get("velocity")
     if velocity is None:
         return
-    ends = path.evaluate(np.array([path.s_start, path.s_end]))
     for label, index, speed in (("start_speed", 0, start_speed), ("end_speed", 1, end_speed)):
         qd = ends.dq[index] * speed
         ratio = velocity.ratio(qd)
@@ -40,6 +44,26 @@ def check_boundary_speeds(path: JointPath, bounds: dict[str, JointBounds], start
                              limit="velocity", joint=j + 1, s_interval=(float(ends.s[index]),) * 2,
                              s_worst=float(ends.s[index]), pose=ends.q[index].copy(),
                              excess=float(abs(qd[j]) - abs(bound)))
+
+
+def _check_resting_joints(ends, acceleration: JointBounds | None, start_speed: float, end_speed: float,
+                          scale: float):
+    if acceleration is None:
+        return
+    for label, index, speed in (("start_speed", 0, start_speed), ("end_speed", 1, end_speed)):
+        dq, ddq = ends.dq[index], ends.ddq[index]
+        resting = np.abs(dq) <= 1e-12 * scale  # against the path's largest q' [rad]
+        qdd = ddq * speed**2
+        ratio = np.where(resting, acceleration.ratio(qdd), 0.0)
+        j = int(np.argmax(ratio))
+        if ratio[j] > 1.0:
+            bound = acceleration.upper[j] if qdd[j] >= 0 else acceleration.lower[j]
+            raise Infeasible(f"{label} = {speed:g} 1/s makes joint {j + 1}, which rests at s = {ends.s[index]:g} "
+                             f"(q' = 0 there), accelerate at {qdd[j]:.4g} rad/s² (q'' ṡ²), beyond its acceleration "
+                             f"limit {bound:g} rad/s²; the largest {label} it allows is {speed / np.sqrt(ratio[j]):.6g} 1/s.",
+                             limit="acceleration", joint=j + 1, s_interval=(float(ends.s[index]),) * 2,
+                             s_worst=float(ends.s[index]), pose=ends.q[index].copy(),
+                             excess=float(abs(qdd[j]) - abs(bound)))
 
 
 def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: np.ndarray,
