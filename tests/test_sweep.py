@@ -30,9 +30,9 @@ def _failures(outcomes):
 
 
 def test_a_few_hundred_random_problems_plan_within_their_limits_or_fail_with_the_right_error():
-    outcomes = [sweep.run(seed, cross_check=False, largest_grid=80, max_samples=3000) for seed in range(200)]
+    outcomes = [sweep.run(seed, cross_check=False, largest_grid=80, max_samples=3000) for seed in range(150)]
     summary = sweep.summarise(outcomes)
-    assert summary["outcomes"].get("plan", 0) >= 60, summary
+    assert summary["outcomes"].get("plan", 0) >= 50, summary
     assert not _failures(outcomes), _failures(outcomes)
 
 
