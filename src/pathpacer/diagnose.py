@@ -18,17 +18,22 @@ from .errors import Infeasible
 from .formulations.max_speed_lp import LinearProgram, node_bounds
 from .formulations.rows import LinearRows
 from .kinds import Motion
+from .limits import units
 from .path import JointPath
 from .scaling import TimeUnit
 from .solvers.highs import solve_lp
 
 
 def check_boundary_speeds(path: JointPath, bounds: dict, start_speed: float, end_speed: float, robot=None):
-    """Raise Infeasible if a boundary path speed alone drives a joint (or a frame point) over a speed limit."""
+    """Raise Infeasible if a boundary path speed alone drives a joint (or a frame point) over a speed limit, or,
+    for a joint that rests at that end of the path (q' = 0: a clamped spline), over its acceleration limit
+    (q̈ = q'' ṡ² there, whatever s̈)."""
+    ends = path.evaluate(np.array([path.s_start, path.s_end]))
+    scale = float(np.abs(path.evaluate(np.linspace(path.s_start, path.s_end, 17)).dq).max())
+    _check_resting_joints(ends, bounds.get("acceleration"), start_speed, end_speed, scale)
     caps = [limit for limit in bounds.values() if limit.caps_z]
     if not caps or (start_speed == 0 and end_speed == 0):
         return
-    ends = path.evaluate(np.array([path.s_start, path.s_end]))
     z = np.array([start_speed, end_speed], dtype=float) ** 2
     motion = Motion.along(ends, z, np.zeros(2), np.zeros(2), robot)
     for limit in caps:
@@ -55,6 +60,26 @@ def _whose(limit, j: int) -> dict:
     return {"frame": frame} if frame is not None else {"joint": j + 1}
 
 
+def _check_resting_joints(ends, acceleration, start_speed: float, end_speed: float,
+                          scale: float):
+    if acceleration is None:
+        return
+    for label, index, speed in (("start_speed", 0, start_speed), ("end_speed", 1, end_speed)):
+        dq, ddq = ends.dq[index], ends.ddq[index]
+        resting = np.abs(dq) <= 1e-12 * scale  # against the path's largest q' [rad]
+        qdd = ddq * speed**2
+        ratio = np.where(resting, acceleration.ratio(qdd), 0.0)
+        j = int(np.argmax(ratio))
+        if ratio[j] > 1.0:
+            bound = acceleration.upper[j] if qdd[j] >= 0 else acceleration.lower[j]
+            raise Infeasible(f"{label} = {speed:g} 1/s makes joint {j + 1}, which rests at s = {ends.s[index]:g} "
+                             f"(q' = 0 there), accelerate at {qdd[j]:.4g} rad/s² (q'' ṡ²), beyond its acceleration "
+                             f"limit {bound:g} rad/s²; the largest {label} it allows is {speed / np.sqrt(ratio[j]):.6g} 1/s.",
+                             limit="acceleration", joint=j + 1, s_interval=(float(ends.s[index]),) * 2,
+                             s_worst=float(ends.s[index]), pose=ends.q[index].copy(),
+                             excess=float(abs(qdd[j]) - abs(bound)))
+
+
 def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: np.ndarray,
                           col_caps: np.ndarray, z_start: float, z_end: float, bounds: dict,
                           static_torque: np.ndarray | None = None, time_unit: TimeUnit = TimeUnit(),
@@ -68,6 +93,7 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
     ``rows_at(x)``: the rows linearised at the variables x, for jerk limits and viscous friction (``rows`` then
     leave them out): the raise is found again on the rows linearised at the diagnosis's own profile until it stops
     growing, and since those tangents are conservative, a raise found on them is one with which the job plans.
+    ``kinds`` and ``joint_names`` (n,) name the joints and their units (prismatic: m, N).
     """
     R, n_var = rows.A.shape
     col_lower, col_upper = node_bounds(col_caps, z_start, z_end)
@@ -122,9 +148,11 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
     if others:
         listed = ", ".join(kinds[q].describe(j) for q, j in others[:4])
         also = f"; that alone is not enough: {listed}{' …' if len(others) > 4 else ''} must rise too"
+    joint_kinds = next((limit.kinds for limit in kinds if getattr(limit, "kinds", None)), None)
     return Infeasible(f"no speed profile satisfies the {limit.limit_of(joint)} for s in "
                       f"[{interval[0]:.4f}, {interval[1]:.4f}]: {amount}, worst at s = {s_worst:.4f}, pose q = "
-                      f"{pose_text} rad{at_rest}{also}{boundary}; {limit.hint}.", limit=name, **_whose(limit, joint),
+                      f"{pose_text} {units('position', joint_kinds)}{at_rest}{also}{boundary}; {limit.hint}.",
+                      limit=name, **_whose(limit, joint),
                       s_interval=interval, s_worst=s_worst, pose=pose, excess=excess)
 
 
