@@ -3,7 +3,9 @@
 ``check_samples`` looks only at the sampled t, q, qd, qdd (and qddd for jerk) of a file and at the robot
 model: velocity and acceleration against their limits, torque recomputed by inverse dynamics (friction
 included) against the torque limits, jerk (when asked) from the samples, positions against the robot's
-joint ranges, and the consistency of the file's columns (qd against the finite-difference derivative of q).
+joint ranges, any other limit kind (a frame point's speed and acceleration: Pinocchio's kinematics on the
+samples' q, qd, qdd, and its speed again from forward kinematics of q alone, between samples), and the
+consistency of the file's columns (qd against the finite-difference derivative of q).
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InvalidInput
+from .kinds import JOINT_KINDS, Motion
 from .limits import UNITS, JointBounds, Limits, joint_label, unit
 from .robot import Robot
 from .trajectory import SampledTrajectory
@@ -43,6 +46,7 @@ class Finding:
     detail: str = ""
     checked: bool = True
     unit: str = ""     # of value and bound: rad/s … N·m, or m/s … N for a prismatic joint
+    label: str = ""    # what the value is of, when not a joint: "frame 'tool0'", "frame 'tool0' along z"
 
     @property
     def passed(self) -> bool:
@@ -92,6 +96,7 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
         if unset.size:
             findings.append(Finding(name, int(unset[0]) + 1, 0.0, 0.0, 0.0, 0.0, 1 + tolerance, "no limit set for "
                                     + ", ".join(bounds[name].label(j) for j in unset), checked=False))
+    findings.extend(_other_kinds(samples, robot, bounds, t, 1 + tolerance))
     if robot is not None:
         findings.extend(_positions(samples, robot, 1 + tolerance))
     if "qd" in derived:
@@ -147,14 +152,43 @@ def _validate(samples: SampledTrajectory, robot: Robot | None):
                            f"has {robot.n_joints}.")
 
 
-def _bounds(limits, n: int, robot: Robot | None) -> dict[str, JointBounds]:
+def _bounds(limits, n: int, robot: Robot | None) -> dict:
     if limits is None:
         return {}
     if isinstance(limits, Limits):
         if robot is not None:
-            return limits.bounds(n, robot.joint_kinds, robot.joint_names)
+            return limits.bounds(n, robot.joint_kinds, robot.joint_names, robot)
         return limits.bounds(n)
     return dict(limits)
+
+
+def _other_kinds(samples: SampledTrajectory, robot, bounds: dict, t, allowed) -> list[Finding]:
+    """A finding for each limit kind other than the four joint limits, from its value along the samples' motion;
+    a kind that can also be had from the positions alone (``from_positions``: a frame point's speed, from the
+    chords between forward-kinematics positions) reports the worse of both."""
+    others = [limit for name, limit in bounds.items() if type(limit) is not JOINT_KINDS.get(name)]
+    if not others:
+        return []
+    motion = Motion(samples.q, samples.qd, samples.qdd, samples.qddd, robot, travel_direction(samples.qd), samples.s)
+    findings = []
+    for limit in others:
+        candidates = [(limit.values(motion), t, samples.s, "kinematics of q, qd, qdd")]
+        chords = limit.from_positions(samples.q, t, samples.s) if hasattr(limit, "from_positions") else None
+        if chords is not None and chords[1].size:
+            candidates.append((*chords, "forward kinematics of q, between samples"))
+        worst = [_worst_of_kind(limit, values, at_t, at_s, allowed, detail) for values, at_t, at_s, detail in candidates]
+        findings.append(max(worst, key=lambda f: f.ratio))
+    return findings
+
+
+def _worst_of_kind(limit, values, t, s, allowed, detail) -> Finding:
+    ratio = limit.ratio(values, s)
+    i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+    value = float(values[i, j])
+    lower, upper = limit.bounds_at(s[i:i + 1])
+    bound = float(upper[0, j] if value >= 0 else lower[0, j])
+    return Finding(limit.quantity, int(j) + 1, float(ratio[i, j]), float(t[i]), value, bound, allowed, detail,
+                   unit=limit.unit_of(int(j)), label=limit.label(int(j)) or "the motion")
 
 
 def _worst(name, values, t, bound: JointBounds, allowed, detail) -> Finding:
@@ -232,7 +266,7 @@ def format_finding(finding: Finding, joint_names=None) -> str:
     if not finding.checked:
         return f"  {finding.name:<13} not checked: {finding.detail}"
     verdict = "ok" if finding.passed else "EXCEEDED"
-    where = f"{joint_label(finding.joint - 1, joint_names)} at t = {finding.t_s:.4f} s"
+    where = f"{finding.label or joint_label(finding.joint - 1, joint_names)} at t = {finding.t_s:.4f} s"
     if finding.name == "consistency":
         return (f"  {finding.name:<13}{100 * finding.ratio:8.3f} %  {where}: qd differs from the derivative of q "
                 f"by {abs(finding.value):.3g} {finding.unit or 'rad/s'}, relative to the {finding.detail} (allowed "

@@ -24,8 +24,8 @@ from .batch_cli import add_batch_parser
 from .check import DEFAULT_CONSISTENCY_TOLERANCE, DEFAULT_TOLERANCE, against, check_samples, format_findings
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
 from .export import ROS_FORMATS, TRAJECTORY_FORMATS  # noqa: F401  (cli.TRAJECTORY_FORMATS, as before)
-from .inputs import (Naming, Validator, limits_over_robot, load_robot, load_trajectory, parse_limit,
-                     read_waypoints, resolve_limits)
+from .inputs import (Naming, Validator, limits_over_robot, load_robot, load_trajectory, parse_frame_spec,
+                     parse_limit, read_waypoints, resolve_limits)
 from .job import JOB_FORMATS, Job, robot_spec
 from .limits import UNITS, Limits, joint_label
 from .planner import METHODS, ROW_RULES
@@ -42,7 +42,10 @@ FLAG_KEYS = {"--robot": "robot.model", "--waypoints": "path.waypoints_file", "--
              "--method": "method", "--grid": "grid", "--row-rule": "row_rule", "--tolerance": "tolerance",
              "--start-speed": "start_speed", "--end-speed": "end_speed", "--max-velocity": "limits.velocity",
              "--max-acceleration": "limits.acceleration", "--max-torque": "limits.torque",
-             "--max-jerk": "limits.jerk", "--dt": "output.dt_s", "--rate-hz": "output.rate_hz",
+             "--max-jerk": "limits.jerk", "--max-tool-speed": "limits.tool.linear_speed",
+             "--max-tool-angular-speed": "limits.tool.angular_speed",
+             "--max-tool-acceleration": "limits.tool.linear_acceleration", "--tool-frame": "limits.tool.frame",
+             "--dt": "output.dt_s", "--rate-hz": "output.rate_hz",
              "--out": "output.trajectory", "--plot": "output.plot", "--frame-id": "output.frame_id",
              **{flag: f"robot.{key}" for flag, key in (("--joints", "joints"), ("--lock", "locked"),
                                                         ("--joint-limits", "joint_limits"), ("--payload", "payload"),
@@ -57,6 +60,9 @@ METHOD_HELP = {"linear": "the paper's max-speed LP, piecewise-linear z (HiGHS)",
                "bspline": "B-spline z, smooth: the method for jerk limits"}
 LIMIT_FLAGS = {"velocity": "--max-velocity", "acceleration": "--max-acceleration", "torque": "--max-torque",
                "jerk": "--max-jerk"}
+#: the flags of one frame point's Cartesian limits (its FrameLimits field, the job key limits.tool.<field>)
+TOOL_FLAGS = {"linear_speed": "--max-tool-speed", "angular_speed": "--max-tool-angular-speed",
+              "linear_acceleration": "--max-tool-acceleration", "frame": "--tool-frame"}
 
 
 # ---------------------------------------------------------------------------------------------- inputs
@@ -78,7 +84,29 @@ def flag_limits(args, n_joints: int, robot=None, names=tuple(LIMIT_FLAGS)) -> Li
     validator = Validator(naming)
     specs = {name: parse_limit(getattr(args, f"max_{name}"), name, validator) for name in names
              if getattr(args, f"max_{name}", None) is not None}
-    return resolve_limits(specs, robot, n_joints, naming)
+    limits = resolve_limits(specs, robot, n_joints, naming)
+    tool = tool_flags(args)
+    if tool is None:
+        return limits
+    naming = Naming(flags={f"limits.tool.{name}": flag for name, flag in TOOL_FLAGS.items()})
+    if robot is None:
+        raise InvalidInput(f"{', '.join(TOOL_FLAGS[name] for name in tool if name != 'frame')}: a frame limit needs "
+                           f"the robot model; give --robot NAME_OR_URDF.")
+    frame = parse_frame_spec(tool, "limits.tool", Validator(naming)).resolve(robot, naming)
+    return (limits or Limits()).replace(frames=(frame,))
+
+
+def tool_flags(args) -> dict | None:
+    """The --max-tool-* and --tool-frame flags given, by FrameLimits field (None if none); --tool-frame alone is
+    refused (it names the frame those limits are of)."""
+    given = {name: getattr(args, flag[2:].replace("-", "_"), None) for name, flag in TOOL_FLAGS.items()}
+    given = {name: value for name, value in given.items() if value is not None}
+    if not given:
+        return None
+    if set(given) == {"frame"}:
+        raise InvalidInput("--tool-frame names the frame of the tool limits: give --max-tool-speed V (m/s), "
+                           "--max-tool-angular-speed W (rad/s) or --max-tool-acceleration A (m/s²) too.")
+    return given
 
 
 def _fraction(text):
@@ -156,6 +184,7 @@ def plan_overrides(args) -> tuple[dict, dict]:
         else:
             overrides[key] = value
         given.add(flag)
+    tool_flags(args)  # --tool-frame alone is refused
     if args.dt is not None:
         overrides["output.rate_hz"] = None
     if args.rate_hz is not None:
@@ -229,7 +258,8 @@ def _run_job(job: Job, args, echo, warn) -> int:
     echo(f"largest utilisation of each limit (dense check, tolerance {100 * report.tolerance:g} %: "
          f"{'passed' if report.passed else 'FAILED'}):")
     for name, check in report.utilisation().items():
-        echo(f"  {name:<13}{100 * check.ratio:8.2f} %  {joint_label(check.joint - 1, names)} at t = "
+        echo(f"  {check.quantity or name:<13}{100 * check.ratio:8.2f} %  "
+             f"{check.label or joint_label(check.joint - 1, names)} at t = "
              f"{check.t_s:.4f} s, s = {check.s:.4f}: {against(check.value, check.bound, check.unit or UNITS[name])}")
     for repair in report.repairs:
         echo(f"repair: {repair}")
@@ -370,6 +400,17 @@ def _add_limit_flags(parser, jerk=False, keys=False):
                             f"any){key('acceleration')}")
     group.add_argument("--max-torque", metavar="T",
                        help=f"joint torque limit [N·m] (default: the robot's URDF effort limits){key('torque')}")
+    tool = parser.add_argument_group("Cartesian limits of the tool frame (need --robot; docs/frame-limits.md)")
+    tool.add_argument("--max-tool-speed", metavar="V",
+                      help=f"linear speed limit of the tool frame's origin [m/s]{key('tool.linear_speed')}")
+    tool.add_argument("--max-tool-angular-speed", metavar="W",
+                      help=f"angular speed limit of the tool frame [rad/s]{key('tool.angular_speed')}")
+    tool.add_argument("--max-tool-acceleration", metavar="A",
+                      help=f"limit of the norm of the tool frame origin's acceleration [m/s²]"
+                           f"{key('tool.linear_acceleration')}")
+    tool.add_argument("--tool-frame", metavar="NAME",
+                      help=f"the frame these limits are of (default: the last link of the planned chain, e.g. tool0)"
+                           f"{key('tool.frame')}")
     if jerk and keys:
         group.add_argument("--max-jerk", metavar="J",
                            help="joint jerk limit [rad/s³]; needs a method with a smooth speed profile (linear "

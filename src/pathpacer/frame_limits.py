@@ -5,7 +5,7 @@ path); axes are the robot base's.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 from typing import Callable
 
 import numpy as np
@@ -132,3 +132,23 @@ class PathBound:
                                    f"{out.shape} for {s.size} values of s; return ({s.size},)" +
                                    (f" or ({s.size}, 3)" if self.components == 3 else "") + ".") from err
         return np.broadcast_to(np.asarray(value, dtype=float), shape).astype(float)
+
+
+class PathTable:
+    """A limit that varies along the path, as a job file gives it: piecewise linear through the points
+    (s_i, value_i), constant beyond the first and last."""
+
+    def __init__(self, s, values):
+        self.s, self.values = np.asarray(s, dtype=float), np.asarray(values, dtype=float)
+
+    def __call__(self, s):
+        return np.interp(s, self.s, self.values)
+
+    def plain(self) -> dict:
+        return {"s": self.s.tolist(), "value": self.values.tolist()}
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, PathTable) and np.array_equal(self.s, other.s) and \
+            np.array_equal(self.values, other.values)
+
+    __hash__ = None

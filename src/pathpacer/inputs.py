@@ -30,6 +30,8 @@ from typing import Any, Callable, Mapping
 import numpy as np
 
 from .errors import InvalidInput
+from .frame_kinematics import default_frame, frame_names
+from .frame_limits import FrameLimits, PathTable
 from .limits import QUANTITIES, UNITS, Limits, units
 from .path import JointPath
 
@@ -460,6 +462,132 @@ def limits_over_robot(user: Limits | None, robot) -> Limits | None:
     if own is None:
         return user
     return (user or Limits()).merged_over(own)
+
+
+# ------------------------------------------------------------------------------------------- frame limits
+
+NORM_FIELDS = {"linear_speed": "m/s", "angular_speed": "rad/s", "linear_acceleration": "m/s²"}
+AXIS_FIELDS = {"linear_velocity": "m/s", "linear_acceleration_axes": "m/s²"}
+SPEC_KEYS = ("frame", "point", *NORM_FIELDS, *AXIS_FIELDS)
+
+
+@dataclass(frozen=True)
+class FrameSpec:
+    """One entry of a job's ``limits.frames`` (or ``limits.tool``, which the --max-tool-* flags set), validated:
+    ``frame`` None is the last link of the planned chain, ``limits`` (field, value) pairs: a number, a PathTable,
+    or for a per-axis limit (upper, lower) with each a number or three (lower None: the negatives)."""
+
+    frame: str | None
+    point: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    limits: tuple = ()
+    key: str = field(default="", compare=False)    # where it was given (``limits.frames[0]``), for messages
+
+    def resolve(self, robot, naming=None) -> FrameLimits:
+        """The FrameLimits on ``robot``'s model; InvalidJob naming the key (or flag) if it has no such frame."""
+        if self.frame is not None and not robot.model.existFrame(self.frame):
+            key = f"{self.key}.frame"
+            where = naming(key) if naming is not None else key
+            raise InvalidJob(f"{where}: the robot {robot.name!r} has no frame {self.frame!r}; its frames are: "
+                             f"{', '.join(frame_names(robot.model))}.", key=key, expected="a frame of the robot",
+                             value=self.frame)
+        values = {}
+        for name, value in self.limits:
+            if name in AXIS_FIELDS:
+                values[name], values["min_" + name] = value
+            else:
+                values[name] = value
+        return FrameLimits(self.frame if self.frame is not None else default_frame(robot.model), point=self.point,
+                           **values)
+
+    def plain(self) -> dict:
+        out: dict = {} if self.frame is None else {"frame": self.frame}
+        if any(self.point):
+            out["point"] = list(self.point)
+        for name, value in self.limits:
+            if name in AXIS_FIELDS:
+                upper, lower = value
+                out[name] = _plain_bound(upper) if lower is None else {"max": _plain_bound(upper), "min": _plain_bound(lower)}
+            else:
+                out[name] = value.plain() if isinstance(value, PathTable) else value
+        return out
+
+
+def parse_frame_spec(value, key: str, validator, frame_optional: bool = True) -> FrameSpec:
+    """A FrameSpec from job-file data (or the flags' text), every failure naming ``key`` (``limits.frames[0]``)."""
+    if not isinstance(value, Mapping):
+        validator.fail(key, f"a mapping of a frame's limits ({', '.join(SPEC_KEYS)})", value)
+    validator.keys(value, SPEC_KEYS, f"{key}.")
+    frame = None
+    if value.get("frame") is not None or not frame_optional:
+        frame = validator.text(value.get("frame"), f"{key}.frame", "the name of a frame of the robot model")
+    point = (0.0, 0.0, 0.0)
+    if value.get("point") is not None:
+        point = _three_axes(value["point"], f"{key}.point", "the point's offset in the frame [m]", validator, sign=0)
+    limits = []
+    for name, unit in NORM_FIELDS.items():
+        if value.get(name) is not None:
+            limits.append((name, _frame_norm(value[name], f"{key}.{name}", unit, validator)))
+    for name, unit in AXIS_FIELDS.items():
+        given = value.get(name)
+        if given is None:
+            continue
+        if isinstance(given, Mapping):
+            validator.keys(given, ("max", "min"), f"{key}.{name}.")
+            upper = _three_axes(given.get("max"), f"{key}.{name}.max", f"a positive number [{unit}]", validator, 1)
+            lower = None if given.get("min") is None else _three_axes(given["min"], f"{key}.{name}.min",
+                                                                 f"a negative number [{unit}]", validator, -1)
+        else:
+            upper, lower = _three_axes(given, f"{key}.{name}", f"a positive number [{unit}]", validator, 1), None
+        limits.append((name, (upper, lower)))
+    if not limits:
+        validator.fail(key, f"at least one frame limit ({', '.join((*NORM_FIELDS, *AXIS_FIELDS))})", dict(value))
+    return FrameSpec(frame, point, tuple(limits), key)
+
+
+def _frame_norm(value, key, unit, validator):
+    """A positive number, or {s: [...], value: [...]}: a limit piecewise linear along the path."""
+    if not isinstance(value, Mapping):
+        return validator.number(value, key, f"a positive number [{unit}], or {{s: [...], value: [...]}} along the "
+                                             f"path", low=0.0, low_open=True)
+    validator.keys(value, ("s", "value"), f"{key}.")
+    s, values = value.get("s"), value.get("value")
+    if not isinstance(s, (list, tuple)) or not isinstance(values, (list, tuple)) or len(s) != len(values) or len(s) < 2:
+        validator.fail(key, "s: [...] and value: [...], two lists of equal length ≥ 2", dict(value))
+    s = [validator.number(x, f"{key}.s[{i}]", "a path parameter in [0, 1]", low=0.0, high=1.0) for i, x in enumerate(s)]
+    for i in range(1, len(s)):
+        if s[i] <= s[i - 1]:
+            validator.fail(f"{key}.s[{i}]", f"a value > {key}.s[{i - 1}] = {s[i - 1]:g} (increasing)", s[i])
+    values = [validator.number(x, f"{key}.value[{i}]", f"a positive number [{unit}]", low=0.0, low_open=True)
+              for i, x in enumerate(values)]
+    return PathTable(s, values)
+
+
+def _three_axes(value, key, expected, validator, sign):
+    """One number for all three axes, or three (x, y, z); ``sign`` 1: each > 0 (inf: that axis free), −1: each
+    < 0, 0: any finite number."""
+    if isinstance(value, str) and "," in value:
+        value = [item.strip() for item in value.split(",")]
+    bounds = {1: dict(low=0.0, low_open=True), -1: dict(high=0.0, high_open=True), 0: {}}[sign]
+    if isinstance(value, (list, tuple)):
+        if len(value) != 3:
+            validator.fail(key, f"{expected}: one number, or three (x, y, z)", value)
+        return tuple(_one_axis(v, f"{key}[{i}]", expected, validator, sign, bounds) for i, v in enumerate(value))
+    if sign == 0:
+        validator.fail(key, f"{expected}: three numbers (x, y, z)", value)
+    return _one_axis(value, key, expected, validator, sign, bounds)
+
+
+def _one_axis(value, key, expected, validator, sign, bounds):
+    if sign and (value is None or (isinstance(value, str) and value.strip().lower() in ("inf", "-inf", "none"))):
+        return sign * np.inf  # that axis left free
+    return validator.number(value, key, expected, **bounds)
+
+
+def _plain_bound(value):
+    """A bound as job-file data: a number, or three; a free axis (inf) as null."""
+    if isinstance(value, tuple):
+        return [_plain_bound(v) for v in value]
+    return None if np.isinf(value) else float(value)
 
 
 # ------------------------------------------------------------------------------------------- path files

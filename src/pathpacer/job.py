@@ -25,8 +25,8 @@ import numpy as np
 from .errors import InvalidInput
 from .export import TRAJECTORY_FORMATS
 from .inputs import (MAX_GRID_INTERVALS, InvalidJob, LimitSpec, Naming, PayloadSpec, RobotSpec, Validator,
-                     check_joint_count, load_robot, match_columns, paper_path, parse_limit, read_waypoints,
-                     resolve_limits, robot_model)
+                     check_joint_count, load_robot, match_columns, paper_path, parse_frame_spec, parse_limit,
+                     read_waypoints, resolve_limits, robot_model)
 from .limits import QUANTITIES, Limits
 from .path import JointPath
 from .trajectory import MAX_SAMPLES
@@ -98,6 +98,7 @@ class Job:
     path: PathSpec
     robot: RobotSpec | None = None
     limits: Mapping[str, LimitSpec] = field(default_factory=dict)
+    frames: tuple = ()    # FrameSpec of each frame point's Cartesian limits (limits.tool, then limits.frames)
     method: str = "linear"
     grid: int | tuple[float, ...] = 100
     row_rule: str = "safe"
@@ -188,11 +189,19 @@ class Job:
         return JointPath.from_waypoints(waypoints, s=spec.s, joint_names=names)
 
     def resolve_limits(self, robot=None, n_joints: int | None = None) -> Limits | None:
-        """The job's limits as ``Limits`` (shares applied to the robot's own); None when the job sets none."""
+        """The job's limits as ``Limits`` (shares applied to the robot's own, frame limits on its model); None
+        when the job sets none."""
         n = n_joints if n_joints is not None else robot.n_joints if robot is not None else None
         if n is None:
             n = self.build_path().n_joints
-        return resolve_limits(self.limits, robot, n, self.naming)
+        limits = resolve_limits(self.limits, robot, n, self.naming)
+        if not self.frames:
+            return limits
+        if robot is None:
+            key = "limits.tool" if self.naming.flag("limits.tool") else "limits.frames"
+            raise InvalidJob(f"{self.naming(key)}: a frame limit needs a robot model; give "
+                             f"{self.naming.ask('robot.model', 'NAME_OR_URDF')}.", key=key, expected="a robot")
+        return (limits or Limits()).replace(frames=tuple(spec.resolve(robot, self.naming) for spec in self.frames))
 
     def plan(self, warn: Callable[[str], None] | None = None):
         """Plan the job without writing anything; returns the PlanResult."""
@@ -299,8 +308,10 @@ class Job:
         if self.path.s is not None:
             path["s"] = list(self.path.s)
         out["path"] = path
-        if self.limits:
+        if self.limits or self.frames:
             out["limits"] = {quantity: spec.plain() for quantity, spec in self.limits.items()}
+            if self.frames:
+                out["limits"]["frames"] = [spec.plain() for spec in self.frames]
         out.update(method=self.method, grid=_plain(self.grid), row_rule=self.row_rule, tolerance=self.tolerance,
                    start_speed=self.start_speed, end_speed=self.end_speed)
         if self.options:
@@ -430,7 +441,7 @@ class _Reader(Validator):
                       "--waypoints FILE.csv)", data.get("path"))
         path = self.path(data["path"], base)
         limits = self.limits(data.get("limits"))
-        changes: dict[str, Any] = {}
+        changes: dict[str, Any] = {"frames": self.frames(data.get("limits"))}
         if "method" in data:
             changes["method"] = self.choice(data["method"], "method", METHODS)
         if "grid" in data:
@@ -594,13 +605,29 @@ class _Reader(Validator):
         if value is None:
             return {}
         if not isinstance(value, Mapping):
-            self.fail("limits", f"a mapping of {', '.join(QUANTITIES)}", value)
-        self.keys(value, QUANTITIES, "limits.")
+            self.fail("limits", f"a mapping of {', '.join(QUANTITIES)}, frames, tool", value)
+        self.keys(value, QUANTITIES + ("frames", "tool"), "limits.")
         out = {}
         for quantity in QUANTITIES:
             if value.get(quantity) is not None:
                 out[quantity] = parse_limit(value[quantity], quantity, self)
         return out
+
+    def frames(self, value) -> tuple:
+        """``limits.tool`` (one frame point's limits, by default of the last link: what the --max-tool-* flags set)
+        and ``limits.frames`` (a list of them) as FrameSpecs."""
+        if not isinstance(value, Mapping):
+            return ()
+        specs = []
+        if value.get("tool") is not None:
+            specs.append(parse_frame_spec(value["tool"], "limits.tool", self))
+        frames = value.get("frames")
+        if frames is not None:
+            if not isinstance(frames, (list, tuple)):
+                self.fail("limits.frames", "a list of frame limits, each a mapping with frame, linear_speed, ...",
+                          frames)
+            specs += [parse_frame_spec(item, f"limits.frames[{i}]", self) for i, item in enumerate(frames)]
+        return tuple(specs)
 
     def grid(self, value):
         expected = f"a number of intervals (an integer from 2 to {MAX_GRID_INTERVALS}) or a list of grid points"

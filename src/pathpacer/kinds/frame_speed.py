@@ -44,6 +44,16 @@ class FrameSpeed(FrameLimit):
         return [RowBlock(quantity, square, zero, zero, zero, np.full_like(square, -np.inf), limit**2, limit**2,
                          np.asarray(points), keep)]
 
+    def from_positions(self, q, t, s) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """The point's speed from its forward-kinematics positions alone: ‖Δp‖ / Δt between samples (M − 1, 1),
+        at the steps' middles (t, s). A chord never exceeds the largest speed within its step, so at 1 kHz it
+        meets the true peak to the square of the step. None for the angular speed."""
+        if self.angular:
+            return None
+        p = self.kinematics.positions(q)
+        chords = np.linalg.norm(np.diff(p, axis=0), axis=1, keepdims=True) / np.diff(t)[:, None]
+        return chords, 0.5 * (t[1:] + t[:-1]), 0.5 * (s[1:] + s[:-1])
+
     def values(self, motion) -> np.ndarray:
         """‖v‖ (or ‖ω‖) (M, 1) along a Motion (or a FrameMotion)."""
         frame = self.motion_of(motion)
