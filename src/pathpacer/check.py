@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InvalidInput
-from .kinds import JOINT_KINDS, Motion
+from .kinds import Motion, as_kinds, is_joint_limit
 from .limits import UNITS, JointBounds, Limits, joint_label, unit
 from .robot import Robot
 from .trajectory import SampledTrajectory
@@ -166,7 +166,7 @@ def _other_kinds(samples: SampledTrajectory, robot, bounds: dict, t, allowed) ->
     """A finding for each limit kind other than the four joint limits, from its value along the samples' motion;
     a kind that can also be had from the positions alone (``from_positions``: a frame point's speed, from the
     chords between forward-kinematics positions) reports the worse of both."""
-    others = [limit for name, limit in bounds.items() if type(limit) is not JOINT_KINDS.get(name)]
+    others = [limit for name, limit in as_kinds(bounds).items() if not is_joint_limit(name, limit)]
     if not others:
         return []
     motion = Motion(samples.q, samples.qd, samples.qdd, samples.qddd, robot, travel_direction(samples.qd), samples.s)

@@ -357,8 +357,9 @@ def cmd_plot(args) -> int:
         samples = replace(samples, tau=robot.inverse_dynamics(samples.q, samples.qd, samples.qdd),
                           joint_names=samples.joint_names or robot.joint_names, joint_kinds=robot.joint_kinds)
     limits = _limits_of_files(args, robot, samples.n_joints)
-    plot_samples(samples, limits, out, title=f"{file.name}{f' on {robot.name}' if robot else ''}: duration "
-                                             f"{samples.duration_s:.4f} s, {samples.t.size} samples")
+    plot_samples(samples, limits, out, robot=robot,
+                 title=f"{file.name}{f' on {robot.name}' if robot else ''}: duration {samples.duration_s:.4f} s, "
+                       f"{samples.t.size} samples")
     print(f"wrote {out}")
     return EXIT_OK
 

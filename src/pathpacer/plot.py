@@ -1,9 +1,10 @@
 """PNG plots of a plan or a sampled trajectory (matplotlib, Agg backend: no display needed).
 
-``plot_result``: z(s) against the velocity-limit curve, with a bar per limit along s where it binds; then
-joint velocity, acceleration, jerk (when a jerk limit is imposed) and torque over time, each divided by its
-limit so that all joints share one axis with ±1 lines, shaded where some joint is above 99 % of its limit.
-``plot_samples``: the time panels alone, for an exported trajectory.
+``plot_result``: z(s) against the speed-limit curve (joint velocities and frame speeds), with a bar per limit
+along s where it binds; then joint velocity, acceleration, jerk (when a jerk limit is imposed) and torque over
+time, each divided by its limit so that all joints share one axis with ±1 lines, shaded where some joint is
+above 99 % of its limit; then a panel for each other limit (a frame point's speed, velocity, acceleration:
+each component divided by its limit). ``plot_samples``: the time panels alone, for an exported trajectory.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InvalidInput
+from .kinds import AtPoints, Motion, as_kinds, combined_caps, is_joint_limit
 from .kinds.base import axis_caps
 from .limits import JointBounds, Limits, units
 
@@ -23,6 +25,7 @@ MERGE_GAP = 0.02
 _PANELS = (("velocity", "qd", "joint velocity"), ("acceleration", "qdd", "joint acceleration"),
            ("jerk", "qddd", "joint jerk"), ("torque", "tau", "joint torque"))
 _COLOURS = {"velocity": "C0", "acceleration": "C2", "jerk": "C6", "torque": "C4"}
+_OTHER_COLOURS = ("C5", "C8", "C9", "C7", "C3", "C1")   # the bars of the other limits, in turn
 _FORMATS = (".png", ".pdf", ".svg")
 
 
@@ -50,14 +53,32 @@ def velocity_limit_curve(path, s, velocity: JointBounds) -> np.ndarray:
 
 
 def binding_masks(samples, bounds, level: float = BINDING) -> dict[str, np.ndarray]:
-    """Per imposed limit, the samples (M,) where some joint is above ``level`` of it (|value| / limit)."""
+    """Per imposed limit, the samples (M,) where some joint (or component) is above ``level`` of it."""
     masks = {}
     for quantity, attribute, _ in _PANELS:
         values = getattr(samples, attribute)
         if quantity in bounds and values is not None:
             masks[quantity] = np.any(np.abs(_normalised(np.asarray(values, dtype=float), bounds[quantity])) > level,
                                      axis=1)
+    for name, shown in _other_limits(samples, bounds).items():
+        masks[name] = np.any(np.abs(shown) > level, axis=1)
     return masks
+
+
+def _other_limits(samples, bounds) -> dict[str, np.ndarray]:
+    """Each limit other than the four joint limits (a frame point's speed …) along the samples, each component
+    divided by its limit on the side of its sign (+1 the upper limit, −1 the lower one): (M, c) by name."""
+    others = {name: limit for name, limit in as_kinds(bounds).items() if not is_joint_limit(name, limit)}
+    if not others:
+        return {}
+    s = samples.s if samples.s is not None else np.zeros_like(samples.t)
+    motion = Motion(samples.q, samples.qd, samples.qdd, samples.qddd, None, None, s)
+    out = {}
+    for name, limit in others.items():
+        values = limit.values(motion)
+        lower, upper = limit.bounds_at(s)
+        out[name] = np.where(values >= 0, values / upper, values / -lower)
+    return out
 
 
 def binding_spans(x, mask, merge_gap: float = 0.0) -> list[tuple[float, float]]:
@@ -86,29 +107,34 @@ def plot_result(result, file, dt_s: float | None = None, title: str | None = Non
     plt = _pyplot()
     dt = dt_s if dt_s is not None else min(1e-3, result.duration_s / 1000)
     samples = result.sample(dt)
-    bounds = result.limits
+    bounds = as_kinds(result.limits)
     panels = _present_panels(samples, bounds)
-    fig, axes = plt.subplots(1 + len(panels), 1, figsize=(10, 3.0 * (1 + len(panels))),
-                             gridspec_kw={"height_ratios": [1.2] + [1] * len(panels)})
+    other = _other_limits(samples, bounds)
+    count = len(panels) + len(other)
+    fig, axes = plt.subplots(1 + count, 1, figsize=(10, 3.0 * (1 + count)),
+                             gridspec_kw={"height_ratios": [1.2] + [1] * count})
     ax = axes[0]
     s_dense = np.linspace(result.grid[0], result.grid[-1], 2000)
     z_max = float(np.max(result.z))
-    if "velocity" in bounds:
-        curve = velocity_limit_curve(result.trajectory.path, s_dense, bounds["velocity"])
-        ax.plot(s_dense, curve, color="0.35", lw=1.5, ls="--", label="velocity-limit curve (min over joints)")
+    if any(limit.caps_z for limit in bounds.values()):
+        curve = combined_caps(bounds, AtPoints(result.trajectory.path.evaluate(s_dense)))
+        speeds = [limit.quantity for limit in bounds.values() if limit.caps_z]
+        ax.plot(s_dense, curve, color="0.35", lw=1.5, ls="--",
+                label="speed-limit curve (" + ", ".join(dict.fromkeys(speeds)) + ")")
         z_max = max(z_max, float(np.min(curve)))
     ax.plot(result.grid, result.z, color="C3", lw=1.8, marker=".", ms=3, label=f"planned z ({result.grid.size - 1}"
             f" intervals)")
     # one bar per limit along s, where some joint is above 99 % of it
     span = float(result.grid[-1] - result.grid[0])
+    others = iter(_OTHER_COLOURS * len(bounds))
     for row, (quantity, mask) in enumerate(binding_masks(samples, bounds).items()):
         bottom = 0.012 + 0.05 * row
+        colour = _COLOURS.get(quantity) or next(others)
         spans = binding_spans(samples.s, mask, MERGE_GAP * span)
         for start, stop in spans:
-            ax.axvspan(start, max(stop, start + 1e-3 * span), bottom, bottom + 0.04, color=_COLOURS[quantity],
-                       alpha=0.75, lw=0)
+            ax.axvspan(start, max(stop, start + 1e-3 * span), bottom, bottom + 0.04, color=colour, alpha=0.75, lw=0)
         label = f"{quantity} binds (> {100 * BINDING:g} %)" if spans else f"{quantity} never above {100 * BINDING:g} %"
-        ax.plot([], [], color=_COLOURS[quantity], lw=6, alpha=0.75 if spans else 0.2, label=label)
+        ax.plot([], [], color=colour, lw=6, alpha=0.75 if spans else 0.2, label=label)
     ax.set_ylim(0, 1.5 * z_max if z_max > 0 else 1.0)
     ax.set_xlim(result.grid[0], result.grid[-1])
     ax.set_xlabel("path parameter s [-]")
@@ -117,29 +143,34 @@ def plot_result(result, file, dt_s: float | None = None, title: str | None = Non
     ax.legend(loc="upper right", fontsize=8)
     ax.grid(alpha=0.3)
     _time_panels(axes[1:], samples, bounds, panels)
+    _other_panels(axes[1 + len(panels):], samples, bounds, other)
     heading = title or (f"{result.method} ({result.row_rule} rows): duration {result.duration_s:.4f} s, "
                         f"dense check {'passed' if result.report.passed else 'FAILED'}")
-    _finish(fig, axes, len(panels), heading, file)
+    _finish(fig, axes[:1 + len(panels)], len(panels), heading, file)   # the legend: the joints' panels
     plt.close(fig)
     return file
 
 
-def plot_samples(samples, limits, file, title: str | None = None) -> Path:
-    """Write the time panels of a SampledTrajectory to ``file``; ``limits`` (Limits, a dict of JointBounds
-    or None) normalises each quantity, a quantity without a limit is drawn in its own unit."""
+def plot_samples(samples, limits, file, title: str | None = None, robot=None) -> Path:
+    """Write the time panels of a SampledTrajectory to ``file``; ``limits`` (Limits, a dict of limit kinds
+    or None) normalises each quantity, a quantity without a limit is drawn in its own unit; frame limits need
+    the ``robot``."""
     file = check_plot_file(file)
     plt = _pyplot()
     if limits is None:
         bounds = {}
     elif isinstance(limits, Limits):
-        bounds = limits.bounds(samples.n_joints)
+        bounds = limits.bounds(samples.n_joints, robot=robot)
     else:
         bounds = dict(limits)
     panels = _present_panels(samples, bounds)
-    fig, axes = plt.subplots(len(panels), 1, figsize=(10, 3.0 * len(panels)), squeeze=False)
+    other = _other_limits(samples, bounds)
+    fig, axes = plt.subplots(len(panels) + len(other), 1, figsize=(10, 3.0 * (len(panels) + len(other))),
+                             squeeze=False)
     axes = axes[:, 0]
     _time_panels(axes, samples, bounds, panels)
-    _finish(fig, axes, len(panels), title or f"trajectory: duration {samples.duration_s:.4f} s, "
+    _other_panels(axes[len(panels):], samples, bounds, other)
+    _finish(fig, axes[:len(panels)], len(panels), title or f"trajectory: duration {samples.duration_s:.4f} s, "
                                          f"{samples.t.size} samples", file)
     plt.close(fig)
     return file
@@ -184,6 +215,30 @@ def _time_panels(axes, samples, bounds, panels):
             ax.set_title(f"{label} (no limit imposed)", fontsize=10)
         for j in range(samples.n_joints):
             ax.plot(t, shown[:, j], lw=1.2, color=f"C{j % 10}", label=names[j])
+        ax.set_xlim(t[0], t[-1])
+        ax.grid(alpha=0.3)
+        ax.set_xlabel("time t [s]")
+
+
+def _other_panels(axes, samples, bounds, shown: dict):
+    """A panel per other limit (``_other_limits``): each component over time, divided by its limit."""
+    t = samples.t
+    for ax, (name, values) in zip(axes, shown.items()):
+        limit = bounds[name]
+        binding = np.any(np.abs(values) > BINDING, axis=1)
+        for number, (start, stop) in enumerate(binding_spans(t, binding, MERGE_GAP * (t[-1] - t[0]))):
+            ax.axvspan(start, max(stop, start + 1e-3 * (t[-1] - t[0])), color="C1", alpha=0.18, lw=0)
+        for level in (1.0, -1.0) if (values < 0).any() else (1.0,):
+            ax.axhline(level, color="k", lw=1.0, ls="--")
+        for j in range(values.shape[1]):
+            label = limit.label(j) if values.shape[1] > 1 else None
+            ax.plot(t, values[:, j], lw=1.4, color=f"C{j}" if values.shape[1] > 1 else "C3", label=label)
+        if values.shape[1] > 1:
+            ax.legend(loc="upper right", fontsize=8)
+        ax.set_ylim(-1.15 if (values < 0).any() else 0.0, 1.15)
+        ax.set_ylabel(f"{limit.quantity} / limit [-]")
+        ax.set_title(f"{name} [{limit.unit_of(0)}], divided by its limit (largest "
+                     f"{100 * float(np.max(np.abs(values))):.1f} %)", fontsize=10)
         ax.set_xlim(t[0], t[-1])
         ax.grid(alpha=0.3)
         ax.set_xlabel("time t [s]")

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import _core
-from .kinds import JOINT_KINDS, Motion
+from .kinds import Motion, as_kinds, is_joint_limit
 from .limits import UNITS
 from .path import JointPath
 from .robot import Robot
@@ -124,7 +124,7 @@ class DenseCheck:
         # on a coarse grid the check still samples the path finely: at least MIN_CHECK_POINTS in all
         self.points_per_interval = max(int(points_per_interval), -(-MIN_CHECK_POINTS // (grid.size - 1)) - 1)
         points_per_interval = self.points_per_interval
-        self.bounds = {name: limit for name, limit in bounds.items()
+        self.bounds = {name: limit for name, limit in as_kinds(bounds).items()
                        if robot is not None or not getattr(limit, "needs_robot", False)}
         self.need = set(self.bounds)
         self.k, self.theta = check_points(path, grid, points_per_interval, robot if "torque" in self.need else None)
@@ -137,7 +137,7 @@ class DenseCheck:
         self.samples = path.evaluate(s)
         self.robot = robot if "torque" in self.need else None
         # the compiled arithmetic knows the four joint limits; any other kind is checked in numpy
-        self.compiled = all(type(limit) is JOINT_KINDS.get(name) for name, limit in self.bounds.items())
+        self.compiled = all(is_joint_limit(name, limit) for name, limit in self.bounds.items())
         self._sides = {name: (np.ascontiguousarray(bounds[name].lower, dtype=float),
                               np.ascontiguousarray(bounds[name].upper, dtype=float))
                        for name in self.need} if self.compiled else {}

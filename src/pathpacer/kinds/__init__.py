@@ -27,6 +27,26 @@ FRAME_KINDS = {"linear_speed": partial(FrameSpeed, angular=False), "angular_spee
                "linear_acceleration_axes": FrameAccelerationAxes}
 
 
+def as_kinds(bounds: dict) -> dict:
+    """``bounds`` with any plain ``limits.JointBounds`` of a joint quantity made its limit kind (same fields)."""
+    from dataclasses import fields
+
+    from ..limits import JointBounds
+    out = {}
+    for name, limit in bounds.items():
+        kind = JOINT_KINDS.get(name)
+        if kind is not None and isinstance(limit, JointBounds) and not isinstance(limit, kind):
+            limit = kind(**{f.name: getattr(limit, f.name) for f in fields(JointBounds)})
+        out[name] = limit
+    return out
+
+
+def is_joint_limit(name: str, limit) -> bool:
+    """True for one of the four joint limits under its own name (what the compiled check and the joint panels
+    know)."""
+    return type(limit) is JOINT_KINDS.get(name)
+
+
 def frame_kinds(limits, robot) -> list:
     """The kinds of one ``FrameLimits`` on ``robot``, sharing one FrameKinematics."""
     from ..frame_kinematics import FrameKinematics
@@ -42,6 +62,6 @@ def frame_kinds(limits, robot) -> list:
     return out
 
 
-__all__ = ["LimitKind", "AtPoints", "Motion", "axis_caps", "combined_caps", "norm_caps", "ratio", "JOINT_KINDS", "FRAME_KINDS", "frame_kinds",
+__all__ = ["as_kinds", "is_joint_limit", "LimitKind", "AtPoints", "Motion", "axis_caps", "combined_caps", "norm_caps", "ratio", "JOINT_KINDS", "FRAME_KINDS", "frame_kinds",
            "JointVelocity", "JointAcceleration", "JointJerk", "JointTorque", "FrameSpeed", "FrameVelocity",
            "FrameAcceleration", "FrameAccelerationAxes"]

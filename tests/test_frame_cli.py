@@ -1,0 +1,106 @@
+"""Frame limits from the command line and job files: the tool-speed limit on a UR5, end to end, recomputed from
+the exported joint positions by forward kinematics at 1 kHz."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import pathpacer as pp
+from pathpacer.cli import main
+from pathpacer.frame_kinematics import FrameKinematics
+from pathpacer.inputs import InvalidJob
+
+UR5 = str(pp.robots.example_robot_data("ur_description/urdf/ur5_robot.urdf"))
+UR5_WAYPOINTS = "\n".join(["shoulder_pan_joint,shoulder_lift_joint,elbow_joint,wrist_1_joint,wrist_2_joint,wrist_3_joint",
+                           "-0.8,-1.9,1.9,-1.6,-1.57,0.0", "-0.2,-1.5,1.5,-1.6,-1.57,0.4",
+                           "0.4,-1.2,1.2,-1.5,-1.40,0.8", "0.8,-1.6,1.7,-1.7,-1.57,1.2"]) + "\n"
+
+
+def run(capsys, *argv):
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    assert "Traceback" not in out + err
+    return code, out, err
+
+
+@pytest.fixture(scope="module")
+def ur5_plan(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("ur5")
+    (folder / "W.csv").write_text(UR5_WAYPOINTS)
+    code = main(["plan", "--robot", UR5, "--waypoints", str(folder / "W.csv"), "--max-tool-speed", "0.25",
+                 "--out", str(folder / "T.csv")])
+    assert code == 0
+    return folder
+
+
+def test_the_tool_speed_from_forward_kinematics_of_the_exported_positions_stays_at_the_limit(ur5_plan):
+    """The issue's "done when": tool0's speed, recomputed from the CSV's joint positions at 1 kHz, ≤ 0.25 m/s
+    within the tolerance, and it reaches the limit."""
+    samples = pp.SampledTrajectory.load(ur5_plan / "T.csv")
+    assert np.median(np.diff(samples.t)) == pytest.approx(1e-3)
+    robot = pp.Robot.from_urdf(UR5)
+    p = FrameKinematics(robot, "tool0").positions(samples.q)
+    speed = np.linalg.norm(np.diff(p, axis=0), axis=1) / np.diff(samples.t)
+    assert speed.max() <= 0.25 * (1 + 1e-3)
+    assert speed.max() >= 0.25 * (1 - 1e-3)
+
+
+def test_check_recomputes_the_tool_speed_and_fails_a_lower_limit_naming_the_frame(ur5_plan, capsys):
+    code, out, _ = run(capsys, "check", ur5_plan / "T.csv", "--robot", UR5, "--max-tool-speed", 0.25)
+    assert code == 0 and "linear speed" in out and "frame 'tool0'" in out
+    code, out, _ = run(capsys, "check", ur5_plan / "T.csv", "--robot", UR5, "--max-tool-speed", 0.2,
+                       "--tool-frame", "tool0")
+    assert code == 1 and "EXCEEDED" in out and "frame 'tool0'" in out and "125.0" in out
+
+
+def test_the_plot_has_a_panel_per_frame_limit(ur5_plan, capsys):
+    code, _, _ = run(capsys, "plot", ur5_plan / "T.csv", "--robot", UR5, "--max-tool-speed", 0.25, "--out",
+                     ur5_plan / "plot.png")
+    assert code == 0 and (ur5_plan / "plot.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_tool_flags_are_refused_with_a_reason(ur5_plan, capsys):
+    waypoints = ur5_plan / "W.csv"
+    code, _, err = run(capsys, "plan", "--robot", UR5, "--waypoints", waypoints, "--tool-frame", "tool0")
+    assert code == 2 and "--tool-frame names the frame" in err
+    code, _, err = run(capsys, "plan", "--robot", UR5, "--waypoints", waypoints, "--max-tool-speed", 0.2,
+                       "--tool-frame", "tool")
+    assert code == 2 and "--tool-frame: the robot 'ur5_robot' has no frame 'tool'" in err and "tool0" in err
+    code, _, err = run(capsys, "plan", "--robot", UR5, "--waypoints", waypoints, "--max-tool-speed", "-1")
+    assert code == 2 and "--max-tool-speed" in err and "positive number [m/s]" in err
+    code, _, err = run(capsys, "check", ur5_plan / "T.csv", "--max-tool-speed", 0.2, "--max-velocity", 1)
+    assert code == 2 and "needs the robot model" in err
+
+
+def test_a_job_file_takes_frame_limits_along_the_path_and_gives_them_back():
+    data = {"robot": "racer3",
+            "path": {"waypoints": [[0, 0, 0, 0, 0, 0], [0.8, 0.5, -0.4, 0.6, 0.5, 1.0], [1.5, 0.2, 0.3, -0.5, 1.0, 2.0]]},
+            "grid": 50,
+            "limits": {"tool": {"linear_speed": {"s": [0, 1], "value": [0.2, 0.6]}},
+                       "frames": [{"frame": "link_3", "linear_velocity": [None, None, 0.3], "point": [0, 0, 0.05]}]}}
+    job = pp.Job.from_dict(data)
+    assert pp.Job.from_dict(job.to_dict()) == job
+    result = job.plan()
+    samples = result.sample(1e-3)
+    robot = job.load_robot()
+    tool = FrameKinematics(robot, "ee_link").of_motion(samples.q, samples.qd, samples.qdd)
+    ratio = np.linalg.norm(tool.velocity, axis=1) / (0.2 + 0.4 * samples.s)
+    assert ratio.max() <= 1 + 1e-3 and ratio.max() > 0.999
+    elbow = FrameKinematics(robot, "link_3", (0, 0, 0.05)).of_motion(samples.q, samples.qd, samples.qdd)
+    assert np.abs(elbow.velocity[:, 2]).max() <= 0.3 * (1 + 1e-3)
+
+
+@pytest.mark.parametrize("limits, message", [
+    ({"frames": [{"frame": "ee_link"}]}, r"limits.frames\[0\]: expected at least one frame limit"),
+    ({"frames": [{"frame": "ee_link", "linear_sped": 1}]}, r"limits.frames\[0\].linear_sped: unknown key; did you "
+                                                           r"mean limits.frames\[0\].'linear_speed'"),
+    ({"tool": {"linear_speed": {"s": [0, 0.5], "value": [1, -1]}}}, r"limits.tool.linear_speed.value\[1\]"),
+    ({"frames": [{"frame": "nowhere", "linear_speed": 1}]}, r"limits.frames\[0\].frame: the robot 'racer3' has no "
+                                                            r"frame 'nowhere'"),
+    ({"tool": {"linear_velocity": [1, 2]}}, r"limits.tool.linear_velocity: expected a positive number \[m/s\]: one "
+                                            r"number, or three")])
+def test_a_bad_frame_limit_in_a_job_names_its_key(limits, message):
+    data = {"robot": "racer3", "path": {"paper": "A"}, "grid": 20, "limits": limits}
+    with pytest.raises(InvalidJob, match=message):
+        pp.Job.from_dict(data).resolve_limits(pp.robots.racer3())
