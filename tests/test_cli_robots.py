@@ -140,3 +140,18 @@ def test_bad_robot_keys_name_the_key(key, value, words):
         Job.from_dict({"robot": {"model": URDF, key: value}, "path": {"waypoints": [[0.0] * 7, [0.1] * 7]}})
     for word in words:
         assert word in str(error.value)
+
+
+def test_the_panda_job_example_plans_and_its_trajectory_passes_the_check(tmp_path, capsys, monkeypatch):
+    """examples/panda/job.yaml and the check its comment gives, run as written (from a copy of the folder)."""
+    import shutil
+    shutil.copytree(ROOT / "examples" / "panda", tmp_path / "panda")
+    monkeypatch.chdir(tmp_path)
+    code, out, err = run(["plan", "panda/job.yaml"], capsys)
+    assert code == 0, err
+    assert "payload 1 kg" in out and "jerk" in out and (tmp_path / "panda" / "panda.csv").is_file()
+    comment = (ROOT / "examples" / "panda" / "job.yaml").read_text().split("then\n", 1)[1].split("(docs")[0]
+    command = comment.replace("#", " ").replace("\\", " ").replace("examples/panda", "panda").split()
+    assert command[0] == "pathpacer"
+    code, out, err = run(command[1:], capsys)
+    assert code == 0 and "check passed" in out, out + err

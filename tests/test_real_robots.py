@@ -1,7 +1,8 @@
 """Every arm of example-robot-data with at least six actuated revolute joints plans from its unmodified URDF
 (arm joints chosen by name, the rest locked), with a MoveIt joint_limits.yaml giving acceleration limits, and
-its sampled trajectory passes the independent check against the unmodified URDF loaded again: velocity,
-acceleration, torque (recomputed, the locked joints' weight included) and positions. The torque of the reduced
+its sampled trajectory passes the independent check against the unmodified URDF loaded again (the library's
+and `pathpacer check` on the exported file): velocity, acceleration, torque (recomputed, the locked joints'
+weight included) and positions. The torque of the reduced
 model also equals the whole model's inverse dynamics with the locked joints held where they are locked."""
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import yaml
 
 import pathpacer as pp
 from pathpacer.check import check_samples
+from pathpacer.cli import main
 
 from arms import ALL, FAST
 
@@ -98,6 +100,10 @@ def _plan_and_check(case, urdf_relative, joints, tmp_path, grid=50, dt=0.004):
         assert findings[name].passed, (case, findings[name])
     if "torque" in findings:
         assert findings["torque"].passed, (case, findings["torque"])
+    # and `pathpacer check` on the exported file against the unmodified URDF (the file names the planned joints)
+    exported = tmp_path / f"{case}.csv"
+    samples.save(exported)
+    assert main(["check", str(exported), "--robot", str(urdf), "--joint-limits", str(limits_file)]) == 0, case
     # the torque with the locked joints' weight: the whole model says the same
     torque = whole_model_torque(urdf, robot, samples)
     scale = np.maximum(np.abs(torque).max(axis=0), 1e-6)

@@ -24,10 +24,11 @@ from .batch_cli import add_batch_parser
 from .check import DEFAULT_CONSISTENCY_TOLERANCE, DEFAULT_TOLERANCE, against, check_samples, format_findings
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
 from .export import ROS_FORMATS, TRAJECTORY_FORMATS  # noqa: F401  (cli.TRAJECTORY_FORMATS, as before)
-from .inputs import (Naming, Validator, limits_over_robot, load_robot, load_trajectory, parse_limit,
-                     read_waypoints, resolve_limits)
+from .inputs import (EXAMPLE_ROBOT_DATA, Naming, Validator, limits_over_robot, load_robot, load_trajectory,
+                     parse_limit, read_waypoints, resolve_limits)
 from .job import JOB_FORMATS, Job, robot_spec
 from .limits import UNITS, Limits, joint_label
+from .path import WAYPOINT_SHAPES
 from .planner import METHODS, ROW_RULES
 from .progress import Progress
 
@@ -44,6 +45,7 @@ FLAG_KEYS = {"--robot": "robot.model", "--waypoints": "path.waypoints_file", "--
              "--max-acceleration": "limits.acceleration", "--max-torque": "limits.torque",
              "--max-jerk": "limits.jerk", "--dt": "output.dt_s", "--rate-hz": "output.rate_hz",
              "--out": "output.trajectory", "--plot": "output.plot", "--frame-id": "output.frame_id",
+             "--shape": "path.shape",
              **{flag: f"robot.{key}" for flag, key in (("--joints", "joints"), ("--lock", "locked"),
                                                         ("--joint-limits", "joint_limits"), ("--payload", "payload"),
                                                         ("--gravity", "gravity"), ("--base-rpy", "base_rpy"))}}
@@ -94,6 +96,8 @@ def _fraction(text):
 
 def _absolute_unless_builtin(name: str) -> str:
     """A URDF file name made absolute (the job file's folder must not change its meaning); a name kept."""
+    if name.startswith(EXAMPLE_ROBOT_DATA):
+        return name
     return os.path.abspath(name) if Path(name).is_file() or name.lower().endswith(".urdf") or "/" in name \
         or os.sep in name else name
 
@@ -151,7 +155,7 @@ def plan_overrides(args) -> tuple[dict, dict]:
             value = _absolute_unless_builtin(value)
         elif flag in FILE_FLAGS:
             value = [os.path.abspath(f) for f in value] if isinstance(value, list) else os.path.abspath(value)
-        if key.startswith("path."):          # a path flag replaces the file's whole path
+        if key in ("path.waypoints_file", "path.paper"):          # a path flag replaces the file's whole path
             overrides["path"] = {key.split(".", 1)[1]: value}
         else:
             overrides[key] = value
@@ -432,6 +436,9 @@ def build_parser() -> argparse.ArgumentParser:
                              "names [path.waypoints_file]")
     source.add_argument("--path", "--paper-path", dest="paper_path", metavar="NAME",
                         help="one of the paper's paths A, B, C, D (pathpacer.paths.paper) instead of --waypoints [path.paper]")
+    p.add_argument("--shape", choices=WAYPOINT_SHAPES,
+                   help="the spline through the waypoints: quintic (C⁴, may overshoot between waypoints) or monotone "
+                        "(C³, never passes a waypoint, docs/robots.md) (default: quintic) [path.shape]")
     p.add_argument("--method", choices=METHODS,
                    help="; ".join(f"{m}: {METHOD_HELP.get(m, 'see docs/methods.md')}" for m in METHODS)
                         + " (default: linear) [method]")

@@ -240,11 +240,18 @@ class RobotSpec:
         return out if len(out) > 1 else self.model
 
 
+#: a robot model named inside the example-robot-data package: "example-robot-data:panda_description/urdf/panda.urdf"
+EXAMPLE_ROBOT_DATA = "example-robot-data:"
+
+
 def robot_model(name: str, base: Path) -> str:
-    """A built-in robot name as it is (lower case), anything else that looks like a file relative to ``base``."""
+    """A built-in robot name as it is (lower case), a URDF of example-robot-data ("example-robot-data:RELATIVE")
+    as its file, anything else that looks like a file relative to ``base``."""
     from . import robots
     if name.lower() in robots.BUILT_IN:
         return name.lower()
+    if name.startswith(EXAMPLE_ROBOT_DATA):
+        return str(robots.example_robot_data(name.removeprefix(EXAMPLE_ROBOT_DATA)))
     file = Path(os.path.expanduser(name))
     file = file if file.is_absolute() else Path(base) / file
     looks_like_a_file = name.lower().endswith(".urdf") or "/" in name or os.sep in name

@@ -28,7 +28,7 @@ from .inputs import (MAX_GRID_INTERVALS, InvalidJob, LimitSpec, Naming, PayloadS
                      check_joint_count, load_robot, match_columns, paper_path, parse_limit, read_waypoints,
                      resolve_limits, robot_model)
 from .limits import QUANTITIES, Limits
-from .path import JointPath
+from .path import WAYPOINT_SHAPES, JointPath
 from .trajectory import MAX_SAMPLES
 
 __all__ = ["Job", "InvalidJob", "RobotSpec", "PathSpec", "LimitSpec", "OutputSpec", "read_job_file", "load_robot",
@@ -47,7 +47,7 @@ _TOP_KEYS = ("robot", "path", "limits", "method", "grid", "row_rule", "tolerance
 _ROBOT_KEYS = ("model", "coulomb_friction", "viscous_friction", "joints", "locked", "joint_limits", "payload",
                "gravity", "base_rpy")
 _PAYLOAD_KEYS = ("mass_kg", "com_m", "inertia", "frame")
-_PATH_KEYS = PATH_KINDS + ("s",)
+_PATH_KEYS = PATH_KINDS + ("s", "shape")
 _OUTPUT_KEYS = ("dt_s", "rate_hz", "trajectory", "plot", "frame_id")
 #: the plan() arguments with a key of their own; ``options`` passes any other keyword of plan() through
 _OWN_PLAN_ARGUMENTS = ("path", "limits", "robot", "method", "grid", "start_speed", "end_speed", "row_rule",
@@ -66,6 +66,7 @@ class PathSpec:
     waypoints: tuple[tuple[float, ...], ...] | None = None
     paper: str | None = None
     s: tuple[float, ...] | None = None
+    shape: str = "quintic"      # of the interpolant through waypoints: quintic or monotone (JointPath.from_waypoints)
 
     def describe(self) -> str:
         if self.kind == "waypoints_file":
@@ -185,7 +186,7 @@ class Job:
             raise InvalidJob(f"{naming('path.s')}: {len(spec.s)} values, but there are {waypoints.shape[0]} "
                              f"waypoints in {label}; give one path parameter per waypoint.", key="path.s",
                              expected=f"{waypoints.shape[0]} values", value=list(spec.s))
-        return JointPath.from_waypoints(waypoints, s=spec.s, joint_names=names)
+        return JointPath.from_waypoints(waypoints, s=spec.s, joint_names=names, shape=spec.shape)
 
     def resolve_limits(self, robot=None, n_joints: int | None = None) -> Limits | None:
         """The job's limits as ``Limits`` (shares applied to the robot's own); None when the job sets none."""
@@ -298,6 +299,8 @@ class Job:
             path["paper"] = self.path.paper
         if self.path.s is not None:
             path["s"] = list(self.path.s)
+        if self.path.shape != "quintic":
+            path["shape"] = self.path.shape
         out["path"] = path
         if self.limits:
             out["limits"] = {quantity: spec.plain() for quantity, spec in self.limits.items()}
@@ -554,16 +557,20 @@ class _Reader(Validator):
                              f"(path.paper).", key="path.task_space", expected="not supported yet",
                              value=value["task_space"])
         s = self.parameters(value["s"]) if value.get("s") is not None else None
+        shape = self.choice(value["shape"], "path.shape", WAYPOINT_SHAPES) if value.get("shape") is not None \
+            else "quintic"
         if kind == "paper":
             if s is not None:
                 self.fail("path.s", "no s with a named path (it has its own parametrisation)", value["s"])
+            if value.get("shape") is not None:
+                self.fail("path.shape", "no shape with a named path (it has its own)", value["shape"])
             paper = value["paper"]
             if isinstance(paper, (int, float)) and not isinstance(paper, bool):
                 paper = str(paper)
             return PathSpec("paper", paper=self.text(paper, "path.paper", "the name of a path (a string)"))
         if kind == "waypoints_file":
-            return PathSpec(kind, waypoints_file=self.file(value[kind], "path.waypoints_file", base), s=s)
-        return PathSpec(kind, waypoints=self.waypoints(value[kind]), s=s)
+            return PathSpec(kind, waypoints_file=self.file(value[kind], "path.waypoints_file", base), s=s, shape=shape)
+        return PathSpec(kind, waypoints=self.waypoints(value[kind]), s=s, shape=shape)
 
     def waypoints(self, value) -> tuple[tuple[float, ...], ...]:
         key = "path.waypoints"
