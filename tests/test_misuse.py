@@ -51,3 +51,18 @@ def test_a_plan_reports_its_steps_to_a_progress_callback():
     pp.plan(pp.paths.random_joint_path(robot, seed=2), robot=robot, method="bspline", grid=60, progress=steps.append)
     assert steps[0].startswith("solving 60 intervals, step 1 of the sequential scheme")
     assert any(step.startswith("checking ") for step in steps)
+
+
+def test_a_long_plan_on_the_command_line_says_what_it_does(capsys):
+    import io
+
+    from pathpacer.job import Job
+    from pathpacer.progress import Progress
+
+    stream = io.StringIO()
+    with Progress(0, "planning", stream=stream, enabled=True, delay_s=0.0) as bar:
+        job = Job.from_dict({"robot": "racer3", "path": {"paper": "A"}, "method": "bspline", "grid": 40})
+        job.plan(progress=bar.status)
+    lines = stream.getvalue().splitlines()
+    assert lines[0].startswith("planning ") and "solving 40 intervals" in lines[0]
+    assert any("checking" in line for line in lines)

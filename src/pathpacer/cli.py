@@ -219,7 +219,10 @@ def _check_job_file_name(file: str):
 
 def _run_job(job: Job, args, echo, warn) -> int:
     started = time.perf_counter()
-    result = job.plan(warn)
+    # a plan that takes more than a second shows what it does (on a terminal, or always with --progress)
+    enabled = False if args.quiet else (True if getattr(args, "progress", False) else None)
+    with Progress(0, "planning", enabled=enabled, delay_s=1.0) as bar:
+        result = job.plan(warn, progress=bar.status)
     robot = result.trajectory.robot
     names = robot.joint_names if robot is not None else result.trajectory.path.joint_names
     robot_text = robot.name if robot is not None else "no robot"

@@ -32,10 +32,11 @@ import numpy as np
 from .errors import InvalidInput
 from .limits import QUANTITIES, UNITS, Limits, units
 from .path import JointPath
+from .planner import MAX_GRID
 
 #: Largest number of grid intervals a job may ask for: far beyond any useful grid (N = 1000 is already fine),
 #: small enough that the problem fits in memory.
-MAX_GRID_INTERVALS = 100_000
+MAX_GRID_INTERVALS = MAX_GRID   # plan()'s own bound: a job says it in the flag's or key's terms
 
 
 class InvalidJob(InvalidInput):

@@ -51,7 +51,7 @@ _PATH_KEYS = PATH_KINDS + ("s", "shape")
 _OUTPUT_KEYS = ("dt_s", "rate_hz", "trajectory", "plot", "frame_id")
 #: the plan() arguments with a key of their own; ``options`` passes any other keyword of plan() through
 _OWN_PLAN_ARGUMENTS = ("path", "limits", "robot", "method", "grid", "start_speed", "end_speed", "row_rule",
-                       "tolerance")
+                       "tolerance", "progress")
 
 
 # ------------------------------------------------------------------------------------------- the job
@@ -195,8 +195,8 @@ class Job:
             n = self.build_path().n_joints
         return resolve_limits(self.limits, robot, n, self.naming)
 
-    def plan(self, warn: Callable[[str], None] | None = None):
-        """Plan the job without writing anything; returns the PlanResult."""
+    def plan(self, warn: Callable[[str], None] | None = None, progress: Callable[[str], None] | None = None):
+        """Plan the job without writing anything; returns the PlanResult. ``progress``: see ``plan()``."""
         from .planner import plan
 
         self.check_outputs()
@@ -206,7 +206,7 @@ class Job:
         self._check_limits_fit(limits, robot)
         return plan(path, limits, robot=robot, method=self.method, grid=_grid_argument(self.grid),
                     start_speed=self.start_speed, end_speed=self.end_speed, row_rule=self.row_rule,
-                    tolerance=self.tolerance, **dict(self.options))
+                    tolerance=self.tolerance, **dict(self.options), progress=progress)
 
     def _check_limits_fit(self, limits: Limits | None, robot):
         """What plan() would refuse, said in the job's (or the command line's) own terms."""

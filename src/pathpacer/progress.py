@@ -38,7 +38,10 @@ class Progress:
         self.close()
 
     def line(self, detail: str = "") -> str:
-        """The bar as text: ``label [#####.....] 3/10 (30 %) 1.2 s detail``."""
+        """The bar as text: ``label [#####.....] 3/10 (30 %) 1.2 s detail``; without a total (0 steps: a run of
+        unknown length, such as one plan), ``label 1.2 s detail``."""
+        if not self.total:
+            return f"{self.label + ' ' if self.label else ''}{time.perf_counter() - self.started:.1f} s {detail}".rstrip()
         fraction = self.done / self.total if self.total else 1.0
         filled = int(round(fraction * self.width))
         elapsed = time.perf_counter() - self.started
@@ -56,6 +59,10 @@ class Progress:
             self.stream.write(self.line(detail) + "\n")
         self.stream.flush()
         self.drawn = True
+
+    def status(self, detail: str) -> None:
+        """Show ``detail`` (what the run does now) without counting a step."""
+        self.advance(detail, steps=0)
 
     def close(self) -> None:
         if self.drawn and self.redraw:
