@@ -241,7 +241,7 @@ def test_prismatic_joints_are_reported_in_metres_and_newtons():
     result = pp.plan(pp.JointPath.from_waypoints(waypoints, shape="monotone"), pp.Limits(velocity=[None] * 7 + [0.01]),
                      robot=robot, grid=40)
     velocity = result.report.utilisation()["velocity"]
-    assert velocity.joint == 8 and velocity.unit == "m/s" and " m/s against the limit" in velocity.describe()
+    assert velocity.joint == 8 and velocity.unit == "m/s" and " m/s against the " in velocity.describe()
     torque = [c for c in result.report.checks if c.limit == "torque"]
     assert torque[-1].unit == "N" and torque[0].unit == "N·m"
     findings = check_samples(result.sample(0.002), robot, robot.limits().replace(velocity=[None] * 7 + [0.01]))

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InvalidInput
-from .limits import UNITS, JointBounds, Limits, joint_label, unit
+from .limits import UNITS, JointBounds, Limits, against, joint_label, unit
 from .robot import Robot
 from .trajectory import SampledTrajectory
 
@@ -221,12 +221,6 @@ def _consistency(samples: SampledTrajectory, velocity: JointBounds | None, allow
 
 # ------------------------------------------------------------------------------------------- printing
 
-def against(value: float, bound: float, unit: str) -> str:
-    """``10.47 rad/s against the lower limit 10.47 rad/s``: magnitudes, with the side of the limit."""
-    side = "upper" if value >= 0 else "lower"
-    return f"{abs(value):.6g} {unit} against the {side} limit {abs(bound):.6g} {unit}"
-
-
 def format_finding(finding: Finding, joint_names=None) -> str:
     """One line of ``pathpacer check``'s printout."""
     if not finding.checked:
@@ -239,8 +233,8 @@ def format_finding(finding: Finding, joint_names=None) -> str:
                 f"{100 * finding.allowed:g} %)  {verdict}")
     source = f" [{finding.detail}]" if finding.detail else ""
     if finding.name == "position":     # signed: a range need not be symmetric about 0
-        return (f"  {finding.name:<13}{100 * finding.ratio:8.2f} %  {where}: {finding.value:.6g} {finding.unit}, "
-                f"the end of its range at {finding.bound:.6g} {finding.unit}{source}  {verdict}")
+        return (f"  {finding.name:<13}{100 * finding.ratio:8.2f} %  {where}: {finding.value:.6g} {finding.unit} in its "
+                f"{finding.detail} {finding.unit}  {verdict}")
     return (f"  {finding.name:<13}{100 * finding.ratio:8.2f} %  {where}: "
             f"{against(finding.value, finding.bound, finding.unit or UNITS[finding.name])}{source}  {verdict}")
 

@@ -20,13 +20,13 @@ import numpy as np
 
 from . import __version__, robots
 from .batch_cli import add_batch_parser
-from .check import DEFAULT_CONSISTENCY_TOLERANCE, DEFAULT_TOLERANCE, against, check_samples, format_findings
+from .check import DEFAULT_CONSISTENCY_TOLERANCE, DEFAULT_TOLERANCE, check_samples, format_findings
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
-from .export import ROS_FORMATS, TRAJECTORY_FORMATS  # noqa: F401  (cli.TRAJECTORY_FORMATS, as before)
+from .export import GOAL_SUFFIX, ROS_FORMATS, TRAJECTORY_FORMATS  # noqa: F401  (cli.TRAJECTORY_FORMATS, as before)
 from .inputs import (Naming, Validator, limits_over_robot, load_robot, load_trajectory, parse_limit,
                      read_waypoints, resolve_limits)
 from .job import JOB_FORMATS, Job
-from .limits import UNITS, Limits, joint_label
+from .limits import UNITS, Limits, against, joint_label
 from .planner import METHODS, ROW_RULES
 from .progress import Progress
 from .trajectory import SampledTrajectory
@@ -43,13 +43,16 @@ FLAG_KEYS = {"--robot": "robot.model", "--waypoints": "path.waypoints_file", "--
              "--start-speed": "start_speed", "--end-speed": "end_speed", "--max-velocity": "limits.velocity",
              "--max-acceleration": "limits.acceleration", "--max-torque": "limits.torque",
              "--max-jerk": "limits.jerk", "--dt": "output.dt_s", "--rate-hz": "output.rate_hz",
-             "--out": "output.trajectory", "--plot": "output.plot", "--frame-id": "output.frame_id"}
+             "--out": "output.trajectory", "--plot": "output.plot", "--frame-id": "output.frame_id",
+             "--with-effort": "output.with_effort"}
 #: flags whose value is a file name: made absolute from the working directory (a job file's folder must
 #: not change their meaning)
 FILE_FLAGS = ("--waypoints", "--out", "--plot")
 METHOD_HELP = {"linear": "the paper's max-speed LP, piecewise-linear z (HiGHS)",
                "socp": "the min-time SOCP baseline (Clarabel)",
                "bspline": "B-spline z, smooth: the method for jerk limits"}
+#: Linux's limit on one command-line argument (MAX_ARG_STRLEN): `ros2 topic pub ... "$(cat file.yaml)"` fails beyond
+ARGUMENT_LIMIT_BYTES = 128 * 1024
 LIMIT_FLAGS = {"velocity": "--max-velocity", "acceleration": "--max-acceleration", "torque": "--max-torque",
                "jerk": "--max-jerk"}
 
@@ -254,20 +257,29 @@ def _run_job(job: Job, args, echo, warn) -> int:
     if robot is not None:
         _range_warnings(samples, robot, warn)
     for file in job.write_outputs(result, samples):
-        if file.suffix.lower() in ROS_FORMATS:
-            echo(f"wrote {file}: ROS 2 trajectory_msgs/JointTrajectory, {samples.t.size} points every "
-                 f"{job.output.dt_s:g} s (frame_id {job.output.frame_id!r})")
-        elif samples is not None and file in job.output.trajectory:
-            fields = "t, s, q, qd, qdd, qddd" + (", tau" if samples.tau is not None else "")
-            echo(f"wrote {file}: {samples.t.size} samples every {job.output.dt_s:g} s ({fields} of "
-                 f"{samples.n_joints} joints)")
-        else:
-            echo(f"wrote {file}")
+        echo(f"wrote {file}" + (f": {_describe_file(file, samples, job)}" if file in job.output.trajectory else ""))
+        if file.suffix.lower() in ROS_FORMATS and file.stat().st_size > ARGUMENT_LIMIT_BYTES:
+            echo(f"note: {file.name} is {file.stat().st_size / 1024:.0f} KiB, more than one shell argument may hold "
+                 f"({ARGUMENT_LIMIT_BYTES // 1024} KiB): send it with examples/send_trajectory.py, which takes any "
+                 f"length, or sample coarser for `ros2 ... \"$(cat {file.name})\"` (docs/ros2.md)")
     if not job.output.trajectory:
         echo("no trajectory file written (give --out FILE or output.trajectory in the job file)")
     if args.verbose:
         echo(f"job done in {time.perf_counter() - started:.3f} s")
     return EXIT_OK
+
+
+def _describe_file(file: Path, samples, job: Job) -> str:
+    every = f"{samples.t.size} samples every {job.output.dt_s:g} s"
+    if file.name.lower().endswith(GOAL_SUFFIX):
+        what = "ROS 2 control_msgs/action/FollowJointTrajectory goal"
+    elif file.suffix.lower() in ROS_FORMATS:
+        what = "ROS 2 trajectory_msgs/JointTrajectory"
+    else:
+        fields = "t, s, q, qd, qdd, qddd" + (", tau" if samples.tau is not None else "")
+        return f"{every} ({fields} of {samples.n_joints} joints)"
+    effort = "with effort" if job.output.with_effort else "effort empty (--with-effort fills it)"
+    return f"{what}, {every}, {effort}, frame_id {job.output.frame_id!r}"
 
 
 def _limits_of_files(args, robot, n_joints: int) -> Limits | None:
@@ -415,6 +427,10 @@ def build_parser() -> argparse.ArgumentParser:
                         "trajectory_msgs/JointTrajectory); repeat for several [output.trajectory]")
     p.add_argument("--frame-id", metavar="FRAME", help="header frame_id of the ROS document (default: '') "
                                                        "[output.frame_id]")
+    p.add_argument("--with-effort", action="store_true", default=None,
+                   help="fill the effort of the ROS documents with the planned torques (a joint trajectory controller "
+                        "takes effort only if it commands effort; without the flag it stays empty) "
+                        "[output.with_effort]")
     p.add_argument("--plot", metavar="FILE.png", help="also write a plot of the plan [output.plot]")
     messages = p.add_argument_group("messages (not job keys: they change what is printed, not the job)")
     messages.add_argument("--verbose", "-v", action="store_true",

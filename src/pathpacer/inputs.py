@@ -142,6 +142,12 @@ class Validator:
             self.fail(key, expected, value)
         return int(number)
 
+    def boolean(self, value, key: str, expected: str) -> bool:
+        """A yes/no value: a boolean, or (from the command line) the flag's presence."""
+        if not isinstance(value, bool):
+            self.fail(key, expected, value)
+        return value
+
     def text(self, value, key: str, expected: str) -> str:
         if not isinstance(value, str) or not value.strip():
             self.fail(key, expected, value)

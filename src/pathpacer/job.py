@@ -46,7 +46,7 @@ _TOP_KEYS = ("robot", "path", "limits", "method", "grid", "row_rule", "tolerance
              "options", "output")
 _ROBOT_KEYS = ("model", "coulomb_friction", "viscous_friction")
 _PATH_KEYS = PATH_KINDS + ("s",)
-_OUTPUT_KEYS = ("dt_s", "rate_hz", "trajectory", "plot", "frame_id")
+_OUTPUT_KEYS = ("dt_s", "rate_hz", "trajectory", "plot", "frame_id", "with_effort")
 #: the plan() arguments with a key of their own; ``options`` passes any other keyword of plan() through
 _OWN_PLAN_ARGUMENTS = ("path", "limits", "robot", "method", "grid", "start_speed", "end_speed", "row_rule",
                        "tolerance")
@@ -76,12 +76,14 @@ class PathSpec:
 @dataclass(frozen=True)
 class OutputSpec:
     """``dt_s`` sampling step [s] of the exported trajectory; ``trajectory`` files (format by extension: .csv,
-    .json, .npz, .yaml = ROS 2 JointTrajectory); ``plot`` file (.png, .pdf, .svg); ``frame_id`` of the ROS header."""
+    .json, .npz, .yaml = ROS 2 JointTrajectory, .goal.yaml = FollowJointTrajectory goal); ``plot`` file (.png,
+    .pdf, .svg); ``frame_id`` of the ROS header; ``with_effort``: fill the ROS messages' effort (torques)."""
 
     dt_s: float = DEFAULT_DT_S
     trajectory: tuple[Path, ...] = ()
     plot: Path | None = None
     frame_id: str = ""
+    with_effort: bool = False
 
     @property
     def rate_hz(self) -> float:
@@ -254,7 +256,7 @@ class Job:
             if self.output.trajectory:
                 samples = samples if samples is not None else self.sample(result)
                 for file in self.output.trajectory:
-                    samples.save(partial(file), frame_id=self.output.frame_id)
+                    samples.save(partial(file), frame_id=self.output.frame_id, with_effort=self.output.with_effort)
             if self.output.plot is not None:
                 from .plot import plot_result
                 plot_result(result, partial(self.output.plot), dt_s=min(self.output.dt_s, result.duration_s / 1000))
@@ -314,6 +316,8 @@ class Job:
             output["plot"] = str(self.output.plot)
         if self.output.frame_id:
             output["frame_id"] = self.output.frame_id
+        if self.output.with_effort:
+            output["with_effort"] = True
         out["output"] = output
         return out
 
@@ -580,4 +584,7 @@ class _Reader(Validator):
             if not isinstance(value["frame_id"], str):
                 self.fail("output.frame_id", "a string (the header frame of the ROS message)", value["frame_id"])
             changes["frame_id"] = value["frame_id"]
+        if value.get("with_effort") is not None:
+            changes["with_effort"] = self.boolean(value["with_effort"], "output.with_effort",
+                                               "true or false (fill the ROS messages' effort with the torques)")
         return OutputSpec(**changes)

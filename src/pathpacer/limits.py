@@ -159,6 +159,12 @@ def _broadcast(array: np.ndarray, n_joints: int, name: str) -> np.ndarray:
     return array.copy()
 
 
+def against(value: float, bound: float, unit: str) -> str:
+    """``10.47 rad/s against the lower limit 10.47 rad/s``: magnitudes, with the side of the limit."""
+    side = "upper" if value >= 0 else "lower"
+    return f"{abs(value):.6g} {unit} against the {side} limit {abs(bound):.6g} {unit}"
+
+
 def joint_label(j: int, joint_names=None) -> str:
     """"joint 3 (panda_joint3)" for 0-based ``j``, or "joint 3" without names (or when the name says no more)."""
     name = joint_names[j] if joint_names is not None and j < len(joint_names) else None

@@ -225,10 +225,8 @@ def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_ru
     smooth = method == "bspline"
     if robot is not None:
         own = robot.limits()
-        if user.jerk is None and own.jerk is not None and not smooth:
+        if not smooth:      # a robot's jerk default is for smooth profiles; the user did not ask about it
             own = own.replace(jerk=None, min_jerk=None)
-            notes.append(f"the robot's default jerk limit is not imposed: method {method!r} has a piecewise-"
-                         f"linear z, whose z'' is a train of pulses (use method 'bspline' for jerk).")
         effective = user.merged_over(own)
     else:
         effective = user

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .limits import UNITS, JointBounds
+from .limits import UNITS, JointBounds, against
 from .path import JointPath, take_rows
 from .robot import ProjectedDynamics, Robot
 
@@ -36,8 +36,8 @@ class LimitCheck:
 
     def describe(self) -> str:
         unit = self.unit or UNITS[self.limit]
-        return (f"{self.limit} of {self.label or f'joint {self.joint}'}: {self.value:.6g} {unit} against the limit "
-                f"{self.bound:.6g} {unit} ({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s")
+        return (f"{self.limit} of {self.label or f'joint {self.joint}'}: {against(self.value, self.bound, unit)} "
+                f"({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s")
 
 
 @dataclass(frozen=True)
