@@ -78,4 +78,41 @@ def test_plot_samples_draws_a_ros_document_without_s_or_qddd(bang_coast_bang, tm
     loaded = pp.SampledTrajectory.load(file)
     out = plot_samples(loaded, LINE_LIMITS, tmp_path / "t.png")
     width, height = png_size(out)
-    assert (width, height) == (1100, 660)               # velocity and acceleration: 2 panels of 3 in
+    assert (width, height) == (1320, 660)               # 12 in wide; velocity and acceleration: 2 panels of 3 in
+
+
+def _overlaps(a, b) -> bool:
+    return a.x0 < b.x1 and b.x0 < a.x1 and a.y0 < b.y1 and b.y0 < a.y1
+
+
+@pytest.mark.parametrize("n_joints", [2, 9, 30])
+def test_no_legend_covers_a_panel_and_all_of_them_stay_inside_the_figure(n_joints):
+    from pathpacer.plot import result_figure
+    waypoints = np.random.default_rng(n_joints).uniform(-1, 1, (3, n_joints))
+    result = pp.plan(pp.JointPath.from_waypoints(waypoints), pp.Limits(velocity=2.0, acceleration=10.0), grid=20)
+    fig = result_figure(result)
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    legends = list(fig.legends) + [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
+    assert len(legends) == 2                                     # z panel's, and the joints'
+    page = fig.bbox
+    for legend in legends:
+        box = legend.get_window_extent(renderer)
+        assert page.x0 <= box.x0 and box.x1 <= page.x1 and page.y0 <= box.y0 and box.y1 <= page.y1
+        for ax in fig.axes:
+            assert not _overlaps(box, ax.get_window_extent(renderer)), (legend, ax.get_title())
+    joints = fig.legends[0]
+    assert len(joints.get_texts()) == n_joints + 1               # every joint, and the shading
+
+
+def test_the_title_names_the_robot_and_the_method_and_the_z_label_the_profile():
+    from pathpacer.plot import result_figure
+    robot = pp.robots.planar2()
+    path = pp.JointPath.from_waypoints([[0.2, -0.5], [0.8, 0.3], [1.4, 0.9]])
+    for method, words in (("linear", ["piecewise linear", "40 intervals"]),
+                          ("bspline", ["cubic B-spline", "control points"])):
+        fig = result_figure(pp.plan(path, robot=robot, method=method, grid=40))
+        assert fig._suptitle.get_text().startswith(f"planar2: {method} method, grid 40")
+        labels = fig.axes[0].get_legend_handles_labels()[1]
+        assert any(all(word in label for word in words) for label in labels), labels
+        assert not any("intervals" in label for label in labels) or method == "linear"

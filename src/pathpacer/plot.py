@@ -3,7 +3,9 @@
 ``plot_result``: z(s) against the velocity-limit curve, with a bar per limit along s where it binds; then
 joint velocity, acceleration, jerk (when a jerk limit is imposed) and torque over time, each divided by its
 limit so that all joints share one axis with ±1 lines, shaded where some joint is above 99 % of its limit.
-``plot_samples``: the time panels alone, for an exported trajectory.
+``plot_samples``: the time panels alone, for an exported trajectory. ``result_figure`` and ``samples_figure``
+give the matplotlib Figure instead, to change before saving. Legends sit right of the panels (in columns for
+many joints), so that none covers a curve; the title names the robot and the method.
 """
 
 from __future__ import annotations
@@ -24,6 +26,9 @@ _PANELS = (("velocity", "qd", "joint velocity"), ("acceleration", "qdd", "joint 
            ("jerk", "qddd", "joint jerk"), ("torque", "tau", "joint torque"))
 _COLOURS = {"velocity": "C0", "acceleration": "C2", "jerk": "C6", "torque": "C4"}
 _FORMATS = (".png", ".pdf", ".svg")
+FIGURE_WIDTH_IN = 12.0
+DPI = 110
+LEGEND_FROM = 0.80      # the axes end here (a fraction of the width); the legends are drawn right of it
 
 
 def _pyplot():
@@ -81,24 +86,38 @@ def binding_spans(x, mask, merge_gap: float = 0.0) -> list[tuple[float, float]]:
 def plot_result(result, file, dt_s: float | None = None, title: str | None = None) -> Path:
     """Write the plot of a PlanResult to ``file`` (.png, .pdf or .svg); returns the path.
 
-    ``dt_s``: sampling step of the time panels (default: 1 ms or finer, at least 1000 samples)."""
+    ``dt_s``: sampling step of the time panels (default: fine enough for 2000 samples over the motion)."""
     file = check_plot_file(file)
+    fig = result_figure(result, dt_s, title)
+    fig.savefig(file, dpi=DPI)
+    _pyplot().close(fig)
+    return file
+
+
+def result_figure(result, dt_s: float | None = None, title: str | None = None):
+    """The matplotlib Figure ``plot_result`` writes, to change before saving it."""
     plt = _pyplot()
-    dt = dt_s if dt_s is not None else min(1e-3, result.duration_s / 1000)
-    samples = result.sample(dt)
+    samples = result.sample(dt_s if dt_s is not None else result.duration_s / 2000)
     bounds = result.limits
     panels = _present_panels(samples, bounds)
-    fig, axes = plt.subplots(1 + len(panels), 1, figsize=(10, 3.0 * (1 + len(panels))),
+    fig, axes = plt.subplots(1 + len(panels), 1, figsize=(FIGURE_WIDTH_IN, 3.0 * (1 + len(panels))),
                              gridspec_kw={"height_ratios": [1.2] + [1] * len(panels)})
     ax = axes[0]
     s_dense = np.linspace(result.grid[0], result.grid[-1], 2000)
     z_max = float(np.max(result.z))
     if "velocity" in bounds:
         curve = velocity_limit_curve(result.trajectory.path, s_dense, bounds["velocity"])
-        ax.plot(s_dense, curve, color="0.35", lw=1.5, ls="--", label="velocity-limit curve (min over joints)")
+        ax.plot(s_dense, curve, color="0.35", lw=1.5, ls="--", label="velocity-limit curve\n(min over joints)")
         z_max = max(z_max, float(np.min(curve)))
-    ax.plot(result.grid, result.z, color="C3", lw=1.8, marker=".", ms=3, label=f"planned z ({result.grid.size - 1}"
-            f" intervals)")
+    profile = result.profile
+    if getattr(profile, "kind", "") == "bspline":
+        ax.plot(s_dense, profile.z_at(s_dense), color="C3", lw=1.8,
+                label=f"planned z: cubic B-spline,\n{profile.basis.n_control} control points")
+        ax.plot(result.grid, result.z, ls="none", color="C3", marker=".", ms=3,
+                label=f"z at the {result.grid.size} grid points")
+    else:
+        ax.plot(result.grid, result.z, color="C3", lw=1.8, marker=".", ms=3,
+                label=f"planned z: piecewise linear,\n{result.grid.size - 1} intervals")
     # one bar per limit along s, where some joint is above 99 % of it
     span = float(result.grid[-1] - result.grid[0])
     for row, (quantity, mask) in enumerate(binding_masks(samples, bounds).items()):
@@ -114,20 +133,29 @@ def plot_result(result, file, dt_s: float | None = None, title: str | None = Non
     ax.set_xlabel("path parameter s [-]")
     ax.set_ylabel("z = ṡ² [1/s²]")
     ax.set_title("squared path speed along the path; bars: where each limit binds", fontsize=10)
-    ax.legend(loc="upper right", fontsize=8)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False, borderaxespad=0.0)
     ax.grid(alpha=0.3)
     _time_panels(axes[1:], samples, bounds, panels)
-    heading = title or (f"{result.method} ({result.row_rule} rows): duration {result.duration_s:.4f} s, "
+    robot = result.trajectory.robot
+    heading = title or (f"{robot.name if robot is not None else 'no robot'}: {result.method} method, grid "
+                        f"{result.grid.size - 1} (rows: {result.row_rule}), duration {result.duration_s:.4f} s, "
                         f"dense check {'passed' if result.report.passed else 'FAILED'}")
-    _finish(fig, axes, len(panels), heading, file)
-    plt.close(fig)
-    return file
+    _finish(fig, axes, len(panels), heading)
+    return fig
 
 
 def plot_samples(samples, limits, file, title: str | None = None) -> Path:
     """Write the time panels of a SampledTrajectory to ``file``; ``limits`` (Limits, a dict of JointBounds
     or None) normalises each quantity, a quantity without a limit is drawn in its own unit."""
     file = check_plot_file(file)
+    fig = samples_figure(samples, limits, title)
+    fig.savefig(file, dpi=DPI)
+    _pyplot().close(fig)
+    return file
+
+
+def samples_figure(samples, limits, title: str | None = None):
+    """The matplotlib Figure ``plot_samples`` writes."""
     plt = _pyplot()
     if limits is None:
         bounds = {}
@@ -136,13 +164,12 @@ def plot_samples(samples, limits, file, title: str | None = None) -> Path:
     else:
         bounds = dict(limits)
     panels = _present_panels(samples, bounds)
-    fig, axes = plt.subplots(len(panels), 1, figsize=(10, 3.0 * len(panels)), squeeze=False)
+    fig, axes = plt.subplots(len(panels), 1, figsize=(FIGURE_WIDTH_IN, 3.0 * len(panels)), squeeze=False)
     axes = axes[:, 0]
     _time_panels(axes, samples, bounds, panels)
     _finish(fig, axes, len(panels), title or f"trajectory: duration {samples.duration_s:.4f} s, "
-                                         f"{samples.t.size} samples", file)
-    plt.close(fig)
-    return file
+                                         f"{samples.t.size} samples")
+    return fig
 
 
 def panel_quantities(samples, bounds) -> list[str]:
@@ -189,16 +216,28 @@ def _time_panels(axes, samples, bounds, panels):
         ax.set_xlabel("time t [s]")
 
 
-def _finish(fig, axes, n_time_panels, title, file):
-    # one legend for the joints (and the shading), below the time panels
+def _finish(fig, axes, n_time_panels, title):
+    """Title, and the joints' legend (with the shading) right of the time panels, in as many columns as it needs
+    to stay within their height: no legend covers a curve."""
     handles, labels = [], []
-    for ax in axes[-n_time_panels:] if n_time_panels else []:
+    time_axes = list(axes[-n_time_panels:]) if n_time_panels else []
+    for ax in time_axes:
         for handle, label in zip(*ax.get_legend_handles_labels()):
             if label not in labels:
                 handles.append(handle)
                 labels.append(label)
-    fig.suptitle(title, fontsize=12)
-    fig.tight_layout(rect=(0, 0.04, 1, 0.97))
+    height_in = fig.get_figheight()
+    fig.suptitle(title, fontsize=11, wrap=True)
+    fig.subplots_adjust(left=0.08, right=LEGEND_FROM, top=1 - 0.8 / height_in, bottom=0.6 / height_in,
+                        hspace=0.45)
     if handles:
-        fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 7), fontsize=9, frameon=False)
-    fig.savefig(file, dpi=110)
+        top = time_axes[0].get_position().y1
+        bottom = time_axes[-1].get_position().y0
+        rows = max(1, int((top - bottom) * height_in / 0.22))          # 9 pt entries, ~0.22 in apart
+        columns = -(-len(labels) // rows)
+        fig.legend(handles, labels, loc="upper left", bbox_to_anchor=(LEGEND_FROM + 0.01, top), ncol=columns,
+                   fontsize=8, frameon=False, borderaxespad=0.0)
+        if columns > 1:
+            fig.set_figwidth(FIGURE_WIDTH_IN + (columns - 1) * 1.6)
+            fig.subplots_adjust(right=LEGEND_FROM * FIGURE_WIDTH_IN / fig.get_figwidth())
+            fig.legends[-1].set_bbox_to_anchor((fig.subplotpars.right + 0.01, top), transform=fig.transFigure)
