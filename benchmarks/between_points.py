@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 from plan_speed import WAYPOINTS
-from report_sections import machine, write_section
+from report_sections import add_out_arguments, machine, report_file, write_section
 
 import pathpacer as pp
 import pathpacer.planner as planner
@@ -138,14 +138,14 @@ def report(repair_rows, peak_rows, command, elapsed):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--paths", type=int, default=20)
-    parser.add_argument("--out", default="docs/benchmarks.md")
+    add_out_arguments(parser)
     args = parser.parse_args(argv)
     started = time.perf_counter()
     repair_rows, peak_rows = repairs(args.paths), peaks()
     command = ".venv/bin/python benchmarks/between_points.py" + "".join(" " + a for a in (argv or sys.argv[1:]))
     text = report(repair_rows, peak_rows, command, time.perf_counter() - started)
     print(text)
-    write_section(Path(args.out), "between_points", text)
+    write_section(report_file(args), "between_points", text)
 
 
 if __name__ == "__main__":

@@ -22,7 +22,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from report_sections import machine, write_section
+from report_sections import add_out_arguments, machine, report_file, write_section
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -72,7 +72,7 @@ def main(argv=None):
     parser.add_argument("--grids", default="100,1000")
     parser.add_argument("--repeats", type=int, default=11)
     parser.add_argument("--rounds", type=int, default=3)
-    parser.add_argument("--out", default="docs/benchmarks.md")
+    add_out_arguments(parser)
     args = parser.parse_args(argv)
     started = time.perf_counter()
     base_commit = subprocess.run(["git", "rev-parse", "--short", args.base], cwd=ROOT, check=True,
@@ -109,7 +109,7 @@ def main(argv=None):
                      f"{runs['base'][0][key][1]:.6f} | {runs['this'][0][key][1]:.6f} |")
     text = "\n".join(lines)
     print(text)
-    write_section(Path(args.out), "revision_comparison", text)
+    write_section(report_file(args), "revision_comparison", text)
 
 
 if __name__ == "__main__":

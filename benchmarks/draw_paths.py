@@ -9,7 +9,7 @@ acceleration (and jerk) limits. Also the IK accuracy (and a check of q', q'', q'
 differences of independently solved poses), LP vs SOCP durations, and the smooth-trajectory case
 (B-spline z with jerk limits) on path A.
 
-    .venv/bin/python benchmarks/draw_paths.py [--out docs/paths.md] [--figures docs/figures]
+    .venv/bin/python benchmarks/draw_paths.py [--out docs/paths.md | --out-dir DIR] [--figures docs/figures]
         [--proposed-acceleration 100,100,90,120,120,180|none] [--proposed-jerk 8000,...]
 """
 
@@ -34,6 +34,7 @@ import pathpacer as pp  # noqa: E402
 from pathpacer import paths  # noqa: E402
 from pathpacer.ik import IKOptions, frame_pose, solve_pose  # noqa: E402
 from pathpacer.plot import binding_spans  # noqa: E402
+from report_sections import add_out_arguments, report_file  # noqa: E402
 
 GRID = 100
 BINDS = 0.99
@@ -359,8 +360,9 @@ LIMIT_TEXT = {}
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--out", default="docs/paths.md")
-    parser.add_argument("--figures", default="docs/figures")
+    add_out_arguments(parser, "paths.md")
+    parser.add_argument("--figures", help="folder of the figures (default: figures/ beside the report; "
+                                          "docs/figures with --out docs/paths.md)")
     parser.add_argument("--proposed-acceleration", default=PROPOSED_ACCELERATION,
                         help="comma-separated per-joint acceleration limits [rad/s²] to show beside the defaults, "
                              "or 'none'")
@@ -383,7 +385,8 @@ def main(argv=None):
             f"the same with acceleration {_list(acceleration)} rad/s² and jerk {_list(jerk)} rad/s³, the values "
             "proposed for `RACER3_ACCELERATION_LIMIT` and `RACER3_JERK_LIMIT` so that velocity, acceleration and "
             "torque each bind somewhere on every path (and jerk too on the smooth trajectory of path A).")
-    figures = Path(args.figures)
+    out = report_file(args, "paths.md")
+    figures = Path(args.figures) if args.figures else out.parent / "figures"
     figures.mkdir(parents=True, exist_ok=True)
     results, ik_checks, smooth = [], {}, {}
     for name in paths.NAMES:
@@ -406,9 +409,9 @@ def main(argv=None):
              figures / f"path_{name}.png")
         results.append((entry, tcp, analyses))
     text = report(args, results, ik_checks, smooth, time.perf_counter() - t0, started)
-    Path(args.out).write_text(text, encoding="utf-8")
+    out.write_text(text, encoding="utf-8")
     print(text)
-    print(f"wrote {args.out} and {figures}/path_[A-D].png", file=sys.stderr)
+    print(f"wrote {out} and {figures}/path_[A-D].png", file=sys.stderr)
     return 0
 
 

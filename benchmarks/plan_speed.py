@@ -27,7 +27,7 @@ import tracemalloc
 from pathlib import Path
 
 import numpy as np
-from report_sections import machine, write_section
+from report_sections import add_out_arguments, machine, report_file, write_section
 
 import pathpacer
 
@@ -346,7 +346,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--repeats", type=int, default=7, help="timed rounds per grid size (default 7)")
     parser.add_argument("--grids", default="100,200,1000", help="comma-separated grid sizes N (default 100,200,1000)")
-    parser.add_argument("--out", default="docs/benchmarks.md", help="Markdown report (default docs/benchmarks.md)")
+    add_out_arguments(parser)
     parser.add_argument("--json", default=None, help="also write all raw figures to this JSON file")
     parser.add_argument("--rss-probe", type=int, default=None, help=argparse.SUPPRESS)
     parser.add_argument("--half-effort", action="store_true", help=argparse.SUPPRESS)
@@ -376,14 +376,15 @@ def main(argv=None):
 
     text = report(args, info, limits_text, path_info, results, mem, started, elapsed)
     print(text)
-    write_section(Path(args.out), "plan_speed", text)
+    out = report_file(args)
+    write_section(out, "plan_speed", text)
     if args.json:
         payload = {"command": sys.argv, "date": started.isoformat(), "machine": info, "limits": limits_text,
                    "torque_utilisation_full_effort": torque_full, "path": path_info,
                    "waypoints": WAYPOINTS.tolist(), "results": {str(n): r for n, r in results.items()},
                    "memory": mem}
         Path(args.json).write_text(json.dumps(payload, indent=1, default=float), encoding="utf-8")
-    print(f"wrote {args.out}" + (f" and {args.json}" if args.json else ""), file=sys.stderr)
+    print(f"wrote {out}" + (f" and {args.json}" if args.json else ""), file=sys.stderr)
     return 0
 
 

@@ -19,7 +19,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from report_sections import machine, write_section
+from report_sections import add_out_arguments, machine, report_file, write_section
 
 import pathpacer as pp
 from pathpacer import paths
@@ -85,12 +85,12 @@ def markdown(rows, n_paths, seconds, command):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--paths", type=int, default=10)
-    parser.add_argument("--out", default="docs/benchmarks.md")
+    add_out_arguments(parser)
     args = parser.parse_args(argv)
     started = time.perf_counter()
     rows = run(args.paths)
     command = ".venv/bin/python benchmarks/reachability_vs_lp.py" + "".join(" " + a for a in (argv or sys.argv[1:]))
-    write_section(Path(args.out), "reachability_vs_lp", markdown(rows, args.paths, time.perf_counter() - started, command))
+    write_section(report_file(args), "reachability_vs_lp", markdown(rows, args.paths, time.perf_counter() - started, command))
 
 
 if __name__ == "__main__":

@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 from plan_speed import WAYPOINTS
-from report_sections import machine, write_section
+from report_sections import add_out_arguments, machine, report_file, write_section
 
 import pathpacer as pp
 import pathpacer.row_generation as row_generation
@@ -221,7 +221,7 @@ def report(rows, totals, changes, spans, chained, repeats, command, elapsed, inf
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeats", type=int, default=7)
-    parser.add_argument("--out", default="docs/benchmarks.md")
+    add_out_arguments(parser)
     args = parser.parse_args(argv)
     started = time.perf_counter()
     info = machine()
@@ -233,7 +233,7 @@ def main(argv=None):
     command = ".venv/bin/python benchmarks/row_generation_ablation.py" + "".join(" " + a for a in (argv or sys.argv[1:]))
     text = report(rows, totals, changes, spans, chained, args.repeats, command, time.perf_counter() - started, info)
     print(text)
-    write_section(Path(args.out), "row_generation", text)
+    write_section(report_file(args), "row_generation", text)
 
 
 if __name__ == "__main__":

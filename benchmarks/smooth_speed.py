@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 from plan_speed import WAYPOINTS
-from report_sections import write_section
+from report_sections import add_out_arguments, report_file, write_section
 
 import pathpacer as pp
 
@@ -129,7 +129,7 @@ def main(argv=None):
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--grids", default="100,1000")
     parser.add_argument("--random-paths", type=int, default=10, help="seeded random paths at N = 100 (0: none)")
-    parser.add_argument("--out", default="docs/benchmarks.md")
+    add_out_arguments(parser)
     args = parser.parse_args(argv)
     started = time.perf_counter()
     rows = run([int(g) for g in args.grids.split(",")], args.repeats)
@@ -138,7 +138,7 @@ def main(argv=None):
     command = ".venv/bin/python benchmarks/smooth_speed.py" + "".join(" " + a for a in (argv or sys.argv[1:]))
     text = report(rows, args.repeats, command, time.perf_counter() - started, random_lines)
     print(text)
-    write_section(Path(args.out), "smooth_speed", text)
+    write_section(report_file(args), "smooth_speed", text)
 
 
 if __name__ == "__main__":

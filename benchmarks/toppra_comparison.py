@@ -38,7 +38,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from report_sections import machine
+from report_sections import add_out_arguments, machine, report_file
 import pinocchio
 
 import pathpacer as pp
@@ -239,7 +239,7 @@ def main(argv=None):
     parser.add_argument("--acceleration", action="append", default=None,
                         help="'default' (the robot's own) or per-joint limits [rad/s²]; repeat for several sets "
                              f"(default: {' and '.join(DEFAULT_SETS)})")
-    parser.add_argument("--out", default="docs/toppra-comparison.md")
+    add_out_arguments(parser, "toppra-comparison.md")
     parser.add_argument("--json", default=None)
     args = parser.parse_args(argv)
     if args.repeats < 5:
@@ -274,12 +274,13 @@ def main(argv=None):
                 results[label][name].append(one_case(path, robot, n, args.repeats))
     elapsed = time.perf_counter() - t0
     text = report(args, info, sets, results, started, elapsed)
-    Path(args.out).write_text(text, encoding="utf-8")
+    out = report_file(args, "toppra-comparison.md")
+    out.write_text(text, encoding="utf-8")
     print(text)
     if args.json:
         Path(args.json).write_text(json.dumps({"command": sys.argv, "date": started.isoformat(), "machine": info,
                                                "results": results}, indent=1, default=float), encoding="utf-8")
-    print(f"wrote {args.out}" + (f" and {args.json}" if args.json else ""), file=sys.stderr)
+    print(f"wrote {out}" + (f" and {args.json}" if args.json else ""), file=sys.stderr)
     return 0
 
 

@@ -5,13 +5,16 @@ import json
 from pathpacer.cli import main
 
 
-def test_bench_paper_runs_end_to_end_on_a_small_grid(tmp_path, capsys):
-    out, data, figure = tmp_path / "table.md", tmp_path / "table.json", tmp_path / "fig2.png"
-    code = main(["bench", "paper", "--grids", "16", "--repeats", "1", "--out", str(out), "--json", str(data),
-                 "--figure", str(figure), "--quiet"])
+def test_bench_paper_runs_end_to_end_on_a_small_grid_into_a_fresh_folder(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code = main(["bench", "paper", "--grids", "16", "--repeats", "1", "--quiet"])
     assert code == 0
+    folder, = tmp_path.iterdir()                              # nothing else written, no docs/ touched
+    assert folder.name.startswith("pathpacer-bench-")
+    out, data, figure = folder / "paper-table.md", folder / "paper-table.json", folder / "figures" / "paper-fig2.png"
     text = out.read_text()
-    assert "the paper's midpoint rule" in text and "the safe rule" in text and "![Fig. 2 redrawn](fig2.png)" in text
+    assert "the paper's midpoint rule" in text and "the safe rule" in text
+    assert "![Fig. 2 redrawn](figures/paper-fig2.png)" in text
     assert figure.stat().st_size > 10_000
     rows = json.loads(data.read_text())["table"]
     assert {(r["path"], r["rule"], r["approach"]) for r in rows} == {

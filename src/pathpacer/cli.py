@@ -334,18 +334,22 @@ def cmd_demo(args) -> int:
 
 
 def cmd_bench(args) -> int:
-    from .paper_bench import write
-    grids = tuple(int(g) for g in args.grids.split(",") if g.strip())
-    if not grids or min(grids) < 2 or args.repeats < 1:
+    from .paper_bench import fresh_folder, write
+    grids = tuple(int(g) for g in args.grids.split(",") if g.strip().isdigit())
+    if not grids or len(grids) != len(args.grids.split(",")) or min(grids) < 2 or args.repeats < 1:
         raise InvalidInput(f"bench paper: --grids must list grid sizes ≥ 2 (e.g. 100,200), got {args.grids!r}; "
                            f"--repeats ≥ 1, got {args.repeats}.")
+    folder = Path(args.out_dir) if args.out_dir is not None else fresh_folder("pathpacer-bench")
+    folder.mkdir(parents=True, exist_ok=True)
     command = "pathpacer bench paper" + (f" --grids {args.grids}" if args.grids != "100,200" else "") + \
         (f" --repeats {args.repeats}" if args.repeats != 5 else "")
-    markdown, data = write(args.out, args.json, args.figure, grids, args.repeats, command,
-                           progress=None if args.quiet else lambda step: _stderr(f"  done: {step}"))
+    figure = folder / "figures" / "paper-fig2.png"
+    figure.parent.mkdir(exist_ok=True)
+    markdown, data = write(folder / "paper-table.md", folder / "paper-table.json", figure, grids, args.repeats,
+                           command, progress=None if args.quiet else lambda step: _stderr(f"  done: {step}"))
     if not args.quiet:
         print(Path(markdown).read_text(encoding="utf-8"))
-        print(f"wrote {markdown}" + (f", {data}" if data else "") + (f", {args.figure}" if args.figure else ""))
+        print(f"wrote {markdown}, {data}, {figure}")
     return EXIT_OK
 
 
@@ -478,10 +482,10 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("which", choices=["paper"], help="the benchmark to run")
     b.add_argument("--grids", default="100,200", help="comma-separated grid sizes N (default: 100,200)")
     b.add_argument("--repeats", type=int, default=5, help="runs per case; the median is reported (default: 5)")
-    b.add_argument("--out", default="docs/paper-table.md", help="Markdown report (default: docs/paper-table.md)")
-    b.add_argument("--json", default="docs/paper-table.json", help="raw figures (default: docs/paper-table.json)")
-    b.add_argument("--figure", default="docs/figures/paper-fig2.png",
-                   help="Fig. 2 redrawn (default: docs/figures/paper-fig2.png)")
+    b.add_argument("--out-dir", metavar="DIR",
+                   help="folder for paper-table.md, paper-table.json and figures/paper-fig2.png (default: a fresh "
+                        "folder pathpacer-bench-<date-time>; `--out-dir docs` updates the docs, as `make "
+                        "docs-figures` does)")
     b.add_argument("--quiet", action="store_true", help="print nothing but errors")
     b.set_defaults(run=cmd_bench)
 

@@ -247,6 +247,15 @@ def _check(row: TableRow) -> str:
     return f"{row.worst_limit} j{row.worst_joint} {100 * row.worst_ratio:.1f} %"
 
 
+def fresh_folder(prefix: str) -> Path:
+    """``prefix-<date-time>`` in the working directory, a name no earlier run used."""
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    folder, n = Path(f"{prefix}-{stamp}"), 1
+    while folder.exists():
+        folder, n = Path(f"{prefix}-{stamp}-{n}"), n + 1
+    return folder
+
+
 def write(out_md, out_json, figure, grids, repeats, command, progress=None) -> tuple[Path, Path | None]:
     started = time.perf_counter()
     table = run_table(grids, repeats, progress=progress)
