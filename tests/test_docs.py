@@ -4,7 +4,8 @@ Each Markdown file runs in a fresh copy of the repository's root (examples/ and 
 linked), its blocks in order, so that one block may use what an earlier one wrote. `pathpacer ...` commands
 run in this process (``pathpacer.cli.main``: the same code without an interpreter's start-up each time),
 other commands in bash with .venv/bin on the PATH. A command exits 0 unless its line says otherwise
-(``# exits 1``). Fences name their language: ``sh`` and ``python`` run, ``text`` (output, synopses) and
+(``# exits 1``); the batches' local pools plan in this process (the ``workspace`` fixture). Fences name their
+language: ``sh`` and ``python`` run, ``text`` (output, synopses) and
 ``yaml`` (shown files) do not; a block that deliberately does not run says why on the line before it:
 ``<!-- not run: needs ROS 2 -->``. Afterwards no tracked file of examples/ or docs/ may have changed.
 """
@@ -103,6 +104,10 @@ def workspace(tmp_path, monkeypatch):
             (tmp_path / entry.name).symlink_to(entry, target_is_directory=entry.is_dir())
     monkeypatch.chdir(tmp_path)
     monkeypatch.setenv("MPLBACKEND", "Agg")
+    # what makes the docs' batches fast: their local pool plans in this process (tests/test_batch.py runs real
+    # pools); the commands and their outputs are the same
+    import pathpacer.batch
+    monkeypatch.setattr(pathpacer.batch, "local_pool", lambda workers=None: pathpacer.batch.SerialExecutor())
     return tmp_path
 
 
@@ -145,3 +150,38 @@ def tracked(*folders) -> list[str]:
     if listed.returncode == 0 and listed.stdout.strip():
         return listed.stdout.split()
     return [str(f.relative_to(ROOT)) for folder in folders for f in (ROOT / folder).rglob("*") if f.is_file()]
+
+
+def synopsis() -> dict[str, set[str]]:
+    """The flags of each subcommand in README.md's synopsis (the ``text`` block of `pathpacer plan [JOB...`)."""
+    block = next(b for b in blocks(ROOT / "README.md") if b.language == "text" and b.text.startswith("pathpacer plan"))
+    flags: dict[str, set[str]] = {}
+    for line in block.text.splitlines():
+        if line.startswith("pathpacer "):
+            command = line.split()[1]
+        flags.setdefault(command, set()).update(re.findall(r"(?<![\w-])--[a-z][a-z-]*", line))
+    return flags
+
+
+def test_the_help_of_every_subcommand_has_the_flags_of_the_readme_synopsis_and_a_description():
+    from pathpacer.cli import build_parser
+    subcommands = build_parser()._subparsers._group_actions[0].choices
+    documented = synopsis()
+    assert set(documented) == set(subcommands)
+    for name, parser in subcommands.items():
+        assert parser.description, f"`pathpacer {name} --help` has no description"
+        options = [[o for o in action.option_strings if o.startswith("--")] for action in parser._actions
+                   if action.option_strings and "--help" not in action.option_strings]
+        everything = {o for group in options for o in group}
+        for group in options:
+            assert documented[name] & set(group), f"README's synopsis of `pathpacer {name}` lacks {group[0]}"
+        assert documented[name] <= everything, \
+            f"README's synopsis of `pathpacer {name}` has {sorted(documented[name] - everything)}, which its help has not"
+
+
+def test_the_complete_job_example_of_the_docs_is_the_shipped_examples_job_yaml():
+    import yaml
+    text = (ROOT / "docs" / "job-file.md").read_text(encoding="utf-8")
+    after = text.split("[examples/job.yaml](../examples/job.yaml)", 1)[1]
+    shown = next(b for b in blocks(ROOT / "docs" / "job-file.md") if b.language == "yaml" and b.text in after)
+    assert yaml.safe_load(shown.text) == yaml.safe_load((ROOT / "examples" / "job.yaml").read_text())

@@ -53,6 +53,9 @@ METHOD_HELP = {"linear": "the paper's max-speed LP, piecewise-linear z (HiGHS)",
                "bspline": "B-spline z, smooth: the method for jerk limits"}
 #: Linux's limit on one command-line argument (MAX_ARG_STRLEN): `ros2 topic pub ... "$(cat file.yaml)"` fails beyond
 ARGUMENT_LIMIT_BYTES = 128 * 1024
+TRAJECTORY_FILE_HELP = ("trajectory file: .csv (pathpacer's, or another tool's with a time column and positions, "
+                        "optionally velocities and accelerations), .json, .npz, .yaml (ROS 2 JointTrajectory), "
+                        ".goal.yaml (FollowJointTrajectory goal); docs/file-formats.md")
 LIMIT_FLAGS = {"velocity": "--max-velocity", "acceleration": "--max-acceleration", "torque": "--max-torque",
                "jerk": "--max-jerk"}
 
@@ -289,7 +292,7 @@ def _limits_of_files(args, robot, n_joints: int) -> Limits | None:
 
 def cmd_check(args) -> int:
     robot = load_robot(args.robot) if args.robot is not None else None
-    samples = load_trajectory(args.file, robot)
+    samples = load_trajectory(args.file, robot, _stderr)
     limits = _limits_of_files(args, robot, samples.n_joints)
     if limits is None:
         raise InvalidInput(f"{args.file}: nothing to check it against; give --robot NAME_OR_URDF (its own limits "
@@ -317,7 +320,7 @@ def cmd_plot(args) -> int:
     file = Path(args.file)
     out = check_plot_file(args.out if args.out is not None else file.with_suffix(".png"))
     robot = load_robot(args.robot) if args.robot is not None else None
-    samples = load_trajectory(file, robot)
+    samples = load_trajectory(file, robot, _stderr)
     if robot is not None:
         samples = replace(samples, tau=robot.inverse_dynamics(samples.q, samples.qd, samples.qdd),
                           joint_names=samples.joint_names or robot.joint_names)
@@ -397,7 +400,7 @@ def build_parser() -> argparse.ArgumentParser:
                "several job files, the code of the first job that failed")
     p.add_argument("jobs", nargs="*", metavar="JOB", help="job files (.yaml, .yml, .json); several run one by one "
                                                           "with a progress bar on a terminal")
-    p.add_argument("--robot", help=f"{robot_help} [robot.model]")
+    p.add_argument("--robot", metavar="NAME_OR_URDF", help=f"{robot_help} [robot.model]")
     source = p.add_mutually_exclusive_group()
     source.add_argument("--waypoints", metavar="FILE.csv",
                         help="one row per waypoint, one column per joint [rad]; optional header line of joint "
@@ -448,12 +451,13 @@ def build_parser() -> argparse.ArgumentParser:
         "check", help="check an exported trajectory against the limits, independently of the planner",
         description="Check a trajectory file on its own samples: qd and qdd against the velocity and acceleration "
                     "limits, torque recomputed by inverse dynamics of q, qd, qdd (friction included) against the "
-                    "torque limits, and the file's consistency: qd against the finite-difference derivative of q "
-                    "(trapezoid rule), relative to the velocity limit. Limits default to the robot's own "
-                    "(without its jerk). Exit 0 if every limit is within 1 + tolerance and the file is "
+                    "torque limits, positions against the robot's ranges, and the file's consistency: qd against "
+                    "the finite-difference derivative of q (trapezoid rule), relative to the velocity limit. "
+                    "Limits default to the robot's own (without its jerk); without --robot, the flags' limits "
+                    "are checked (no torque). Exit 0 if every limit is within 1 + tolerance and the file is "
                     "consistent, 1 otherwise.")
-    c.add_argument("file", metavar="FILE", help="trajectory written by `pathpacer plan` (.csv, .json, .npz)")
-    c.add_argument("--robot", help=f"{robot_help}: its own limits apply where no flag gives one, and its model "
+    c.add_argument("file", metavar="FILE", help=TRAJECTORY_FILE_HELP)
+    c.add_argument("--robot", metavar="NAME_OR_URDF", help=f"{robot_help}: its own limits apply where no flag gives one, and its model "
                                    f"recomputes the torque (without it: kinematic limits only)")
     _add_limit_flags(c, jerk=True)
     c.add_argument("--tolerance", type=_fraction, default=DEFAULT_TOLERANCE, metavar="TOL",
@@ -467,9 +471,13 @@ def build_parser() -> argparse.ArgumentParser:
                         "or taken from another motion). Raise it for coarser sampling.")
     c.set_defaults(run=cmd_check)
 
-    g = commands.add_parser("plot", help="plot an exported trajectory (velocity, acceleration, torque over time)")
-    g.add_argument("file", metavar="FILE", help="trajectory written by `pathpacer plan` (.csv, .json, .npz)")
-    g.add_argument("--robot", help=f"{robot_help}: its limits normalise the plot and its model gives the torque")
+    g = commands.add_parser(
+        "plot", help="plot an exported trajectory (velocity, acceleration, torque over time)",
+        description="Plot a trajectory file: joint velocity, acceleration (jerk with --max-jerk) and, with a robot, "
+                    "the torque recomputed by inverse dynamics, each over time and divided by its limit (the "
+                    "robot's own, or the flags'), shaded where a joint is above 99 % of its limit.")
+    g.add_argument("file", metavar="FILE", help=TRAJECTORY_FILE_HELP)
+    g.add_argument("--robot", metavar="NAME_OR_URDF", help=f"{robot_help}: its limits normalise the plot and its model gives the torque")
     _add_limit_flags(g, jerk=True)
     g.add_argument("--out", metavar="FILE.png", help="plot file (default: FILE with the extension .png)")
     g.set_defaults(run=cmd_plot)
@@ -491,9 +499,15 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_batch_parser(commands)
 
-    d = commands.add_parser("demo", help="plan, export, plot and check a default Racer3 path")
+    d = commands.add_parser(
+        "demo", help="plan, export, plot and check a default Racer3 path",
+        description="Plan the Racer3 through six waypoints with its own limits, as a job file, export it at 1 kHz, "
+                    "plot it and check the export as `pathpacer check` does. Writes waypoints.csv, job.yaml "
+                    "(`pathpacer plan DIR/job.yaml` replays it), trajectory.csv, trajectory.yaml (ROS 2) and "
+                    "plot.png; exit 0 if the check passes.")
     d.add_argument("--out-dir", default="pathpacer-demo", metavar="DIR",
-                   help="folder for trajectory.csv, waypoints.csv and plot.png (default: pathpacer-demo)")
+                   help="folder for its 5 files: waypoints.csv, job.yaml, trajectory.csv, trajectory.yaml, plot.png "
+                        "(default: pathpacer-demo)")
     d.set_defaults(run=cmd_demo)
     return parser
 

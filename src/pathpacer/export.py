@@ -144,16 +144,18 @@ def _field_of(column: str) -> tuple[str | None, str]:
 
 
 def read_csv(file: Path) -> dict:
+    """The fields of a CSV trajectory: a header line naming the columns (lines starting with '#' before it and
+    blank lines are skipped), then one row of numbers per sample."""
     with open(file, newline="", encoding="utf-8-sig") as handle:
-        header = next(csv.reader(handle), None)
-    header = [cell.strip() for cell in header or []]
+        lines = [line for line in handle if line.strip() and not line.lstrip().startswith("#")]
+    header = [cell.strip() for cell in next(csv.reader(lines[:1]), [])]
     if not header or all(_is_number(cell) for cell in header):
         raise InvalidInput(f"{file}: a trajectory CSV needs a header line naming its columns: a time column "
                            f"({', '.join(TIME_COLUMNS)}) and one position column per joint (docs/file-formats.md).")
     if header[0].lower() not in TIME_COLUMNS:
         raise InvalidInput(f"{file}: the first column {header[0]!r} is not a time column; name it t (or "
                            f"{', '.join(TIME_COLUMNS[1:])}), in s.")
-    table = _numbers(file)
+    table = _numbers(file, lines[1:], len(header))
     rest = list(enumerate(header))[1:]
     fields: dict = {"t": table[:, 0], "s": np.full(table.shape[0], np.nan), "joint_names": None}
     if rest and rest[0][1].lower() == "s":
@@ -181,16 +183,19 @@ def read_csv(file: Path) -> dict:
     return _complete(fields, file)
 
 
-def _numbers(file: Path) -> np.ndarray:
-    import warnings
+def _numbers(file: Path, rows: list[str], width: int) -> np.ndarray:
+    if not rows:
+        raise InvalidInput(f"{file}: the file has a header but no samples.")
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")      # numpy's "input contained no data": reported below instead
-            table = np.loadtxt(file, delimiter=",", skiprows=1, ndmin=2, encoding="utf-8-sig")
+        table = np.loadtxt(rows, delimiter=",", ndmin=2)
     except ValueError as err:
         raise InvalidInput(f"{file}: cannot read the numbers: {err}") from None
-    if table.shape[0] == 0:
-        raise InvalidInput(f"{file}: the file has a header but no samples.")
+    if table.shape[1] != width:
+        raise InvalidInput(f"{file}: {table.shape[1]} values per row, but the header names {width} columns.")
+    if not np.all(np.isfinite(table)):
+        row, column = np.argwhere(~np.isfinite(table))[0]
+        raise InvalidInput(f"{file}: sample {row + 1}, column {column + 1} is {table[row, column]}; every value must "
+                           f"be a finite number.")
     return table
 
 

@@ -497,15 +497,33 @@ def paper_path(name: str, robot, naming: Naming | None = None, key: str = "path.
     return path
 
 
-def load_trajectory(file, robot=None):
-    """A trajectory file as SampledTrajectory (``SampledTrajectory.load``), checked against the robot's joints;
-    every problem with the file is an InvalidInput naming it."""
-    from .trajectory import SampledTrajectory
+def load_trajectory(file, robot=None, warn: Callable[[str], None] | None = None):
+    """A trajectory file as SampledTrajectory (``SampledTrajectory.load``), checked against the robot's joints:
+    columns that name the robot's joints in another order are put in the robot's order; every problem with the
+    file is an InvalidInput naming it."""
+    from dataclasses import replace
+
+    from .trajectory import FIELDS, SampledTrajectory
 
     samples = SampledTrajectory.load(file)
-    if robot is not None and samples.n_joints != robot.n_joints:
+    if robot is None:
+        return samples
+    if samples.n_joints != robot.n_joints:
         raise InvalidInput(f"{file}: the trajectory has {samples.n_joints} joints but the robot {robot.name!r} "
                            f"has {robot.n_joints}.")
+    names, own = list(samples.joint_names or []), list(robot.joint_names)
+    if not names or names == own:
+        return samples
+    if sorted(names) == sorted(own):
+        order = [names.index(name) for name in own]
+        if warn is not None:
+            warn(f"note: {file} lists the robot's joints in another order; its columns are taken in the robot's: "
+                 f"{', '.join(own)}.")
+        return replace(samples, joint_names=tuple(own),
+                       **{f: getattr(samples, f)[:, order] for f in FIELDS if getattr(samples, f) is not None})
+    if warn is not None:
+        warn(f"note: the joint names of {file} ({', '.join(names)}) are not those of {robot.name!r} "
+             f"({', '.join(own)}); its columns are taken in order.")
     return samples
 
 
