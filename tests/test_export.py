@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 import yaml
@@ -94,3 +96,66 @@ def test_every_format_keeps_positions_and_the_end_time(samples, tmp_path, suffix
 def test_an_unknown_extension_names_the_formats(samples, tmp_path):
     with pytest.raises(pp.InvalidInput, match=r"\.csv, \.json, \.npz, \.yaml"):
         samples.save(tmp_path / "t.txt")
+
+
+# ------------------------------------------------------------------------------------------- other tools' files
+
+def write(folder, name, header, table, comment=""):
+    file = folder / name
+    with open(file, "w") as handle:
+        handle.write(comment + ",".join(header) + "\n")
+        np.savetxt(handle, table, delimiter=",", fmt="%.12g")
+    return file
+
+
+@pytest.mark.parametrize("header_of, with_qd, with_qdd", [
+    (lambda names: ["time"] + [n for n in names], False, False),                     # time + joint names
+    (lambda names: ["t"] + [f"q{j + 1}" for j in range(len(names))] + [f"qd{j + 1}" for j in range(len(names))],
+     True, False),
+    (lambda names: ["time_from_start"] + [f"{n}_pos" for n in names] + [f"{n}_vel" for n in names]
+     + [f"{n}_acc" for n in names], True, True),
+    (lambda names: ["timestamp"] + [f"/arm/{n}/position" for n in names] + [f"/arm/{n}/velocity" for n in names],
+     True, False)])
+def test_other_tools_csv_shapes_are_read_and_what_they_lack_is_derived(samples, tmp_path, header_of, with_qd, with_qdd,
+                                                                       capsys):
+    names = list(samples.joint_names)
+    columns = [samples.t, samples.q] + ([samples.qd] if with_qd else []) + ([samples.qdd] if with_qdd else [])
+    file = write(tmp_path, "log.csv", header_of(names), np.column_stack(columns), comment="# a log\n")
+    loaded = pp.SampledTrajectory.load(file)
+    np.testing.assert_allclose(loaded.t, samples.t, atol=1e-11)
+    np.testing.assert_allclose(loaded.q, samples.q, atol=1e-11)
+    assert loaded.derived == tuple(f for f, given in (("qd", with_qd), ("qdd", with_qdd)) if not given)
+    assert np.isnan(loaded.s).all() and loaded.tau is None
+    if not with_qd:       # derived by second-order differences at 250 Hz: close to the planned velocity
+        assert np.max(np.abs(loaded.qd - samples.qd)) < 0.02 * np.max(np.abs(samples.qd))
+    code = main(["check", str(file), "--robot", "planar2"])
+    out = capsys.readouterr().out
+    assert code in (0, 1) and "torque" in out and ("not checked" in out) == (not with_qd)
+
+
+@pytest.mark.parametrize("header, rows, words", [
+    (["q_1", "q_2"], [[0, 1]], ["the first column 'q_1' is not a time column"]),
+    (["t", "x", "y"], [[0, 1, 2], [1, 2, 3], [2, 3, 4]], []),             # plain names: positions
+    (["t", "q_1", "qd_1", "qd_2"], [[0, 1, 2, 3]], ["2 qd columns but 1 position columns"]),
+    (["t", "q_1", "q_2"], [[0, 1]], ["2 values per row, but the header names 3 columns"]),
+    (["t", "q_1"], [[0, float("nan")], [1, 1], [2, 2]], ["sample 1, column 2 is nan"])])
+def test_a_csv_that_cannot_be_a_trajectory_says_why(tmp_path, header, rows, words):
+    file = tmp_path / "x.csv"
+    file.write_text(",".join(header) + "\n" + "\n".join(",".join(map(str, r)) for r in rows) + "\n")
+    if not words:
+        assert pp.SampledTrajectory.load(file).joint_names == ("x", "y")
+        return
+    with pytest.raises(pp.InvalidInput) as caught:
+        pp.SampledTrajectory.load(file)
+    for word in words:
+        assert word in str(caught.value)
+
+
+def test_check_puts_columns_named_in_another_order_into_the_robots_order(samples, tmp_path, capsys):
+    swapped = dataclasses.replace(samples, joint_names=("joint_2", "joint_1"),
+                                  **{f: getattr(samples, f)[:, ::-1] for f in ("q", "qd", "qdd", "qddd", "tau")})
+    file = swapped.save(tmp_path / "swapped.csv")
+    assert main(["check", str(file), "--robot", "planar2"]) == 0
+    assert "another order" in capsys.readouterr().err
+    from pathpacer.inputs import load_trajectory
+    np.testing.assert_array_equal(load_trajectory(file, pp.robots.planar2()).q, samples.q)

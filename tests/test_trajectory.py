@@ -72,3 +72,22 @@ def test_without_a_robot_there_is_no_torque_column(tmp_path):
     assert samples.tau is None
     header = samples.save(tmp_path / "t.csv").read_text().splitlines()[0]
     assert "tau" not in header
+
+
+def test_at_time_raises_outside_the_motion_unless_asked_to_clip(result):
+    end = result.duration_s
+    for t in (-1e-3, end + 1e-3, [0.0, end * 2]):
+        with pytest.raises(pp.InvalidInput, match=r"outside the motion \[0, .*clip=True"):
+            result.trajectory.at_time(t)
+    clipped = result.trajectory.at_time([-1.0, end + 1.0], clip=True)
+    np.testing.assert_allclose(clipped.q, [RACER3_WAYPOINTS[0], RACER3_WAYPOINTS[-1]], atol=1e-9)
+    np.testing.assert_allclose(clipped.qd, 0.0, atol=1e-9)              # standing at either end
+    assert clipped.t.tolist() == [0.0, end]
+
+
+def test_at_time_of_a_number_gives_one_dimensional_arrays(result):
+    one = result.trajectory.at_time(0.5 * result.duration_s)
+    many = result.trajectory.at_time([0.5 * result.duration_s])
+    assert np.ndim(one.t) == 0 and one.q.shape == (6,) and one.tau.shape == (6,)
+    for name in ("q", "qd", "qdd", "qddd", "tau"):
+        np.testing.assert_array_equal(getattr(one, name), getattr(many, name)[0])
