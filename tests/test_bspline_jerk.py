@@ -101,11 +101,12 @@ def test_jerk_limits_with_the_piecewise_linear_method_point_to_bspline():
         pp.plan(path, pp.Limits(jerk=100.0), robot=ROBOT)
 
 
-def test_the_robots_default_jerk_limit_applies_to_bspline_and_is_noted_for_linear():
+def test_the_robots_default_jerk_limit_applies_to_bspline_and_is_left_out_for_linear_without_a_note():
     path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS)
     assert "jerk" in pp.plan(path, robot=ROBOT, method="bspline", grid=60).limits
     linear = pp.plan(path, robot=ROBOT, grid=60)
-    assert "jerk" not in linear.limits and any("jerk" in note for note in linear.notes)
+    # a jerk default the user did not ask for is no news (issue 11: every linear Racer3 plan used to say so)
+    assert "jerk" not in linear.limits and not any("jerk" in note for note in linear.notes)
 
 
 def test_time_near_a_start_from_rest_is_the_closed_form_two_root_s_over_c():
