@@ -156,10 +156,22 @@ def synopsis() -> dict[str, set[str]]:
     """The flags of each subcommand in README.md's synopsis (the ``text`` block of `pathpacer plan [JOB...`)."""
     block = next(b for b in blocks(ROOT / "README.md") if b.language == "text" and b.text.startswith("pathpacer plan"))
     flags: dict[str, set[str]] = {}
+    shared: set[str] = set()                    # ROBOT FLAGS: [...], for the subcommands that say so
+    command, takes_shared = None, set()
     for line in block.text.splitlines():
         if line.startswith("pathpacer "):
             command = line.split()[1]
-        flags.setdefault(command, set()).update(re.findall(r"(?<![\w-])--[a-z][a-z-]*", line))
+        elif line.startswith("ROBOT FLAGS:"):
+            command = None
+        found = set(re.findall(r"(?<![\w-])--[a-z][a-z-]*", line))
+        if command is None:
+            shared |= found
+        else:
+            flags.setdefault(command, set()).update(found)
+            if "[ROBOT FLAGS]" in line:
+                takes_shared.add(command)
+    for command in takes_shared:
+        flags[command] |= shared
     return flags
 
 
