@@ -10,7 +10,8 @@ from paths import random_racer3_path
 import pathpacer as pp
 from pathpacer.families import PiecewiseLinearFamily, inner_points
 from pathpacer.formulations.points import EvaluationPoints
-from pathpacer.formulations.rows import build_rows, velocity_caps
+from pathpacer.formulations.rows import velocity_caps
+from pathpacer.kinds import AtPoints
 from pathpacer.solvers import BACKENDS, Backend
 from pathpacer.solvers.highs import solve_lp
 from pathpacer.solvers.reachability import Reachability
@@ -22,11 +23,11 @@ def linear_setting(path, robot, grid, bounds, z_reference_from=None):
     points = EvaluationPoints.for_rule(grid.size - 1, "safe").joined(inner_points(grid, 1 / 300))
     s = points.positions(grid)
     samples = path.evaluate(s)
-    dynamics = robot.project(samples)
-    node_caps = velocity_caps(path.evaluate(grid).dq, bounds["velocity"])
+    at = AtPoints(samples, robot.project(samples))
+    node_caps = velocity_caps(AtPoints(path.evaluate(grid)), bounds)
     maps = family.point_maps(points)
-    batch = SimpleNamespace(index=np.arange(s.size), maps=maps, samples=samples, dynamics=dynamics,
-                            caps=family.caps_at_points(maps, node_caps, samples, bounds), velocity=points.velocity,
+    batch = SimpleNamespace(index=np.arange(s.size), maps=maps, at=at,
+                            caps=family.caps_at_points(maps, node_caps, at, bounds), velocity=points.velocity,
                             fixed_rows=None)
     return family, node_caps, batch
 

@@ -5,23 +5,23 @@ from __future__ import annotations
 import numpy as np
 
 from ..formulations.rows import RowBlock
-from ..frame_limits import AXES
+from .frame import FrameLimit
 
 
-class FrameAccelerationAxes:
-    """Each axis of the point's acceleration p̈ within [lower(s), upper(s)] (``bound``: 3 components)."""
+class FrameAccelerationAxes(FrameLimit):
+    """Each base axis of the point's acceleration p̈ within [lower(s), upper(s)] [m/s²]."""
 
-    name = "linear acceleration"
+    axes = True
+    quantity = "linear acceleration"
+    field = "linear_acceleration_axes"
+    time_power = 2
     unit = "m/s²"
-    components = AXES
+    hint = "raise the frame's acceleration limit along that axis or lower the boundary speeds"
 
-    def __init__(self, kinematics, bound):
-        self.kinematics, self.bound = kinematics, bound
-
-    def blocks(self, path, quantity: int, points: np.ndarray) -> list[RowBlock]:
+    def rows_along(self, path, quantity: int, points: np.ndarray) -> list[RowBlock]:
         """Rows p''_i z + ½ p'_i z' within the bounds at ``points``, one per axis that is bounded [m/s²]."""
         points = np.asarray(points)
-        lower, upper = self.bound.at(path.s[points])
+        lower, upper = self.bounds_at(path.s[points])
         keep = np.isfinite(lower) | np.isfinite(upper)
         zero = np.zeros_like(lower)
         scale = np.fmax(np.where(np.isfinite(upper), upper, np.nan), np.where(np.isfinite(lower), -lower, np.nan))
@@ -29,4 +29,4 @@ class FrameAccelerationAxes:
                          np.where(np.isnan(scale), 1.0, scale), points, keep)]
 
     def values(self, motion) -> np.ndarray:
-        return motion.acceleration
+        return self.motion_of(motion).acceleration

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..formulations.rows import build_rows, reference_free, stacked
+from ..formulations.rows import ConeRows, build_rows, reference_free, stacked
 
 
 class WholeProblem:
@@ -20,9 +20,16 @@ class WholeProblem:
         return rows_by_batch(batches, self.bounds, z_ref)
 
     def solve(self, batches, x_reference=None, coarse: bool = False):
-        """``coarse`` is for row generation; a whole problem has every row anyway."""
-        problem = self.family.problem(self.rows(batches, x_reference), self.col_caps, self.z_start, self.z_end)
-        return self._solve(problem)
+        """``coarse`` is for row generation; a whole problem has every row anyway. A conic family takes the limits
+        that have an exact cone (``cone(at)``: a frame point's acceleration norm) as cones, in place of their rows."""
+        rows = self.rows(batches, x_reference)
+        conic = [code for code, limit in enumerate(self.bounds.values()) if hasattr(limit, "cone")]
+        if getattr(self.family, "conic", False) and conic:
+            rows = rows.select(~np.isin(rows.quantity, conic))
+            cones = ConeRows.joined([ConeRows.at_points(b.maps, *limit.cone(b.at)) for b in batches
+                                     for limit in self.bounds.values() if hasattr(limit, "cone")], self.family.n_var)
+            return self._solve(self.family.problem(rows, self.col_caps, self.z_start, self.z_end, cones))
+        return self._solve(self.family.problem(rows, self.col_caps, self.z_start, self.z_end))
 
 
 def rows_by_batch(batches, bounds, z_ref):
@@ -31,15 +38,14 @@ def rows_by_batch(batches, bounds, z_ref):
     Within a batch, the rows that do not depend on the reference profile come first, built once."""
     parts, offsets = [], []
     for b in batches:
-        fixed = reference_free(bounds, b.dynamics)
+        fixed = reference_free(bounds, b.at)
         if b.fixed_rows is None:
-            b.fixed_rows = build_rows(b.maps, b.samples, bounds, b.dynamics, velocity_rows=b.velocity,
-                                      quantities=fixed)
+            b.fixed_rows = build_rows(b.maps, b.at, bounds, velocity_rows=b.velocity, quantities=fixed)
         parts.append(b.fixed_rows)
         offsets.append(b.index[0])
         moving = set(bounds) - fixed
         if moving:
-            parts.append(build_rows(b.maps, b.samples, bounds, b.dynamics, velocity_rows=b.velocity,
+            parts.append(build_rows(b.maps, b.at, bounds, velocity_rows=b.velocity,
                                     z_reference=None if z_ref is None else z_ref[b.index], z_caps=b.caps,
                                     quantities=moving))
             offsets.append(b.index[0])
