@@ -1,4 +1,4 @@
-"""Why a plan is infeasible: which limit, which joint, where along the path, by how much.
+"""Why a plan is infeasible: which limit, which joint (or frame), where along the path, by how much.
 
 1. An elastic copy of the LP lets the rows of every limit and joint stretch by a slack σ ≥ 0 (in units of that
    limit) and minimises Σ σ: the limit and joint that need the largest stretch are the culprit.
@@ -9,45 +9,58 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import scipy.sparse as sp
 
 from .errors import Infeasible
 from .formulations.max_speed_lp import LinearProgram, node_bounds
-from .formulations.rows import QUANTITY_NAMES, LinearRows
-from .limits import JointBounds, joint_label, unit, units
+from .formulations.rows import LinearRows
+from .kinds import Motion
+from .limits import units
 from .path import JointPath
 from .scaling import TimeUnit
 from .solvers.highs import solve_lp
 
 
-def check_boundary_speeds(path: JointPath, bounds: dict[str, JointBounds], start_speed: float, end_speed: float):
-    """Raise Infeasible if a boundary path speed alone drives a joint over its velocity limit, or, for a joint
-    that rests at that end of the path (q' = 0: a clamped spline), over its acceleration limit (q̈ = q'' ṡ² there,
-    whatever s̈)."""
+def check_boundary_speeds(path: JointPath, bounds: dict, start_speed: float, end_speed: float, robot=None):
+    """Raise Infeasible if a boundary path speed alone drives a joint (or a frame point) over a speed limit, or,
+    for a joint that rests at that end of the path (q' = 0: a clamped spline), over its acceleration limit
+    (q̈ = q'' ṡ² there, whatever s̈)."""
     ends = path.evaluate(np.array([path.s_start, path.s_end]))
     scale = float(np.abs(path.evaluate(np.linspace(path.s_start, path.s_end, 17)).dq).max())
     _check_resting_joints(ends, bounds.get("acceleration"), start_speed, end_speed, scale)
-    velocity = bounds.get("velocity")
-    if velocity is None:
+    caps = [limit for limit in bounds.values() if limit.caps_z]
+    if not caps or (start_speed == 0 and end_speed == 0):
         return
-    for label, index, speed in (("start_speed", 0, start_speed), ("end_speed", 1, end_speed)):
-        qd = ends.dq[index] * speed
-        ratio = velocity.ratio(qd)
-        j = int(np.argmax(ratio))
-        if ratio[j] > 1.0:
-            largest = speed / ratio.max()
-            bound = velocity.upper[j] if qd[j] >= 0 else velocity.lower[j]
-            symbol = velocity.unit(j)
-            raise Infeasible(f"{label} = {speed:g} 1/s makes {velocity.label(j)} move at {qd[j]:.4g} {symbol} at "
-                             f"s = {ends.s[index]:g}, beyond its velocity limit {bound:g} {symbol}; the largest "
-                             f"{label} the limits allow is {largest:.6g} 1/s.",
-                             limit="velocity", joint=j + 1, s_interval=(float(ends.s[index]),) * 2,
-                             s_worst=float(ends.s[index]), pose=ends.q[index].copy(),
-                             excess=float(abs(qd[j]) - abs(bound)))
+    z = np.array([start_speed, end_speed], dtype=float) ** 2
+    motion = Motion.along(ends, z, np.zeros(2), np.zeros(2), robot)
+    for limit in caps:
+        values = limit.values(motion)
+        ratio = limit.ratio(values, ends.s)
+        for label, index, speed in (("start_speed", 0, start_speed), ("end_speed", 1, end_speed)):
+            j = int(np.argmax(ratio[index]))
+            if ratio[index, j] > 1.0:
+                value = values[index, j]
+                lower, upper = limit.bounds_at(ends.s[index:index + 1])
+                bound = float(upper[0, j] if value >= 0 else lower[0, j])
+                unit = limit.unit_of(j)
+                raise Infeasible(f"{label} = {speed:g} 1/s makes {limit.label(j) or 'the path'} move at {value:.4g} "
+                                 f"{unit} at s = {ends.s[index]:g}, beyond its {limit.quantity} limit {bound:g} "
+                                 f"{unit}; the largest {label} the limits allow is {speed / ratio[index, j]:.6g} 1/s.",
+                                 limit=limit.quantity, **_whose(limit, j), s_interval=(float(ends.s[index]),) * 2,
+                                 s_worst=float(ends.s[index]), pose=ends.q[index].copy(),
+                                 excess=float(abs(value) - abs(bound)))
 
 
-def _check_resting_joints(ends, acceleration: JointBounds | None, start_speed: float, end_speed: float,
+def _whose(limit, j: int) -> dict:
+    """The Infeasible fields naming what is limited: the joint (1-based), or the frame."""
+    frame = getattr(limit, "frame", None)
+    return {"frame": frame} if frame is not None else {"joint": j + 1}
+
+
+def _check_resting_joints(ends, acceleration, start_speed: float, end_speed: float,
                           scale: float):
     if acceleration is None:
         return
@@ -68,15 +81,15 @@ def _check_resting_joints(ends, acceleration: JointBounds | None, start_speed: f
 
 
 def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: np.ndarray,
-                          col_caps: np.ndarray, z_start: float, z_end: float,
-                          static_torque: np.ndarray | None = None,
-                          torque: JointBounds | None = None, time_unit: TimeUnit = TimeUnit(),
-                          rows_at=None, kinds=None, joint_names=None) -> Infeasible:
-    """The Infeasible error naming the limit and joint that must give, where, and by how much.
+                          col_caps: np.ndarray, z_start: float, z_end: float, bounds: dict,
+                          static_torque: np.ndarray | None = None, time_unit: TimeUnit = TimeUnit(),
+                          rows_at=None) -> Infeasible:
+    """The Infeasible error naming the limit and joint (or frame) that must give, where, and by how much.
 
     ``positions`` (M,) and ``q_at_points`` (M, n) describe the rows' points; ``col_caps`` the variables' upper
-    bounds; ``static_torque`` (M, n) gravity plus Coulomb friction there (the torque at rest). The rows, bounds,
-    speeds and torques are in the ``time_unit`` of the planner's problem; the error is in SI.
+    bounds; ``bounds`` the imposed limits (a row's ``quantity`` is its limit's place among them);
+    ``static_torque`` (M, n) gravity plus Coulomb friction there (the torque at rest). The rows, bounds, speeds
+    and torques are in the ``time_unit`` of the planner's problem; the error is in SI.
     ``rows_at(x)``: the rows linearised at the variables x, for jerk limits and viscous friction (``rows`` then
     leave them out): the raise is found again on the rows linearised at the diagnosis's own profile until it stops
     growing, and since those tangents are conservative, a raise found on them is one with which the job plans.
@@ -84,6 +97,8 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
     """
     R, n_var = rows.A.shape
     col_lower, col_upper = node_bounds(col_caps, z_start, z_end)
+    kinds = list(bounds.values())
+    rows = _by_component(rows, kinds)
     # one stretch σ per limit and joint (not per row: an LP of a few more columns, not of thousands)
     pairs, labels = np.unique(np.stack([rows.quantity, rows.joint], axis=1), axis=0, return_inverse=True)
     first = _elastic(rows, labels.ravel(), col_lower, col_upper, n_var)
@@ -99,26 +114,26 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
         A = rows.A[mine] @ x
         found = (culprit, float(sigmas.max()), np.maximum(A - rows.upper[mine], rows.lower[mine] - A), x, [])
     for _ in range(MAX_RELINEARISATIONS if rows_at is not None else 0):
-        tangent_rows = rows_at(found[3])
+        tangent_rows = _by_component(rows_at(found[3]), kinds)
         again = _culprit_raise(tangent_rows, None, found[0], col_lower, col_upper, n_var, found[4])
         if again is None or again[1] <= found[1] * (1 + 1e-9) + 1e-12:
             break
         found, rows = again, tangent_rows
     (quantity, joint), sigma, stretch, _, others = found
-    name = QUANTITY_NAMES[quantity]
-    unit_of = unit(name, kinds[joint] if kinds else None)
+    limit = kinds[quantity]
+    name, unit = limit.quantity, limit.unit_of(joint)
     mine = np.flatnonzero((rows.quantity == quantity) & (rows.joint == joint))
     tight = mine[stretch >= sigma * (1 - 1e-6) - 1e-12] if sigma > 0 else mine[[int(np.argmax(stretch))]]
     worst = tight[0] if tight.size else mine[0]
     limit_value = float(rows.scale[worst])
-    excess = time_unit.limit_in_si(name, _raise_in_units(name, sigma, limit_value)) if name != "jerk" else None
+    excess = time_unit.limit_in_si(limit, limit.raise_in_units(sigma, limit_value))
     s_worst = float(positions[rows.point[worst]])
     pose = q_at_points[rows.point[worst]].copy()
     where = positions[rows.point[tight]] if tight.size else np.array([s_worst])
     interval = (float(where.min()), float(where.max()))
     at_rest = ""
-    if name == "torque" and static_torque is not None and torque is not None:
-        ratio = _static_ratio(static_torque[:, joint], torque, joint)
+    if hasattr(limit, "static_ratio") and static_torque is not None:
+        ratio = limit.static_ratio(static_torque[:, joint], joint)
         over = np.flatnonzero(ratio > 1.0)
         if over.size:
             interval = (float(positions[over].min()), float(positions[over].max()))
@@ -126,22 +141,27 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
                        f"[{interval[0]:.4f}, {interval[1]:.4f}] (up to {100 * ratio.max():.1f} %), and moving "
                        f"through that stretch cannot make up all of it")
     pose_text = np.array2string(pose, precision=3, separator=", ")
-    hint = {"torque": "raise the torque limit, slow the boundary speeds, or move the path away from this pose",
-            "acceleration": "raise the acceleration limit or lower the boundary speeds",
-            "velocity": "raise the velocity limit or lower the boundary speeds",
-            "jerk": "raise the jerk limit or lower the boundary speeds"}[name]
     boundary = _largest_boundary_speeds(rows, col_lower, col_upper, n_var, z_start, z_end, time_unit)
-    amount = (f"the limit must rise by {excess:.4g} {unit_of} ({100 * sigma:.3g} %)" if excess is not None
+    amount = (f"the limit must rise by {excess:.4g} {unit} ({100 * sigma:.3g} %)" if excess is not None
               else f"the rows must stretch by {100 * sigma:.3g} %")
     also = ""
     if others:
-        listed = ", ".join(f"{QUANTITY_NAMES[q]} of {joint_label(j, joint_names)}" for q, j in others[:4])
+        listed = ", ".join(kinds[q].describe(j) for q, j in others[:4])
         also = f"; that alone is not enough: {listed}{' …' if len(others) > 4 else ''} must rise too"
-    return Infeasible(f"no speed profile satisfies the {name} limit of {joint_label(joint, joint_names)} for s in "
+    joint_kinds = next((limit.kinds for limit in kinds if getattr(limit, "kinds", None)), None)
+    return Infeasible(f"no speed profile satisfies the {limit.limit_of(joint)} for s in "
                       f"[{interval[0]:.4f}, {interval[1]:.4f}]: {amount}, worst at s = {s_worst:.4f}, pose q = "
-                      f"{pose_text} {units('position', kinds)}{at_rest}{also}{boundary}; {hint}.", limit=name,
-                      joint=joint + 1,
+                      f"{pose_text} {units('position', joint_kinds)}{at_rest}{also}{boundary}; {limit.hint}.",
+                      limit=name, **_whose(limit, joint),
                       s_interval=interval, s_worst=s_worst, pose=pose, excess=excess)
+
+
+def _by_component(rows: LinearRows, kinds) -> LinearRows:
+    """``rows`` with ``joint`` the component each row limits: a norm's rows (the sides of its polygon) all 0."""
+    norm = np.array([limit.components == 1 for limit in kinds])
+    if not norm.any():
+        return rows
+    return replace(rows, joint=np.where(norm[rows.quantity], 0, rows.joint))
 
 
 MAX_RELINEARISATIONS = 4
@@ -172,19 +192,6 @@ def _culprit_raise(rows: LinearRows, needing, culprit, col_lower, col_upper, n_v
         rest = [groups[g] for g in np.flatnonzero(sigmas > 1e-9) if g != lead]
         return groups[lead], float(sigmas[lead]), stretch, x, rest
     return None
-
-
-def _static_ratio(static, torque: JointBounds, joint: int) -> np.ndarray:
-    return np.where(static >= 0, static / torque.upper[joint], static / torque.lower[joint])
-
-
-def _raise_in_units(name: str, sigma: float, limit_value: float) -> float | None:
-    """The raise of the limit itself from a row stretch σ (rows are in the limit's unit, velocity rows in its square)."""
-    if name == "velocity":
-        return float(np.sqrt(limit_value) * (np.sqrt(1.0 + sigma) - 1.0))
-    if name == "jerk":
-        return None  # jerk rows are linearised and scaled by the reference speed: no plain unit
-    return float(sigma * limit_value)
 
 
 def _elastic(rows: LinearRows, labels: np.ndarray, col_lower, col_upper, n_var):

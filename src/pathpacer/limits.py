@@ -70,7 +70,10 @@ class JointBounds:
 class Limits:
     """Joint limits; each a scalar or a per-joint sequence, ``min_*`` default to ``-max``.
 
-    velocity [rad/s], acceleration [rad/s²], jerk [rad/s³], torque [N·m].
+    velocity [rad/s], acceleration [rad/s²], jerk [rad/s³], torque [N·m]. ``frames``: Cartesian limits of
+    frame points (``FrameLimits``: speed, angular speed, velocity and acceleration), which need a robot model.
+    ``extra``: further limits as limit kinds (``pathpacer.kinds.LimitKind`` instances), imposed as they are:
+    the way to a limit pathpacer has no kind for (docs/adding-a-limit.md).
     """
 
     velocity: ArrayLike = None
@@ -81,11 +84,22 @@ class Limits:
     min_acceleration: ArrayLike = None
     min_jerk: ArrayLike = None
     min_torque: ArrayLike = None
+    frames: tuple = ()
+    extra: tuple = ()
 
     def __post_init__(self):
+        from .frame_limits import FrameLimits
+        from .kinds import LimitKind
+        for name, kind, what in (("frames", FrameLimits, "pathpacer.FrameLimits"),
+                                 ("extra", LimitKind, "limit kinds (pathpacer.kinds.LimitKind)")):
+            given = getattr(self, name)
+            items = (given,) if isinstance(given, kind) else given
+            if not isinstance(items, (list, tuple)) or not all(isinstance(item, kind) for item in items):
+                raise InvalidInput(f"Limits: {name} must be a list of {what}, got {given!r}.")
+            object.__setattr__(self, name, tuple(items))
         for f in fields(self):
             value = getattr(self, f.name)
-            if value is not None:
+            if value is not None and f.name not in ("frames", "extra"):
                 object.__setattr__(self, f.name, _as_float_array(value, f.name))
         for name in QUANTITIES:
             if getattr(self, name) is None and getattr(self, "min_" + name) is not None:
@@ -100,9 +114,12 @@ class Limits:
     def imposed(self) -> tuple[str, ...]:
         return tuple(name for name in QUANTITIES if getattr(self, name) is not None)
 
-    def bounds(self, n_joints: int, kinds=None, joint_names=None) -> dict[str, JointBounds]:
-        """Validated bounds of every imposed quantity, broadcast to ``n_joints``; a quantity unset for every
-        joint is left out. ``kinds`` and ``joint_names`` (n_joints,) name units and joints in messages."""
+    def bounds(self, n_joints: int, kinds=None, joint_names=None, robot=None) -> dict:
+        """Every imposed limit as its limit kind (``pathpacer.kinds``), by name: the joint limits, validated and
+        broadcast to ``n_joints`` (JointBounds; a quantity unset for every joint is left out; ``kinds`` and
+        ``joint_names`` (n_joints,) name units and joints in messages), then the frame limits on ``robot``'s
+        model, then the ``extra`` ones."""
+        from .kinds import JOINT_KINDS, frame_kinds
         out = {}
         kinds = tuple(kinds) if kinds is not None else None
         for name in self.imposed():
@@ -114,7 +131,20 @@ class Limits:
             lower = np.where(np.isinf(upper), -np.inf, lower)  # an unset joint has no lower bound either
             if np.all(np.isinf(upper)):
                 continue
-            out[name] = JointBounds(name, lower, upper, kinds, None if joint_names is None else tuple(joint_names))
+            out[name] = JOINT_KINDS[name](name, lower, upper, kinds, None if joint_names is None else tuple(joint_names))
+        if self.frames and robot is None:
+            raise InvalidInput(f"Limits: frame limits (of {', '.join(repr(f.frame) for f in self.frames)}) need a "
+                               f"robot model; pass robot=Robot.from_urdf(...) or a built-in robot.")
+        for frame in self.frames:
+            for kind in frame_kinds(frame, robot):
+                if kind.name in out:
+                    raise InvalidInput(f"Limits: the {kind.name} is limited twice; give each frame point's "
+                                       f"limits in one FrameLimits.")
+                out[kind.name] = kind
+        for kind in self.extra:
+            if not kind.name or kind.name in out:
+                raise InvalidInput(f"Limits: an extra limit needs a name of its own, got {kind.name!r}.")
+            out[kind.name] = kind
         return out
 
     def scaled(self, share, quantity: str) -> "Limits":
@@ -134,7 +164,7 @@ class Limits:
             mine = getattr(self, name)
             values[name] = mine if mine is not None else getattr(base, name)
             values["min_" + name] = getattr(self, "min_" + name) if mine is not None else getattr(base, "min_" + name)
-        return Limits(**values)
+        return Limits(**values, frames=self.frames + base.frames, extra=self.extra + base.extra)
 
 
 def _as_float_array(value, name: str) -> np.ndarray:

@@ -7,11 +7,11 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import _core
-from .limits import UNITS, JointBounds
+from .kinds import JOINT_KINDS, Motion
+from .limits import UNITS
 from .path import JointPath
-from .robot import ProjectedDynamics, Robot
+from .robot import Robot
 
-COMPILED_QUANTITIES = {"velocity", "acceleration", "jerk", "torque"}  # what rust/src/check.rs computes
 DEFAULT_TOLERANCE = 1e-3        # a limit may be exceeded by at most 0.1 %
 DEFAULT_POINTS_PER_INTERVAL = 10
 MIN_CHECK_POINTS = 1000         # the interpolation error between check points falls with their spacing
@@ -24,7 +24,9 @@ PEAK_SLACK = 1e-5               # a parabola's vertex this far below the thresho
 
 @dataclass(frozen=True)
 class LimitCheck:
-    """The largest utilisation of one limit on one joint (1-based): ``ratio`` = |value| / limit, at ``s`` and ``t_s``."""
+    """The largest utilisation of one limit on one of its components (a joint, an axis; 1-based): ``ratio`` =
+    |value| / limit, at ``s`` and ``t_s``. ``limit`` is its name among the plan's limits ("velocity", "linear
+    speed of frame 'tool0'"); ``label`` says what it is ("velocity of joint 3"), ``unit`` its unit."""
 
     limit: str
     joint: int
@@ -33,13 +35,17 @@ class LimitCheck:
     t_s: float
     value: float
     bound: float
-    unit: str = ""     # of value and bound (rad/s … N·m, or m/s … N for a prismatic joint)
-    label: str = ""    # the joint, e.g. "joint 3 (panda_joint3)"
+    unit: str = ""      # of value and bound (rad/s … N·m, m/s … N for a prismatic joint, m/s for a frame)
+    label: str = ""     # the component, e.g. "joint 3 (panda_joint3)", "frame 'tool0' along x"
+    quantity: str = ""  # what is limited, when ``limit`` (its name among the plan's limits) says more
 
     def describe(self) -> str:
-        unit = self.unit or UNITS[self.limit]
-        return (f"{self.limit} of {self.label or f'joint {self.joint}'}: {self.value:.6g} {unit} against the limit "
-                f"{self.bound:.6g} {unit} ({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s")
+        quantity = self.quantity or self.limit
+        what = f"{quantity} of {self.label}" if self.label else (quantity if self.quantity else
+                                                                   f"{quantity} of joint {self.joint}")
+        unit = self.unit or UNITS.get(self.limit, "")
+        return (f"{what}: {self.value:.6g} {unit} against the limit {self.bound:.6g} {unit} "
+                f"({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s")
 
 
 @dataclass(frozen=True)
@@ -89,26 +95,7 @@ class VerificationReport:
         return "\n".join(lines)
 
 
-def joint_quantities(samples, z, dz, d2z, need: set[str],
-                     dynamics: ProjectedDynamics | None = None) -> dict[str, np.ndarray]:
-    """Velocity, acceleration, jerk and torque (M, n) along a path at M points of a profile (z, z', z'' each (M,)).
-
-    Torque needs the projected ``dynamics`` at the same points."""
-    root = np.sqrt(np.maximum(z, 0.0))[:, None]
-    zc, dzc, d2zc = z[:, None], dz[:, None], d2z[:, None]
-    out = {}
-    if "velocity" in need:
-        out["velocity"] = samples.dq * root
-    if "acceleration" in need:
-        out["acceleration"] = samples.ddq * zc + 0.5 * samples.dq * dzc
-    if "jerk" in need:
-        out["jerk"] = (samples.dddq * zc + 1.5 * samples.ddq * dzc + 0.5 * samples.dq * d2zc) * root
-    if "torque" in need and dynamics is not None:
-        out["torque"] = dynamics.torque(z, dz)
-    return out
-
-
-def verify(path: JointPath, profile, bounds: dict[str, JointBounds], robot: Robot | None = None,
+def verify(path: JointPath, profile, bounds: dict, robot: Robot | None = None,
            points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
            tolerance: float = DEFAULT_TOLERANCE, repair_above: float | None = None) -> VerificationReport:
     """Evaluate every limit in ``bounds`` at both ends of each interval and ``points_per_interval`` points inside
@@ -118,7 +105,9 @@ def verify(path: JointPath, profile, bounds: dict[str, JointBounds], robot: Robo
 
     Uses the path's own derivatives and the profile's own z, z', z''; the torque comes from inverse dynamics
     (batched RNEA, friction added) on the motion q, q̇, q̈ at the points, not from the projected form
-    a z' + b z + c + d √z the planner's rows use. Torque is checked only when a robot is given.
+    a z' + b z + c + d √z the planner's rows use, and a frame point's speed and acceleration from Pinocchio's
+    kinematics on that motion, not from the rows' p', p''. Torque is checked only when a robot is given.
+    ``bounds``: the imposed limits by name (``PlanResult.limits``; limit kinds, ``pathpacer.kinds``).
     ``violating_points`` lists the points (interval k, position θ) whose ratio exceeds 1 + ``repair_above``
     (default: the tolerance).
     """
@@ -130,13 +119,14 @@ class DenseCheck:
     checking another profile on the same grid (a repair round) costs only the inverse dynamics and the
     arithmetic."""
 
-    def __init__(self, path: JointPath, grid: np.ndarray, bounds: dict[str, JointBounds],
+    def __init__(self, path: JointPath, grid: np.ndarray, bounds: dict,
                  robot: Robot | None = None, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL):
-        self.bounds = bounds
         # on a coarse grid the check still samples the path finely: at least MIN_CHECK_POINTS in all
         self.points_per_interval = max(int(points_per_interval), -(-MIN_CHECK_POINTS // (grid.size - 1)) - 1)
         points_per_interval = self.points_per_interval
-        self.need = set(bounds) - ({"torque"} if robot is None else set())
+        self.bounds = {name: limit for name, limit in bounds.items()
+                       if robot is not None or not getattr(limit, "needs_robot", False)}
+        self.need = set(self.bounds)
         self.k, self.theta = check_points(path, grid, points_per_interval, robot if "torque" in self.need else None)
         self.n_extra = self.k.size - (grid.size - 1) * (points_per_interval + 2)  # points at friction reversals
         self.path, self.grid = path, grid
@@ -146,19 +136,22 @@ class DenseCheck:
         self.n_points = int(np.unique(s).size)
         self.samples = path.evaluate(s)
         self.robot = robot if "torque" in self.need else None
+        # the compiled arithmetic knows the four joint limits; any other kind is checked in numpy
+        self.compiled = all(type(limit) is JOINT_KINDS.get(name) for name, limit in self.bounds.items())
         self._sides = {name: (np.ascontiguousarray(bounds[name].lower, dtype=float),
-                              np.ascontiguousarray(bounds[name].upper, dtype=float)) for name in self.need}
+                              np.ascontiguousarray(bounds[name].upper, dtype=float))
+                       for name in self.need} if self.compiled else {}
 
     def __call__(self, profile, tolerance: float = DEFAULT_TOLERANCE, repair_above: float | None = None,
                  compiled: bool = True) -> VerificationReport:
         """The report for ``profile``: its arithmetic compiled (rust/src/check.rs), or with ``compiled=False``
         in numpy (the reference the compiled check is tested against)."""
         repair_above = tolerance if repair_above is None else repair_above
-        if compiled and self.need <= COMPILED_QUANTITIES:
+        if compiled and self.compiled:
             return self._compiled(profile, tolerance, repair_above)
         at, values = self._values(profile, self.k, self.theta, self.samples)
         at_s = at.s
-        ratios = {name: self.bounds[name].ratio(value) for name, value in values.items()}
+        ratios = {name: self.bounds[name].ratio(value, at_s) for name, value in values.items()}
         k, theta = self.k, self.theta
         peak_k, peak_theta = self._peaks(ratios, repair_above)
         if peak_k.size:  # the local maxima between check points that may pass the repair threshold
@@ -167,11 +160,11 @@ class DenseCheck:
             k, theta = np.concatenate([k, peak_k]), np.concatenate([theta, peak_theta])
             at_s = np.concatenate([at.s, peak_at.s])
             values = {name: np.concatenate([values[name], peak_values[name]]) for name in values}
-            ratios = {name: np.concatenate([ratios[name], self.bounds[name].ratio(peak_values[name])])
+            ratios = {name: np.concatenate([ratios[name], self.bounds[name].ratio(peak_values[name], peak_at.s)])
                       for name in ratios}
         violating = np.zeros(k.size, dtype=bool)
         worst = {}
-        for name in sorted(values, key=list(UNITS).index):
+        for name in values:
             ratio = ratios[name]
             violating |= (ratio > 1.0 + repair_above).any(axis=1)
             i = np.argmax(ratio, axis=0)
@@ -227,27 +220,25 @@ class DenseCheck:
         for name, (index, largest, values) in worst.items():
             limit = self.bounds[name]
             for j, (i, ratio, value) in enumerate(zip(index.tolist(), largest, values)):
-                if np.isinf(limit.upper[j]) and np.isinf(limit.lower[j]):
-                    continue  # that joint's limit is unset: reported in ``unset``
+                lower, upper = limit.bounds_at(at_s[i:i + 1])
+                lower, upper = float(lower[0, j]), float(upper[0, j])
+                if np.isinf(upper) and np.isinf(lower):
+                    continue  # that component's limit is unset: a joint's is reported in ``unset``
                 checks.append(LimitCheck(name, j + 1, float(ratio), float(at_s[i]), float(t_at[i]), float(value),
-                                         float(limit.upper[j] if value >= 0 else limit.lower[j]), limit.unit(j),
-                                         limit.label(j)))
-        unset = tuple(f"{name} of {limit.label(j)}" for name, limit in self.bounds.items() if name in worst
-                      for j in limit.unset)
+                                         upper if value >= 0 else lower, limit.unit_of(j), limit.label(j),
+                                         limit.quantity))
+        unset = tuple(f"{limit.quantity} of {limit.label(j)}" for name, limit in self.bounds.items()
+                      if name in worst for j in getattr(limit, "unset", ()))
         return VerificationReport(tuple(checks), tolerance, self.points_per_interval, self.n_points,
                                   (k[violating], theta[violating]), peak_points=int(n_peaks), unset=unset)
 
     def _values(self, profile, k, theta, samples):
         """The profile at the points (θ of intervals k) and every checked quantity there, (M, n) each."""
         at = profile.at_points(k, theta, with_time=False)
-        values = joint_quantities(samples, at.z, at.dz, at.d2z, self.need - {"torque"})
-        if self.robot is not None:
-            # one RNEA pass on the motion itself: a route to the torque independent of the rows' projection
-            z, dz = np.maximum(at.z, 0.0)[:, None], at.dz[:, None]
-            values["torque"] = self.robot.inverse_dynamics(samples.q, samples.dq * np.sqrt(z),
-                                                           samples.ddq * z + 0.5 * samples.dq * dz,
-                                                           motion_direction=samples.dq)
-        return at, values
+        # the motion itself: torque from one RNEA pass on it, frame points from Pinocchio's kinematics on it,
+        # routes independent of the rows' projections
+        motion = Motion.along(samples, at.z, at.dz, at.d2z, self.robot)
+        return at, {name: limit.values(motion) for name, limit in self.bounds.items()}
 
     def _peaks(self, ratios, repair_above: float):
         """(k, θ) of the local maxima inside intervals whose parabola through three neighbouring check points of

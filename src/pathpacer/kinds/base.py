@@ -1,18 +1,93 @@
-"""What every limit kind shares: its bounds at points, the ratio of a value to them, and z caps.
+"""What every limit kind shares, and what it is given: the path at points (rows), a motion (checks).
 
-A limit kind is one class in one module of this package. An instance is one imposed limit (the velocity
-limit of all joints, the linear speed of one frame point, …). It knows
-- ``name``, ``unit`` and the labels of its components (joints, axes, or one norm);
-- its rows at a set of points: RowBlocks of coefficients of z, z', z'' (``formulations.rows``), linear in
-  the profile's variables, each coupling only the points it stands at;
-- for a bound on z alone (a speed), its caps z ≤ cap(s) at points (exact: ṡ is a scalar);
-- its value along a motion (the dense check, ``pathpacer check``) and its bounds there, from which the
-  ratio |value| / limit follows.
+A limit kind is one class in one module of this package; an instance is one imposed limit (the velocity
+limit of every joint, the linear speed of one frame point, …), a value in the ``dict`` of limits that the
+planner, the dense check, the diagnosis, the plots and ``pathpacer check`` iterate over. It holds
+- ``name`` (its key in that dict, unique), ``quantity`` (what it limits, for messages), ``label(j)`` and
+  ``unit_of(j)`` of its components j (joints, axes, or one norm);
+- ``bounds_at(s)``: its (lower, upper) bounds (M, c) at path parameters s; ``ratio(values, s)``;
+- ``blocks(at, quantity, …)``: its rows at a set of points as RowBlocks (coefficients of z, z', z'' per
+  point and component, ``formulations.rows``), linear in any profile's variables, each coupling only the
+  variables of its own point; ``moves(at)`` if they depend on a reference profile (a linearisation);
+- ``caps(at)`` for a bound on z alone (a speed: exact, since ṡ is a scalar): z ≤ cap at the points, as
+  column bounds where z is a variable itself and rows elsewhere (``cap_rows``);
+- ``values(motion)`` (M, c) along a motion: the profile's motion at the check points, or sampled;
+- ``hint`` (what to change when it makes a path infeasible) and ``raise_in_units(σ, scale)``;
+- ``panel`` (its plot: a title) and its job/CLI spelling (``job_key``, ``cli_flag``).
 """
 
 from __future__ import annotations
 
+import copy
+from dataclasses import dataclass, field
+from functools import cached_property
+
 import numpy as np
+
+
+class LimitKind:
+    """The base of every limit kind, with the defaults a kind overrides where it differs (see the module
+    docstring; docs/adding-a-limit.md walks through a new one). A subclass sets ``name`` (unique among a plan's
+    limits), ``quantity`` and ``unit``, and implements ``limits_at(s)`` (its bounds in SI), ``blocks`` and
+    ``values``; a bound on z alone sets ``caps_z`` and implements ``caps``."""
+
+    name = ""
+    quantity = ""
+    unit = ""
+    hint = ""
+    components = 1
+    caps_z = False          # a bound on z alone (a speed): ``caps(at)`` gives z ≤ cap at the points
+    rows_in_square = False  # its rows bound the square of the quantity (speeds: ‖p'‖² z ≤ V²)
+    time_power = 0          # in a time unit of T seconds the limit's value is value · T^time_power
+    _factor = 1.0           # that T^time_power, once in a time unit
+
+    def label(self, j: int) -> str:
+        """What component j (0-based) is: "joint 3", "frame 'tool0' along x" ("" for a single value)."""
+        return ""
+
+    def describe(self, j: int) -> str:
+        """The quantity of component j: "velocity of joint 3", "linear speed of frame 'tool0'"."""
+        label = self.label(j)
+        return f"{self.quantity} of {label}" if label else self.quantity
+
+    def limit_of(self, j: int) -> str:
+        """"torque limit of joint 2", "joint-space speed limit"."""
+        label = self.label(j)
+        return f"{self.quantity} limit of {label}" if label else f"{self.quantity} limit"
+
+    def unit_of(self, j: int) -> str:
+        return self.unit
+
+    def limits_at(self, s) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) (M, c) in SI at path parameters ``s`` (M,); −inf / inf where a side is free."""
+        raise NotImplementedError
+
+    def bounds_at(self, s) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) (M, c) at ``s``, in the kind's time unit (SI unless ``in_time_unit``)."""
+        lower, upper = self.limits_at(s)
+        return lower * self._factor, upper * self._factor
+
+    def ratio(self, values: np.ndarray, s) -> np.ndarray:
+        return ratio(values, *self.bounds_at(s))
+
+    def in_time_unit(self, seconds: float) -> "LimitKind":
+        """The same limit in a time unit of ``seconds``, for the solvers' well-scaled problem."""
+        scaled = copy.copy(self)
+        scaled._factor = self._factor * seconds**self.time_power
+        return scaled
+
+    def moves(self, at) -> bool:
+        """True if its rows depend on the reference profile (a linearisation)."""
+        return False
+
+    def caps(self, at) -> np.ndarray | None:
+        return None
+
+    def raise_in_units(self, sigma: float, scale: float) -> float | None:
+        """The raise of the limit itself from a stretch σ of its rows in units of ``scale``, the rows' unit."""
+        if self.rows_in_square:
+            return float(np.sqrt(scale) * (np.sqrt(1.0 + sigma) - 1.0))  # V² (1 + σ) = (V + ΔV)²
+        return float(sigma * scale)
 
 
 def ratio(values: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
@@ -33,3 +108,64 @@ def axis_caps(rate: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndar
     side = np.where(rate >= 0, upper, -lower)
     with np.errstate(divide="ignore"):
         return (side / np.abs(rate)) ** 2
+
+
+def combined_caps(limits, at: "AtPoints") -> np.ndarray:
+    """Largest z (M,) that every cap kind among ``limits`` allows at the points (inf where none bounds it)."""
+    caps = np.full(at.samples.s.size, np.inf)
+    for limit in limits.values():
+        if limit.caps_z:
+            caps = np.minimum(caps, limit.caps(at))
+    return caps
+
+
+@dataclass(eq=False)
+class AtPoints:
+    """A path at M points, as the rows need it: ``samples`` (PathSamples), ``dynamics`` (ProjectedDynamics,
+    with a torque limit) and the frame points' paths (FramePath per FrameKinematics), made when first asked."""
+
+    samples: object
+    dynamics: object = None
+    frames: dict = field(default_factory=dict)
+
+    def frame(self, kinematics):
+        if kinematics not in self.frames:
+            self.frames[kinematics] = kinematics.along_path(self.samples)
+        return self.frames[kinematics]
+
+    def take(self, index) -> "AtPoints":
+        """The same at the points ``index`` (picked, reordered or repeated)."""
+        from ..path import take_rows
+        return AtPoints(take_rows(self.samples, index), None if self.dynamics is None else take_rows(self.dynamics, index),
+                        {k: take_rows(v, index) for k, v in self.frames.items()})
+
+
+class Motion:
+    """A motion at M instants: joint positions ``q`` [rad], ``qd``, ``qdd``, ``qddd`` (each (M, n)) and, when first
+    asked, its joint torque (inverse dynamics of ``robot``, friction against sign(``direction``)) and the motion
+    of any frame point (Pinocchio's kinematics on q, q̇, q̈)."""
+
+    def __init__(self, q, qd, qdd, qddd=None, robot=None, direction=None, s=None):
+        self.q, self.qd, self.qdd, self.qddd = q, qd, qdd, qddd
+        self.robot, self.direction, self.s = robot, direction, s
+        self._frames = {}
+
+    @classmethod
+    def along(cls, samples, z, dz, d2z, robot=None) -> "Motion":
+        """The motion of a path (PathSamples at M points) followed with z, z', z'' (M,) there."""
+        root = np.sqrt(np.maximum(z, 0.0))[:, None]
+        zc, dzc, d2zc = np.maximum(z, 0.0)[:, None], dz[:, None], d2z[:, None]
+        return cls(samples.q, samples.dq * root, samples.ddq * zc + 0.5 * samples.dq * dzc,
+                   (samples.dddq * zc + 1.5 * samples.ddq * dzc + 0.5 * samples.dq * d2zc) * root, robot,
+                   samples.dq, samples.s)
+
+    @cached_property
+    def torque(self) -> np.ndarray:
+        """Joint torque (M, n) [N·m] from inverse dynamics on the motion itself (RNEA plus friction)."""
+        return self.robot.inverse_dynamics(self.q, self.qd, self.qdd, motion_direction=self.direction)
+
+    def frame(self, kinematics):
+        """The FrameMotion of ``kinematics``' point along this motion."""
+        if kinematics not in self._frames:
+            self._frames[kinematics] = kinematics.of_motion(self.q, self.qd, self.qdd)
+        return self._frames[kinematics]

@@ -9,29 +9,30 @@ from __future__ import annotations
 import numpy as np
 
 from ..formulations.rows import RowBlock
-from ..frame_limits import AXES
 from .base import axis_caps
+from .frame import FrameLimit
 
 
-class FrameVelocity:
-    """Each axis of the point's velocity v within [lower(s), upper(s)] (``bound`` a PathBound of 3 components)."""
+class FrameVelocity(FrameLimit):
+    """Each base axis of the point's velocity v within [lower(s), upper(s)] [m/s]."""
 
-    name = "linear velocity"
+    caps_z = True
+    rows_in_square = True
+    axes = True
+    quantity = "linear velocity"
+    field = "linear_velocity"
     unit = "m/s"
-    components = AXES
+    hint = "raise the frame's velocity limit along that axis or lower the boundary speeds"
 
-    def __init__(self, kinematics, bound):
-        self.kinematics, self.bound = kinematics, bound
-
-    def caps(self, path) -> np.ndarray:
-        lower, upper = self.bound.at(path.s)
+    def caps_along(self, path) -> np.ndarray:
+        lower, upper = self.bounds_at(path.s)
         return axis_caps(path.dp, lower, upper).min(axis=1)
 
-    def blocks(self, path, quantity: int, points: np.ndarray) -> list[RowBlock]:
+    def rows_along(self, path, quantity: int, points: np.ndarray) -> list[RowBlock]:
         """At each of ``points``, the row p'_i² z ≤ bound_i² of the axis with the smallest cap [(m/s)²]."""
         points = np.asarray(points)
         rate = path.dp[points]
-        lower, upper = self.bound.at(path.s[points])
+        lower, upper = self.bounds_at(path.s[points])
         caps = axis_caps(rate, lower, upper)
         axis = np.argmin(caps, axis=1)
         keep = np.zeros(caps.shape, dtype=bool)
@@ -43,4 +44,4 @@ class FrameVelocity:
                          np.where(keep, side**2, np.inf), scale, points, keep)]
 
     def values(self, motion) -> np.ndarray:
-        return motion.velocity
+        return self.motion_of(motion).velocity
