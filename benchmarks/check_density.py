@@ -3,9 +3,9 @@
     .venv/bin/python benchmarks/check_density.py [--paths 5] [--out docs/benchmarks.md]
 
 For each grid size N (50 … 2000) and ``--paths`` seeded random Racer3 paths (``pathpacer.paths.random_joint_path``,
-seeds 0 …; the Racer3 with its default friction and its own limits), plans ``linear`` (the default), then checks
-the plan with P points inside every interval (P = 1, 2, 3, 5, 10; here without the check's floor of
-MIN_CHECK_POINTS points in all) and with 40 (P + 1) − 1 (40× as many points per interval), both with their
+seeds 0 …; the Racer3 with its default friction and its own limits), plans ``linear`` (the default; and
+``bspline`` with jerk limits at 50 % of the Racer3's defaults, N = 50 … 500), then checks
+the plan with P points inside every interval (P = 1, 2, 3, 5, 10) and with 40 (P + 1) − 1 (40× as many points per interval), both with their
 peak search, and reports the largest relative difference of the check's
 maximum (over all limits and joints) and of every limit and joint's maximum above 99 % use. Rewrites the
 "check_density" section of ``--out``.
@@ -22,10 +22,11 @@ import numpy as np
 from report_sections import machine, write_section
 
 import pathpacer as pp
-import pathpacer.verify as verify
 from pathpacer.verify import DenseCheck
 
 GRIDS = (50, 100, 200, 500, 1000, 2000)
+BSPLINE_GRIDS = (50, 100, 200, 500)
+JERK = pp.Limits(jerk=0.5 * pp.robots.RACER3_JERK_LIMIT)  # jerk-limited B-spline plans
 DENSITIES = (1, 2, 3, 5, 10)
 
 
@@ -36,21 +37,26 @@ def maxima(report):
 def run(n_paths):
     robot = pp.robots.racer3()
     rows = []
-    for N in GRIDS:
+    for method, grids, limits in (("linear", GRIDS, None), ("bspline", BSPLINE_GRIDS, JERK)):
+        rows += run_method(robot, method, grids, limits, n_paths)
+    return rows
+
+
+def run_method(robot, method, grids, limits, n_paths):
+    rows = []
+    for N in grids:
         for seed in range(n_paths):
             path = pp.paths.random_joint_path(robot, seed)
-            result = pp.plan(path, robot=robot, grid=N)
-            verify.MIN_CHECK_POINTS, floor = 0, verify.MIN_CHECK_POINTS  # P as given, however coarse the grid
+            result = pp.plan(path, limits, robot=robot, grid=N, method=method)
             for P in DENSITIES:
                 coarse = DenseCheck(path, result.grid, result.limits, robot, P)(result.profile)
                 fine = DenseCheck(path, result.grid, result.limits, robot, 40 * (P + 1) - 1)(result.profile)
                 a, b = maxima(coarse), maxima(fine)
                 worst = abs(coarse.worst.ratio - fine.worst.ratio) / fine.worst.ratio
                 binding = [abs(a[key] - b[key]) / b[key] for key in b if b[key] > 0.99]
-                rows.append(dict(N=N, seed=seed, P=P, worst=worst, binding=max(binding, default=0.0),
+                rows.append(dict(method=method, N=N, seed=seed, P=P, worst=worst, binding=max(binding, default=0.0),
                                  points=coarse.n_points))
-            verify.MIN_CHECK_POINTS = floor
-            print(f"N={N} seed={seed}", file=sys.stderr, flush=True)
+            print(f"{method} N={N} seed={seed}", file=sys.stderr, flush=True)
     return rows
 
 
@@ -59,18 +65,19 @@ def markdown(rows, n_paths, seconds, command):
     lines = ["## How dense the dense check must be (`check_density.py`)", "", f"Reproduce: `{command}`  ",
              f"Date: {time.strftime('%Y-%m-%dT%H:%M:%S%z')} (run took {seconds:.0f} s); {m['platform']}; "
              f"pathpacer {m['pathpacer']}", "",
-             f"{n_paths} seeded random Racer3 paths (default friction and limits), each planned `linear` at N; the plan "
+             f"{n_paths} seeded random Racer3 paths (default friction and limits), each planned `linear` (and `bspline` with "
+             "jerk limits at 50 % of the defaults) at N; the plan "
              "checked with P points inside every interval and with 40× as many, both with the peak search. "
              "*max*: the largest relative difference of the check's maximum over all limits and joints; "
              "*binding*: of each limit and joint's maximum where that is above 99 %.", "",
-             "| N | " + " | ".join(f"P = {P}: max / binding" for P in DENSITIES) + " |",
-             "|---:|" + "---:|" * len(DENSITIES)]
-    for N in GRIDS:
+             "| method | N | " + " | ".join(f"P = {P}: max / binding" for P in DENSITIES) + " |",
+             "|---|---:|" + "---:|" * len(DENSITIES)]
+    for method, N in dict.fromkeys((r["method"], r["N"]) for r in rows):
         cells = []
         for P in DENSITIES:
-            mine = [r for r in rows if r["N"] == N and r["P"] == P]
+            mine = [r for r in rows if r["method"] == method and r["N"] == N and r["P"] == P]
             cells.append(f"{max(r['worst'] for r in mine):.1e} / {max(r['binding'] for r in mine):.1e}")
-        lines.append(f"| {N} | " + " | ".join(cells) + " |")
+        lines.append(f"| {method} | {N} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 

@@ -101,7 +101,7 @@ class PlanResult:
 
 def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = None, method: str = "linear",
          grid=100, *, start_speed: float = 0.0, end_speed: float = 0.0, row_rule: str = "safe",
-         tolerance: float = DEFAULT_TOLERANCE, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
+         tolerance: float = DEFAULT_TOLERANCE, points_per_interval: int | None = DEFAULT_POINTS_PER_INTERVAL,
          on_violation: str = "repair", max_repairs: int = 6, max_scp_iterations: int = 30,
          scp_tolerance: float = 1e-7, control_points: int | None = None, degree: int = 3,
          solver: str | None = None, position_limits: str = "raise",
@@ -120,6 +120,9 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     on both sides of every Coulomb-friction reversal; row generation holds only those that bind) or "midpoint" (the
     paper's: one row per interval).
     tolerance: largest allowed relative excess of any limit on the dense check (1e-3 = 0.1 %).
+    points_per_interval: the dense check's points inside each interval (default by the profile's kind,
+    pathpacer.verify.check_density: 1 for linear from N = 100 on, 5 for bspline), besides both ends, the path's
+    corners and the peaks between the points.
     on_violation: "repair" (add rows at the points where the dense check fails and solve again, up to
     ``max_repairs`` times) or "raise" (VerificationFailed at the first failing check, carrying the
     unverified result).
@@ -147,7 +150,8 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         positions = check_positions(path, robot.position_lower, robot.position_upper, robot.joint_names,
                                     robot.joint_kinds)
         notes.extend(enforce_positions(positions, position_limits))
-    points_per_interval, max_repairs = int(points_per_interval), int(max_repairs)
+    points_per_interval = None if points_per_interval is None else int(points_per_interval)
+    max_repairs = int(max_repairs)
     backend = for_method(method, solver)
     check_boundary_speeds(path, bounds, start_speed, end_speed)
     family = _family(method, grid_s, control_points, degree, backend)
@@ -176,7 +180,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         iterations += sum(o.iterations for o in outcome)
         t1 = time.perf_counter()
         if dense_check is None:
-            dense_check = DenseCheck(path, grid_s, bounds, robot, points_per_interval)
+            dense_check = DenseCheck(path, grid_s, bounds, robot, points_per_interval, profile.kind)
         state.say(f"checking {dense_check.n_points} points" + (f" (repair round {round_index})" if round_index else ""))
         report = dense_check(profile, tolerance, REPAIR_AIM * tolerance)
         verify_s += time.perf_counter() - t1
@@ -262,6 +266,8 @@ def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_ru
                            f"own accuracy) to below 1, got {tolerance!r}.")
     for name, value, least in (("points_per_interval", points_per_interval, 1), ("max_repairs", max_repairs, 0),
                                ("max_scp_iterations", max_scp_iterations, 1)):
+        if name == "points_per_interval" and value is None:
+            continue  # the check's own density (verify.check_density)
         if not (_is_number(value) and float(value).is_integer() and value >= least):
             raise InvalidInput(f"plan: {name} must be a whole number ≥ {least}, got {value!r}.")
     return _grid(path, grid), bounds, notes

@@ -13,8 +13,12 @@ from .robot import ProjectedDynamics, Robot
 
 COMPILED_QUANTITIES = {"velocity", "acceleration", "jerk", "torque"}  # what rust/src/check.rs computes
 DEFAULT_TOLERANCE = 1e-3        # a limit may be exceeded by at most 0.1 %
-DEFAULT_POINTS_PER_INTERVAL = 10
-MIN_CHECK_POINTS = 1000         # the interpolation error between check points falls with their spacing
+DEFAULT_POINTS_PER_INTERVAL = None  # as many as CHECK_DENSITY asks for
+# by profile kind, the fewest check points inside an interval and the largest spacing between them (a fraction of
+# the path) by default: with the peak search, the maximum of every limit and joint above 99 % then agrees with a
+# 40× denser check's to 5e-6 (benchmarks/check_density.py, seeded random Racer3 paths at N = 50 … 2000: a
+# piecewise-linear z needs 1 point per interval from N = 100 on and 3 at N = 50; a B-spline z 5, and 11 at N = 50)
+CHECK_DENSITY = {"linear": (1, 1 / 200), "bspline": (5, 1 / 600)}
 PEAK_RISE = 1e-3                # how far a peak between check points may rise above them, at most (measured:
 # up to 0.0034 % at N = 100, benchmarks/between_points.py); a check point further below the repair threshold
 # has no peak beside it to look for
@@ -109,10 +113,11 @@ def joint_quantities(samples, z, dz, d2z, need: set[str],
 
 
 def verify(path: JointPath, profile, bounds: dict[str, JointBounds], robot: Robot | None = None,
-           points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
+           points_per_interval: int | None = DEFAULT_POINTS_PER_INTERVAL,
            tolerance: float = DEFAULT_TOLERANCE, repair_above: float | None = None) -> VerificationReport:
     """Evaluate every limit in ``bounds`` at both ends of each interval and ``points_per_interval`` points inside
-    (more on coarse grids: at least MIN_CHECK_POINTS in all), and on both sides of every point where a joint
+    (by default as many as ``check_density`` gives for the profile's kind), on
+    both sides of every corner of the path, and on both sides of every point where a joint
     with Coulomb friction reverses (its torque jumps there); and where three neighbouring points inside an
     interval bracket a peak whose parabola rises above 1 + ``repair_above``, at the peak itself.
 
@@ -122,7 +127,8 @@ def verify(path: JointPath, profile, bounds: dict[str, JointBounds], robot: Robo
     ``violating_points`` lists the points (interval k, position θ) whose ratio exceeds 1 + ``repair_above``
     (default: the tolerance).
     """
-    return DenseCheck(path, profile.grid, bounds, robot, points_per_interval)(profile, tolerance, repair_above)
+    return DenseCheck(path, profile.grid, bounds, robot, points_per_interval, profile.kind)(profile, tolerance,
+                                                                                            repair_above)
 
 
 class DenseCheck:
@@ -131,10 +137,12 @@ class DenseCheck:
     arithmetic."""
 
     def __init__(self, path: JointPath, grid: np.ndarray, bounds: dict[str, JointBounds],
-                 robot: Robot | None = None, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL):
+                 robot: Robot | None = None, points_per_interval: int | None = DEFAULT_POINTS_PER_INTERVAL,
+                 kind: str = "linear"):
+        """``kind``: of the profiles to check ("linear", "bspline"), for the default density."""
         self.bounds = bounds
-        # on a coarse grid the check still samples the path finely: at least MIN_CHECK_POINTS in all
-        self.points_per_interval = max(int(points_per_interval), -(-MIN_CHECK_POINTS // (grid.size - 1)) - 1)
+        self.points_per_interval = check_density(grid, kind) if points_per_interval is None else \
+            int(points_per_interval)
         points_per_interval = self.points_per_interval
         self.need = set(bounds) - ({"torque"} if robot is None else set())
         self.k, self.theta = check_points(path, grid, points_per_interval, robot if "torque" in self.need else None)
@@ -284,6 +292,14 @@ class DenseCheck:
         key = np.unique(interval[peak] + (m[peak] + 1 + offset[peak]) / (per - 1))  # k + θ names the point
         k = np.floor(key).astype(int)
         return k, key - k
+
+
+def check_density(grid: np.ndarray, kind: str = "linear") -> int:
+    """The default number of check points inside each interval of ``grid`` for profiles of ``kind``: as many as
+    keep them CHECK_DENSITY's spacing apart in the widest interval, and at least its fewest."""
+    fewest, spacing = CHECK_DENSITY[kind]
+    widest = float(np.max(np.diff(grid))) / float(grid[-1] - grid[0])
+    return max(fewest, int(np.ceil(widest / spacing - 1e-9)) - 1)
 
 
 def check_points(path: JointPath, grid: np.ndarray, points_per_interval: int, robot: Robot | None = None):
