@@ -121,7 +121,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     paper's: one row per interval).
     tolerance: largest allowed relative excess of any limit on the dense check (1e-3 = 0.1 %).
     points_per_interval: the dense check's points inside each interval (default by the profile's kind,
-    pathpacer.verify.check_density: 1 for linear from N = 100 on, 5 for bspline), besides both ends, the path's
+    pathpacer.verify.check_density: for linear 3 at N = 100, 1 from N = 400 on; 5 for bspline), besides both ends, the path's
     corners and the peaks between the points.
     on_violation: "repair" (add rows at the points where the dense check fails and solve again, up to
     ``max_repairs`` times) or "raise" (VerificationFailed at the first failing check, carrying the

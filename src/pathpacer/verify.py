@@ -15,10 +15,12 @@ COMPILED_QUANTITIES = {"velocity", "acceleration", "jerk", "torque"}  # what rus
 DEFAULT_TOLERANCE = 1e-3        # a limit may be exceeded by at most 0.1 %
 DEFAULT_POINTS_PER_INTERVAL = None  # as many as CHECK_DENSITY asks for
 # by profile kind, the fewest check points inside an interval and the largest spacing between them (a fraction of
-# the path) by default: with the peak search, the maximum of every limit and joint above 99 % then agrees with a
-# 40× denser check's to 5e-6 (benchmarks/check_density.py, seeded random Racer3 paths at N = 50 … 2000: a
-# piecewise-linear z needs 1 point per interval from N = 100 on and 3 at N = 50; a B-spline z 5, and 11 at N = 50)
-CHECK_DENSITY = {"linear": (1, 1 / 200), "bspline": (5, 1 / 600)}
+# the path) by default. With the peak search, the maximum of every limit and joint above 99 % agrees with a 40×
+# denser check's to 5e-6 (benchmarks/check_density.py, seeded random Racer3 paths at N = 50 … 2000) when a
+# piecewise-linear z has 1 point per interval from N = 100 on and 3 at N = 50, a B-spline z 5, and 11 at N = 50;
+# a spline overshooting between near-duplicate waypoints (tests/test_sweep.py, N = 39 and 40) needed 5 and 8 per
+# interval at N = 40, hence 1/400 for linear (9 at N = 40, 3 at N = 100, 1 from N = 400 on)
+CHECK_DENSITY = {"linear": (1, 1 / 400), "bspline": (5, 1 / 600)}
 PEAK_RISE = 1e-3                # how far a peak between check points may rise above them, at most (measured:
 # up to 0.0034 % at N = 100, benchmarks/between_points.py); a check point further below the repair threshold
 # has no peak beside it to look for
