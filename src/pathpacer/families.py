@@ -27,6 +27,8 @@ class PiecewiseLinearFamily:
         self.method = method
         self.backend = backend  # reachability (default), or HiGHS row generation, or Clarabel for the SOCP
         self.n_var = grid.size
+        # a conic method takes the limits that have an exact cone (a frame point's acceleration norm) as cones
+        self.conic = method == "socp"
 
     def initial_points(self, row_rule: str) -> EvaluationPoints:
         points = EvaluationPoints.for_rule(self.grid.size - 1, row_rule)
@@ -47,7 +49,7 @@ class PiecewiseLinearFamily:
     def column_caps(self, node_caps):
         return node_caps
 
-    def caps_at_points(self, maps, node_caps, samples, bounds):
+    def caps_at_points(self, maps, node_caps, at, bounds):
         # z at a point is the interpolation of node values, each below its cap
         finite = np.where(np.isfinite(node_caps), node_caps, 0.0)
         caps = maps.value @ finite
@@ -58,9 +60,9 @@ class PiecewiseLinearFamily:
         """w with ∫ z ds = w · z at the nodes."""
         return trapezoid_weights(self.grid)
 
-    def problem(self, rows, col_caps, z_start, z_end):
+    def problem(self, rows, col_caps, z_start, z_end, cones=None):
         if self.method == "socp":
-            return build_min_time_socp(self.grid, rows, col_caps, z_start, z_end)
+            return build_min_time_socp(self.grid, rows, col_caps, z_start, z_end, cones)
         return build_max_speed_lp(trapezoid_weights(self.grid), rows, col_caps, z_start, z_end)
 
     def profile(self, x):
@@ -69,6 +71,7 @@ class PiecewiseLinearFamily:
 
 class BSplineFamily:
     method = "bspline"
+    conic = False
     coarse_start = True    # the sequential scheme's start may leave out the rows between the nodes
 
     def __init__(self, grid: np.ndarray, n_control: int, degree: int, backend: Backend):
@@ -105,9 +108,9 @@ class BSplineFamily:
     def column_caps(self, node_caps):
         return np.full(self.n_var, np.inf)
 
-    def caps_at_points(self, maps, node_caps, samples, bounds):
-        # every B-spline point has its velocity row, so its own cap bounds z there
-        return velocity_caps(samples.dq, bounds.get("velocity"))
+    def caps_at_points(self, maps, node_caps, at, bounds):
+        # every B-spline point has its speed rows, so its own caps bound z there
+        return velocity_caps(at, bounds)
 
     def objective_weights(self) -> np.ndarray:
         """w with ∫ z ds = w · p."""

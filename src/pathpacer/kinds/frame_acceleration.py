@@ -13,21 +13,26 @@ from __future__ import annotations
 import numpy as np
 
 from ..formulations.rows import RowBlock
+from .frame import FrameLimit
 
 POLYGON_SIDES = 16
 
 
-class FrameAcceleration:
-    """‖p̈‖ ≤ A(s) of the point (``bound``: one component); ``sides`` m of the polygon, even, ≥ 4."""
+class FrameAcceleration(FrameLimit):
+    """‖p̈‖ ≤ A(s) [m/s²] of the point; ``sides`` m of the polygon, even, ≥ 4."""
 
-    name = "linear acceleration norm"
+    quantity = "linear acceleration norm"
+    field = "linear_acceleration"
+    time_power = 2
     unit = "m/s²"
-    components = ("",)
+    cli_flag = "--max-tool-acceleration"
+    hint = "raise the frame's acceleration limit or lower the boundary speeds"
 
     def __init__(self, kinematics, bound, sides: int = POLYGON_SIDES):
         if sides < 4 or sides % 2:
             raise ValueError(f"the polygon needs an even number of sides ≥ 4, got {sides}")
-        self.kinematics, self.bound, self.sides = kinematics, bound, int(sides)
+        super().__init__(kinematics, bound)
+        self.sides = int(sides)
 
     @staticmethod
     def plane(path, points) -> tuple[np.ndarray, np.ndarray]:
@@ -43,13 +48,13 @@ class FrameAcceleration:
         coef_dz = np.stack([0.5 * speed, np.zeros_like(speed)], axis=1)
         return coef_z, coef_dz
 
-    def blocks(self, path, quantity: int, points: np.ndarray) -> list[RowBlock]:
+    def rows_along(self, path, quantity: int, points: np.ndarray) -> list[RowBlock]:
         """The inscribed polygon's rows at ``points``: m/2 + 1 sides each [m/s²]."""
         points = np.asarray(points)
         coef_z, coef_dz = self.plane(path, points)
         theta = 2.0 * np.pi * np.arange(self.sides // 2 + 1) / self.sides
         normal = np.stack([np.cos(theta), np.sin(theta)])  # (2, sides)
-        limit = self.bound.at(path.s[points])[1]            # (M', 1)
+        limit = self.bounds_at(path.s[points])[1]            # (M', 1)
         row_z, row_dz = coef_z @ normal, coef_dz @ normal
         shape = row_z.shape
         zero = np.zeros(shape)
@@ -57,11 +62,16 @@ class FrameAcceleration:
         return [RowBlock(quantity, row_z, row_dz, zero, zero, np.full(shape, -np.inf), upper,
                          np.broadcast_to(limit, shape), points)]
 
-    def cone(self, path, points) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def cone_along(self, path, points) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The exact constraint ‖(x₁, x₂)‖ ≤ A at ``points``: (coef_z (M', 2), coef_dz (M', 2), A (M',))."""
         points = np.asarray(points)
         coef_z, coef_dz = self.plane(path, points)
-        return coef_z, coef_dz, self.bound.at(path.s[points])[1][:, 0]
+        return coef_z, coef_dz, self.bounds_at(path.s[points])[1][:, 0]
+
+    def cone(self, at) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """For a conic method, in place of the polygon: ``cone_along`` at every point of ``at``."""
+        path = at.frame(self.kinematics)
+        return self.cone_along(path, np.arange(path.s.size))
 
     def values(self, motion) -> np.ndarray:
-        return np.linalg.norm(motion.acceleration, axis=1, keepdims=True)
+        return np.linalg.norm(self.motion_of(motion).acceleration, axis=1, keepdims=True)

@@ -47,17 +47,16 @@ class Reachability:
         """``coarse`` is for row generation: this solves over every row anyway."""
         parts = []
         for batch in batches:
-            fixed = reference_free(self.bounds, batch.dynamics)
+            fixed = reference_free(self.bounds, batch.at)
             if id(batch) not in self._fixed:
-                self._fixed[id(batch)] = _pair_rows(batch, row_blocks(batch.samples, self.bounds, batch.dynamics,
-                                                                      velocity_rows=batch.velocity, quantities=fixed))
+                self._fixed[id(batch)] = _pair_rows(batch, row_blocks(batch.at, self.bounds, velocity_rows=batch.velocity,
+                                                                      quantities=fixed))
             parts.append(self._fixed[id(batch)])
             moving = set(self.bounds) - fixed
             if moving:
                 z_ref = None if x_reference is None else batch.maps.value @ x_reference
-                parts.append(_pair_rows(batch, row_blocks(batch.samples, self.bounds, batch.dynamics,
-                                                          velocity_rows=batch.velocity, z_reference=z_ref,
-                                                          z_caps=batch.caps, quantities=moving)))
+                parts.append(_pair_rows(batch, row_blocks(batch.at, self.bounds, velocity_rows=batch.velocity,
+                                                          z_reference=z_ref, z_caps=batch.caps, quantities=moving)))
         interval, alpha, beta, lower, upper = (np.concatenate(column) for column in zip(*parts))
         interval = interval.astype(np.int64, copy=False)
         start = time.perf_counter()
