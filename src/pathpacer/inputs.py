@@ -34,10 +34,11 @@ from .frame_kinematics import default_frame, frame_names
 from .frame_limits import FrameLimits, PathTable
 from .limits import QUANTITIES, UNITS, Limits, units
 from .path import JointPath
+from .planner import MAX_GRID
 
 #: Largest number of grid intervals a job may ask for: far beyond any useful grid (N = 1000 is already fine),
 #: small enough that the problem fits in memory.
-MAX_GRID_INTERVALS = 100_000
+MAX_GRID_INTERVALS = MAX_GRID   # plan()'s own bound: a job says it in the flag's or key's terms
 
 
 class InvalidJob(InvalidInput):
@@ -144,6 +145,12 @@ class Validator:
             self.fail(key, expected, value)
         return int(number)
 
+    def boolean(self, value, key: str, expected: str) -> bool:
+        """A yes/no value: a boolean, or (from the command line) the flag's presence."""
+        if not isinstance(value, bool):
+            self.fail(key, expected, value)
+        return value
+
     def text(self, value, key: str, expected: str) -> str:
         if not isinstance(value, str) or not value.strip():
             self.fail(key, expected, value)
@@ -242,11 +249,18 @@ class RobotSpec:
         return out if len(out) > 1 else self.model
 
 
+#: a robot model named inside the example-robot-data package: "example-robot-data:panda_description/urdf/panda.urdf"
+EXAMPLE_ROBOT_DATA = "example-robot-data:"
+
+
 def robot_model(name: str, base: Path) -> str:
-    """A built-in robot name as it is (lower case), anything else that looks like a file relative to ``base``."""
+    """A built-in robot name as it is (lower case), a URDF of example-robot-data ("example-robot-data:RELATIVE")
+    as its file, anything else that looks like a file relative to ``base``."""
     from . import robots
     if name.lower() in robots.BUILT_IN:
         return name.lower()
+    if name.startswith(EXAMPLE_ROBOT_DATA):
+        return str(robots.example_robot_data(name.removeprefix(EXAMPLE_ROBOT_DATA)))
     file = Path(os.path.expanduser(name))
     file = file if file.is_absolute() else Path(base) / file
     looks_like_a_file = name.lower().endswith(".urdf") or "/" in name or os.sep in name
@@ -706,15 +720,33 @@ def paper_path(name: str, robot, naming: Naming | None = None, key: str = "path.
     return path
 
 
-def load_trajectory(file, robot=None):
-    """A trajectory file as SampledTrajectory (``SampledTrajectory.load``), checked against the robot's joints;
-    every problem with the file is an InvalidInput naming it."""
-    from .trajectory import SampledTrajectory
+def load_trajectory(file, robot=None, warn: Callable[[str], None] | None = None):
+    """A trajectory file as SampledTrajectory (``SampledTrajectory.load``), checked against the robot's joints:
+    columns that name the robot's joints in another order are put in the robot's order; every problem with the
+    file is an InvalidInput naming it."""
+    from dataclasses import replace
+
+    from .trajectory import FIELDS, SampledTrajectory
 
     samples = SampledTrajectory.load(file)
-    if robot is not None and samples.n_joints != robot.n_joints:
+    if robot is None:
+        return samples
+    if samples.n_joints != robot.n_joints:
         raise InvalidInput(f"{file}: the trajectory has {samples.n_joints} joints but the robot {robot.name!r} "
                            f"has {robot.n_joints}.")
+    names, own = list(samples.joint_names or []), list(robot.joint_names)
+    if not names or names == own:
+        return samples
+    if sorted(names) == sorted(own):
+        order = [names.index(name) for name in own]
+        if warn is not None:
+            warn(f"note: {file} lists the robot's joints in another order; its columns are taken in the robot's: "
+                 f"{', '.join(own)}.")
+        return replace(samples, joint_names=tuple(own),
+                       **{f: getattr(samples, f)[:, order] for f in FIELDS if getattr(samples, f) is not None})
+    if warn is not None:
+        warn(f"note: the joint names of {file} ({', '.join(names)}) are not those of {robot.name!r} "
+             f"({', '.join(own)}); its columns are taken in order.")
     return samples
 
 

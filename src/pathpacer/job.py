@@ -28,7 +28,7 @@ from .inputs import (MAX_GRID_INTERVALS, InvalidJob, LimitSpec, Naming, PayloadS
                      check_joint_count, load_robot, match_columns, paper_path, parse_frame_spec, parse_limit,
                      read_waypoints, resolve_limits, robot_model)
 from .limits import QUANTITIES, Limits
-from .path import JointPath
+from .path import WAYPOINT_SHAPES, JointPath
 from .trajectory import MAX_SAMPLES
 
 __all__ = ["Job", "InvalidJob", "RobotSpec", "PathSpec", "LimitSpec", "OutputSpec", "read_job_file", "load_robot",
@@ -47,11 +47,11 @@ _TOP_KEYS = ("robot", "path", "limits", "method", "grid", "row_rule", "tolerance
 _ROBOT_KEYS = ("model", "coulomb_friction", "viscous_friction", "joints", "locked", "joint_limits", "payload",
                "gravity", "base_rpy")
 _PAYLOAD_KEYS = ("mass_kg", "com_m", "inertia", "frame")
-_PATH_KEYS = PATH_KINDS + ("s",)
-_OUTPUT_KEYS = ("dt_s", "rate_hz", "trajectory", "plot", "frame_id")
+_PATH_KEYS = PATH_KINDS + ("s", "shape")
+_OUTPUT_KEYS = ("dt_s", "rate_hz", "trajectory", "plot", "frame_id", "with_effort")
 #: the plan() arguments with a key of their own; ``options`` passes any other keyword of plan() through
 _OWN_PLAN_ARGUMENTS = ("path", "limits", "robot", "method", "grid", "start_speed", "end_speed", "row_rule",
-                       "tolerance")
+                       "tolerance", "progress")
 
 
 # ------------------------------------------------------------------------------------------- the job
@@ -66,6 +66,7 @@ class PathSpec:
     waypoints: tuple[tuple[float, ...], ...] | None = None
     paper: str | None = None
     s: tuple[float, ...] | None = None
+    shape: str = "quintic"      # of the interpolant through waypoints: quintic or monotone (JointPath.from_waypoints)
 
     def describe(self) -> str:
         if self.kind == "waypoints_file":
@@ -78,12 +79,14 @@ class PathSpec:
 @dataclass(frozen=True)
 class OutputSpec:
     """``dt_s`` sampling step [s] of the exported trajectory; ``trajectory`` files (format by extension: .csv,
-    .json, .npz, .yaml = ROS 2 JointTrajectory); ``plot`` file (.png, .pdf, .svg); ``frame_id`` of the ROS header."""
+    .json, .npz, .yaml = ROS 2 JointTrajectory, .goal.yaml = FollowJointTrajectory goal); ``plot`` file (.png,
+    .pdf, .svg); ``frame_id`` of the ROS header; ``with_effort``: fill the ROS messages' effort (torques)."""
 
     dt_s: float = DEFAULT_DT_S
     trajectory: tuple[Path, ...] = ()
     plot: Path | None = None
     frame_id: str = ""
+    with_effort: bool = False
 
     @property
     def rate_hz(self) -> float:
@@ -186,7 +189,7 @@ class Job:
             raise InvalidJob(f"{naming('path.s')}: {len(spec.s)} values, but there are {waypoints.shape[0]} "
                              f"waypoints in {label}; give one path parameter per waypoint.", key="path.s",
                              expected=f"{waypoints.shape[0]} values", value=list(spec.s))
-        return JointPath.from_waypoints(waypoints, s=spec.s, joint_names=names)
+        return JointPath.from_waypoints(waypoints, s=spec.s, joint_names=names, shape=spec.shape)
 
     def resolve_limits(self, robot=None, n_joints: int | None = None) -> Limits | None:
         """The job's limits as ``Limits`` (shares applied to the robot's own, frame limits on its model); None
@@ -203,8 +206,8 @@ class Job:
                              f"{self.naming.ask('robot.model', 'NAME_OR_URDF')}.", key=key, expected="a robot")
         return (limits or Limits()).replace(frames=tuple(spec.resolve(robot, self.naming) for spec in self.frames))
 
-    def plan(self, warn: Callable[[str], None] | None = None):
-        """Plan the job without writing anything; returns the PlanResult."""
+    def plan(self, warn: Callable[[str], None] | None = None, progress: Callable[[str], None] | None = None):
+        """Plan the job without writing anything; returns the PlanResult. ``progress``: see ``plan()``."""
         from .planner import plan
 
         self.check_outputs()
@@ -214,7 +217,7 @@ class Job:
         self._check_limits_fit(limits, robot)
         return plan(path, limits, robot=robot, method=self.method, grid=_grid_argument(self.grid),
                     start_speed=self.start_speed, end_speed=self.end_speed, row_rule=self.row_rule,
-                    tolerance=self.tolerance, **dict(self.options))
+                    tolerance=self.tolerance, **dict(self.options), progress=progress)
 
     def _check_limits_fit(self, limits: Limits | None, robot):
         """What plan() would refuse, said in the job's (or the command line's) own terms."""
@@ -265,7 +268,7 @@ class Job:
             if self.output.trajectory:
                 samples = samples if samples is not None else self.sample(result)
                 for file in self.output.trajectory:
-                    samples.save(partial(file), frame_id=self.output.frame_id)
+                    samples.save(partial(file), frame_id=self.output.frame_id, with_effort=self.output.with_effort)
             if self.output.plot is not None:
                 from .plot import plot_result
                 plot_result(result, partial(self.output.plot), dt_s=min(self.output.dt_s, result.duration_s / 1000))
@@ -307,6 +310,8 @@ class Job:
             path["paper"] = self.path.paper
         if self.path.s is not None:
             path["s"] = list(self.path.s)
+        if self.path.shape != "quintic":
+            path["shape"] = self.path.shape
         out["path"] = path
         if self.limits or self.frames:
             out["limits"] = {quantity: spec.plain() for quantity, spec in self.limits.items()}
@@ -323,6 +328,8 @@ class Job:
             output["plot"] = str(self.output.plot)
         if self.output.frame_id:
             output["frame_id"] = self.output.frame_id
+        if self.output.with_effort:
+            output["with_effort"] = True
         out["output"] = output
         return out
 
@@ -565,16 +572,20 @@ class _Reader(Validator):
                              f"(path.paper).", key="path.task_space", expected="not supported yet",
                              value=value["task_space"])
         s = self.parameters(value["s"]) if value.get("s") is not None else None
+        shape = self.choice(value["shape"], "path.shape", WAYPOINT_SHAPES) if value.get("shape") is not None \
+            else "quintic"
         if kind == "paper":
             if s is not None:
                 self.fail("path.s", "no s with a named path (it has its own parametrisation)", value["s"])
+            if value.get("shape") is not None:
+                self.fail("path.shape", "no shape with a named path (it has its own)", value["shape"])
             paper = value["paper"]
             if isinstance(paper, (int, float)) and not isinstance(paper, bool):
                 paper = str(paper)
             return PathSpec("paper", paper=self.text(paper, "path.paper", "the name of a path (a string)"))
         if kind == "waypoints_file":
-            return PathSpec(kind, waypoints_file=self.file(value[kind], "path.waypoints_file", base), s=s)
-        return PathSpec(kind, waypoints=self.waypoints(value[kind]), s=s)
+            return PathSpec(kind, waypoints_file=self.file(value[kind], "path.waypoints_file", base), s=s, shape=shape)
+        return PathSpec(kind, waypoints=self.waypoints(value[kind]), s=s, shape=shape)
 
     def waypoints(self, value) -> tuple[tuple[float, ...], ...]:
         key = "path.waypoints"
@@ -684,4 +695,7 @@ class _Reader(Validator):
             if not isinstance(value["frame_id"], str):
                 self.fail("output.frame_id", "a string (the header frame of the ROS message)", value["frame_id"])
             changes["frame_id"] = value["frame_id"]
+        if value.get("with_effort") is not None:
+            changes["with_effort"] = self.boolean(value["with_effort"], "output.with_effort",
+                                               "true or false (fill the ROS messages' effort with the torques)")
         return OutputSpec(**changes)

@@ -4,7 +4,9 @@
 along s where it binds; then joint velocity, acceleration, jerk (when a jerk limit is imposed) and torque over
 time, each divided by its limit so that all joints share one axis with ±1 lines, shaded where some joint is
 above 99 % of its limit; then a panel for each other limit (a frame point's speed, velocity, acceleration:
-each component divided by its limit). ``plot_samples``: the time panels alone, for an exported trajectory.
+each component divided by its limit). ``plot_samples``: the time panels alone, for an exported trajectory. ``result_figure`` and ``samples_figure``
+give the matplotlib Figure instead, to change before saving. Legends sit right of the panels (in columns for
+many joints), so that none covers a curve; the title names the robot and the method.
 """
 
 from __future__ import annotations
@@ -27,6 +29,9 @@ _PANELS = (("velocity", "qd", "joint velocity"), ("acceleration", "qdd", "joint 
 _COLOURS = {"velocity": "C0", "acceleration": "C2", "jerk": "C6", "torque": "C4"}
 _OTHER_COLOURS = ("C5", "C8", "C9", "C7", "C3", "C1")   # the bars of the other limits, in turn
 _FORMATS = (".png", ".pdf", ".svg")
+FIGURE_WIDTH_IN = 12.0
+DPI = 110
+LEGEND_FROM = 0.80      # the axes end here (a fraction of the width); the legends are drawn right of it
 
 
 def _pyplot():
@@ -102,28 +107,42 @@ def binding_spans(x, mask, merge_gap: float = 0.0) -> list[tuple[float, float]]:
 def plot_result(result, file, dt_s: float | None = None, title: str | None = None) -> Path:
     """Write the plot of a PlanResult to ``file`` (.png, .pdf or .svg); returns the path.
 
-    ``dt_s``: sampling step of the time panels (default: 1 ms or finer, at least 1000 samples)."""
+    ``dt_s``: sampling step of the time panels (default: fine enough for 2000 samples over the motion)."""
     file = check_plot_file(file)
+    fig = result_figure(result, dt_s, title)
+    fig.savefig(file, dpi=DPI)
+    _pyplot().close(fig)
+    return file
+
+
+def result_figure(result, dt_s: float | None = None, title: str | None = None):
+    """The matplotlib Figure ``plot_result`` writes, to change before saving it."""
     plt = _pyplot()
-    dt = dt_s if dt_s is not None else min(1e-3, result.duration_s / 1000)
-    samples = result.sample(dt)
+    samples = result.sample(dt_s if dt_s is not None else result.duration_s / 2000)
     bounds = as_kinds(result.limits)
     panels = _present_panels(samples, bounds)
     other = _other_limits(samples, bounds)
     count = len(panels) + len(other)
-    fig, axes = plt.subplots(1 + count, 1, figsize=(10, 3.0 * (1 + count)),
+    fig, axes = plt.subplots(1 + count, 1, figsize=(FIGURE_WIDTH_IN, 3.0 * (1 + count)),
                              gridspec_kw={"height_ratios": [1.2] + [1] * count})
     ax = axes[0]
     s_dense = np.linspace(result.grid[0], result.grid[-1], 2000)
     z_max = float(np.max(result.z))
-    if any(limit.caps_z for limit in bounds.values()):
+    speeds = [limit.quantity for limit in bounds.values() if limit.caps_z]
+    if speeds:
         curve = combined_caps(bounds, AtPoints(result.trajectory.path.evaluate(s_dense)))
-        speeds = [limit.quantity for limit in bounds.values() if limit.caps_z]
-        ax.plot(s_dense, curve, color="0.35", lw=1.5, ls="--",
-                label="speed-limit curve (" + ", ".join(dict.fromkeys(speeds)) + ")")
+        what = "min over joints" if speeds == ["velocity"] else ", ".join(dict.fromkeys(speeds))
+        ax.plot(s_dense, curve, color="0.35", lw=1.5, ls="--", label=f"speed-limit curve\n({what})")
         z_max = max(z_max, float(np.min(curve)))
-    ax.plot(result.grid, result.z, color="C3", lw=1.8, marker=".", ms=3, label=f"planned z ({result.grid.size - 1}"
-            f" intervals)")
+    profile = result.profile
+    if getattr(profile, "kind", "") == "bspline":
+        ax.plot(s_dense, profile.z_at(s_dense), color="C3", lw=1.8,
+                label=f"planned z: cubic B-spline,\n{profile.basis.n_control} control points")
+        ax.plot(result.grid, result.z, ls="none", color="C3", marker=".", ms=3,
+                label=f"z at the {result.grid.size} grid points")
+    else:
+        ax.plot(result.grid, result.z, color="C3", lw=1.8, marker=".", ms=3,
+                label=f"planned z: piecewise linear,\n{result.grid.size - 1} intervals")
     # one bar per limit along s, where some joint is above 99 % of it
     span = float(result.grid[-1] - result.grid[0])
     others = iter(_OTHER_COLOURS * len(bounds))
@@ -133,6 +152,10 @@ def plot_result(result, file, dt_s: float | None = None, title: str | None = Non
         spans = binding_spans(samples.s, mask, MERGE_GAP * span)
         for start, stop in spans:
             ax.axvspan(start, max(stop, start + 1e-3 * span), bottom, bottom + 0.04, color=colour, alpha=0.75, lw=0)
+        limit = bounds[quantity]
+        if not is_joint_limit(quantity, limit):   # "linear speed (tool0)": the legend is narrow
+            frame = getattr(limit, "frame", "")
+            quantity = f"{limit.quantity} ({frame})" if frame else limit.quantity
         label = f"{quantity} binds (> {100 * BINDING:g} %)" if spans else f"{quantity} never above {100 * BINDING:g} %"
         ax.plot([], [], color=colour, lw=6, alpha=0.75 if spans else 0.2, label=label)
     ax.set_ylim(0, 1.5 * z_max if z_max > 0 else 1.0)
@@ -140,15 +163,16 @@ def plot_result(result, file, dt_s: float | None = None, title: str | None = Non
     ax.set_xlabel("path parameter s [-]")
     ax.set_ylabel("z = ṡ² [1/s²]")
     ax.set_title("squared path speed along the path; bars: where each limit binds", fontsize=10)
-    ax.legend(loc="upper right", fontsize=8)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False, borderaxespad=0.0)
     ax.grid(alpha=0.3)
     _time_panels(axes[1:], samples, bounds, panels)
     _other_panels(axes[1 + len(panels):], samples, bounds, other)
-    heading = title or (f"{result.method} ({result.row_rule} rows): duration {result.duration_s:.4f} s, "
+    robot = result.trajectory.robot
+    heading = title or (f"{robot.name if robot is not None else 'no robot'}: {result.method} method, grid "
+                        f"{result.grid.size - 1} (rows: {result.row_rule}), duration {result.duration_s:.4f} s, "
                         f"dense check {'passed' if result.report.passed else 'FAILED'}")
-    _finish(fig, axes[:1 + len(panels)], len(panels), heading, file)   # the legend: the joints' panels
-    plt.close(fig)
-    return file
+    _finish(fig, axes[:1 + len(panels)], len(panels), heading)   # the joints' legend, beside their panels
+    return fig
 
 
 def plot_samples(samples, limits, file, title: str | None = None, robot=None) -> Path:
@@ -156,6 +180,14 @@ def plot_samples(samples, limits, file, title: str | None = None, robot=None) ->
     or None) normalises each quantity, a quantity without a limit is drawn in its own unit; frame limits need
     the ``robot``."""
     file = check_plot_file(file)
+    fig = samples_figure(samples, limits, title, robot)
+    fig.savefig(file, dpi=DPI)
+    _pyplot().close(fig)
+    return file
+
+
+def samples_figure(samples, limits, title: str | None = None, robot=None):
+    """The matplotlib Figure ``plot_samples`` writes."""
     plt = _pyplot()
     if limits is None:
         bounds = {}
@@ -165,15 +197,14 @@ def plot_samples(samples, limits, file, title: str | None = None, robot=None) ->
         bounds = dict(limits)
     panels = _present_panels(samples, bounds)
     other = _other_limits(samples, bounds)
-    fig, axes = plt.subplots(len(panels) + len(other), 1, figsize=(10, 3.0 * (len(panels) + len(other))),
-                             squeeze=False)
+    count = len(panels) + len(other)
+    fig, axes = plt.subplots(count, 1, figsize=(FIGURE_WIDTH_IN, 3.0 * count), squeeze=False)
     axes = axes[:, 0]
     _time_panels(axes, samples, bounds, panels)
     _other_panels(axes[len(panels):], samples, bounds, other)
     _finish(fig, axes[:len(panels)], len(panels), title or f"trajectory: duration {samples.duration_s:.4f} s, "
-                                         f"{samples.t.size} samples", file)
-    plt.close(fig)
-    return file
+                                         f"{samples.t.size} samples")
+    return fig
 
 
 def panel_quantities(samples, bounds) -> list[str]:
@@ -226,16 +257,17 @@ def _other_panels(axes, samples, bounds, shown: dict):
     for ax, (name, values) in zip(axes, shown.items()):
         limit = bounds[name]
         binding = np.any(np.abs(values) > BINDING, axis=1)
-        for number, (start, stop) in enumerate(binding_spans(t, binding, MERGE_GAP * (t[-1] - t[0]))):
+        for start, stop in binding_spans(t, binding, MERGE_GAP * (t[-1] - t[0])):
             ax.axvspan(start, max(stop, start + 1e-3 * (t[-1] - t[0])), color="C1", alpha=0.18, lw=0)
-        for level in (1.0, -1.0) if (values < 0).any() else (1.0,):
+        signed = bool((values < 0).any())
+        for level in (1.0, -1.0) if signed else (1.0,):
             ax.axhline(level, color="k", lw=1.0, ls="--")
+        several = values.shape[1] > 1
         for j in range(values.shape[1]):
-            label = limit.label(j) if values.shape[1] > 1 else None
-            ax.plot(t, values[:, j], lw=1.4, color=f"C{j}" if values.shape[1] > 1 else "C3", label=label)
-        if values.shape[1] > 1:
-            ax.legend(loc="upper right", fontsize=8)
-        ax.set_ylim(-1.15 if (values < 0).any() else 0.0, 1.15)
+            ax.plot(t, values[:, j], lw=1.4, color=f"C{j}" if several else "C3", label=f"along {'xyz'[j]}")
+        if several:
+            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False, borderaxespad=0.0)
+        ax.set_ylim(-1.15 if signed else 0.0, 1.15)
         ax.set_ylabel(f"{limit.quantity} / limit [-]")
         ax.set_title(f"{name} [{limit.unit_of(0)}], divided by its limit (largest "
                      f"{100 * float(np.max(np.abs(values))):.1f} %)", fontsize=10)
@@ -244,16 +276,28 @@ def _other_panels(axes, samples, bounds, shown: dict):
         ax.set_xlabel("time t [s]")
 
 
-def _finish(fig, axes, n_time_panels, title, file):
-    # one legend for the joints (and the shading), below the time panels
+def _finish(fig, axes, n_time_panels, title):
+    """Title, and the joints' legend (with the shading) right of the time panels, in as many columns as it needs
+    to stay within their height: no legend covers a curve."""
     handles, labels = [], []
-    for ax in axes[-n_time_panels:] if n_time_panels else []:
+    time_axes = list(axes[-n_time_panels:]) if n_time_panels else []
+    for ax in time_axes:
         for handle, label in zip(*ax.get_legend_handles_labels()):
             if label not in labels:
                 handles.append(handle)
                 labels.append(label)
-    fig.suptitle(title, fontsize=12)
-    fig.tight_layout(rect=(0, 0.04, 1, 0.97))
+    height_in = fig.get_figheight()
+    fig.suptitle(title, fontsize=11, wrap=True)
+    fig.subplots_adjust(left=0.08, right=LEGEND_FROM, top=1 - 0.8 / height_in, bottom=0.6 / height_in,
+                        hspace=0.45)
     if handles:
-        fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 7), fontsize=9, frameon=False)
-    fig.savefig(file, dpi=110)
+        top = time_axes[0].get_position().y1
+        bottom = time_axes[-1].get_position().y0
+        rows = max(1, int((top - bottom) * height_in / 0.22))          # 9 pt entries, ~0.22 in apart
+        columns = -(-len(labels) // rows)
+        fig.legend(handles, labels, loc="upper left", bbox_to_anchor=(LEGEND_FROM + 0.01, top), ncol=columns,
+                   fontsize=8, frameon=False, borderaxespad=0.0)
+        if columns > 1:
+            fig.set_figwidth(FIGURE_WIDTH_IN + (columns - 1) * 1.6)
+            fig.subplots_adjust(right=LEGEND_FROM * FIGURE_WIDTH_IN / fig.get_figwidth())
+            fig.legends[-1].set_bbox_to_anchor((fig.subplotpars.right + 0.01, top), transform=fig.transFigure)

@@ -8,13 +8,19 @@ import numpy as np
 
 from . import _core
 from .kinds import Motion, as_kinds, is_joint_limit
-from .limits import UNITS
+from .limits import UNITS, against
 from .path import JointPath
 from .robot import Robot
 
 DEFAULT_TOLERANCE = 1e-3        # a limit may be exceeded by at most 0.1 %
-DEFAULT_POINTS_PER_INTERVAL = 10
-MIN_CHECK_POINTS = 1000         # the interpolation error between check points falls with their spacing
+DEFAULT_POINTS_PER_INTERVAL = None  # as many as CHECK_DENSITY asks for
+# by profile kind, the fewest check points inside an interval and the largest spacing between them (a fraction of
+# the path) by default. With the peak search, the maximum of every limit and joint above 99 % agrees with a 40×
+# denser check's to 5e-6 (benchmarks/check_density.py, seeded random Racer3 paths at N = 50 … 2000) when a
+# piecewise-linear z has 1 point per interval from N = 100 on and 3 at N = 50, a B-spline z 5, and 11 at N = 50;
+# a spline overshooting between near-duplicate waypoints (tests/test_sweep.py, N = 39 and 40) needed 5 and 8 per
+# interval at N = 40, hence 1/400 for linear (9 at N = 40, 3 at N = 100, 1 from N = 400 on)
+CHECK_DENSITY = {"linear": (1, 1 / 400), "bspline": (5, 1 / 600)}
 PEAK_RISE = 1e-3                # how far a peak between check points may rise above them, at most (measured:
 # up to 0.0034 % at N = 100, benchmarks/between_points.py); a check point further below the repair threshold
 # has no peak beside it to look for
@@ -44,7 +50,7 @@ class LimitCheck:
         what = f"{quantity} of {self.label}" if self.label else (quantity if self.quantity else
                                                                    f"{quantity} of joint {self.joint}")
         unit = self.unit or UNITS.get(self.limit, "")
-        return (f"{what}: {self.value:.6g} {unit} against the limit {self.bound:.6g} {unit} "
+        return (f"{what}: {against(self.value, self.bound, unit)} "
                 f"({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s")
 
 
@@ -96,10 +102,11 @@ class VerificationReport:
 
 
 def verify(path: JointPath, profile, bounds: dict, robot: Robot | None = None,
-           points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
+           points_per_interval: int | None = DEFAULT_POINTS_PER_INTERVAL,
            tolerance: float = DEFAULT_TOLERANCE, repair_above: float | None = None) -> VerificationReport:
     """Evaluate every limit in ``bounds`` at both ends of each interval and ``points_per_interval`` points inside
-    (more on coarse grids: at least MIN_CHECK_POINTS in all), and on both sides of every point where a joint
+    (by default as many as ``check_density`` gives for the profile's kind), on both sides of every corner of the
+    path, and on both sides of every point where a joint
     with Coulomb friction reverses (its torque jumps there); and where three neighbouring points inside an
     interval bracket a peak whose parabola rises above 1 + ``repair_above``, at the peak itself.
 
@@ -111,7 +118,8 @@ def verify(path: JointPath, profile, bounds: dict, robot: Robot | None = None,
     ``violating_points`` lists the points (interval k, position θ) whose ratio exceeds 1 + ``repair_above``
     (default: the tolerance).
     """
-    return DenseCheck(path, profile.grid, bounds, robot, points_per_interval)(profile, tolerance, repair_above)
+    return DenseCheck(path, profile.grid, bounds, robot, points_per_interval, profile.kind)(profile, tolerance,
+                                                                                            repair_above)
 
 
 class DenseCheck:
@@ -120,9 +128,11 @@ class DenseCheck:
     arithmetic."""
 
     def __init__(self, path: JointPath, grid: np.ndarray, bounds: dict,
-                 robot: Robot | None = None, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL):
-        # on a coarse grid the check still samples the path finely: at least MIN_CHECK_POINTS in all
-        self.points_per_interval = max(int(points_per_interval), -(-MIN_CHECK_POINTS // (grid.size - 1)) - 1)
+                 robot: Robot | None = None, points_per_interval: int | None = DEFAULT_POINTS_PER_INTERVAL,
+                 kind: str = "linear"):
+        """``kind``: of the profiles to check ("linear", "bspline"), for the default density."""
+        self.points_per_interval = check_density(grid, kind) if points_per_interval is None else \
+            int(points_per_interval)
         points_per_interval = self.points_per_interval
         self.bounds = {name: limit for name, limit in as_kinds(bounds).items()
                        if robot is not None or not getattr(limit, "needs_robot", False)}
@@ -275,6 +285,14 @@ class DenseCheck:
         key = np.unique(interval[peak] + (m[peak] + 1 + offset[peak]) / (per - 1))  # k + θ names the point
         k = np.floor(key).astype(int)
         return k, key - k
+
+
+def check_density(grid: np.ndarray, kind: str = "linear") -> int:
+    """The default number of check points inside each interval of ``grid`` for profiles of ``kind``: as many as
+    keep them CHECK_DENSITY's spacing apart in the widest interval, and at least its fewest."""
+    fewest, spacing = CHECK_DENSITY[kind]
+    widest = float(np.max(np.diff(grid))) / float(grid[-1] - grid[0])
+    return max(fewest, int(np.ceil(widest / spacing - 1e-9)) - 1)
 
 
 def check_points(path: JointPath, grid: np.ndarray, points_per_interval: int, robot: Robot | None = None):
