@@ -8,7 +8,7 @@ import numpy as np
 
 from . import _core
 from .kinds import JOINT_KINDS, Motion
-from .limits import UNITS
+from .limits import UNITS, against
 from .path import JointPath
 from .robot import Robot
 
@@ -50,7 +50,7 @@ class LimitCheck:
         what = f"{quantity} of {self.label}" if self.label else (quantity if self.quantity else
                                                                    f"{quantity} of joint {self.joint}")
         unit = self.unit or UNITS.get(self.limit, "")
-        return (f"{what}: {self.value:.6g} {unit} against the limit {self.bound:.6g} {unit} "
+        return (f"{what}: {against(self.value, self.bound, unit)} "
                 f"({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s")
 
 
