@@ -46,8 +46,9 @@ MEMORY_GRIDS = (100, 200, 400, 1000, 2000)
 BINDS = 0.99            # a limit "binds" when its largest utilisation is at least this
 PARTS = ("total", "build", "solve", "verify", "other")
 REFERENCE = """\
-**Not measured here** — figures from elsewhere, for orientation only (from
-`/work/shared/notes/formulation.md`, "Figures from elsewhere"); other machines, other software, other paths:
+**Not measured here** — figures from elsewhere, for orientation only (the paper's Table 1, Marauli et al.
+2023; the HiGHS rows were reported to the project by its developers, not reproduced in this repository); other
+machines, other software, other paths:
 
 | source | problem | N | time |
 |---|---|---:|---:|

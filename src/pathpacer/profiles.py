@@ -238,8 +238,7 @@ class BSplineProfile:
     """z(s) a B-spline: z, z', z'' continuous for degree ≥ 3, so q⃛ is continuous on a C³ path.
 
     The time law t(s) = ∫ ds/√z is integrated with 12-point Gauss–Legendre on each of ``spans_per_interval``
-    spans of a grid interval (on the benchmark and random Racer3 plans 1, 2, 4 and 8 spans agree to 1e-14),
-    after the substitution s = a + (b − a)(3ξ² − 2ξ³) on each span, whose vanishing derivative at both ends
+    spans of a grid interval (how 1, 2, 4 and 8 spans compare: docs/methods.md), after the substitution s = a + (b − a)(3ξ² − 2ξ³) on each span, whose vanishing derivative at both ends
     cancels the 1/√ singularity where the motion starts or stops (z ≈ c·s): the time there is finite and
     exact to quadrature accuracy.
     """

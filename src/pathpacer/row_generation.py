@@ -1,9 +1,9 @@
 """Row generation for LPs whose few variables meet thousands of rows (B-spline z: 61 control points against
 about 10 000 rows at N = 100).
 
-HiGHS's cost per simplex iteration grows with the rows its model holds (holding every row at N = 100, HiGHS
-took 27 ms for 162 iterations; generating them, 6 ms for 187: benchmarks/row_generation_ablation.py), so the
-model holds only rows that some solution broke. It starts from the velocity
+HiGHS's cost per simplex iteration grows with the rows its model holds (what holding every row costs against
+generating them: docs/benchmarks.md, from benchmarks/row_generation_ablation.py), so the model holds only rows
+that some solution broke. It starts from the velocity
 rows, which bound z everywhere; after each solve it takes, at every point, the one row broken most there (the
 others at that point are mostly redundant), and solves again, until no row is broken. An optimum over a
 subset of the rows that keeps all of them is the optimum of the whole LP.
@@ -123,10 +123,9 @@ class RowGeneration:
         linearised at ``x_reference`` (None: left free, resp. dropped).
 
         coarse: only the rows at the batches' ``coarse`` points (the grid nodes) count: a start whose only use
-        is to give the sequential scheme its first linearisation point needs no more (187 simplex iterations
-        per plan instead of 277 at N = 100), and the rows it leaves out come in at the next
-        step. (Stopping its rounds early, before the optimum, was measured too: the next step then took longer
-        than the rounds saved.)"""
+        is to give the sequential scheme its first linearisation point needs no more (fewer simplex iterations
+        per plan: docs/benchmarks.md), and the rows it leaves out come in at the next step. (Stopping its rounds
+        early, before the optimum, costs more at the next step than the rounds it saves.)"""
         if x_reference is not self.x_reference:
             self.x_reference = x_reference
             self._relinearise()
