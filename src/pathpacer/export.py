@@ -150,7 +150,7 @@ def read_csv(file: Path) -> dict:
     with open(file, newline="", encoding="utf-8-sig") as handle:
         lines = [line for line in handle if line.strip() and not line.lstrip().startswith("#")]
     header = [cell.strip() for cell in next(csv.reader(lines[:1]), [])]
-    if not header or all(_is_number(cell) for cell in header):
+    if not header or all(is_number(cell) for cell in header):
         raise InvalidInput(f"{file}: a trajectory CSV needs a header line naming its columns: a time column "
                            f"({', '.join(TIME_COLUMNS)}) and one position column per joint (docs/file-formats.md).")
     if header[0].lower() not in TIME_COLUMNS:
@@ -200,7 +200,8 @@ def _numbers(file: Path, rows: list[str], width: int) -> np.ndarray:
     return table
 
 
-def _is_number(cell: str) -> bool:
+def is_number(cell: str) -> bool:
+    """Whether a CSV cell is a number (``float`` reads it)."""
     try:
         float(cell)
     except ValueError:

@@ -30,6 +30,7 @@ from typing import Any, Callable, Mapping
 import numpy as np
 
 from .errors import InvalidInput
+from .export import is_number
 from .limits import QUANTITIES, UNITS, Limits, units
 from .path import JointPath
 
@@ -234,7 +235,7 @@ class RobotSpec:
         out: dict[str, Any] = {"model": self.model}
         for name in ("coulomb_friction", "viscous_friction", "gravity", "base_rpy"):
             if getattr(self, name) is not None:
-                out[name] = _plain(getattr(self, name))
+                out[name] = plain(getattr(self, name))
         if self.joints is not None:
             out["joints"] = list(self.joints)
         if self.locked is not None:
@@ -376,10 +377,10 @@ class LimitSpec:
     def plain(self):
         """The spec as job-file data: a number or list, ``{max, min}``, or ``{scale}``."""
         if self.scale is not None:
-            return {"scale": _plain(self.scale)}
+            return {"scale": plain(self.scale)}
         if self.lower is not None:
-            return {"max": _plain(self.upper), "min": _plain(self.lower)}
-        return _plain(self.upper)
+            return {"max": plain(self.upper), "min": plain(self.lower)}
+        return plain(self.upper)
 
 
 def parse_limit(value, quantity: str, validator: Validator, key: str | None = None) -> LimitSpec:
@@ -449,7 +450,7 @@ def resolve_limits(specs: Mapping[str, LimitSpec], robot, n_joints: int, naming:
             raise InvalidJob(f"{naming(key)}: {share} is a share of the robot's own {quantity} limit, but {whose}; "
                              f"give the limit itself in {units(quantity, robot.joint_kinds if robot else None)}"
                              f"{file}.", key=key,
-                             expected=f"a {quantity} limit in {UNITS[quantity]}", value=_plain(spec.scale))
+                             expected=f"a {quantity} limit in {UNITS[quantity]}", value=plain(spec.scale))
         scale = np.asarray(spec.scale, dtype=float)
         values[quantity] = np.asarray(base_upper, dtype=float) * scale
         base_lower = getattr(own, f"min_{quantity}")
@@ -501,7 +502,7 @@ def read_waypoints(file, naming: Naming | None = None, key: str = "path.waypoint
                            f"joint [rad].")
     names = None
     first = _split(lines[0][1])
-    numbers = [_is_number(cell) for cell in first]
+    numbers = [is_number(cell) for cell in first]
     if not any(numbers):
         names = first
         lines = lines[1:]
@@ -523,7 +524,7 @@ def read_waypoints(file, naming: Naming | None = None, key: str = "path.waypoint
                                f"value per joint in every row.")
         row = []
         for column, cell in enumerate(cells, start=1):
-            value = float(cell) if _is_number(cell) else None
+            value = float(cell) if is_number(cell) else None
             if value is None or not np.isfinite(value):
                 header = " (a header line holds joint names only, no numbers)" if number == lines[0][0] \
                     and names is None and any(numbers) else ""
@@ -542,14 +543,6 @@ def _split(line: str) -> list[str]:
     if len(cells) > 1 and cells[-1] == "":     # a trailing separator
         cells = cells[:-1]
     return cells
-
-
-def _is_number(cell: str) -> bool:
-    try:
-        float(cell)
-    except ValueError:
-        return False
-    return True
 
 
 def match_columns(waypoints, names, robot, file, warn: Callable[[str], None]):
@@ -621,9 +614,10 @@ def load_trajectory(file, robot=None, warn: Callable[[str], None] | None = None)
     return samples
 
 
-def _plain(value):
+def plain(value):
+    """``value`` as job-file data: tuples and arrays as lists."""
     if isinstance(value, tuple):
-        return [_plain(v) for v in value]
+        return [plain(v) for v in value]
     if isinstance(value, np.ndarray):
         return value.tolist()
     return value

@@ -25,7 +25,7 @@ import numpy as np
 from .errors import InvalidInput
 from .export import TRAJECTORY_FORMATS
 from .inputs import (MAX_GRID_INTERVALS, InvalidJob, LimitSpec, Naming, PayloadSpec, RobotSpec, Validator,
-                     check_joint_count, load_robot, match_columns, paper_path, parse_limit, read_waypoints,
+                     check_joint_count, load_robot, match_columns, paper_path, parse_limit, plain, read_waypoints,
                      resolve_limits, robot_model)
 from .limits import QUANTITIES, Limits
 from .path import WAYPOINT_SHAPES, JointPath
@@ -306,7 +306,7 @@ class Job:
         out["path"] = path
         if self.limits:
             out["limits"] = {quantity: spec.plain() for quantity, spec in self.limits.items()}
-        out.update(method=self.method, grid=_plain(self.grid), row_rule=self.row_rule, tolerance=self.tolerance,
+        out.update(method=self.method, grid=plain(self.grid), row_rule=self.row_rule, tolerance=self.tolerance,
                    start_speed=self.start_speed, end_speed=self.end_speed)
         if self.options:
             out["options"] = dict(self.options)
@@ -374,14 +374,6 @@ def _warn(message: str):
 
 def _grid_argument(grid):
     return np.asarray(grid, dtype=float) if isinstance(grid, tuple) else grid
-
-
-def _plain(value):
-    if isinstance(value, tuple):
-        return [_plain(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    return value
 
 
 def robot_spec(value, naming: Naming | None = None, base_dir=None) -> RobotSpec:
