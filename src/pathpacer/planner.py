@@ -93,7 +93,9 @@ class PlanResult:
         return self.trajectory.sample(dt_s)
 
     def summary(self) -> str:
-        return (f"{self.method} ({self.row_rule} rows), N = {self.grid.size - 1}: duration {self.duration_s:.6f} s, "
+        robot = self.trajectory.robot
+        joints = robot.describe() + "\n" if robot is not None and (robot.locked or robot.mimic) else ""
+        return joints + (f"{self.method} ({self.row_rule} rows), N = {self.grid.size - 1}: duration {self.duration_s:.6f} s, "
                 f"plan {1e3 * self.total_time_s:.2f} ms (build {1e3 * self.build_time_s:.2f}, solve "
                 f"{1e3 * self.solve_time_s:.2f}, verify {1e3 * self.verify_time_s:.2f})\n" + self.report.summary()
                 + ("" if self.positions is None else "\n" + self.positions.summary())
