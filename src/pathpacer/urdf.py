@@ -155,7 +155,7 @@ def load_urdf(urdf_path, joints=None, locked=None) -> LoadedUrdf:
                      f"{', '.join(moved)} (give locked=... for other positions).")
     reference = pinocchio.neutral(full)
     for name, joint in fixed.items():
-        if kinds[name] != "mimic" and kinds[name] != "other":
+        if kinds[name] not in ("mimic", "other"):
             _set_coordinate(full, reference, name, joint.position)
     lock_ids = sorted(full.getJointId(name) for name in fixed)
     model = pinocchio.buildReducedModel(full, lock_ids, reference) if lock_ids else pinocchio.Model(full)
@@ -220,7 +220,7 @@ def _default_position(model, name) -> tuple[float, str]:
     """A joint's default locked position: its neutral one, or the middle of its range if that lies outside."""
     joint = model.joints[model.getJointId(name)]
     kind = joint_kind(joint)
-    if kind in ("other", "mimic") or kind == "continuous":
+    if kind in ("other", "mimic", "continuous"):
         return 0.0, "not planned"
     lower, upper = model.lowerPositionLimit[joint.idx_q], model.upperPositionLimit[joint.idx_q]
     neutral = float(pinocchio.neutral(model)[joint.idx_q])
