@@ -102,9 +102,9 @@ def peaks():
     out = []
     for name, path in named:
         result = pp.plan(path, JERK, robot=robot, method="bspline", grid=100)
-        checked = pp.verify(path, result.profile, result.limits, robot, repair_above=0.0)
-        regular = pp.verify(path, result.profile, result.limits, robot, repair_above=10.0)
-        fine = pp.verify(path, result.profile, result.limits, robot, points_per_interval=400, repair_above=0.0)
+        checked = pp.verify(result.path, result.profile, result.limits, robot, repair_above=0.0)
+        regular = pp.verify(result.path, result.profile, result.limits, robot, repair_above=10.0)
+        fine = pp.verify(result.path, result.profile, result.limits, robot, points_per_interval=400, repair_above=0.0)
         out.append((name, regular.worst.ratio, checked.worst.ratio, fine.worst.ratio, checked.peak_points))
     return out
 

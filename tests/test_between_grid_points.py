@@ -49,7 +49,7 @@ def test_a_coarse_grid_holds_the_limits_between_its_points_by_rows_inside_or_by_
     safe = pp.plan(path, LIMITS, grid=8)  # rows inside each interval, at most 1/300 of the path apart
     assert safe.report.passed and not safe.report.repairs
     for result in (repaired, safe):
-        dense = pp.verify(path, result.profile, LIMITS.bounds(6), points_per_interval=200)
+        dense = pp.verify(result.path, result.profile, LIMITS.bounds(6), points_per_interval=200)
         assert dense.worst.ratio <= 1.0 + result.report.tolerance, "and on a denser check (200 points per interval)"
 
 
@@ -61,7 +61,7 @@ def test_dense_check_scales_exactly_with_a_scaled_profile():
     faster = pp.profiles.PiecewiseLinearProfile(result.grid, 1.21 * result.z)
     # at the regular check points only (no peak above 1000 % to look for between them): the same points for both
     report = pp.verify(path, faster, bounds, repair_above=10.0)
-    base = {c.limit: c.ratio for c in pp.verify(path, result.profile, bounds, repair_above=10.0).utilisation().values()}
+    base = {c.limit: c.ratio for c in pp.verify(result.path, result.profile, bounds, repair_above=10.0).utilisation().values()}
     scaled = {c.limit: c.ratio for c in report.utilisation().values()}
     assert scaled["velocity"] == pytest.approx(1.1 * base["velocity"], rel=1e-12)
     assert scaled["acceleration"] == pytest.approx(1.21 * base["acceleration"], rel=1e-12)
@@ -104,5 +104,5 @@ def test_a_check_with_nothing_it_can_check_passes_with_no_entries():
     path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS)
     result = pp.plan(path, LIMITS, grid=20)
     for bounds in ({}, {"torque": pp.Limits(torque=100.0).bounds(6)["torque"]}):  # torque needs a robot
-        report = pp.verify(path, result.profile, bounds)
+        report = pp.verify(result.path, result.profile, bounds)
         assert report.passed and report.worst is None and report.checks == ()

@@ -31,7 +31,7 @@ def test_jerk_stays_within_the_limit_analytically_and_by_finite_differences_at_1
     assert result.report.utilisation()["jerk"].ratio > 0.99, "the jerk limit binds"
     bound = result.limits["jerk"]
     mismatch = []
-    for dt in (1e-3, 5e-4):
+    for dt in (1e-3, 5e-4, 2.5e-4):
         samples = result.sample(dt)
         n = samples.t.size - 1  # the last step is shorter than dt
         fd = third_difference(samples.q[:n], dt)
@@ -39,10 +39,11 @@ def test_jerk_stays_within_the_limit_analytically_and_by_finite_differences_at_1
         assert bound.ratio(fd).max() <= 1 + result.report.tolerance
         mismatch.append(np.abs(fd - samples.qddd[2:n - 2]) / bound.upper)
     # two routes to one jerk: the difference quotient converges to the analytic jerk, as dt² where q⁗ is
-    # smooth, as dt at the profile's knots (where the third derivative of z jumps)
+    # smooth, as dt at the profile's knots (where the third derivative of z jumps; how near a sample falls to
+    # a knot varies with dt, so the largest mismatch is compared over a factor 4 in dt)
     assert np.quantile(mismatch[0], 0.99) < 1e-2 and mismatch[0].max() < 5e-2
     assert np.quantile(mismatch[1], 0.99) < 0.4 * np.quantile(mismatch[0], 0.99)
-    assert mismatch[1].max() < 0.6 * mismatch[0].max()
+    assert mismatch[2].max() < 0.5 * mismatch[0].max()
 
 
 def test_the_jerk_signal_is_continuous_for_a_cubic_profile_on_a_quintic_path():
@@ -139,7 +140,7 @@ def test_a_forty_times_denser_check_finds_no_jerk_beyond_the_tolerance(seed):
     # z'' has corners at the knots, and so has the jerk: knots on grid nodes put every corner on a checked point
     path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS) if seed is None else random_racer3_path(seed)
     result = pp.plan(path, pp.Limits(jerk=0.5 * JERK), robot=ROBOT, method="bspline", grid=100)
-    fine = pp.verify(path, result.profile, result.limits, ROBOT, points_per_interval=400)
+    fine = pp.verify(result.path, result.profile, result.limits, ROBOT, points_per_interval=400)
     # the check looks for the peaks between its points, so the tolerance holds on a much denser check too
     assert fine.worst.ratio <= 1 + result.report.tolerance
     assert fine.worst.ratio - result.report.worst.ratio < 5e-5
@@ -151,9 +152,9 @@ def test_the_check_finds_the_peaks_between_its_points_that_a_forty_times_denser_
     path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS) if seed is None else random_racer3_path(seed)
     result = pp.plan(path, pp.Limits(jerk=0.5 * JERK), robot=ROBOT, method="bspline", grid=100)
     # peaks looked for wherever a limit may pass 100 % between the check points (the planner: 100.05 %)
-    checked = pp.verify(path, result.profile, result.limits, ROBOT, repair_above=0.0)
-    fine = pp.verify(path, result.profile, result.limits, ROBOT, points_per_interval=400, repair_above=0.0)
-    regular = pp.verify(path, result.profile, result.limits, ROBOT, repair_above=10.0)  # no peak looked for
+    checked = pp.verify(result.path, result.profile, result.limits, ROBOT, repair_above=0.0)
+    fine = pp.verify(result.path, result.profile, result.limits, ROBOT, points_per_interval=400, repair_above=0.0)
+    regular = pp.verify(result.path, result.profile, result.limits, ROBOT, repair_above=10.0)  # no peak looked for
     assert checked.peak_points > 0
     assert regular.worst.ratio < checked.worst.ratio - 1e-5, "the largest peak lies between the regular points"
     assert checked.worst.ratio == pytest.approx(fine.worst.ratio, abs=1e-6)

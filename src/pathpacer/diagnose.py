@@ -44,10 +44,10 @@ def check_boundary_speeds(path: JointPath, bounds: dict[str, JointBounds], start
 def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: np.ndarray,
                           col_caps: np.ndarray, z_start: float, z_end: float,
                           static_torque: np.ndarray | None = None,
-                          torque: JointBounds | None = None) -> Infeasible:
+                          torque: JointBounds | None = None, speed_scale: float = 1.0) -> Infeasible:
     """The Infeasible error naming the limit and joint that must give, where, and by how much.
 
-    ``positions`` (M,) and ``q_at_points`` (M, n) describe the rows' points; ``col_caps`` the variables' upper
+    ``positions`` (M,) (the user's path parameter s) and ``q_at_points`` (M, n) describe the rows' points; ``col_caps`` the variables' upper
     bounds; ``static_torque`` (M, n) gravity plus Coulomb friction there (the torque at rest) [N·m].
     """
     R, n_var = rows.A.shape
@@ -85,7 +85,7 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
             "acceleration": "raise the acceleration limit or lower the boundary speeds",
             "velocity": "raise the velocity limit or lower the boundary speeds",
             "jerk": "raise the jerk limit or lower the boundary speeds"}[name]
-    boundary = _largest_boundary_speeds(rows, col_lower, col_upper, n_var, z_start, z_end)
+    boundary = _largest_boundary_speeds(rows, col_lower, col_upper, n_var, z_start, z_end, speed_scale)
     amount = (f"the limit must rise by {excess:.4g} {unit} ({100 * sigma:.3g} %)" if excess is not None
               else f"the rows must stretch by {100 * sigma:.3g} %")
     return Infeasible(f"no speed profile satisfies the {name} limit of joint {joint + 1} for s in "
@@ -138,11 +138,13 @@ def _elastic(rows: LinearRows, hard: np.ndarray, soft: np.ndarray, col_lower, co
     return float(slack[0]), stretch
 
 
-def _largest_boundary_speeds(rows: LinearRows, col_lower, col_upper, n_var, z_start, z_end) -> str:
-    """", the largest start_speed the limits allow is …" for each moving end, from an LP that maximises it."""
+def _largest_boundary_speeds(rows: LinearRows, col_lower, col_upper, n_var, z_start, z_end,
+                             speed_scale: float = 1.0) -> str:
+    """", the largest start_speed the limits allow is …" for each moving end, from an LP that maximises it
+    (``speed_scale``: ṡ per unit of the square root of the end variable, c on a stretched parameter)."""
     parts = []
     for label, index, value in (("start_speed", 0, z_start), ("end_speed", n_var - 1, z_end)):
-        if value <= 0:
+        if value is None or np.ndim(value) or value <= 0:  # free, or fixed with its slope: no single speed to raise
             continue
         lower, upper = col_lower.copy(), col_upper.copy()
         lower[index], upper[index] = 0.0, np.inf
@@ -150,5 +152,6 @@ def _largest_boundary_speeds(rows: LinearRows, col_lower, col_upper, n_var, z_st
         c[index] = 1.0
         outcome = solve_lp(LinearProgram(c, rows.A, rows.lower, rows.upper, lower, upper))
         if outcome.x is not None:
-            parts.append(f"the largest {label} the limits allow is {np.sqrt(max(outcome.x[index], 0.0)):.4g} 1/s")
+            largest = speed_scale * np.sqrt(max(outcome.x[index], 0.0))
+            parts.append(f"the largest {label} the limits allow is {largest:.4g} 1/s")
     return ("; " + " and ".join(parts)) if parts else ""

@@ -14,15 +14,20 @@ from .formulations.max_speed_lp import build_max_speed_lp, trapezoid_weights
 from .formulations.min_time_socp import build_min_time_socp
 from .formulations.points import EvaluationPoints
 from .formulations.rows import velocity_caps
+from .errors import Infeasible
 from .profiles import BSplineBasis, BSplineProfile, PiecewiseLinearProfile, linear_point_maps
+from .rest_points import EndCondition
 
 
 class PiecewiseLinearFamily:
     coarse_start = False  # its rows sit at the nodes already
 
-    def __init__(self, grid: np.ndarray, method: str):
+    def __init__(self, grid: np.ndarray, method: str, ends=(EndCondition(0.0), EndCondition(0.0)),
+                 stop_nodes=()):
         self.grid = grid
         self.method = method
+        self.ends = ends
+        self.stop_nodes = np.asarray(stop_nodes, dtype=int)  # z = 0 there: the motion stops
         # row generation in one live HiGHS model, as for B-spline z (about 25 rows per variable here): against
         # the whole LP held, faster at N = 1000 and with viscous friction, about even at N = 100, slower on a
         # chain of rows (benchmarks/row_generation_ablation.py); a repair round adds to a warm model
@@ -52,7 +57,13 @@ class PiecewiseLinearFamily:
         return linear_point_maps(self.grid, points.k, points.theta)
 
     def column_caps(self, node_caps):
-        return node_caps
+        caps = node_caps.copy()
+        caps[self.stop_nodes] = 0.0
+        return caps
+
+    def end_values(self):
+        """z_start, z_end for node_bounds: the squared boundary speeds."""
+        return self.ends[0].value, self.ends[1].value
 
     def caps_at_points(self, maps, node_caps, samples, bounds):
         # z at a point is the interpolation of node values, each below its cap
@@ -79,9 +90,11 @@ class BSplineFamily:
     row_generation = True  # 61 variables meet thousands of rows: see row_generation.py
     coarse_start = True    # the sequential scheme's start may leave out the rows between the nodes
 
-    def __init__(self, grid: np.ndarray, n_control: int, degree: int):
+    def __init__(self, grid: np.ndarray, n_control: int, degree: int,
+                 ends=(EndCondition(0.0), EndCondition(0.0))):
         from .solvers.highs import solve_lp
         self.grid = grid
+        self.ends = ends
         # knots on grid nodes: z'' has corners at knots, and so has the jerk; rows and the dense check sit at
         # the nodes, so they see every corner exactly instead of sampling around it
         spans = n_control - degree
@@ -114,6 +127,22 @@ class BSplineFamily:
     def column_caps(self, node_caps):
         return np.full(self.n_var, np.inf)
 
+    def end_values(self):
+        """z_start, z_end for node_bounds: p_0 (and p_1 with a given slope) at the start, p_last (and the one
+        before) at the end; None where the end is free. z'(start) = d (p_1 − p_0) / (t_{d+1} − t_1) on clamped
+        knots, and likewise at the end."""
+        t, d = self.basis.knots, self.basis.degree
+        out = []
+        for condition, span, sign in ((self.ends[0], t[d + 1] - t[1], 1.0), (self.ends[1], t[-2] - t[-d - 2], -1.0)):
+            if condition.value is None or condition.slope is None:
+                out.append(condition.value)
+                continue
+            inner = condition.value + sign * condition.slope * span / d
+            if inner < 0:
+                raise _negative_slope(condition, inner)
+            out.append((condition.value, inner))
+        return tuple(out)
+
     def caps_at_points(self, maps, node_caps, samples, bounds):
         # every B-spline point has its velocity row, so its own cap bounds z there
         return velocity_caps(samples.dq, bounds.get("velocity"))
@@ -143,6 +172,12 @@ class BSplineFamily:
 
     def profile(self, x):
         return BSplineProfile(self.basis, x, self.grid)
+
+
+def _negative_slope(condition, inner):
+    return Infeasible(f"the path acceleration asked at a moving end slows the motion so fast that its speed profile "
+                      f"would turn negative within the first knot span of the B-spline z (control point "
+                      f"{inner:.4g}); ask a smaller deceleration there, or a finer grid.")
 
 
 # rows inside the grid intervals at most this fraction of the path apart: the excess between rows falls with

@@ -15,6 +15,7 @@ from .formulations.rows import PointMaps, build_rows, reference_free, stacked, v
 from .limits import JointBounds, Limits
 from .path import JointPath, take_rows
 from .profiles import BSplineProfile, PiecewiseLinearProfile
+from .rest_points import RestPlan, resolve
 from .robot import Robot
 from .row_generation import RowGeneration
 from .solvers.status import Status
@@ -65,23 +66,33 @@ class PlanResult:
 
     @property
     def duration_s(self) -> float:
-        return self.profile.duration_s
+        """The motion's duration [s], dwells at stops included."""
+        return self.trajectory.duration_s
+
+    @property
+    def path(self) -> JointPath:
+        """The path as planned: ``profile`` is a profile along its parameter (a stretched σ where the B-spline
+        method comes to rest, ``pathpacer.rest_points``; the user's s otherwise)."""
+        return self.trajectory.path
 
     @property
     def grid(self) -> np.ndarray:
-        return self.profile.grid
+        return self.trajectory.path_motion(self.profile.grid, self.profile.speed, self.profile.speed)[0]
 
     @property
     def z(self) -> np.ndarray:
-        return self.profile.z
+        return self.path_speed**2
 
     @property
     def path_speed(self) -> np.ndarray:
-        return self.profile.speed
+        return self.trajectory.path_motion(self.profile.grid, self.profile.speed, self.profile.speed)[1]
 
     @property
     def path_acceleration(self) -> np.ndarray:
-        return self.profile.path_acceleration
+        if self.profile.kind != "bspline":  # per interval, constant there (s = σ for these methods)
+            return self.profile.path_acceleration
+        x = self.profile.grid
+        return self.trajectory.path_motion(x, self.profile.speed, self.profile.path_acceleration)[2]
 
     def sample(self, dt_s: float) -> SampledTrajectory:
         """The motion every ``dt_s`` seconds, ending exactly at ``duration_s``."""
@@ -97,7 +108,8 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
          grid=100, *, start_speed: float = 0.0, end_speed: float = 0.0, row_rule: str = "safe",
          tolerance: float = DEFAULT_TOLERANCE, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
          on_violation: str = "repair", max_repairs: int = 6, max_scp_iterations: int = 30,
-         scp_tolerance: float = 1e-7, control_points: int | None = None, degree: int = 3) -> PlanResult:
+         scp_tolerance: float = 1e-7, control_points: int | None = None, degree: int = 3,
+         start_acceleration=None, end_acceleration=None, stops=(), dwell_s=0.0) -> PlanResult:
     """Time-optimal motion along ``path`` within ``limits``.
 
     path: a JointPath. limits: Limits; with a robot, any limit left unset comes from ``robot.limits()``.
@@ -105,6 +117,14 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     (max-speed LP over a B-spline z: smooth, the method for jerk limits).
     grid: number of intervals N, or the grid points themselves (increasing, from path start to end).
     start_speed, end_speed: path speed ṡ [1/s] at the ends (0 = rest).
+    start_acceleration, end_acceleration: path acceleration s̈ [1/s²] at the ends, or "free"; by default zero
+    at a rest end when a jerk limit is imposed (the motion starts and stops with q̈ = 0 and its jerk within the
+    limit), free otherwise (from rest, a step of acceleration: an unbounded jerk at that instant). A number
+    needs method "bspline"; at a rest end it is ≥ 0 at the start, ≤ 0 at the end.
+    stops: path parameters s inside the path where the motion comes to rest, with the same rule as the ends
+    (zero acceleration under a jerk limit, unless an end is "free"); ``dwell_s`` [s], one for all or one per
+    stop, is how long it stays there (in the samples and exports). ``JointPath.waypoint_s`` gives the s of
+    the waypoints of ``JointPath.from_waypoints``.
     row_rule: "safe" (rows at both ends of each interval and inside it, at most 1/300 of the path apart, and
     on both sides of every Coulomb-friction reversal; row generation holds only those that bind) or "midpoint" (the
     paper's: one row per interval).
@@ -125,7 +145,10 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
                                        max_scp_iterations)
     points_per_interval, max_repairs = int(points_per_interval), int(max_repairs)
     check_boundary_speeds(path, bounds, start_speed, end_speed)
-    family = _family(method, grid_s, control_points, degree)
+    rest = resolve(path, grid_s, np.ndim(grid) == 0, method == "bspline", "jerk" in bounds, start_speed, end_speed,
+                   start_acceleration, end_acceleration, stops, dwell_s)
+    path, grid_s = rest.path, rest.grid  # from here on the path as planned, on its own parameter
+    family = _family(method, grid_s, control_points, degree, rest)
     points = family.initial_points(row_rule)
     if method == "bspline" or row_rule == "safe":  # the paper's midpoint rule is kept as it is
         points = _with_friction_reversals(points, path, grid_s, robot, bounds)
@@ -140,7 +163,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         reference = x if history else None
         baseline = history[-1].duration_s if history else None
         profile, x, outcome, history, build_round = _solve(path, bounds, robot, family, points, evaluations,
-                                                           state, start_speed, end_speed, max_scp_iterations,
+                                                           state, rest, max_scp_iterations,
                                                            scp_tolerance, reference, baseline,
                                                            coarse_start=round_index == 0)
         build_s += build_round
@@ -148,18 +171,20 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         iterations += sum(o.iterations for o in outcome)
         t1 = time.perf_counter()
         if dense_check is None:
-            dense_check = DenseCheck(path, grid_s, bounds, robot, points_per_interval)
+            dense_check = DenseCheck(path, grid_s, bounds, robot, points_per_interval, steps=rest.asked)
         report = dense_check(profile, tolerance, REPAIR_AIM * tolerance)
         verify_s += time.perf_counter() - t1
         if outcome[-1].status == Status.INACCURATE and not any("inaccurate" in n for n in notes):
             notes.append(f"{outcome[-1].backend} solved to reduced accuracy ({outcome[-1].message}): the plan "
                          f"passed the dense check, but may be slower than the optimum.")
-        result = PlanResult(method, family.rows_label(row_rule), outcome[-1].status, profile, report.with_repairs(repairs),
-                            Trajectory(path, profile, robot), bounds, build_s, solve_s, verify_s,
+        trajectory = Trajectory(path, profile, robot, _dwells(rest, profile))
+        result = PlanResult(method, family.rows_label(row_rule), outcome[-1].status, profile,
+                            report.with_repairs(repairs).on_path_parameter(rest.path_parameter), trajectory,
+                            bounds, build_s, solve_s, verify_s,
                             time.perf_counter() - started, iterations, tuple(history), tuple(notes))
         if report.passed:
             return result
-        worst = report.worst.describe()
+        worst = result.report.worst.describe()
         if on_violation == "raise":
             raise VerificationFailed(f"the dense check failed: {worst} exceeds the tolerance of "
                                      f"{100 * tolerance:g} %.", report=result.report, result=result)
@@ -169,7 +194,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         k, theta = report.violating_points
         points = points.plus(EvaluationPoints(k, theta, np.ones(k.size, dtype=bool)))
         repairs.append(f"round {round_index + 1}: {worst}; added rows at the {k.size} points above "
-                       f"{100 * (1 + REPAIR_AIM * tolerance):.6g} % (s = {_where(grid_s, k, theta)})")
+                       f"{100 * (1 + REPAIR_AIM * tolerance):.6g} % (s = {_where(grid_s, k, theta, rest)})")
     raise VerificationFailed(f"the dense check still fails after {max_repairs} repairs: {worst}; try a finer grid.",
                              report=result.report, result=result)
 
@@ -288,7 +313,7 @@ def _joined(old, new, order):
     return take_rows(joined, order)
 
 
-def _solve(path, bounds, robot, family, points, evaluations, state, start_speed, end_speed, max_iter,
+def _solve(path, bounds, robot, family, points, evaluations, state, rest, max_iter,
            scp_tol, x_reference=None, reference_duration=None, coarse_start=True):
     """One solve: a single LP/SOCP, or the sequential scheme when jerk limits or viscous friction are present.
 
@@ -311,7 +336,7 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
                for b in np.unique(points.batch)]
     maps = PointMaps.joined([b.maps for b in batches])
     col_caps = family.column_caps(node_caps)
-    z_start, z_end = start_speed**2, end_speed**2
+    z_start, z_end = family.end_values()
     engine = state.engine(family, bounds, col_caps, z_start, z_end)
     viscous = dynamics is not None and np.any(dynamics.d)
     sequential = "jerk" in bounds or viscous
@@ -326,8 +351,9 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
         build_s += time.perf_counter() - t1 - outcome.solve_time_s  # rows built (or generated) on the way
         outcomes.append(outcome)
         if outcome.status == Status.INFEASIBLE:
-            raise explain_infeasibility(engine.rows(batches, x_ref), positions, at_points.q, col_caps, z_start,
-                                        z_end, None if dynamics is None else dynamics.c, bounds.get("torque"))
+            raise explain_infeasibility(engine.rows(batches, x_ref), rest.path_parameter(positions), at_points.q,
+                                        col_caps, z_start, z_end, None if dynamics is None else dynamics.c,
+                                        bounds.get("torque"), speed_scale=rest.speed_scale)
         if not outcome.status.usable:
             raise SolverFailed(f"{outcome.backend} could not solve the {family.method} problem "
                                f"({outcome.status.value}: {outcome.message}) on a grid of {grid_s.size - 1} intervals.")
@@ -335,7 +361,7 @@ def _solve(path, bounds, robot, family, points, evaluations, state, start_speed,
         if not coarse:  # a coarse start is only a linearisation point: its profile is never used
             profile = family.profile(x)
             if profile.stalled_intervals.size:
-                raise _stalled(profile, "torque" in bounds)
+                raise _stalled(profile, "torque" in bounds, rest)
         if sequential and x_ref is None and not viscous and _jerk_ratio(maps, x, at_points, bounds) <= 1.0 + 1e-9:
             if coarse:  # it may: solve the start on every point before accepting it
                 coarse = False
@@ -439,9 +465,9 @@ def _rows_by_batch(batches, bounds, z_ref):
     return parts[0] if len(parts) == 1 else stacked(parts, offsets)
 
 
-def _family(method, grid_s, control_points, degree):
+def _family(method, grid_s, control_points, degree, rest: RestPlan):
     if method != "bspline":
-        return PiecewiseLinearFamily(grid_s, method)
+        return PiecewiseLinearFamily(grid_s, method, (rest.start, rest.end), rest.stop_nodes)
     if not (_is_number(degree) and float(degree).is_integer() and 2 <= degree <= 7):
         raise InvalidInput(f"plan: degree of the B-spline z must be a whole number from 2 to 7, got {degree!r} "
                            f"(3 gives a continuous jerk; for degree 1 use method 'linear').")
@@ -451,7 +477,7 @@ def _family(method, grid_s, control_points, degree):
         raise InvalidInput(f"plan: control_points must be a whole number from {int(degree) + 1} (degree + 1) to "
                            f"{most} (grid intervals + degree), got {control_points!r}; the knots sit on grid "
                            f"nodes, so a finer z needs a finer grid.")
-    return BSplineFamily(grid_s, int(n_control), int(degree))
+    return BSplineFamily(grid_s, int(n_control), int(degree), (rest.start, rest.end))
 
 
 def _with_friction_reversals(points, path, grid_s, robot, bounds) -> EvaluationPoints:
@@ -482,18 +508,27 @@ def _jerk_ratio(maps, x, samples, bounds):
     return float(bounds["jerk"].ratio(jerk).max())
 
 
-def _stalled(profile, torque_limited: bool):
+def _stalled(profile, torque_limited: bool, rest: RestPlan):
     grid_s = profile.grid
     k = int(np.searchsorted(grid_s, profile.stalled_position(), side="right") - 1)
     k = min(max(k, 0), grid_s.size - 2)
-    return Infeasible(f"the limits force the path speed to zero on s in [{grid_s[k]:.4f}, {grid_s[k + 1]:.4f}], "
+    start, end = rest.path_parameter(grid_s[[k, k + 1]])
+    return Infeasible(f"the limits force the path speed to zero on s in [{start:.4f}, {end:.4f}], "
                       f"so the motion cannot pass it; " + ("check the torque limits against gravity there."
                                                            if torque_limited else "check the limits there."),
-                      s_interval=(float(grid_s[k]), float(grid_s[k + 1])))
+                      s_interval=(float(start), float(end)))
+
+
+def _dwells(rest: RestPlan, profile) -> list[tuple[float, float]]:
+    """(profile time [s], dwell [s]) of each stop."""
+    if not rest.stop_nodes.size:
+        return []
+    at = profile.node_times[rest.stop_nodes] if profile.kind != "bspline" else profile.time_at(rest.grid[rest.stop_nodes])
+    return list(zip(np.atleast_1d(at), rest.dwell_s))
 
 
 
-def _where(grid_s, k, theta, most=4) -> str:
-    s = np.unique(np.round(grid_s[k] + theta * np.diff(grid_s)[k], 4))
+def _where(grid_s, k, theta, rest, most=4) -> str:
+    s = np.unique(np.round(rest.path_parameter(grid_s[k] + theta * np.diff(grid_s)[k]), 4))
     listed = ", ".join(f"{x:.4f}" for x in s[:most])
     return listed + (f", … {s[-1]:.4f}" if s.size > most else "")

@@ -206,6 +206,12 @@ class BSplineBasis:
 
 
 _GAUSS = np.polynomial.legendre.leggauss(12)
+# a span whose smaller end z is below this fraction of its larger one is integrated on graded pieces (the
+# substitution alone resolves z ≈ c s, not z ≈ ε s + c s² with a small ε)
+GRADED_BELOW = 1e-3
+GRADE_LEVELS = 52       # pieces half the last: the innermost is 2^-52 ≈ 2e-16 of its span
+STALL_SLOPE = 1e-12     # z = 0 at a span end with a slope into the span below this (relative to the span's
+# largest z, per span width): z ≈ c s² there, and the time to cross is infinite
 
 
 def _span_nodes(a, b):
@@ -241,7 +247,10 @@ class BSplineProfile:
     spans of a grid interval (on the benchmark and random Racer3 plans 1, 2, 4 and 8 spans agree to 1e-14),
     after the substitution s = a + (b − a)(3ξ² − 2ξ³) on each span, whose vanishing derivative at both ends
     cancels the 1/√ singularity where the motion starts or stops (z ≈ c·s): the time there is finite and
-    exact to quadrature accuracy.
+    exact to quadrature accuracy. Where z nearly vanishes at one end of a span (z ≈ ε s + c s², which the
+    substitution alone does not resolve), the span is integrated on pieces shrinking geometrically towards
+    that end; where z and z' both vanish there (z ≈ c s²), the time is infinite: the motion never gets across
+    (``stalled_intervals``), instead of a finite number that the quadrature would make of it.
     """
 
     kind = "bspline"
@@ -253,8 +262,12 @@ class BSplineProfile:
         self._z = basis.spline(self.p)
         self._derivatives: dict[int, BSpline] = {}  # made when first asked for: an SCP iterate needs none
         self._breaks, s, weights = basis.quadrature(self.grid, spans_per_interval)
-        z = self.z_at(s)
-        self._break_times = np.concatenate([[0.0], np.cumsum(_integrate(weights, z))])
+        times = _integrate(weights, self.z_at(s))
+        near = self._nearly_vanishing(self._breaks[:-1], self._breaks[1:])
+        if near.any():
+            times[near] = self._graded_time(self._breaks[:-1][near], self._breaks[1:][near])
+        self._span_times = times
+        self._break_times = np.concatenate([[0.0], np.cumsum(times)])
 
     @cached_property
     def z(self) -> np.ndarray:
@@ -286,7 +299,8 @@ class BSplineProfile:
 
     @property
     def stalled_intervals(self) -> np.ndarray:
-        return np.flatnonzero(~np.isfinite(np.diff(self._break_times)))
+        """Spans of the time law (``spans_per_interval`` per grid interval) the motion never gets across."""
+        return np.flatnonzero(~np.isfinite(self._span_times))
 
     def stalled_position(self) -> float:
         return float(self._breaks[self.stalled_intervals[0]])
@@ -296,9 +310,38 @@ class BSplineProfile:
         """s̈ = z'/2 at the grid points [1/s²]."""
         return 0.5 * self.dz_at(self.grid)
 
+    def _nearly_vanishing(self, a, b) -> np.ndarray:
+        """Spans [a, b] where the substitution alone is not exact: the smaller end z is below GRADED_BELOW of
+        the larger, but not zero with a slope into the span that dominates (z ≈ c s, what it cancels)."""
+        za, zb = self.z_at(a), self.z_at(b)
+        small, large = np.minimum(za, zb), np.maximum(za, zb)
+        slope = np.abs(self.dz_at(np.where(za <= zb, a, b))) * np.abs(b - a)
+        simple_zero = (small <= 0.0) & (slope >= GRADED_BELOW ** 0.5 * large)
+        return (small <= GRADED_BELOW * large) & ~simple_zero
+
+    def _graded_time(self, a, b) -> np.ndarray:
+        """∫ ds/√z over spans [a, b] (M,), on pieces halving towards the end with the smaller z, each with the
+        substitution; infinite where z and its slope into the span both vanish at that end."""
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        toward_b = self.z_at(b) < self.z_at(a)
+        near, far = np.where(toward_b, b, a), np.where(toward_b, a, b)
+        fractions = np.append(0.5 ** np.arange(GRADE_LEVELS + 1), 0.0)  # 1, 1/2, … , 0: from far to near
+        edges = near[:, None] + (far - near)[:, None] * fractions
+        s, weights = _span_nodes(np.minimum(edges[:, 1:], edges[:, :-1]), np.maximum(edges[:, 1:], edges[:, :-1]))
+        time = _integrate(weights, self.z_at(s)).sum(axis=-1)
+        slope = np.abs(self.dz_at(near)) * np.abs(far - near)
+        stalled = (self.z_at(near) <= 0.0) & (slope <= STALL_SLOPE * np.max(self.z_at(s), axis=(-2, -1)))
+        return np.where(stalled, np.inf, time)
+
     def _span_time(self, a, b):
+        a, b = np.broadcast_arrays(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
         s, weights = _span_nodes(a, b)
-        return _integrate(weights, self.z_at(s))
+        time = _integrate(weights, self.z_at(s))
+        near = self._nearly_vanishing(a, b) & (b > a)
+        if near.any():
+            time = np.array(time, dtype=float)
+            time[near] = self._graded_time(a[near], b[near])
+        return time
 
     def time_at(self, s) -> np.ndarray:
         """t(s) [s] for path parameters ``s``."""

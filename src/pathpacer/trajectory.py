@@ -152,31 +152,62 @@ class Trajectory:
     """A path followed with a speed profile: query at any time, sample at a rate.
 
     Piecewise-linear z: s̈ is constant within each interval, so the samples are exact; B-spline z: s(t) from
-    the profile's time law, inverted to machine precision.
+    the profile's time law, inverted to machine precision. ``path`` is the path as planned: on a stretched
+    parameter σ (``pathpacer.rest_points``) the samples' ``s`` is the user's path parameter φ(σ).
+    ``dwells``: (profile time [s] at which the motion is at rest, how long it stays there [s]) for each stop;
+    the samples hold still for that long (q̇ = q̈ = q⃛ = 0) and the motion goes on after it.
     """
 
-    def __init__(self, path: JointPath, profile, robot: Robot | None = None):
+    def __init__(self, path: JointPath, profile, robot: Robot | None = None, dwells=()):
         self.path = path
         self.profile = profile
         self.robot = robot
+        dwells = sorted((float(at), float(length)) for at, length in dwells if length > 0)
+        self._dwell_at = np.array([at for at, _ in dwells])
+        self._dwell_length = np.array([length for _, length in dwells])
+        # the real time at which each dwell begins: its profile time plus the dwells before it
+        self._dwell_start = self._dwell_at + np.concatenate([[0.0], np.cumsum(self._dwell_length)[:-1]])
 
     @property
     def duration_s(self) -> float:
-        return self.profile.duration_s
+        """The motion's duration [s], dwells included."""
+        return self.profile.duration_s + float(self._dwell_length.sum())
+
+    def _profile_time(self, t):
+        """The profile's own time at real times ``t``, and where the motion dwells (M,) bool."""
+        if not self._dwell_at.size:
+            return t, np.zeros(t.shape, dtype=bool)
+        k = np.searchsorted(self._dwell_start, t, side="right") - 1   # the last dwell begun by t
+        before = np.concatenate([[0.0], np.cumsum(self._dwell_length)])
+        started = k >= 0
+        into = np.where(started, t - self._dwell_start[np.maximum(k, 0)], 0.0)
+        holding = started & (into < self._dwell_length[np.maximum(k, 0)])
+        shifted = t - before[np.maximum(k, 0) + started.astype(int)]
+        return np.where(holding, self._dwell_at[np.maximum(k, 0)], np.where(started, shifted, t)), holding
 
     def at_time(self, t) -> SampledTrajectory:
         """The motion at times ``t`` (M,) [s], clipped to [0, duration]."""
-        t = np.atleast_1d(np.asarray(t, dtype=float))
-        s, sd, sdd, sddd = self.profile.at_time(t)
-        p = self.path.evaluate(s)
-        sd, sdd, sddd = sd[:, None], sdd[:, None], sddd[:, None]
+        t = np.clip(np.atleast_1d(np.asarray(t, dtype=float)), 0.0, self.duration_s)
+        tau, holding = self._profile_time(t)
+        x, xd, xdd, xddd = self.profile.at_time(tau)
+        xd, xdd, xddd = (np.where(holding, 0.0, v) for v in (xd, xdd, xddd))
+        p = self.path.evaluate(x)
+        sd, sdd, sddd = xd[:, None], xdd[:, None], xddd[:, None]
         qd = p.dq * sd
         qdd = p.ddq * sd**2 + p.dq * sdd
         qddd = p.dddq * sd**3 + 3 * p.ddq * sd * sdd + p.dq * sddd
-        tau = self.robot.inverse_dynamics(p.q, qd, qdd, p.dq) if self.robot is not None else None
+        tau_joint = self.robot.inverse_dynamics(p.q, qd, qdd, p.dq) if self.robot is not None else None
         names = tuple(self.path.joint_names) if self.path.joint_names else (
             self.robot.joint_names if self.robot is not None else None)
-        return SampledTrajectory(np.clip(t, 0, self.duration_s), s, p.q, qd, qdd, qddd, tau, names)
+        s = self.path.path_parameter(x) if hasattr(self.path, "path_parameter") else x
+        return SampledTrajectory(t, s, p.q, qd, qdd, qddd, tau_joint, names)
+
+    def path_motion(self, x, speed, acceleration):
+        """s, ṡ [1/s], s̈ [1/s²] in the user's path parameter from the planned parameter ``x`` (M,) and its
+        first two time derivatives."""
+        if hasattr(self.path, "path_motion"):
+            return self.path.path_motion(x, speed, acceleration, np.zeros_like(speed))[:3]
+        return np.asarray(x, dtype=float), speed, acceleration
 
     def sample(self, dt_s: float) -> SampledTrajectory:
         """Samples every ``dt_s`` [s] from 0; the last sample lands exactly on the end of the motion."""

@@ -16,6 +16,9 @@ MIN_CHECK_POINTS = 1000         # the interpolation error between check points f
 PEAK_RISE = 1e-3                # how far a peak between check points may rise above them, at most (measured:
 # up to 0.0034 % at N = 100, benchmarks/between_points.py); a check point further below the repair threshold
 # has no peak beside it to look for
+#: a step of q̈ at a rest point (or where an end acceleration is given) counts as a jerk of step × this rate: what
+#: a controller sampling at 1 kHz sees across the boundary
+STEP_RATE_HZ = 1000.0
 PEAK_SLACK = 1e-5               # a parabola's vertex this far below the threshold is looked at too: its estimate
 # of the peak is off by about that much where the quantity is not quite a parabola
 
@@ -31,11 +34,13 @@ class LimitCheck:
     t_s: float
     value: float
     bound: float
+    detail: str = ""
 
     def describe(self) -> str:
         unit = UNITS[self.limit]
+        detail = f" ({self.detail})" if self.detail else ""
         return (f"{self.limit} of joint {self.joint}: {self.value:.6g} {unit} against the limit {self.bound:.6g} "
-                f"{unit} ({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s")
+                f"{unit} ({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s{detail}")
 
 
 @dataclass(frozen=True)
@@ -72,6 +77,11 @@ class VerificationReport:
 
     def with_repairs(self, repairs) -> "VerificationReport":
         return replace(self, repairs=tuple(repairs))
+
+    def on_path_parameter(self, path_parameter) -> "VerificationReport":
+        """The report with each check's ``s`` mapped by ``path_parameter`` (from a planned parameter σ to s)."""
+        s = path_parameter(np.array([c.s for c in self.checks]))
+        return replace(self, checks=tuple(replace(c, s=float(x)) for c, x in zip(self.checks, s)))
 
     def summary(self) -> str:
         peaks = f", and {self.peak_points} at peaks between them" if self.peak_points else ""
@@ -124,8 +134,12 @@ class DenseCheck:
     arithmetic."""
 
     def __init__(self, path: JointPath, grid: np.ndarray, bounds: dict[str, JointBounds],
-                 robot: Robot | None = None, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL):
+                 robot: Robot | None = None, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
+                 steps: dict | None = None):
         self.bounds = bounds
+        # {parameter of a grid node: q̈ (n,) asked there}: at rest points and given end accelerations, a jump
+        # from it counts as a jerk (STEP_RATE_HZ); only where a jerk limit is imposed
+        self.steps = dict(steps or {}) if "jerk" in bounds else {}
         # on a coarse grid the check still samples the path finely: at least MIN_CHECK_POINTS in all
         self.points_per_interval = max(int(points_per_interval), -(-MIN_CHECK_POINTS // (grid.size - 1)) - 1)
         points_per_interval = self.points_per_interval
@@ -173,8 +187,35 @@ class DenseCheck:
                 value = values[name][i, j]
                 checks.append(LimitCheck(name, j + 1, float(ratio), float(at_s[i]), float(t_at[i]), float(value),
                                          float(limit.upper[j] if value >= 0 else limit.lower[j])))
+        if self.steps:
+            checks = self._with_steps(profile, checks)
         return VerificationReport(tuple(checks), tolerance, self.points_per_interval, self.n_points,
                                   (k[violating], theta[violating]), peak_points=int(peak_k.size))
+
+    def _with_steps(self, profile, checks: list[LimitCheck]) -> list[LimitCheck]:
+        """``checks`` with each joint's jerk check replaced by the jump of q̈ at a rest point (or a given end
+        acceleration) from the asked value, as a jerk at STEP_RATE_HZ, where that is larger."""
+        x = np.array(sorted(self.steps))
+        asked = np.array([self.steps[v] for v in x])
+        k = np.clip(np.searchsorted(self.grid, x, side="right") - 1, 0, self.grid.size - 2)
+        theta = np.clip((x - self.grid[k]) / np.diff(self.grid)[k], 0.0, 1.0)
+        at = profile.at_points(k, theta)
+        samples = self.path.evaluate(x)
+        step = joint_quantities(samples, at.z, at.dz, at.d2z, {"acceleration"})["acceleration"] - asked
+        jerk = self.bounds["jerk"]
+        value = step * STEP_RATE_HZ
+        ratio = jerk.ratio(value)
+        out = []
+        for check in checks:
+            j = check.joint - 1
+            i = int(np.argmax(ratio[:, j]))
+            if check.limit == "jerk" and ratio[i, j] > check.ratio:
+                check = LimitCheck("jerk", check.joint, float(ratio[i, j]), float(x[i]), float(at.t[i]),
+                                   float(value[i, j]), float(jerk.upper[j] if value[i, j] >= 0 else jerk.lower[j]),
+                                   f"a step of q̈ by {step[i, j]:.4g} rad/s² from the state asked at this rest "
+                                   f"point or end, seen at {STEP_RATE_HZ:g} Hz")
+            out.append(check)
+        return out
 
     def _values(self, profile, k, theta, samples):
         """The profile at the points (θ of intervals k) and every checked quantity there, (M, n) each."""

@@ -36,15 +36,19 @@ def trapezoid_weights(grid: np.ndarray) -> np.ndarray:
     return weights
 
 
-def node_bounds(z_caps: np.ndarray, z_start: float, z_end: float) -> tuple[np.ndarray, np.ndarray]:
+def node_bounds(z_caps: np.ndarray, z_start, z_end) -> tuple[np.ndarray, np.ndarray]:
     """0 ≤ x_i ≤ cap_i, with the first and last fixed to the squared boundary path speeds [1/s²].
 
     (For a clamped B-spline the first and last control points are z at the ends, so this serves both.)
+    ``z_start``, ``z_end``: a number fixes the end variable; a sequence fixes the first (last) few variables,
+    from the end inwards (a B-spline with a given end slope); None leaves them free.
     """
     lower = np.zeros(z_caps.size)
     upper = z_caps.copy()
-    lower[0] = upper[0] = z_start
-    lower[-1] = upper[-1] = z_end
+    for values, columns in ((z_start, np.arange(z_caps.size)), (z_end, np.arange(z_caps.size)[::-1])):
+        values = [] if values is None else np.atleast_1d(np.asarray(values, dtype=float))
+        for column, value in zip(columns, values):
+            lower[column] = upper[column] = value
     return lower, upper
 
 
