@@ -1,6 +1,7 @@
 """Profile families: how a method's variables map to z(s), which problem it builds, which backend solves it.
 
-- ``linear``: piecewise-linear z on the grid, the max-speed LP (HiGHS); velocity as column bounds.
+- ``linear``: piecewise-linear z on the grid, the max-speed LP (reachability by default, or HiGHS); velocity as
+  column bounds.
 - ``socp``: the same z, the min-time SOCP baseline (Clarabel).
 - ``bspline``: z a clamped B-spline of the given degree and number of control points, the max-speed LP
   (HiGHS); velocity rows at the constraint points, since control points are not values of z.
@@ -17,28 +18,21 @@ from .formulations.rows import velocity_caps
 from .errors import Infeasible
 from .profiles import BSplineBasis, BSplineProfile, PiecewiseLinearProfile, linear_point_maps
 from .rest_points import EndCondition
+from .solvers import Backend
+
+AT_REST = (EndCondition(0.0), EndCondition(0.0))
 
 
 class PiecewiseLinearFamily:
     coarse_start = False  # its rows sit at the nodes already
 
-    def __init__(self, grid: np.ndarray, method: str, ends=(EndCondition(0.0), EndCondition(0.0)),
-                 stop_nodes=()):
+    def __init__(self, grid: np.ndarray, method: str, backend: Backend, ends=AT_REST, stop_nodes=()):
         self.grid = grid
         self.method = method
-        self.ends = ends
+        self.backend = backend  # reachability (default), or HiGHS row generation, or Clarabel for the SOCP
+        self.ends = ends  # (start, end) EndCondition: the squared boundary speeds
         self.stop_nodes = np.asarray(stop_nodes, dtype=int)  # z = 0 there: the motion stops
-        # row generation in one live HiGHS model, as for B-spline z (about 25 rows per variable here): against
-        # the whole LP held, faster at N = 1000 and with viscous friction, about even at N = 100, slower on a
-        # chain of rows (benchmarks/row_generation_ablation.py); a repair round adds to a warm model
-        self.row_generation = method == "linear"
         self.n_var = grid.size
-        if method == "socp":
-            from .solvers.clarabel import solve_conic
-            self.solver = solve_conic
-        else:
-            from .solvers.highs import solve_lp
-            self.solver = solve_lp
 
     def initial_points(self, row_rule: str) -> EvaluationPoints:
         points = EvaluationPoints.for_rule(self.grid.size - 1, row_rule)
@@ -62,7 +56,7 @@ class PiecewiseLinearFamily:
         return caps
 
     def end_values(self):
-        """z_start, z_end for node_bounds: the squared boundary speeds."""
+        """z_start, z_end [1/s²] for node_bounds: the squared boundary speeds."""
         return self.ends[0].value, self.ends[1].value
 
     def caps_at_points(self, maps, node_caps, samples, bounds):
@@ -87,21 +81,18 @@ class PiecewiseLinearFamily:
 
 class BSplineFamily:
     method = "bspline"
-    row_generation = True  # 61 variables meet thousands of rows: see row_generation.py
     coarse_start = True    # the sequential scheme's start may leave out the rows between the nodes
 
-    def __init__(self, grid: np.ndarray, n_control: int, degree: int,
-                 ends=(EndCondition(0.0), EndCondition(0.0))):
-        from .solvers.highs import solve_lp
+    def __init__(self, grid: np.ndarray, n_control: int, degree: int, backend: Backend, ends=AT_REST):
         self.grid = grid
-        self.ends = ends
+        self.backend = backend  # HiGHS row generation: 61 variables meet thousands of rows (row_generation.py)
+        self.ends = ends  # (start, end) EndCondition: what the end control points are held to
         # knots on grid nodes: z'' has corners at knots, and so has the jerk; rows and the dense check sit at
         # the nodes, so they see every corner exactly instead of sampling around it
         spans = n_control - degree
         nodes = np.round(np.linspace(0, grid.size - 1, spans + 1)).astype(int)
         self.basis = BSplineBasis(grid[0], grid[-1], n_control, degree, breaks=grid[nodes])
         self.n_var = n_control
-        self.solver = solve_lp
 
     def rows_label(self, row_rule: str) -> str:
         """Where the rows sit, for reports (whatever row_rule)."""
@@ -128,8 +119,8 @@ class BSplineFamily:
         return np.full(self.n_var, np.inf)
 
     def end_values(self):
-        """z_start, z_end for node_bounds: p_0 (and p_1 with a given slope) at the start, p_last (and the one
-        before) at the end; None where the end is free. z'(start) = d (p_1 − p_0) / (t_{d+1} − t_1) on clamped
+        """z_start, z_end [1/s²] for node_bounds: p_0 (and p_1 with a given slope) at the start, p_last (and the
+        one before) at the end; None where the end is free. z'(start) = d (p_1 − p_0) / (t_{d+1} − t_1) on clamped
         knots, and likewise at the end."""
         t, d = self.basis.knots, self.basis.degree
         out = []
@@ -139,7 +130,9 @@ class BSplineFamily:
                 continue
             inner = condition.value + sign * condition.slope * span / d
             if inner < 0:
-                raise _negative_slope(condition, inner)
+                raise Infeasible(f"the path acceleration asked at a moving end slows the motion so fast that the "
+                                 f"B-spline z would turn negative within its first knot span (control point "
+                                 f"{inner:.4g} 1/s²); ask a smaller deceleration there, or a finer grid.")
             out.append((condition.value, inner))
         return tuple(out)
 
@@ -172,12 +165,6 @@ class BSplineFamily:
 
     def profile(self, x):
         return BSplineProfile(self.basis, x, self.grid)
-
-
-def _negative_slope(condition, inner):
-    return Infeasible(f"the path acceleration asked at a moving end slows the motion so fast that its speed profile "
-                      f"would turn negative within the first knot span of the B-spline z (control point "
-                      f"{inner:.4g}); ask a smaller deceleration there, or a finer grid.")
 
 
 # rows inside the grid intervals at most this fraction of the path apart: the excess between rows falls with

@@ -383,6 +383,7 @@ class BSplineProfile:
             s = s_new
             if np.all((last_step <= 4e-16 * (1.0 + np.abs(s))) | (high - low <= 4e-16 * (1.0 + np.abs(s)))):
                 break
+        s = np.where(t >= self.duration_s, self._breaks[-1], np.where(t <= 0.0, self._breaks[0], s))  # the ends exactly
         z = self.z_at(s)
         root = np.sqrt(z)
         return s, root, 0.5 * self.dz_at(s), 0.5 * self.d2z_at(s) * root

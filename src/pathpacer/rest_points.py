@@ -149,6 +149,9 @@ class ReparametrisedPath(JointPath):
         a, b, c = d1[:, None], d2[:, None], d3[:, None]
         return PathSamples(sigma, p.q, p.dq * a, p.ddq * a**2 + p.dq * b, p.dddq * a**3 + 3 * p.ddq * a * b + p.dq * c)
 
+    def corners(self) -> np.ndarray:
+        return self.stretch.parameter(self.base.corners())
+
     def _find_direction_changes(self, samples):
         found = [self.base.direction_changes(j) for j in range(self.n_joints)]
         sigma = self.stretch.parameter(np.concatenate(found))  # φ is increasing: a reversal in s is one in σ

@@ -34,13 +34,15 @@ class LimitCheck:
     t_s: float
     value: float
     bound: float
-    detail: str = ""
+    unit: str = ""     # of value and bound (rad/s … N·m, or m/s … N for a prismatic joint)
+    label: str = ""    # the joint, e.g. "joint 3 (panda_joint3)"
+    detail: str = ""   # what the value is, where it is not the quantity itself (a step at a rest point)
 
     def describe(self) -> str:
-        unit = UNITS[self.limit]
+        unit = self.unit or UNITS[self.limit]
         detail = f" ({self.detail})" if self.detail else ""
-        return (f"{self.limit} of joint {self.joint}: {self.value:.6g} {unit} against the limit {self.bound:.6g} "
-                f"{unit} ({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s{detail}")
+        return (f"{self.limit} of {self.label or f'joint {self.joint}'}: {self.value:.6g} {unit} against the limit "
+                f"{self.bound:.6g} {unit} ({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s{detail}")
 
 
 @dataclass(frozen=True)
@@ -54,6 +56,7 @@ class VerificationReport:
     violating_points: tuple[np.ndarray, np.ndarray] = field(repr=False)  # (interval k, position θ in it)
     repairs: tuple[str, ...] = ()
     peak_points: int = 0  # points added at local maxima between the regular ones
+    unset: tuple[str, ...] = ()  # the limits left unset for some joint, e.g. "torque of joint 3 (panda_joint3)"
 
     @property
     def passed(self) -> bool:
@@ -88,6 +91,8 @@ class VerificationReport:
         lines = [f"dense check: {self.n_points} points ({self.points_per_interval} inside each interval and its "
                  f"ends{peaks}), tolerance {100 * self.tolerance:g} %: {'passed' if self.passed else 'FAILED'}"]
         lines += ["  " + check.describe() for check in self.utilisation().values()]
+        if self.unset:
+            lines.append(f"  not checked (no limit set): {', '.join(self.unset)}")
         lines += [f"  repair: {r}" for r in self.repairs]
         return "\n".join(lines)
 
@@ -137,8 +142,8 @@ class DenseCheck:
                  robot: Robot | None = None, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
                  steps: dict | None = None):
         self.bounds = bounds
-        # {parameter of a grid node: q̈ (n,) asked there}: at rest points and given end accelerations, a jump
-        # from it counts as a jerk (STEP_RATE_HZ); only where a jerk limit is imposed
+        # {parameter of a grid node: q̈ (n,) asked there}: at rest points and given end accelerations a jump from
+        # it counts as a jerk (STEP_RATE_HZ), where a jerk limit is imposed
         self.steps = dict(steps or {}) if "jerk" in bounds else {}
         # on a coarse grid the check still samples the path finely: at least MIN_CHECK_POINTS in all
         self.points_per_interval = max(int(points_per_interval), -(-MIN_CHECK_POINTS // (grid.size - 1)) - 1)
@@ -185,23 +190,27 @@ class DenseCheck:
             limit = self.bounds[name]
             for j, (i, ratio) in enumerate(zip(index.tolist(), largest)):
                 value = values[name][i, j]
+                if np.isinf(limit.upper[j]) and np.isinf(limit.lower[j]):
+                    continue  # that joint's limit is unset: reported in ``unset``
                 checks.append(LimitCheck(name, j + 1, float(ratio), float(at_s[i]), float(t_at[i]), float(value),
-                                         float(limit.upper[j] if value >= 0 else limit.lower[j])))
+                                         float(limit.upper[j] if value >= 0 else limit.lower[j]), limit.unit(j),
+                                         limit.label(j)))
         if self.steps:
             checks = self._with_steps(profile, checks)
+        unset = tuple(f"{name} of {limit.label(j)}" for name, limit in self.bounds.items() if name in values
+                      for j in limit.unset)
         return VerificationReport(tuple(checks), tolerance, self.points_per_interval, self.n_points,
-                                  (k[violating], theta[violating]), peak_points=int(peak_k.size))
+                                  (k[violating], theta[violating]), peak_points=int(peak_k.size), unset=unset)
 
     def _with_steps(self, profile, checks: list[LimitCheck]) -> list[LimitCheck]:
-        """``checks`` with each joint's jerk check replaced by the jump of q̈ at a rest point (or a given end
-        acceleration) from the asked value, as a jerk at STEP_RATE_HZ, where that is larger."""
+        """``checks`` with each joint's jerk check replaced by the jump of q̈ at a rest point (or where an end
+        acceleration is given) from the asked value, as a jerk at STEP_RATE_HZ, where that is larger."""
         x = np.array(sorted(self.steps))
         asked = np.array([self.steps[v] for v in x])
         k = np.clip(np.searchsorted(self.grid, x, side="right") - 1, 0, self.grid.size - 2)
         theta = np.clip((x - self.grid[k]) / np.diff(self.grid)[k], 0.0, 1.0)
         at = profile.at_points(k, theta)
-        samples = self.path.evaluate(x)
-        step = joint_quantities(samples, at.z, at.dz, at.d2z, {"acceleration"})["acceleration"] - asked
+        step = joint_quantities(self.path.evaluate(x), at.z, at.dz, at.d2z, {"acceleration"})["acceleration"] - asked
         jerk = self.bounds["jerk"]
         value = step * STEP_RATE_HZ
         ratio = jerk.ratio(value)
@@ -210,10 +219,11 @@ class DenseCheck:
             j = check.joint - 1
             i = int(np.argmax(ratio[:, j]))
             if check.limit == "jerk" and ratio[i, j] > check.ratio:
-                check = LimitCheck("jerk", check.joint, float(ratio[i, j]), float(x[i]), float(at.t[i]),
-                                   float(value[i, j]), float(jerk.upper[j] if value[i, j] >= 0 else jerk.lower[j]),
-                                   f"a step of q̈ by {step[i, j]:.4g} rad/s² from the state asked at this rest "
-                                   f"point or end, seen at {STEP_RATE_HZ:g} Hz")
+                check = replace(check, ratio=float(ratio[i, j]), s=float(x[i]), t_s=float(at.t[i]),
+                                value=float(value[i, j]),
+                                bound=float(jerk.upper[j] if value[i, j] >= 0 else jerk.lower[j]),
+                                detail=f"a step of q̈ by {step[i, j]:.4g} from the state asked at this rest point "
+                                       f"or end, seen at {STEP_RATE_HZ:g} Hz")
             out.append(check)
         return out
 
@@ -260,13 +270,22 @@ class DenseCheck:
 
 
 def check_points(path: JointPath, grid: np.ndarray, points_per_interval: int, robot: Robot | None = None):
-    """(k, θ) of the dense check: both ends and ``points_per_interval`` points inside each interval, and with a
-    robot, both sides of each reversal of a joint with Coulomb friction (``friction_reversals``)."""
+    """(k, θ) of the dense check: both ends and ``points_per_interval`` points inside each interval, both sides
+    of every corner of the path (``path_corners``), and with a robot, both sides of each reversal of a joint with
+    Coulomb friction (``friction_reversals``)."""
     n = grid.size - 1
     u = np.linspace(0.0, 1.0, points_per_interval + 2)
     k, theta = np.repeat(np.arange(n), u.size), np.tile(u, n)
+    k_corner, theta_corner = path_corners(path, grid)
     k_extra, theta_extra = friction_reversals(path, grid, robot)
-    return np.concatenate([k, k_extra]), np.concatenate([theta, theta_extra])
+    return np.concatenate([k, k_corner, k_extra]), np.concatenate([theta, theta_corner, theta_extra])
+
+
+def path_corners(path: JointPath, grid: np.ndarray):
+    """(k, θ) on both sides of every breakpoint of the path where q‴ may jump (a cubic spline's knots): there
+    acceleration, torque and jerk have corners between which no parabola fits, and a segment shorter than the
+    check's spacing would be stepped over."""
+    return _both_sides(path.corners(), path, grid)
 
 
 def friction_reversals(path: JointPath, grid: np.ndarray, robot: Robot | None):
@@ -275,6 +294,13 @@ def friction_reversals(path: JointPath, grid: np.ndarray, robot: Robot | None):
     if robot is None or not np.any(robot.coulomb_friction):
         return np.empty(0, dtype=int), np.empty(0)
     s = np.concatenate([path.direction_changes(j) for j in np.flatnonzero(robot.coulomb_friction)])
+    return _both_sides(s, path, grid)
+
+
+def _both_sides(s, path: JointPath, grid: np.ndarray):
+    """(k, θ) of the points 1e-9 of the path length before and after each of ``s``."""
+    if s.size == 0:
+        return np.empty(0, dtype=int), np.empty(0)
     gap = 1e-9 * path.length
     s = np.clip(np.concatenate([s - gap, s + gap]), grid[0], grid[-1])
     k = np.clip(np.searchsorted(grid, s, side="right") - 1, 0, grid.size - 2)
