@@ -25,6 +25,9 @@ DEFAULT_TOLERANCE = 1e-3
 #: margin of ~5× and still catches a qd column off by more than 1 % of the limit anywhere (scaled by 2 %
 #: where a joint runs at 50 % of its limit, or taken from another motion).
 DEFAULT_CONSISTENCY_TOLERANCE = 1e-2
+#: A sample whose every |qd| is below this fraction of the joint's velocity scale is at rest: a file that starts
+#: (or ends) there is taken to start from (or end in) rest, q̈ = 0 before (after) it
+REST_SPEED = 1e-9
 CHECK_ORDER = ("velocity", "acceleration", "jerk", "torque")
 
 
@@ -52,7 +55,7 @@ class Finding:
 
 def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limits | dict | None,
                   tolerance: float = DEFAULT_TOLERANCE,
-                  consistency_tolerance: float = DEFAULT_CONSISTENCY_TOLERANCE) -> list[Finding]:
+                  consistency_tolerance: float = DEFAULT_CONSISTENCY_TOLERANCE, rest_ends: bool = True) -> list[Finding]:
     """Check ``samples`` against ``limits`` (Limits, or a dict of JointBounds) and the ``robot`` model.
 
     Returns one Finding per imposed limit (its most utilised joint), one for the positions (with a robot whose
@@ -63,7 +66,11 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
     ``travel_direction`` (at a rest sample, the direction of the motion that follows it); it is skipped without
     a robot. Jerk, when imposed, is the larger of the file's qddd and the finite difference of qdd between
     samples (what a controller stepping through the samples sees; a piecewise-linear z profile has jumps
-    of qdd that its qddd column does not show).
+    of qdd that its qddd column does not show); where the file starts or ends at rest (qd = 0) and
+    ``rest_ends``, a rest sample is padded before the first and after the last, one step of the file's own
+    rate away, so that a step of qdd from rest counts as the jerk it is (|qdd| / step). The consistency
+    compares the finite differences of q with qd and qdd (q[k+1] − q[k] against the Hermite rule
+    Δt (qd[k] + qd[k+1]) / 2 + Δt² (qdd[k] − qdd[k+1]) / 12).
     """
     _validate(samples, robot)
     n = samples.n_joints
@@ -72,7 +79,8 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
     findings = []
     values = {"velocity": (samples.qd, ""), "acceleration": (samples.qdd, "")}
     if "jerk" in bounds:
-        values["jerk"] = _jerk(samples, bounds["jerk"])
+        values["jerk"] = _jerk(samples, bounds["jerk"], _rest_ends(samples, bounds.get("velocity")) if rest_ends
+                               else (False, False))
     if "torque" in bounds:
         if robot is None:
             findings.append(Finding("torque", 0, 0.0, 0.0, 0.0, 0.0, 1 + tolerance,
@@ -177,29 +185,52 @@ def _positions(samples: SampledTrajectory, robot: Robot, allowed: float) -> list
                     f"range [{lower[j]:.6g}, {upper[j]:.6g}]", unit=unit("position", robot.joint_kinds[j]))]
 
 
-def _jerk(samples: SampledTrajectory, bound: JointBounds):
+def _rest_ends(samples: SampledTrajectory, velocity: JointBounds | None) -> tuple[bool, bool]:
+    """Whether the first and the last sample are at rest (every |qd| below REST_SPEED of its scale)."""
+    qd = np.abs(np.asarray(samples.qd, dtype=float))
+    scale = np.minimum(velocity.upper, -velocity.lower) if velocity is not None else np.max(qd, axis=0)
+    scale = np.where(np.isfinite(scale) & (scale > 0), scale, 1.0)
+    return bool(np.all(qd[0] <= REST_SPEED * scale)), bool(np.all(qd[-1] <= REST_SPEED * scale))
+
+
+def _jerk(samples: SampledTrajectory, bound: JointBounds, rest: tuple[bool, bool] = (False, False)):
     """Per-sample jerk: the worse of the qddd column and the forward difference of qdd (steps shorter than
     half the typical step, such as a short last step, are left out of the difference: they would turn a
-    rounding-level change of qdd into a huge jerk)."""
+    rounding-level change of qdd into a huge jerk); at an end at rest (``rest``: start, end), also the step
+    from q̈ = 0 at a padded rest sample one typical step away."""
     t = np.asarray(samples.t, dtype=float)
     steps = np.diff(t)
+    typical = np.median(steps)
     difference = np.zeros_like(samples.qdd)
-    regular = steps >= 0.5 * np.median(steps)
+    regular = steps >= 0.5 * typical
     difference[:-1][regular] = np.diff(samples.qdd, axis=0)[regular] / steps[regular, None]
-    if samples.qddd is None:
-        return difference, "finite difference of qdd"
-    column = np.asarray(samples.qddd, dtype=float)
-    use_column = bound.ratio(column) >= bound.ratio(difference)
-    if use_column.all():
-        return column, "qddd column"
-    return np.where(use_column, column, difference), "finite difference of qdd (the worse of it and qddd)"
+    detail = "finite difference of qdd"
+    if samples.qddd is not None:
+        column = np.asarray(samples.qddd, dtype=float)
+        use_column = bound.ratio(column) >= bound.ratio(difference)
+        detail = "qddd column" if use_column.all() else "finite difference of qdd (the worse of it and qddd)"
+        difference = np.where(use_column, column, difference)
+    for at_rest, row, sign, where in ((rest[0], 0, 1.0, "before the start"), (rest[1], -1, -1.0, "after the end")):
+        if not at_rest:
+            continue
+        step = sign * np.asarray(samples.qdd[row], dtype=float) / typical  # from (to) q̈ = 0 at the padded sample
+        worse = bound.ratio(step) > bound.ratio(difference[row])
+        if worse.any() and bound.ratio(step).max() >= bound.ratio(difference).max():
+            detail = (f"a step of qdd from rest: the finite difference against a rest sample padded {where}, "
+                      f"{typical:g} s away")
+        difference[row] = np.where(worse, step, difference[row])
+    return difference, detail
 
 
 def _consistency(samples: SampledTrajectory, velocity: JointBounds | None, allowed: float) -> Finding:
     t = np.asarray(samples.t, dtype=float)
     q, qd = np.asarray(samples.q, dtype=float), np.asarray(samples.qd, dtype=float)
-    derivative = np.diff(q, axis=0) / np.diff(t)[:, None]
+    step = np.diff(t)[:, None]
+    derivative = np.diff(q, axis=0) / step
     mismatch = derivative - 0.5 * (qd[1:] + qd[:-1])
+    if "qdd" not in getattr(samples, "derived", ()):  # Hermite: exact to O(Δt⁴) where the motion is smooth
+        qdd = np.asarray(samples.qdd, dtype=float)
+        mismatch = mismatch - step * (qdd[:-1] - qdd[1:]) / 12.0
     if velocity is not None:
         scale = np.minimum(velocity.upper, -velocity.lower)
         label = "velocity limit"

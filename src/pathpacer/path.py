@@ -74,6 +74,7 @@ class JointPath:
         self.joint_names = list(joint_names) if joint_names is not None else None
         self.spline = spline
         self._direction_changes = None
+        self.waypoint_s = None  # from_waypoints: the s of each waypoint (to stop at some: plan(stops=...))
         knots = _interior_knots(spline)
         self._knots_s = (knots - self._x_start) / self._x_length
         segments = np.diff(np.concatenate([[0.0], self._knots_s, [1.0]]))
@@ -94,7 +95,8 @@ class JointPath:
         waypoints, like any smooth interpolant) or "monotone" (C³, degree 7, shape-preserving: between two
         waypoints each joint moves only from the one value to the other, so no joint passes beyond its
         waypoints; pathpacer.interpolants). ``s`` (m,) gives the waypoints' parameters; by default the
-        cumulative joint-space chord length, scaled to [0, 1].
+        cumulative joint-space chord length, scaled to [0, 1]. The path's ``waypoint_s`` holds each waypoint's s
+        (``plan(..., stops=path.waypoint_s[[2]])`` comes to rest at the third waypoint).
         """
         if shape not in WAYPOINT_SHAPES:
             raise InvalidInput(f"JointPath.from_waypoints: shape must be one of {', '.join(map(repr, WAYPOINT_SHAPES))}, "
@@ -134,10 +136,16 @@ class JointPath:
                                    f"values, one per waypoint.")
         if shape == "monotone":
             from .interpolants import monotone_c3
-            return cls(monotone_c3(s, Q), joint_names=joint_names)
+            return cls._with_waypoints(monotone_c3(s, Q), s, joint_names)
         natural = [(2, np.zeros(Q.shape[1])), (3, np.zeros(Q.shape[1]))]
         spline = make_interp_spline(s, Q, k=5, bc_type=(natural, natural))
-        return cls(spline, joint_names=joint_names)
+        return cls._with_waypoints(spline, s, joint_names)
+
+    @classmethod
+    def _with_waypoints(cls, spline, s, joint_names) -> "JointPath":
+        path = cls(spline, joint_names=joint_names)
+        path.waypoint_s = (s - s[0]) / (s[-1] - s[0])  # in the path's own s ∈ [0, 1]
+        return path
 
     @property
     def length(self) -> float:

@@ -370,16 +370,17 @@ class BSplineProfile:
         j = np.clip(np.searchsorted(self._break_times, t, side="right") - 1, 0, self._breaks.size - 2)
         low, high = self._breaks[j].copy(), self._breaks[j + 1].copy()
         s = 0.5 * (low + high)
-        last_step = high - low
+        last_step = step_before = high - low
         for _ in range(200):
             error = self.time_at(s) - t
             low = np.where(error < 0, s, low)
             high = np.where(error >= 0, s, high)
             newton = s - error * np.sqrt(self.z_at(s))
             # Newton where it stays in the bracket and converges fast; near z = 0 it crawls: bisect there
-            fast = (newton > low) & (newton < high) & (np.abs(newton - s) < 0.5 * last_step)
-            s_new = np.where(fast, newton, 0.5 * (low + high))
-            last_step = np.abs(s_new - s)
+            # (as rtsafe: against the step before the last, or one bisection would make every later step bisect)
+            fast = (newton >= low) & (newton <= high) & (np.abs(newton - s) < 0.5 * step_before)
+            s_new = np.where(error == 0, s, np.where(fast, newton, 0.5 * (low + high)))  # a root found stays
+            step_before, last_step = last_step, np.abs(s_new - s)
             s = s_new
             if np.all((last_step <= 4e-16 * (1.0 + np.abs(s))) | (high - low <= 4e-16 * (1.0 + np.abs(s)))):
                 break

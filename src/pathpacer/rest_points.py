@@ -89,7 +89,7 @@ class Reparametrisation:
             if total < 0.5 and np.all(gaps >= needed * delta * (1 + 1e-9)):
                 break
             delta *= 0.8
-        self.delta, self.scale, self.sigma = delta, scale, sigma
+        self.delta, self.scale, self.sigma, self._s = delta, scale, sigma, s
         self._left_of = np.concatenate([[0.0], np.cumsum(self._unit * (before + after))]) * delta
         self._before, self._after = before.astype(bool), after.astype(bool)
         self._coefficients = np.array([_COEFFICIENTS[r.kind] for r in self.rest_points]).reshape(-1, 4, 10)
@@ -111,6 +111,7 @@ class Reparametrisation:
         own = np.where(side < 0, np.where(before, unit - integral, 0.0),
                        np.where(before, unit, 0.0) + np.where(after, integral, 0.0))
         phi = np.clip(c * (flat - self._left_of[i] - delta * own), 0.0, 1.0)
+        phi = np.where(x == 0, self._s[i], phi)  # the rest points themselves exactly
         return tuple(v.reshape(sigma.shape) for v in (phi, c * (1.0 - g), -c * side * dg / delta, -c * d2g / delta**2))
 
     def parameter(self, s) -> np.ndarray:

@@ -118,7 +118,8 @@ def joint_quantities(samples, z, dz, d2z, need: set[str],
 
 def verify(path: JointPath, profile, bounds: dict[str, JointBounds], robot: Robot | None = None,
            points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
-           tolerance: float = DEFAULT_TOLERANCE, repair_above: float | None = None) -> VerificationReport:
+           tolerance: float = DEFAULT_TOLERANCE, repair_above: float | None = None,
+           steps: dict | None = None) -> VerificationReport:
     """Evaluate every limit in ``bounds`` at both ends of each interval and ``points_per_interval`` points inside
     (more on coarse grids: at least MIN_CHECK_POINTS in all), and on both sides of every point where a joint
     with Coulomb friction reverses (its torque jumps there); and where three neighbouring points inside an
@@ -128,9 +129,11 @@ def verify(path: JointPath, profile, bounds: dict[str, JointBounds], robot: Robo
     (batched RNEA, friction added) on the motion q, q̇, q̈ at the points, not from the projected form
     a z' + b z + c + d √z the planner's rows use. Torque is checked only when a robot is given.
     ``violating_points`` lists the points (interval k, position θ) whose ratio exceeds 1 + ``repair_above``
-    (default: the tolerance).
+    (default: the tolerance). ``steps``: {path parameter of a grid node: q̈ (n,) [rad/s²] asked there} (a
+    plan's rest points, ``RestPlan.asked``): with a jerk limit, a jump of q̈ from it counts as the jerk a
+    controller at STEP_RATE_HZ sees.
     """
-    return DenseCheck(path, profile.grid, bounds, robot, points_per_interval)(profile, tolerance, repair_above)
+    return DenseCheck(path, profile.grid, bounds, robot, points_per_interval, steps)(profile, tolerance, repair_above)
 
 
 class DenseCheck:

@@ -36,18 +36,26 @@ def trapezoid_weights(grid: np.ndarray) -> np.ndarray:
     return weights
 
 
+# in the problem's time unit (pathpacer.scaling), where z is of order one: 1e-3 of a typical path speed
+FREE_END_FLOOR = 1e-6
+
+
 def node_bounds(z_caps: np.ndarray, z_start, z_end) -> tuple[np.ndarray, np.ndarray]:
     """0 ≤ x_i ≤ cap_i, with the first and last fixed to the squared boundary path speeds [1/s²].
 
     (For a clamped B-spline the first and last control points are z at the ends, so this serves both.)
     ``z_start``, ``z_end``: a number fixes the end variable; a sequence fixes the first (last) few variables,
-    from the end inwards (a B-spline with a given end slope); None leaves them free.
+    from the end inwards (a B-spline with a given end slope); None leaves it free, but at least FREE_END_FLOOR
+    (a rest end of the B-spline method, on a stretched parameter: there w = σ̇² > 0, and a w that vanished there
+    with its slope would never set off).
     """
     lower = np.zeros(z_caps.size)
     upper = z_caps.copy()
     for values, columns in ((z_start, np.arange(z_caps.size)), (z_end, np.arange(z_caps.size)[::-1])):
-        values = [] if values is None else np.atleast_1d(np.asarray(values, dtype=float))
-        for column, value in zip(columns, values):
+        if values is None:
+            lower[columns[0]] = min(FREE_END_FLOOR, upper[columns[0]])
+            continue
+        for column, value in zip(columns, np.atleast_1d(np.asarray(values, dtype=float))):
             lower[column] = upper[column] = value
     return lower, upper
 

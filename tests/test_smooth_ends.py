@@ -1,0 +1,202 @@
+"""Smooth starts and stops: zero acceleration at rest under a jerk limit, given end accelerations, stops along
+the path with dwell, and the checks that see a step of acceleration (issue 14; issue 9, class 1)."""
+
+import numpy as np
+import pytest
+from paths import RACER3_WAYPOINTS, random_racer3_path
+
+import pathpacer as pp
+from pathpacer.check import check_samples, passed
+from pathpacer.profiles import BSplineBasis, BSplineProfile
+
+ROBOT = pp.robots.racer3(friction=False)
+JERK = pp.robots.RACER3_JERK_LIMIT
+ACCELERATION = pp.robots.RACER3_ACCELERATION_LIMIT
+LIMITS = pp.Limits(jerk=0.5 * JERK)
+DT = 1e-3
+
+
+def padded_jerk(samples, dt=DT):
+    """Finite-difference jerk of the positions sampled every dt, with rest samples (same q) padded before t = 0
+    and after the end: third differences, O(dt²) where the motion is smooth. The last step may be shorter than
+    dt, so the end is padded from the last whole step back."""
+    q = samples.q[:-1] if samples.t[-1] - samples.t[-2] < dt * (1 - 1e-9) else samples.q
+    q = np.concatenate([np.repeat(q[:1], 3, axis=0), q, np.repeat(samples.q[-1:], 3, axis=0)])
+    return (q[4:] - 2 * q[3:-1] + 2 * q[1:-3] - q[:-4]) / (2 * dt**3)
+
+
+def jerk_ok(result, samples):
+    """The 1 kHz finite differences of the sampled positions, rest padded at both ends, within the jerk limit
+    (to the plan's tolerance plus the O(dt) of a third difference across a knot of z)."""
+    return result.limits["jerk"].ratio(padded_jerk(samples)).max()
+
+
+@pytest.mark.parametrize("path", [pp.paths.paper("A"), random_racer3_path(3), random_racer3_path(7)],
+                         ids=["paper A", "random 3", "random 7"])
+def test_a_jerk_limited_motion_from_rest_to_rest_starts_and_ends_with_zero_acceleration(path):
+    result = pp.plan(path, LIMITS, robot=ROBOT, method="bspline", grid=100)
+    samples = result.sample(DT)
+    assert np.all(np.abs(samples.qdd[[0, -1]]) <= 1e-6 * ACCELERATION)
+    assert np.all(samples.qd[[0, -1]] == 0.0) and samples.s[0] == 0.0 and samples.s[-1] == 1.0
+    assert result.report.passed and result.report.utilisation()["jerk"].ratio > 0.99, "the jerk limit binds"
+    assert jerk_ok(result, samples) <= 1.0 + 2 * result.report.tolerance
+    # the independent check of the samples, a rest sample padded before and after, at the file's own rate
+    findings = check_samples(samples, ROBOT, result.limits)
+    assert passed(findings), [f for f in findings if not f.passed]
+
+
+def test_free_end_accelerations_keep_a_step_at_rest_which_the_check_of_the_samples_flags():
+    path = random_racer3_path(3)
+    smooth = pp.plan(path, LIMITS, robot=ROBOT, method="bspline", grid=100)
+    free = pp.plan(path, LIMITS, robot=ROBOT, method="bspline", grid=100, start_acceleration="free",
+                   end_acceleration="free")
+    samples = free.sample(DT)
+    assert free.report.passed, "free ends ask no acceleration there: the plan's own check passes"
+    step = np.abs(samples.qdd[0]).max()
+    assert step > 0.3 * ACCELERATION.min()
+    jerk = {f.name: f for f in check_samples(samples, ROBOT, free.limits)}["jerk"]
+    assert not jerk.passed and jerk.t_s == 0.0 and "step of qdd from rest" in jerk.detail
+    assert jerk.ratio == pytest.approx(np.max(np.abs(samples.qdd[0]) / free.limits["jerk"].upper) / DT, rel=1e-9)
+    assert passed(check_samples(samples, ROBOT, free.limits, rest_ends=False))
+    # zero acceleration at rest costs time: the jerk-limited ramp from rest (a few %, docs/methods.md)
+    assert free.duration_s < smooth.duration_s < 1.05 * free.duration_s
+
+
+def test_the_dense_check_counts_a_step_from_the_asked_acceleration_as_a_jerk():
+    path = random_racer3_path(3)
+    free = pp.plan(path, LIMITS, robot=ROBOT, method="bspline", grid=100, start_acceleration="free",
+                   end_acceleration="free")
+    report = pp.verify(free.path, free.profile, free.limits, ROBOT, steps={0.0: np.zeros(6)})
+    jerk = report.utilisation()["jerk"]
+    assert not report.passed and jerk.s == 0.0 and "step of q̈" in jerk.detail
+    start = free.sample(DT).qdd[0]
+    assert jerk.ratio == pytest.approx(np.max(np.abs(start) / free.limits["jerk"].upper) * 1000.0, rel=1e-6)
+
+
+@pytest.mark.parametrize("end_acceleration", [None, "free"])
+def test_issue9_class1_sampled_positions_follow_their_velocities_at_a_rest_end(end_acceleration):
+    # issue 9, class 1: the LP made z ≈ c (1 − s)² at the rest end (its last two control points zero), the time
+    # law gave a finite duration, and the samples jumped from s = 0.99 to the end: 7× the velocity limit by
+    # finite differences of the exported positions, while qd and qdd stayed within the limits
+    robot = pp.robots.racer3()
+    path = pp.paths.random_joint_path(robot, 201351, 6)
+    ends = {} if end_acceleration is None else dict(start_acceleration=end_acceleration,
+                                                    end_acceleration=end_acceleration)
+    result = pp.plan(path, pp.Limits(jerk=0.87 * JERK), robot=robot, method="bspline", grid=20, **ends)
+    samples = result.sample(DT)
+    moved = np.diff(samples.q, axis=0) / np.diff(samples.t)[:, None]
+    assert result.limits["velocity"].ratio(moved).max() <= 1.0 + result.report.tolerance
+    consistency = {f.name: f for f in check_samples(samples, robot, result.limits)}["consistency"]
+    assert consistency.ratio < 1e-3
+
+
+def test_a_profile_that_vanishes_with_its_slope_at_a_rest_end_never_arrives():
+    # z ≈ c s² at s = 0: ṡ = √c s, the time to leave is infinite, not the finite number a quadrature makes of it
+    basis = BSplineBasis(0.0, 1.0, 8, 3)
+    stalled = BSplineProfile(basis, np.array([0, 0, 1, 1, 1, 1, 1, 1.0]), np.linspace(0, 1, 11))
+    assert stalled.duration_s == np.inf and stalled.stalled_intervals[0] == 0
+
+
+@pytest.mark.parametrize("p0, p1", [(0.0, 1e-9), (1e-10, 0.3), (1e-6, 1e-6)])
+def test_the_time_law_is_exact_where_z_nearly_vanishes_at_an_end(p0, p1):
+    # z ≈ ε + ε' s + c s²: no closed form for the whole spline, so the reference is scipy's adaptive quad
+    from scipy.integrate import quad
+    basis = BSplineBasis(0.0, 1.0, 8, 3)
+    profile = BSplineProfile(basis, np.array([p0, p1, 1, 1, 1, 1, 1, 1.0]), np.linspace(0, 1, 11))
+    z = basis.spline(profile.p)
+    reference = quad(lambda s: 1 / np.sqrt(z(s)), 0, 1, points=[1e-12, 1e-9, 1e-6, 1e-3], limit=500,
+                     epsabs=0, epsrel=1e-13)[0]
+    assert profile.duration_s == pytest.approx(reference, rel=1e-10)
+
+
+def test_stops_along_the_path_rest_with_zero_acceleration_for_their_dwell():
+    path = random_racer3_path(3)
+    stops, dwell = [0.35, 0.7], [0.25, 0.1]
+    plain = pp.plan(path, LIMITS, robot=ROBOT, method="bspline", grid=100)
+    result = pp.plan(path, LIMITS, robot=ROBOT, method="bspline", grid=100, stops=stops, dwell_s=dwell)
+    assert result.report.passed
+    samples = result.sample(DT)
+    assert result.duration_s > plain.duration_s + sum(dwell)
+    for s_stop, hold in zip(stops, dwell):
+        resting = np.flatnonzero(np.abs(samples.s - s_stop) < 1e-12)
+        assert resting.size >= round(hold / DT) - 1, "the samples hold still at the stop for its dwell"
+        assert np.all(samples.qd[resting] == 0) and np.all(np.abs(samples.qdd[resting]) <= 1e-6 * ACCELERATION)
+        np.testing.assert_allclose(samples.q[resting], path(np.array([s_stop]))[[0] * resting.size], atol=1e-12)
+        assert samples.t[resting[-1]] - samples.t[resting[0]] == pytest.approx(hold, abs=1.5 * DT)
+    assert jerk_ok(result, samples) <= 1.0 + 2 * result.report.tolerance
+    assert passed(check_samples(samples, ROBOT, result.limits))
+    assert np.all(np.diff(samples.s) >= 0), "a stop is passed, never reversed"
+
+
+def test_stops_at_waypoints_of_from_waypoints():
+    path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS)
+    result = pp.plan(path, robot=ROBOT, method="linear", grid=100, stops=path.waypoint_s[[1, 2]], dwell_s=0.05)
+    samples = result.sample(DT)
+    for waypoint in (1, 2):
+        at = np.flatnonzero(np.abs(samples.s - path.waypoint_s[waypoint]) < 1e-12)
+        assert at.size >= 40 and np.all(samples.qd[at] == 0)
+        np.testing.assert_allclose(samples.q[at[0]], RACER3_WAYPOINTS[waypoint], atol=1e-12)
+    assert result.z[np.searchsorted(result.grid, path.waypoint_s[1])] == 0.0
+
+
+def test_a_given_end_state_joins_two_motions_continuously():
+    # the building block for replanning from a moving state: plan to s = ½ ending at a speed and an
+    # acceleration, then from there on the rest of the path starting with the same; q̇ and q̈ agree at the join
+    path = random_racer3_path(3)
+    first_half = pp.JointPath(_piece(path, 0.0, 0.5))
+    second_half = pp.JointPath(_piece(path, 0.5, 1.0))
+    speed, acceleration = 0.8, -0.5  # ṡ [1/s], s̈ [1/s²] along the whole path at s = ½
+    first = pp.plan(first_half, LIMITS, robot=ROBOT, method="bspline", grid=60, end_speed=2 * speed,
+                    end_acceleration=2 * acceleration)
+    second = pp.plan(second_half, LIMITS, robot=ROBOT, method="bspline", grid=60, start_speed=2 * speed,
+                     start_acceleration=2 * acceleration)
+    end, start = first.trajectory.at_time(first.duration_s), second.trajectory.at_time(0.0)
+    p = path.evaluate(np.array([0.5]))
+    asked = p.ddq[0] * speed**2 + p.dq[0] * acceleration
+    np.testing.assert_allclose(end.qd[0], p.dq[0] * speed, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(start.qd[0], end.qd[0], rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(end.qdd[0], asked, rtol=1e-7, atol=1e-7)
+    np.testing.assert_allclose(start.qdd[0], asked, rtol=1e-7, atol=1e-7)
+    assert first.report.passed and second.report.passed
+
+
+def test_a_given_acceleration_from_rest():
+    path = random_racer3_path(3)
+    result = pp.plan(path, LIMITS, robot=ROBOT, method="bspline", grid=100, start_acceleration=0.5,
+                     end_acceleration=-0.25)
+    samples = result.sample(DT)
+    ends = path.evaluate(np.array([0.0, 1.0]))
+    np.testing.assert_allclose(samples.qdd[0], 0.5 * ends.dq[0], rtol=1e-7, atol=1e-9)
+    np.testing.assert_allclose(samples.qdd[-1], -0.25 * ends.dq[1], rtol=1e-7, atol=1e-9)
+
+
+@pytest.mark.parametrize("options, words", [
+    (dict(stops=[1.0]), "not inside the path"),
+    (dict(stops=[0.3, 0.3]), "the same stop"),
+    (dict(stops=[0.3], dwell_s=-1.0), "dwell_s"),
+    (dict(stops=[0.3, 0.5], dwell_s=[1.0]), "one per stop"),
+    (dict(start_acceleration=-1.0), "≥ 0"),
+    (dict(end_acceleration=2.0), "≤ 0"),
+    (dict(start_acceleration="zero"), "'free'"),
+    (dict(method="linear", limits=None, start_acceleration=0.0), "needs method 'bspline'"),
+])
+def test_bad_stop_and_end_options_name_the_input(options, words):
+    options = {"method": "bspline", "limits": LIMITS, **options}
+    with pytest.raises(pp.InvalidInput, match=words):
+        pp.plan(random_racer3_path(3), robot=ROBOT, grid=40, **options)
+
+
+def _piece(path, a, b):
+    """The spline of ``path`` (a BSpline on s ∈ [0, 1]) on [a, b], reparametrised to [0, 1]: on each of its
+    pieces the polynomial itself, from its Taylor coefficients at the piece's left end."""
+    from math import factorial
+
+    from scipy.interpolate import PPoly
+    spline = path.spline
+    k = spline.k
+    knots = np.unique(spline.t)
+    breaks = np.unique(np.concatenate([[a], knots[(knots > a) & (knots < b)], [b]]))
+    taylor = [[spline.derivative(m)(left) / factorial(m) if m else spline(left) for m in range(k, -1, -1)]
+              for left in breaks[:-1]]
+    c = np.array(taylor).transpose(1, 0, 2) * ((b - a) ** np.arange(k, -1, -1))[:, None, None]
+    return PPoly.construct_fast(c, (breaks - a) / (b - a))
