@@ -153,10 +153,10 @@ def test_a_given_end_state_joins_two_motions_continuously():
     end, start = first.trajectory.at_time(first.duration_s), second.trajectory.at_time(0.0)
     p = path.evaluate(np.array([0.5]))
     asked = p.ddq[0] * speed**2 + p.dq[0] * acceleration
-    np.testing.assert_allclose(end.qd[0], p.dq[0] * speed, rtol=1e-9, atol=1e-9)
-    np.testing.assert_allclose(start.qd[0], end.qd[0], rtol=1e-9, atol=1e-9)
-    np.testing.assert_allclose(end.qdd[0], asked, rtol=1e-7, atol=1e-7)
-    np.testing.assert_allclose(start.qdd[0], asked, rtol=1e-7, atol=1e-7)
+    np.testing.assert_allclose(end.qd, p.dq[0] * speed, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(start.qd, end.qd, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(end.qdd, asked, rtol=1e-7, atol=1e-7)
+    np.testing.assert_allclose(start.qdd, asked, rtol=1e-7, atol=1e-7)
     assert first.report.passed and second.report.passed
 
 

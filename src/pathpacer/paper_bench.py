@@ -110,9 +110,12 @@ def run_smooth(repeats=5, grid=100, control_points=61):
     """Path A: piecewise-linear vs B-spline z, without and with the Racer3's default jerk limit."""
     robot = table_robot()
     path = paths.paper("A")
+    # the paper's B-spline z starts and stops at rest with z' free, a step of acceleration there
+    free = dict(start_acceleration="free", end_acceleration="free")
     cases = (("piecewise-linear", False, dict(method="linear", solver=PAPER_SOLVER["linear"])),
-             ("B-spline d=3", False, dict(method="bspline", limits=Limits(jerk=1e12), control_points=control_points)),
-             ("B-spline d=3", True, dict(method="bspline", control_points=control_points)))
+             ("B-spline d=3", False, dict(method="bspline", limits=Limits(jerk=1e12), control_points=control_points,
+                                          **free)),
+             ("B-spline d=3", True, dict(method="bspline", control_points=control_points, **free)))
     rows, results = [], []
     for label, jerk, options in cases:
         times = []
