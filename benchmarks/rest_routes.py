@@ -21,10 +21,12 @@ import numpy as np
 import scipy.sparse as sp
 
 import pathpacer as pp
+import pathpacer.formulations.rows as rows
 import pathpacer.planner as planner
 from pathpacer.families import BSplineFamily
 from pathpacer.formulations.rows import PointMaps
 from pathpacer.profiles import BSplineProfile, DensePoints, regular_points
+from pathpacer.rest_points import EndCondition, RestPlan
 
 EPS = 1e-12
 
@@ -105,8 +107,8 @@ class PowerProfile(BSplineProfile):
 class PowerFamily(BSplineFamily):
     """Variables [C_start, p_0 … p_{n−1}, C_end]; p_0 = p_1 = p_{n−2} = p_{n−1} = 0."""
 
-    def __init__(self, grid, n_control, degree):
-        super().__init__(grid, n_control, degree)
+    def __init__(self, grid, n_control, degree, backend):
+        super().__init__(grid, n_control, degree, backend, (EndCondition(None), EndCondition(None)))
         spans = np.unique(self.basis.knots)
         self.powers = EndPowers(2 * (spans[1] - spans[0]))
         self.n_var = n_control + 2
@@ -140,18 +142,25 @@ class PowerFamily(BSplineFamily):
 
 
 def route2(path, limits, robot, grid):
-    original = planner._family
+    """A plan with route 2's family on the user's own parameter, both end coefficients free. Its jerk rows are
+    linearised with the floor of z̄ lowered from 1e-4 to 1e-14 of the largest: z ∝ s^{4/3} is far below the
+    usual floor next to the ends, where the floored tangent would hold the end coefficient near zero (measured:
+    +82 % duration with it, on random path 0)."""
+    family, resolve, floor = planner._family, planner.resolve, rows._floor
 
-    def family(method, grid_s, control_points, degree):
-        n = planner.default_control_points(grid_s.size - 1, degree)
-        return PowerFamily(grid_s, n, degree)
+    def power_family(method, grid_s, control_points, degree, backend, rest):
+        return PowerFamily(grid_s, planner.default_control_points(grid_s.size - 1, degree), degree, backend)
 
-    planner._family = family
+    def plain(path, grid_s, *args):
+        empty = np.empty(0)
+        return RestPlan(path, grid_s, EndCondition(None), EndCondition(None), empty.astype(int), empty, empty, {})
+
+    planner._family, planner.resolve = power_family, plain
+    rows._floor = lambda z: 1e-14 * max(float(np.max(z, initial=0.0)), 1e-6)
     try:
-        # the end columns are free (p_0 and p_last are the x^{4/3} coefficients here)
-        return planner.plan(path, limits, robot=robot, method="bspline", grid=grid, _rest=("power", 0))
+        return planner.plan(path, limits, robot=robot, method="bspline", grid=grid)
     finally:
-        planner._family = original
+        planner._family, planner.resolve, rows._floor = family, resolve, floor
 
 
 def main():
@@ -167,9 +176,10 @@ def main():
     print("|---|---|---|---|---|---|")
     for name, path in paths:
         for n in args.grids:
-            free = pp.plan(path, limits, robot=robot, method="bspline", grid=n)
+            free = pp.plan(path, limits, robot=robot, method="bspline", grid=n, start_acceleration="free",
+                           end_acceleration="free")
 
-            one = pp.plan(path, limits, robot=robot, method="bspline", grid=n, _rest=("zero", 0.16))
+            one = pp.plan(path, limits, robot=robot, method="bspline", grid=n)
             try:
                 two = route2(path, limits, robot, n)
                 two_s = f"{two.duration_s:.4f} ({100 * (two.duration_s / free.duration_s - 1):+.2f} %)"
