@@ -33,6 +33,8 @@ class PiecewiseLinearFamily:
         self.ends = ends  # (start, end) EndCondition: the squared boundary speeds
         self.stop_nodes = np.asarray(stop_nodes, dtype=int)  # z = 0 there: the motion stops
         self.n_var = grid.size
+        # a conic method takes the limits that have an exact cone (a frame point's acceleration norm) as cones
+        self.conic = method == "socp"
 
     def initial_points(self, row_rule: str) -> EvaluationPoints:
         points = EvaluationPoints.for_rule(self.grid.size - 1, row_rule)
@@ -59,7 +61,7 @@ class PiecewiseLinearFamily:
         """z_start, z_end [1/s²] for node_bounds: the squared boundary speeds."""
         return self.ends[0].value, self.ends[1].value
 
-    def caps_at_points(self, maps, node_caps, samples, bounds):
+    def caps_at_points(self, maps, node_caps, at, bounds):
         # z at a point is the interpolation of node values, each below its cap
         finite = np.where(np.isfinite(node_caps), node_caps, 0.0)
         caps = maps.value @ finite
@@ -70,9 +72,9 @@ class PiecewiseLinearFamily:
         """w with ∫ z ds = w · z at the nodes."""
         return trapezoid_weights(self.grid)
 
-    def problem(self, rows, col_caps, z_start, z_end):
+    def problem(self, rows, col_caps, z_start, z_end, cones=None):
         if self.method == "socp":
-            return build_min_time_socp(self.grid, rows, col_caps, z_start, z_end)
+            return build_min_time_socp(self.grid, rows, col_caps, z_start, z_end, cones)
         return build_max_speed_lp(trapezoid_weights(self.grid), rows, col_caps, z_start, z_end)
 
     def profile(self, x):
@@ -81,6 +83,7 @@ class PiecewiseLinearFamily:
 
 class BSplineFamily:
     method = "bspline"
+    conic = False
     coarse_start = True    # the sequential scheme's start may leave out the rows between the nodes
 
     def __init__(self, grid: np.ndarray, n_control: int, degree: int, backend: Backend, ends=AT_REST):
@@ -136,9 +139,9 @@ class BSplineFamily:
             out.append((condition.value, inner))
         return tuple(out)
 
-    def caps_at_points(self, maps, node_caps, samples, bounds):
-        # every B-spline point has its velocity row, so its own cap bounds z there
-        return velocity_caps(samples.dq, bounds.get("velocity"))
+    def caps_at_points(self, maps, node_caps, at, bounds):
+        # every B-spline point has its speed rows, so its own caps bound z there
+        return velocity_caps(at, bounds)
 
     def objective_weights(self) -> np.ndarray:
         """w with ∫ z ds = w · p."""

@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InvalidInput
-from .formulations.rows import velocity_caps
-from .limits import UNITS, JointBounds, Limits
+from .kinds.base import axis_caps
+from .limits import JointBounds, Limits, units
 
 BINDING = 0.99          # shade where some joint is above this fraction of its limit
 #: binding stretches closer than this fraction of the plotted span are drawn as one (a piecewise-linear z
@@ -46,7 +46,7 @@ def velocity_limit_curve(path, s, velocity: JointBounds) -> np.ndarray:
     """The largest z = ṡ² each joint's velocity limit allows, minimised over joints, at ``s`` (M,).
 
     For q'(s) > 0 the bound is (upper / q')², for q'(s) < 0 (lower / q')²; a joint at q' = 0 allows any z."""
-    return velocity_caps(path.evaluate(np.asarray(s, dtype=float)).dq, velocity)
+    return axis_caps(path.evaluate(np.asarray(s, dtype=float)).dq, velocity.lower, velocity.upper).min(axis=1)
 
 
 def binding_masks(samples, bounds, level: float = BINDING) -> dict[str, np.ndarray]:
@@ -180,7 +180,7 @@ def _time_panels(axes, samples, bounds, panels):
             ax.set_title(f"{label}, divided by its limit (largest {100 * worst:.1f} %)", fontsize=10)
         else:
             shown = values
-            ax.set_ylabel(f"{quantity} [{UNITS[quantity]}]")
+            ax.set_ylabel(f"{quantity} [{units(quantity, getattr(samples, 'joint_kinds', None))}]")
             ax.set_title(f"{label} (no limit imposed)", fontsize=10)
         for j in range(samples.n_joints):
             ax.plot(t, shown[:, j], lw=1.2, color=f"C{j % 10}", label=names[j])

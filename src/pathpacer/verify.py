@@ -6,9 +6,11 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .limits import UNITS, JointBounds
-from .path import JointPath, take_rows
-from .robot import ProjectedDynamics, Robot
+from . import _core
+from .kinds import JOINT_KINDS, Motion
+from .limits import UNITS
+from .path import JointPath
+from .robot import Robot
 
 DEFAULT_TOLERANCE = 1e-3        # a limit may be exceeded by at most 0.1 %
 DEFAULT_POINTS_PER_INTERVAL = 10
@@ -25,7 +27,9 @@ PEAK_SLACK = 1e-5               # a parabola's vertex this far below the thresho
 
 @dataclass(frozen=True)
 class LimitCheck:
-    """The largest utilisation of one limit on one joint (1-based): ``ratio`` = |value| / limit, at ``s`` and ``t_s``."""
+    """The largest utilisation of one limit on one of its components (a joint, an axis; 1-based): ``ratio`` =
+    |value| / limit, at ``s`` and ``t_s``. ``limit`` is its name among the plan's limits ("velocity", "linear
+    speed of frame 'tool0'"); ``label`` says what it is ("velocity of joint 3"), ``unit`` its unit."""
 
     limit: str
     joint: int
@@ -34,15 +38,19 @@ class LimitCheck:
     t_s: float
     value: float
     bound: float
-    unit: str = ""     # of value and bound (rad/s … N·m, or m/s … N for a prismatic joint)
-    label: str = ""    # the joint, e.g. "joint 3 (panda_joint3)"
-    detail: str = ""   # what the value is, where it is not the quantity itself (a step at a rest point)
+    unit: str = ""      # of value and bound (rad/s … N·m, m/s … N for a prismatic joint, m/s for a frame)
+    label: str = ""     # the component, e.g. "joint 3 (panda_joint3)", "frame 'tool0' along x"
+    quantity: str = ""  # what is limited, when ``limit`` (its name among the plan's limits) says more
+    detail: str = ""    # what the value is, where it is not the quantity itself (a step at a rest point)
 
     def describe(self) -> str:
-        unit = self.unit or UNITS[self.limit]
+        quantity = self.quantity or self.limit
+        what = f"{quantity} of {self.label}" if self.label else (quantity if self.quantity else
+                                                                   f"{quantity} of joint {self.joint}")
+        unit = self.unit or UNITS.get(self.limit, "")
         detail = f" ({self.detail})" if self.detail else ""
-        return (f"{self.limit} of {self.label or f'joint {self.joint}'}: {self.value:.6g} {unit} against the limit "
-                f"{self.bound:.6g} {unit} ({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s{detail}")
+        return (f"{what}: {self.value:.6g} {unit} against the limit {self.bound:.6g} {unit} "
+                f"({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s{detail}")
 
 
 @dataclass(frozen=True)
@@ -97,26 +105,7 @@ class VerificationReport:
         return "\n".join(lines)
 
 
-def joint_quantities(samples, z, dz, d2z, need: set[str],
-                     dynamics: ProjectedDynamics | None = None) -> dict[str, np.ndarray]:
-    """Velocity, acceleration, jerk and torque (M, n) along a path at M points of a profile (z, z', z'' each (M,)).
-
-    Torque needs the projected ``dynamics`` at the same points."""
-    root = np.sqrt(np.maximum(z, 0.0))[:, None]
-    zc, dzc, d2zc = z[:, None], dz[:, None], d2z[:, None]
-    out = {}
-    if "velocity" in need:
-        out["velocity"] = samples.dq * root
-    if "acceleration" in need:
-        out["acceleration"] = samples.ddq * zc + 0.5 * samples.dq * dzc
-    if "jerk" in need:
-        out["jerk"] = (samples.dddq * zc + 1.5 * samples.ddq * dzc + 0.5 * samples.dq * d2zc) * root
-    if "torque" in need and dynamics is not None:
-        out["torque"] = dynamics.torque(z, dz)
-    return out
-
-
-def verify(path: JointPath, profile, bounds: dict[str, JointBounds], robot: Robot | None = None,
+def verify(path: JointPath, profile, bounds: dict, robot: Robot | None = None,
            points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
            tolerance: float = DEFAULT_TOLERANCE, repair_above: float | None = None,
            steps: dict | None = None) -> VerificationReport:
@@ -127,7 +116,9 @@ def verify(path: JointPath, profile, bounds: dict[str, JointBounds], robot: Robo
 
     Uses the path's own derivatives and the profile's own z, z', z''; the torque comes from inverse dynamics
     (batched RNEA, friction added) on the motion q, q̇, q̈ at the points, not from the projected form
-    a z' + b z + c + d √z the planner's rows use. Torque is checked only when a robot is given.
+    a z' + b z + c + d √z the planner's rows use, and a frame point's speed and acceleration from Pinocchio's
+    kinematics on that motion, not from the rows' p', p''. Torque is checked only when a robot is given.
+    ``bounds``: the imposed limits by name (``PlanResult.limits``; limit kinds, ``pathpacer.kinds``).
     ``violating_points`` lists the points (interval k, position θ) whose ratio exceeds 1 + ``repair_above``
     (default: the tolerance). ``steps``: {path parameter of a grid node: q̈ (n,) [rad/s²] asked there} (a
     plan's rest points, ``RestPlan.asked``): with a jerk limit, a jump of q̈ from it counts as the jerk a
@@ -141,33 +132,43 @@ class DenseCheck:
     checking another profile on the same grid (a repair round) costs only the inverse dynamics and the
     arithmetic."""
 
-    def __init__(self, path: JointPath, grid: np.ndarray, bounds: dict[str, JointBounds],
+    def __init__(self, path: JointPath, grid: np.ndarray, bounds: dict,
                  robot: Robot | None = None, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
                  steps: dict | None = None):
-        self.bounds = bounds
         # {parameter of a grid node: q̈ (n,) asked there}: at rest points and given end accelerations a jump from
         # it counts as a jerk (STEP_RATE_HZ), where a jerk limit is imposed
         self.steps = dict(steps or {}) if "jerk" in bounds else {}
         # on a coarse grid the check still samples the path finely: at least MIN_CHECK_POINTS in all
         self.points_per_interval = max(int(points_per_interval), -(-MIN_CHECK_POINTS // (grid.size - 1)) - 1)
         points_per_interval = self.points_per_interval
-        self.need = set(bounds) - ({"torque"} if robot is None else set())
+        self.bounds = {name: limit for name, limit in bounds.items()
+                       if robot is not None or not getattr(limit, "needs_robot", False)}
+        self.need = set(self.bounds)
         self.k, self.theta = check_points(path, grid, points_per_interval, robot if "torque" in self.need else None)
         self.n_extra = self.k.size - (grid.size - 1) * (points_per_interval + 2)  # points at friction reversals
         self.path, self.grid = path, grid
         s = grid[self.k] + np.diff(grid)[self.k] * self.theta
-        # neighbouring intervals share their end node: evaluate the path there once
-        unique_s, inverse = np.unique(s, return_inverse=True)
-        self.n_points = int(unique_s.size)
-        self.samples = take_rows(path.evaluate(unique_s), inverse)
+        # neighbouring intervals share their end node: it counts once (evaluating it twice costs less than
+        # gathering the rows of one evaluation)
+        self.n_points = int(np.unique(s).size)
+        self.samples = path.evaluate(s)
         self.robot = robot if "torque" in self.need else None
+        # the compiled arithmetic knows the four joint limits; any other kind is checked in numpy
+        self.compiled = all(type(limit) is JOINT_KINDS.get(name) for name, limit in self.bounds.items())
+        self._sides = {name: (np.ascontiguousarray(bounds[name].lower, dtype=float),
+                              np.ascontiguousarray(bounds[name].upper, dtype=float))
+                       for name in self.need} if self.compiled else {}
 
-    def __call__(self, profile, tolerance: float = DEFAULT_TOLERANCE,
-                 repair_above: float | None = None) -> VerificationReport:
+    def __call__(self, profile, tolerance: float = DEFAULT_TOLERANCE, repair_above: float | None = None,
+                 compiled: bool = True) -> VerificationReport:
+        """The report for ``profile``: its arithmetic compiled (rust/src/check.rs), or with ``compiled=False``
+        in numpy (the reference the compiled check is tested against)."""
         repair_above = tolerance if repair_above is None else repair_above
+        if compiled and self.compiled:
+            return self._compiled(profile, tolerance, repair_above)
         at, values = self._values(profile, self.k, self.theta, self.samples)
         at_s = at.s
-        ratios = {name: self.bounds[name].ratio(value) for name, value in values.items()}
+        ratios = {name: self.bounds[name].ratio(value, at_s) for name, value in values.items()}
         k, theta = self.k, self.theta
         peak_k, peak_theta = self._peaks(ratios, repair_above)
         if peak_k.size:  # the local maxima between check points that may pass the repair threshold
@@ -176,34 +177,79 @@ class DenseCheck:
             k, theta = np.concatenate([k, peak_k]), np.concatenate([theta, peak_theta])
             at_s = np.concatenate([at.s, peak_at.s])
             values = {name: np.concatenate([values[name], peak_values[name]]) for name in values}
-            ratios = {name: np.concatenate([ratios[name], self.bounds[name].ratio(peak_values[name])])
+            ratios = {name: np.concatenate([ratios[name], self.bounds[name].ratio(peak_values[name], peak_at.s)])
                       for name in ratios}
         violating = np.zeros(k.size, dtype=bool)
         worst = {}
-        for name in sorted(values, key=list(UNITS).index):
+        for name in values:
             ratio = ratios[name]
             violating |= (ratio > 1.0 + repair_above).any(axis=1)
             i = np.argmax(ratio, axis=0)
-            worst[name] = (i, ratio[i, np.arange(i.size)])
+            columns = np.arange(i.size)
+            worst[name] = (i, ratio[i, columns], values[name][i, columns])
+        return self._report(profile, tolerance, k, theta, at_s, worst, violating, peak_k.size)
+
+    def _compiled(self, profile, tolerance, repair_above) -> VerificationReport:
+        at = profile.at_points(self.k, self.theta, with_time=False)
+        per = self.points_per_interval + 2
+        worst, violating, keys = self._limits(at, self.samples, repair_above, self.k.size - self.n_extra, per)
+        k, theta, at_s = self.k, self.theta, at.s
+        if keys.size:  # the local maxima between check points that may pass the repair threshold
+            peak_k = np.floor(keys).astype(int)
+            peak_theta = keys - peak_k
+            peak_at = profile.at_points(peak_k, peak_theta, with_time=False)
+            peak_worst, peak_violating, _ = self._limits(peak_at, self.path.evaluate(peak_at.s), repair_above, 0, 0)
+            for name, (index, ratio, value) in peak_worst.items():
+                higher = ratio > worst[name][1]  # strictly: on a tie the regular point, as argmax over both
+                worst[name] = tuple(np.where(higher, new, old) for new, old in
+                                    zip((index + k.size, ratio, value), worst[name]))
+            k, theta = np.concatenate([k, peak_k]), np.concatenate([theta, peak_theta])
+            at_s = np.concatenate([at_s, peak_at.s])
+            violating = np.concatenate([violating, peak_violating])
+        return self._report(profile, tolerance, k, theta, at_s, worst, violating, keys.size)
+
+    def _limits(self, at, samples, repair_above, n_regular, per):
+        """The compiled arithmetic at the points of ``at`` (with the path's ``samples`` there): per checked
+        quantity (index, ratio, value) of each joint's largest ratio, the points above the repair threshold, and
+        the peaks (k + θ) to look at between the first ``n_regular`` points (``per`` to an interval)."""
+        torque = None
+        if self.robot is not None:
+            z, dz = np.maximum(at.z, 0.0)[:, None], at.dz[:, None]
+            values = self.robot.inverse_dynamics(samples.q, samples.dq * np.sqrt(z),
+                                                 samples.ddq * z + 0.5 * samples.dq * dz, motion_direction=samples.dq)
+            torque = (np.ascontiguousarray(values, dtype=float), *self._sides["torque"])
+        names = [name for name in UNITS if name in self.need]
+        largest, violating, keys = _core.check_limits(
+            samples.dq, samples.ddq, samples.dddq, np.ascontiguousarray(at.z, dtype=float),
+            np.ascontiguousarray(at.dz, dtype=float), np.ascontiguousarray(at.d2z, dtype=float),
+            *(self._sides.get(name) for name in ("velocity", "acceleration", "jerk")), torque,
+            1.0 + repair_above, n_regular, per, 1.0 + repair_above - PEAK_RISE, 1.0 + repair_above - PEAK_SLACK,
+            PEAK_RISE)
+        return dict(zip(names, (tuple(np.asarray(a) for a in best) for best in largest))), violating, keys
+
+    def _report(self, profile, tolerance, k, theta, at_s, worst, violating, n_peaks) -> VerificationReport:
+        """The report from each checked quantity's (index, ratio, value) of every joint's largest ratio among
+        the points (k, θ) at ``at_s``."""
         # the time law is the costly part of the profile: evaluate it only where the report needs it
-        where = np.unique(np.concatenate([i for i, _ in worst.values()] or [np.empty(0, dtype=int)]))
+        where = np.unique(np.concatenate([i for i, _, _ in worst.values()] or [np.empty(0, dtype=int)]))
         t_at = dict(zip(where.tolist(), profile.at_points(k[where], theta[where]).t)) if where.size else {}
         checks = []
-        for name, (index, largest) in worst.items():
+        for name, (index, largest, values) in worst.items():
             limit = self.bounds[name]
-            for j, (i, ratio) in enumerate(zip(index.tolist(), largest)):
-                value = values[name][i, j]
-                if np.isinf(limit.upper[j]) and np.isinf(limit.lower[j]):
-                    continue  # that joint's limit is unset: reported in ``unset``
+            for j, (i, ratio, value) in enumerate(zip(index.tolist(), largest, values)):
+                lower, upper = limit.bounds_at(at_s[i:i + 1])
+                lower, upper = float(lower[0, j]), float(upper[0, j])
+                if np.isinf(upper) and np.isinf(lower):
+                    continue  # that component's limit is unset: a joint's is reported in ``unset``
                 checks.append(LimitCheck(name, j + 1, float(ratio), float(at_s[i]), float(t_at[i]), float(value),
-                                         float(limit.upper[j] if value >= 0 else limit.lower[j]), limit.unit(j),
-                                         limit.label(j)))
+                                         upper if value >= 0 else lower, limit.unit_of(j), limit.label(j),
+                                         limit.quantity))
         if self.steps:
             checks = self._with_steps(profile, checks)
-        unset = tuple(f"{name} of {limit.label(j)}" for name, limit in self.bounds.items() if name in values
-                      for j in limit.unset)
+        unset = tuple(f"{limit.quantity} of {limit.label(j)}" for name, limit in self.bounds.items()
+                      if name in worst for j in getattr(limit, "unset", ()))
         return VerificationReport(tuple(checks), tolerance, self.points_per_interval, self.n_points,
-                                  (k[violating], theta[violating]), peak_points=int(peak_k.size), unset=unset)
+                                  (k[violating], theta[violating]), peak_points=int(n_peaks), unset=unset)
 
     def _with_steps(self, profile, checks: list[LimitCheck]) -> list[LimitCheck]:
         """``checks`` with each joint's jerk check replaced by the jump of q̈ at a rest point (or where an end
@@ -213,7 +259,7 @@ class DenseCheck:
         k = np.clip(np.searchsorted(self.grid, x, side="right") - 1, 0, self.grid.size - 2)
         theta = np.clip((x - self.grid[k]) / np.diff(self.grid)[k], 0.0, 1.0)
         at = profile.at_points(k, theta)
-        step = joint_quantities(self.path.evaluate(x), at.z, at.dz, at.d2z, {"acceleration"})["acceleration"] - asked
+        step = Motion.along(self.path.evaluate(x), at.z, at.dz, at.d2z).qdd - asked
         jerk = self.bounds["jerk"]
         value = step * STEP_RATE_HZ
         ratio = jerk.ratio(value)
@@ -233,14 +279,10 @@ class DenseCheck:
     def _values(self, profile, k, theta, samples):
         """The profile at the points (θ of intervals k) and every checked quantity there, (M, n) each."""
         at = profile.at_points(k, theta, with_time=False)
-        values = joint_quantities(samples, at.z, at.dz, at.d2z, self.need - {"torque"})
-        if self.robot is not None:
-            # one RNEA pass on the motion itself: a route to the torque independent of the rows' projection
-            z, dz = np.maximum(at.z, 0.0)[:, None], at.dz[:, None]
-            values["torque"] = self.robot.inverse_dynamics(samples.q, samples.dq * np.sqrt(z),
-                                                           samples.ddq * z + 0.5 * samples.dq * dz,
-                                                           motion_direction=samples.dq)
-        return at, values
+        # the motion itself: torque from one RNEA pass on it, frame points from Pinocchio's kinematics on it,
+        # routes independent of the rows' projections
+        motion = Motion.along(samples, at.z, at.dz, at.d2z, self.robot)
+        return at, {name: limit.values(motion) for name, limit in self.bounds.items()}
 
     def _peaks(self, ratios, repair_above: float):
         """(k, θ) of the local maxima inside intervals whose parabola through three neighbouring check points of
@@ -248,14 +290,21 @@ class DenseCheck:
         at the parabola's vertex, so that a peak between check points is not missed by the interpolation error
         (docs/verification.md). A vertex may lie up to half a spacing either side of
         the middle point, or up to the interval's end from the first and last inner points. Only check points
-        within PEAK_RISE of the threshold can be near such a peak."""
+        within PEAK_RISE of the threshold can be near such a peak. The same holds for the peaks that may rise
+        above the largest check point of their limit and joint: they are evaluated too, so that the check's
+        maxima agree with a 40× denser check's (benchmarks/check_density.py)."""
         if not ratios:
             return np.empty(0, dtype=int), np.empty(0)
         n_regular, per = self.k.size - self.n_extra, self.points_per_interval + 2
         ratio = np.concatenate([r[:n_regular] for r in ratios.values()], axis=1)
         ratio = ratio.reshape(-1, per, ratio.shape[1])  # (interval, point in it, limit and joint)
         highest = np.maximum(np.maximum(ratio[:, :-2], ratio[:, 1:-1]), ratio[:, 2:])
-        interval, m, column = np.nonzero(highest > 1.0 + repair_above - PEAK_RISE)  # m + 1: the middle point
+        # peaks that may pass the repair threshold, and those that may rise above their limit's largest check
+        # point (so that the check's maxima are exact to the parabola's error, not the spacing's)
+        largest = ratio.max(axis=(0, 1))
+        near = np.minimum(1.0 + repair_above - PEAK_RISE, largest - PEAK_RISE)
+        above = np.minimum(1.0 + repair_above - PEAK_SLACK, largest)
+        interval, m, column = np.nonzero(highest > near)  # m + 1: the middle point
         left, middle, right = (ratio[interval, m + shift, column] for shift in range(3))
         bend, rising = left - 2.0 * middle + right, left - right
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -264,7 +313,7 @@ class DenseCheck:
         lowest = np.where(m == 0, -1.0, -0.5)
         farthest = np.where(m == per - 3, 1.0, 0.5)
         # strictly inside: a vertex on a node is the node's own check point (on both sides of it)
-        peak = (bend < 0) & (offset > lowest) & (offset < farthest) & (top > 1.0 + repair_above - PEAK_SLACK)
+        peak = (bend < 0) & (offset > lowest) & (offset < farthest) & (top > above[column])
         if not peak.any():
             return np.empty(0, dtype=int), np.empty(0)
         key = np.unique(interval[peak] + (m[peak] + 1 + offset[peak]) / (per - 1))  # k + θ names the point
