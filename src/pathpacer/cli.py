@@ -21,13 +21,13 @@ import numpy as np
 
 from . import __version__, robots
 from .batch_cli import add_batch_parser
-from .check import DEFAULT_CONSISTENCY_TOLERANCE, DEFAULT_TOLERANCE, against, check_samples, format_findings
+from .check import DEFAULT_CONSISTENCY_TOLERANCE, DEFAULT_TOLERANCE, check_samples, format_findings
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
-from .export import ROS_FORMATS, TRAJECTORY_FORMATS  # noqa: F401  (cli.TRAJECTORY_FORMATS, as before)
+from .export import GOAL_SUFFIX, ROS_FORMATS, TRAJECTORY_FORMATS  # noqa: F401  (cli.TRAJECTORY_FORMATS, as before)
 from .inputs import (EXAMPLE_ROBOT_DATA, Naming, Validator, limits_over_robot, load_robot, load_trajectory,
                      parse_limit, read_waypoints, resolve_limits)
 from .job import JOB_FORMATS, Job, robot_spec
-from .limits import UNITS, Limits, joint_label
+from .limits import UNITS, Limits, against, joint_label
 from .path import WAYPOINT_SHAPES
 from .planner import METHODS, ROW_RULES
 from .progress import Progress
@@ -45,6 +45,7 @@ FLAG_KEYS = {"--robot": "robot.model", "--waypoints": "path.waypoints_file", "--
              "--max-acceleration": "limits.acceleration", "--max-torque": "limits.torque",
              "--max-jerk": "limits.jerk", "--dt": "output.dt_s", "--rate-hz": "output.rate_hz",
              "--out": "output.trajectory", "--plot": "output.plot", "--frame-id": "output.frame_id",
+             "--with-effort": "output.with_effort",
              "--shape": "path.shape",
              **{flag: f"robot.{key}" for flag, key in (("--joints", "joints"), ("--lock", "locked"),
                                                         ("--joint-limits", "joint_limits"), ("--payload", "payload"),
@@ -57,6 +58,11 @@ FILE_FLAGS = ("--waypoints", "--out", "--plot", "--joint-limits")
 METHOD_HELP = {"linear": "the paper's max-speed LP, piecewise-linear z (HiGHS)",
                "socp": "the min-time SOCP baseline (Clarabel)",
                "bspline": "B-spline z, smooth: the method for jerk limits"}
+#: Linux's limit on one command-line argument (MAX_ARG_STRLEN): `ros2 topic pub ... "$(cat file.yaml)"` fails beyond
+ARGUMENT_LIMIT_BYTES = 128 * 1024
+TRAJECTORY_FILE_HELP = ("trajectory file: .csv (pathpacer's, or another tool's with a time column and positions, "
+                        "optionally velocities and accelerations), .json, .npz, .yaml (ROS 2 JointTrajectory), "
+                        ".goal.yaml (FollowJointTrajectory goal); docs/file-formats.md")
 LIMIT_FLAGS = {"velocity": "--max-velocity", "acceleration": "--max-acceleration", "torque": "--max-torque",
                "jerk": "--max-jerk"}
 
@@ -252,20 +258,29 @@ def _run_job(job: Job, args, echo, warn) -> int:
         warn(f"note: the sampling step {job.output.dt_s:g} s is not shorter than the motion "
              f"({result.duration_s:.4g} s): the trajectory files hold its start and end only.")
     for file in job.write_outputs(result, samples):
-        if file.suffix.lower() in ROS_FORMATS:
-            echo(f"wrote {file}: ROS 2 trajectory_msgs/JointTrajectory, {samples.t.size} points every "
-                 f"{job.output.dt_s:g} s (frame_id {job.output.frame_id!r})")
-        elif samples is not None and file in job.output.trajectory:
-            fields = "t, s, q, qd, qdd, qddd" + (", tau" if samples.tau is not None else "")
-            echo(f"wrote {file}: {samples.t.size} samples every {job.output.dt_s:g} s ({fields} of "
-                 f"{samples.n_joints} joints)")
-        else:
-            echo(f"wrote {file}")
+        echo(f"wrote {file}" + (f": {_describe_file(file, samples, job)}" if file in job.output.trajectory else ""))
+        if file.suffix.lower() in ROS_FORMATS and file.stat().st_size > ARGUMENT_LIMIT_BYTES:
+            echo(f"note: {file.name} is {file.stat().st_size / 1024:.0f} KiB, more than one shell argument may hold "
+                 f"({ARGUMENT_LIMIT_BYTES // 1024} KiB): send it with examples/send_trajectory.py, which takes any "
+                 f"length, or sample coarser for `ros2 ... \"$(cat {file.name})\"` (docs/ros2.md)")
     if not job.output.trajectory:
         echo("no trajectory file written (give --out FILE or output.trajectory in the job file)")
     if args.verbose:
         echo(f"job done in {time.perf_counter() - started:.3f} s")
     return EXIT_OK
+
+
+def _describe_file(file: Path, samples, job: Job) -> str:
+    every = f"{samples.t.size} samples every {job.output.dt_s:g} s"
+    if file.name.lower().endswith(GOAL_SUFFIX):
+        what = "ROS 2 control_msgs/action/FollowJointTrajectory goal"
+    elif file.suffix.lower() in ROS_FORMATS:
+        what = "ROS 2 trajectory_msgs/JointTrajectory"
+    else:
+        fields = "t, s, q, qd, qdd, qddd" + (", tau" if samples.tau is not None else "")
+        return f"{every} ({fields} of {samples.n_joints} joints)"
+    effort = "with effort" if job.output.with_effort else "effort empty (--with-effort fills it)"
+    return f"{what}, {every}, {effort}, frame_id {job.output.frame_id!r}"
 
 
 def _robot_of_flags(args, file=None):
@@ -298,7 +313,7 @@ def _limits_of_files(args, robot, n_joints: int) -> Limits | None:
 
 def cmd_check(args) -> int:
     robot = _robot_of_flags(args, args.file)
-    samples = load_trajectory(args.file, robot)
+    samples = load_trajectory(args.file, robot, _stderr)
     limits = _limits_of_files(args, robot, samples.n_joints)
     if limits is None:
         raise InvalidInput(f"{args.file}: nothing to check it against; give --robot NAME_OR_URDF (its own limits "
@@ -326,7 +341,7 @@ def cmd_plot(args) -> int:
     file = Path(args.file)
     out = check_plot_file(args.out if args.out is not None else file.with_suffix(".png"))
     robot = _robot_of_flags(args, file)
-    samples = load_trajectory(file, robot)
+    samples = load_trajectory(file, robot, _stderr)
     if robot is not None:
         samples = replace(samples, tau=robot.inverse_dynamics(samples.q, samples.qd, samples.qdd),
                           joint_names=samples.joint_names or robot.joint_names, joint_kinds=robot.joint_kinds)
@@ -343,18 +358,22 @@ def cmd_demo(args) -> int:
 
 
 def cmd_bench(args) -> int:
-    from .paper_bench import write
-    grids = tuple(int(g) for g in args.grids.split(",") if g.strip())
-    if not grids or min(grids) < 2 or args.repeats < 1:
+    from .paper_bench import fresh_folder, write
+    grids = tuple(int(g) for g in args.grids.split(",") if g.strip().isdigit())
+    if not grids or len(grids) != len(args.grids.split(",")) or min(grids) < 2 or args.repeats < 1:
         raise InvalidInput(f"bench paper: --grids must list grid sizes ≥ 2 (e.g. 100,200), got {args.grids!r}; "
                            f"--repeats ≥ 1, got {args.repeats}.")
+    folder = Path(args.out_dir) if args.out_dir is not None else fresh_folder("pathpacer-bench")
+    folder.mkdir(parents=True, exist_ok=True)
     command = "pathpacer bench paper" + (f" --grids {args.grids}" if args.grids != "100,200" else "") + \
         (f" --repeats {args.repeats}" if args.repeats != 5 else "")
-    markdown, data = write(args.out, args.json, args.figure, grids, args.repeats, command,
-                           progress=None if args.quiet else lambda step: _stderr(f"  done: {step}"))
+    figure = folder / "figures" / "paper-fig2.png"
+    figure.parent.mkdir(exist_ok=True)
+    markdown, data = write(folder / "paper-table.md", folder / "paper-table.json", figure, grids, args.repeats,
+                           command, progress=None if args.quiet else lambda step: _stderr(f"  done: {step}"))
     if not args.quiet:
         print(Path(markdown).read_text(encoding="utf-8"))
-        print(f"wrote {markdown}" + (f", {data}" if data else "") + (f", {args.figure}" if args.figure else ""))
+        print(f"wrote {markdown}, {data}, {figure}")
     return EXIT_OK
 
 
@@ -428,7 +447,7 @@ def build_parser() -> argparse.ArgumentParser:
                "several job files, the code of the first job that failed")
     p.add_argument("jobs", nargs="*", metavar="JOB", help="job files (.yaml, .yml, .json); several run one by one "
                                                           "with a progress bar on a terminal")
-    p.add_argument("--robot", help=f"{robot_help} [robot.model]")
+    p.add_argument("--robot", metavar="NAME_OR_URDF", help=f"{robot_help} [robot.model]")
     _add_robot_flags(p, keys=True)
     source = p.add_mutually_exclusive_group()
     source.add_argument("--waypoints", metavar="FILE.csv",
@@ -466,6 +485,10 @@ def build_parser() -> argparse.ArgumentParser:
                         "trajectory_msgs/JointTrajectory); repeat for several [output.trajectory]")
     p.add_argument("--frame-id", metavar="FRAME", help="header frame_id of the ROS document (default: '') "
                                                        "[output.frame_id]")
+    p.add_argument("--with-effort", action="store_true", default=None,
+                   help="fill the effort of the ROS documents with the planned torques (a joint trajectory controller "
+                        "takes effort only if it commands effort; without the flag it stays empty) "
+                        "[output.with_effort]")
     p.add_argument("--plot", metavar="FILE.png", help="also write a plot of the plan [output.plot]")
     messages = p.add_argument_group("messages (not job keys: they change what is printed, not the job)")
     messages.add_argument("--verbose", "-v", action="store_true",
@@ -479,13 +502,15 @@ def build_parser() -> argparse.ArgumentParser:
         "check", help="check an exported trajectory against the limits, independently of the planner",
         description="Check a trajectory file on its own samples: qd and qdd against the velocity and acceleration "
                     "limits, torque recomputed by inverse dynamics of q, qd, qdd (friction included) against the "
-                    "torque limits, and the file's consistency: qd against the finite-difference derivative of q "
-                    "(trapezoid rule), relative to the velocity limit. Limits default to the robot's own "
-                    "(without its jerk). Exit 0 if every limit is within 1 + tolerance and the file is "
+                    "torque limits, positions against the robot's ranges, and the file's consistency: qd against "
+                    "the finite-difference derivative of q (trapezoid rule), relative to the velocity limit. "
+                    "Limits default to the robot's own (without its jerk); without --robot, the flags' limits "
+                    "are checked (no torque). Exit 0 if every limit is within 1 + tolerance and the file is "
                     "consistent, 1 otherwise.")
-    c.add_argument("file", metavar="FILE", help="trajectory written by `pathpacer plan` (.csv, .json, .npz)")
-    c.add_argument("--robot", help=f"{robot_help}: its own limits apply where no flag gives one, and its model "
-                                   f"recomputes the torque (without it: kinematic limits only)")
+    c.add_argument("file", metavar="FILE", help=TRAJECTORY_FILE_HELP)
+    c.add_argument("--robot", metavar="NAME_OR_URDF",
+                   help=f"{robot_help}: its own limits apply where no flag gives one, and its model recomputes the "
+                        f"torque (without it: kinematic limits only)")
     _add_robot_flags(c)
     _add_limit_flags(c, jerk=True)
     c.add_argument("--tolerance", type=_fraction, default=DEFAULT_TOLERANCE, metavar="TOL",
@@ -499,9 +524,14 @@ def build_parser() -> argparse.ArgumentParser:
                         "or taken from another motion). Raise it for coarser sampling.")
     c.set_defaults(run=cmd_check)
 
-    g = commands.add_parser("plot", help="plot an exported trajectory (velocity, acceleration, torque over time)")
-    g.add_argument("file", metavar="FILE", help="trajectory written by `pathpacer plan` (.csv, .json, .npz)")
-    g.add_argument("--robot", help=f"{robot_help}: its limits normalise the plot and its model gives the torque")
+    g = commands.add_parser(
+        "plot", help="plot an exported trajectory (velocity, acceleration, torque over time)",
+        description="Plot a trajectory file: joint velocity, acceleration (jerk with --max-jerk) and, with a robot, "
+                    "the torque recomputed by inverse dynamics, each over time and divided by its limit (the "
+                    "robot's own, or the flags'), shaded where a joint is above 99 % of its limit.")
+    g.add_argument("file", metavar="FILE", help=TRAJECTORY_FILE_HELP)
+    g.add_argument("--robot", metavar="NAME_OR_URDF",
+                   help=f"{robot_help}: its limits normalise the plot and its model gives the torque")
     _add_robot_flags(g)
     _add_limit_flags(g, jerk=True)
     g.add_argument("--out", metavar="FILE.png", help="plot file (default: FILE with the extension .png)")
@@ -515,18 +545,24 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("which", choices=["paper"], help="the benchmark to run")
     b.add_argument("--grids", default="100,200", help="comma-separated grid sizes N (default: 100,200)")
     b.add_argument("--repeats", type=int, default=5, help="runs per case; the median is reported (default: 5)")
-    b.add_argument("--out", default="docs/paper-table.md", help="Markdown report (default: docs/paper-table.md)")
-    b.add_argument("--json", default="docs/paper-table.json", help="raw figures (default: docs/paper-table.json)")
-    b.add_argument("--figure", default="docs/figures/paper-fig2.png",
-                   help="Fig. 2 redrawn (default: docs/figures/paper-fig2.png)")
+    b.add_argument("--out-dir", metavar="DIR",
+                   help="folder for paper-table.md, paper-table.json and figures/paper-fig2.png (default: a fresh "
+                        "folder pathpacer-bench-<date-time>; `--out-dir docs` updates the docs, as `make "
+                        "docs-figures` does)")
     b.add_argument("--quiet", action="store_true", help="print nothing but errors")
     b.set_defaults(run=cmd_bench)
 
     add_batch_parser(commands)
 
-    d = commands.add_parser("demo", help="plan, export, plot and check a default Racer3 path")
+    d = commands.add_parser(
+        "demo", help="plan, export, plot and check a default Racer3 path",
+        description="Plan the Racer3 through six waypoints with its own limits, as a job file, export it at 1 kHz, "
+                    "plot it and check the export as `pathpacer check` does. Writes waypoints.csv, job.yaml "
+                    "(`pathpacer plan DIR/job.yaml` replays it), trajectory.csv, trajectory.yaml (ROS 2) and "
+                    "plot.png; exit 0 if the check passes.")
     d.add_argument("--out-dir", default="pathpacer-demo", metavar="DIR",
-                   help="folder for trajectory.csv, waypoints.csv and plot.png (default: pathpacer-demo)")
+                   help="folder for its 5 files: waypoints.csv, job.yaml, trajectory.csv, trajectory.yaml, plot.png "
+                        "(default: pathpacer-demo)")
     d.set_defaults(run=cmd_demo)
     return parser
 
