@@ -133,17 +133,25 @@ class RowGeneration:
         if len(batches) > len(self.batches):
             self._add_batches(batches[len(self.batches):])
         iterations, solve_s = 0, 0.0
+        # when HiGHS ends without an answer ("Unknown", "Not Set"): from the slack basis, then by primal simplex
+        fallbacks = ["slack", "primal"]
+        primal = False
         for rounds in range(MAX_ROUNDS):
             if rounds == ESCALATE_AFTER:
                 self._hold_everything(coarse)
             # a model nothing was added to or swapped in since its last solve has that solve's optimum
             if self.lp.changed or self.last is None:
-                self.last = outcome = self.lp.solve()
+                self.last = outcome = self.lp.solve(primal=True) if primal else self.lp.solve()
                 iterations += outcome.iterations
                 solve_s += outcome.solve_time_s
-                if outcome.status == Status.SOLVER_ERROR and self.guessed:
+                if outcome.status == Status.SOLVER_ERROR and fallbacks:
                     # a guessed start basis can be nearly singular (measured: 81 control points on 100
-                    # intervals); the slack basis always works
+                    # intervals): the slack basis works; the dual simplex can end in "Unknown" on an
+                    # infeasible LP from any basis (measured: a torque limit below gravity, B-spline z on a
+                    # stretched path parameter, N = 200), where the primal simplex finds it infeasible
+                    primal = fallbacks.pop(0) == "primal" or primal
+                    if self.guessed:
+                        fallbacks.insert(0, "slack")  # a failed guess does not use up the fallbacks
                     self.guessed = False
                     self.lp.forget_start()
                     continue
