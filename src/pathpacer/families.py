@@ -15,17 +15,23 @@ from .formulations.max_speed_lp import build_max_speed_lp, trapezoid_weights
 from .formulations.min_time_socp import build_min_time_socp
 from .formulations.points import EvaluationPoints
 from .formulations.rows import velocity_caps
+from .errors import Infeasible
 from .profiles import BSplineBasis, BSplineProfile, PiecewiseLinearProfile, linear_point_maps
+from .rest_points import EndCondition
 from .solvers import Backend
+
+AT_REST = (EndCondition(0.0), EndCondition(0.0))
 
 
 class PiecewiseLinearFamily:
     coarse_start = False  # its rows sit at the nodes already
 
-    def __init__(self, grid: np.ndarray, method: str, backend: Backend):
+    def __init__(self, grid: np.ndarray, method: str, backend: Backend, ends=AT_REST, stop_nodes=()):
         self.grid = grid
         self.method = method
         self.backend = backend  # reachability (default), or HiGHS row generation, or Clarabel for the SOCP
+        self.ends = ends  # (start, end) EndCondition: the squared boundary speeds
+        self.stop_nodes = np.asarray(stop_nodes, dtype=int)  # z = 0 there: the motion stops
         self.n_var = grid.size
         # a conic method takes the limits that have an exact cone (a frame point's acceleration norm) as cones
         self.conic = method == "socp"
@@ -47,7 +53,13 @@ class PiecewiseLinearFamily:
         return linear_point_maps(self.grid, points.k, points.theta)
 
     def column_caps(self, node_caps):
-        return node_caps
+        caps = node_caps.copy()
+        caps[self.stop_nodes] = 0.0
+        return caps
+
+    def end_values(self):
+        """z_start, z_end [1/s²] for node_bounds: the squared boundary speeds."""
+        return self.ends[0].value, self.ends[1].value
 
     def caps_at_points(self, maps, node_caps, at, bounds):
         # z at a point is the interpolation of node values, each below its cap
@@ -74,9 +86,10 @@ class BSplineFamily:
     conic = False
     coarse_start = True    # the sequential scheme's start may leave out the rows between the nodes
 
-    def __init__(self, grid: np.ndarray, n_control: int, degree: int, backend: Backend):
+    def __init__(self, grid: np.ndarray, n_control: int, degree: int, backend: Backend, ends=AT_REST):
         self.grid = grid
         self.backend = backend  # HiGHS row generation: 61 variables meet thousands of rows (row_generation.py)
+        self.ends = ends  # (start, end) EndCondition: what the end control points are held to
         # knots on grid nodes: z'' has corners at knots, and so has the jerk; rows and the dense check sit at
         # the nodes, so they see every corner exactly instead of sampling around it
         spans = n_control - degree
@@ -107,6 +120,24 @@ class BSplineFamily:
 
     def column_caps(self, node_caps):
         return np.full(self.n_var, np.inf)
+
+    def end_values(self):
+        """z_start, z_end [1/s²] for node_bounds: p_0 (and p_1 with a given slope) at the start, p_last (and the
+        one before) at the end; None where the end is free. z'(start) = d (p_1 − p_0) / (t_{d+1} − t_1) on clamped
+        knots, and likewise at the end."""
+        t, d = self.basis.knots, self.basis.degree
+        out = []
+        for condition, span, sign in ((self.ends[0], t[d + 1] - t[1], 1.0), (self.ends[1], t[-2] - t[-d - 2], -1.0)):
+            if condition.value is None or condition.slope is None:
+                out.append(condition.value)
+                continue
+            inner = condition.value + sign * condition.slope * span / d
+            if inner < 0:
+                raise Infeasible(f"the path acceleration asked at a moving end slows the motion so fast that the "
+                                 f"B-spline z would turn negative within its first knot span (control point "
+                                 f"{inner:.4g} 1/s²); ask a smaller deceleration there, or a finer grid.")
+            out.append((condition.value, inner))
+        return tuple(out)
 
     def caps_at_points(self, maps, node_caps, at, bounds):
         # every B-spline point has its speed rows, so its own caps bound z there

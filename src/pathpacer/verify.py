@@ -24,6 +24,9 @@ CHECK_DENSITY = {"linear": (1, 1 / 400), "bspline": (5, 1 / 600)}
 PEAK_RISE = 1e-3                # how far a peak between check points may rise above them, at most (measured:
 # up to 0.0034 % at N = 100, benchmarks/between_points.py); a check point further below the repair threshold
 # has no peak beside it to look for
+#: a step of q̈ at a rest point (or where an end acceleration is given) counts as a jerk of step × this rate: what
+#: a controller sampling at 1 kHz sees across the boundary
+STEP_RATE_HZ = 1000.0
 PEAK_SLACK = 1e-5               # a parabola's vertex this far below the threshold is looked at too: its estimate
 # of the peak is off by about that much where the quantity is not quite a parabola
 
@@ -44,14 +47,16 @@ class LimitCheck:
     unit: str = ""      # of value and bound (rad/s … N·m, m/s … N for a prismatic joint, m/s for a frame)
     label: str = ""     # the component, e.g. "joint 3 (panda_joint3)", "frame 'tool0' along x"
     quantity: str = ""  # what is limited, when ``limit`` (its name among the plan's limits) says more
+    detail: str = ""    # what the value is, where it is not the quantity itself (a step at a rest point)
 
     def describe(self) -> str:
         quantity = self.quantity or self.limit
         what = f"{quantity} of {self.label}" if self.label else (quantity if self.quantity else
                                                                    f"{quantity} of joint {self.joint}")
         unit = self.unit or UNITS.get(self.limit, "")
+        detail = f" ({self.detail})" if self.detail else ""
         return (f"{what}: {against(self.value, self.bound, unit)} "
-                f"({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s")
+                f"({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s{detail}")
 
 
 @dataclass(frozen=True)
@@ -90,6 +95,11 @@ class VerificationReport:
     def with_repairs(self, repairs) -> "VerificationReport":
         return replace(self, repairs=tuple(repairs))
 
+    def on_path_parameter(self, path_parameter) -> "VerificationReport":
+        """The report with each check's ``s`` mapped by ``path_parameter`` (from a planned parameter σ to s)."""
+        s = path_parameter(np.array([c.s for c in self.checks]))
+        return replace(self, checks=tuple(replace(c, s=float(x)) for c, x in zip(self.checks, s)))
+
     def summary(self) -> str:
         peaks = f", and {self.peak_points} at peaks between them" if self.peak_points else ""
         lines = [f"dense check: {self.n_points} points ({self.points_per_interval} inside each interval and its "
@@ -103,7 +113,8 @@ class VerificationReport:
 
 def verify(path: JointPath, profile, bounds: dict, robot: Robot | None = None,
            points_per_interval: int | None = DEFAULT_POINTS_PER_INTERVAL,
-           tolerance: float = DEFAULT_TOLERANCE, repair_above: float | None = None) -> VerificationReport:
+           tolerance: float = DEFAULT_TOLERANCE, repair_above: float | None = None,
+           steps: dict | None = None) -> VerificationReport:
     """Evaluate every limit in ``bounds`` at both ends of each interval and ``points_per_interval`` points inside
     (by default as many as ``check_density`` gives for the profile's kind), on both sides of every corner of the
     path, and on both sides of every point where a joint
@@ -116,10 +127,12 @@ def verify(path: JointPath, profile, bounds: dict, robot: Robot | None = None,
     kinematics on that motion, not from the rows' p', p''. Torque is checked only when a robot is given.
     ``bounds``: the imposed limits by name (``PlanResult.limits``; limit kinds, ``pathpacer.kinds``).
     ``violating_points`` lists the points (interval k, position θ) whose ratio exceeds 1 + ``repair_above``
-    (default: the tolerance).
+    (default: the tolerance). ``steps``: {path parameter of a grid node: q̈ (n,) [rad/s²] asked there} (a
+    plan's rest points, ``RestPlan.asked``): with a jerk limit, a jump of q̈ from it counts as the jerk a
+    controller at STEP_RATE_HZ sees.
     """
-    return DenseCheck(path, profile.grid, bounds, robot, points_per_interval, profile.kind)(profile, tolerance,
-                                                                                            repair_above)
+    return DenseCheck(path, profile.grid, bounds, robot, points_per_interval, profile.kind, steps)(profile, tolerance,
+                                                                                                   repair_above)
 
 
 class DenseCheck:
@@ -129,8 +142,11 @@ class DenseCheck:
 
     def __init__(self, path: JointPath, grid: np.ndarray, bounds: dict,
                  robot: Robot | None = None, points_per_interval: int | None = DEFAULT_POINTS_PER_INTERVAL,
-                 kind: str = "linear"):
-        """``kind``: of the profiles to check ("linear", "bspline"), for the default density."""
+                 kind: str = "linear", steps: dict | None = None):
+        """``kind``: of the profiles to check ("linear", "bspline"), for the default density. ``steps``: {parameter
+        of a grid node: q̈ (n,) asked there}: at rest points and given end accelerations a jump from it counts as a
+        jerk (STEP_RATE_HZ), where a jerk limit is imposed."""
+        self.steps = dict(steps or {}) if "jerk" in bounds else {}
         self.points_per_interval = check_density(grid, kind) if points_per_interval is None else \
             int(points_per_interval)
         points_per_interval = self.points_per_interval
@@ -237,10 +253,37 @@ class DenseCheck:
                 checks.append(LimitCheck(name, j + 1, float(ratio), float(at_s[i]), float(t_at[i]), float(value),
                                          upper if value >= 0 else lower, limit.unit_of(j), limit.label(j),
                                          limit.quantity))
+        if self.steps:
+            checks = self._with_steps(profile, checks)
         unset = tuple(f"{limit.quantity} of {limit.label(j)}" for name, limit in self.bounds.items()
                       if name in worst for j in getattr(limit, "unset", ()))
         return VerificationReport(tuple(checks), tolerance, self.points_per_interval, self.n_points,
                                   (k[violating], theta[violating]), peak_points=int(n_peaks), unset=unset)
+
+    def _with_steps(self, profile, checks: list[LimitCheck]) -> list[LimitCheck]:
+        """``checks`` with each joint's jerk check replaced by the jump of q̈ at a rest point (or where an end
+        acceleration is given) from the asked value, as a jerk at STEP_RATE_HZ, where that is larger."""
+        x = np.array(sorted(self.steps))
+        asked = np.array([self.steps[v] for v in x])
+        k = np.clip(np.searchsorted(self.grid, x, side="right") - 1, 0, self.grid.size - 2)
+        theta = np.clip((x - self.grid[k]) / np.diff(self.grid)[k], 0.0, 1.0)
+        at = profile.at_points(k, theta)
+        step = Motion.along(self.path.evaluate(x), at.z, at.dz, at.d2z).qdd - asked
+        jerk = self.bounds["jerk"]
+        value = step * STEP_RATE_HZ
+        ratio = jerk.ratio(value)
+        out = []
+        for check in checks:
+            j = check.joint - 1
+            i = int(np.argmax(ratio[:, j]))
+            if check.limit == "jerk" and ratio[i, j] > check.ratio:
+                check = replace(check, ratio=float(ratio[i, j]), s=float(x[i]), t_s=float(at.t[i]),
+                                value=float(value[i, j]),
+                                bound=float(jerk.upper[j] if value[i, j] >= 0 else jerk.lower[j]),
+                                detail=f"a step of q̈ by {step[i, j]:.4g} from the state asked at this rest point "
+                                       f"or end, seen at {STEP_RATE_HZ:g} Hz")
+            out.append(check)
+        return out
 
     def _values(self, profile, k, theta, samples):
         """The profile at the points (θ of intervals k) and every checked quantity there, (M, n) each."""

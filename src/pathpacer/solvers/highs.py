@@ -164,14 +164,22 @@ class LiveLp:
         self._highs.setBasis(basis)
 
     def forget_start(self) -> None:
-        """Back to the slack basis (after a guessed start the simplex could not use)."""
+        """Back to the slack basis (after a start the simplex could not use), with the solver's state cleared:
+        after an "Unknown" end HiGHS may keep it and end the next run at once ("Not Set")."""
+        self._highs.clearSolver()
         self._highs.setBasis()
         self.changed = True
 
-    def solve(self) -> SolverOutcome:
+    def solve(self, primal: bool = False) -> SolverOutcome:
+        """Solve from the last basis, by dual simplex (or primal, a fallback where the dual one ends without an
+        answer)."""
         start = time.perf_counter()
         self.changed = False
+        if primal:
+            self._highs.setOptionValue("simplex_strategy", 4)
         self._highs.run()
+        if primal:
+            self._highs.setOptionValue("simplex_strategy", 1)
         model_status = self._highs.getModelStatus()
         info = self._highs.getInfo()
         self.unbounded = model_status in (highspy.HighsModelStatus.kUnbounded,
