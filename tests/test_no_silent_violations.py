@@ -47,9 +47,12 @@ def test_limits_hold_on_both_sides_of_every_knot_of_a_cubic_path(seed, bc_type, 
     knots = path.corners()
     assert knots.size >= 2
     s = np.clip(np.concatenate([knots - 1e-9, knots + 1e-9]), 0.0, 1.0)
-    k = np.clip(np.searchsorted(result.grid, s, side="right") - 1, 0, result.grid.size - 2)
-    at = result.profile.at_points(k, (s - result.grid[k]) / np.diff(result.grid)[k], with_time=False)
-    samples = path.evaluate(s)
+    # the profile is one along the planned parameter (a stretched σ where a jerk-limited plan comes to rest)
+    planned, grid_x = result.path, result.profile.grid
+    x = planned.stretch.parameter(s) if hasattr(planned, "stretch") else s
+    k = np.clip(np.searchsorted(grid_x, x, side="right") - 1, 0, grid_x.size - 2)
+    at = result.profile.at_points(k, (x - grid_x[k]) / np.diff(grid_x)[k], with_time=False)
+    samples = planned.evaluate(x)
     acceleration = samples.ddq * at.z[:, None] + 0.5 * samples.dq * at.dz[:, None]
     # before: 100.11 % (seed 51) and 100.17 % (seed 41) at a knot, with the plan's own report passed
     assert np.max(np.abs(acceleration) / limits.acceleration) <= 1 + 1e-3

@@ -83,7 +83,7 @@ def _check_resting_joints(ends, acceleration, start_speed: float, end_speed: flo
 def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: np.ndarray,
                           col_caps: np.ndarray, z_start: float, z_end: float, bounds: dict,
                           static_torque: np.ndarray | None = None, time_unit: TimeUnit = TimeUnit(),
-                          rows_at=None) -> Infeasible:
+                          rows_at=None, speed_scale: float = 1.0) -> Infeasible:
     """The Infeasible error naming the limit and joint (or frame) that must give, where, and by how much.
 
     ``positions`` (M,) and ``q_at_points`` (M, n) describe the rows' points; ``col_caps`` the variables' upper
@@ -93,6 +93,8 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
     ``rows_at(x)``: the rows linearised at the variables x, for jerk limits and viscous friction (``rows`` then
     leave them out): the raise is found again on the rows linearised at the diagnosis's own profile until it stops
     growing, and since those tangents are conservative, a raise found on them is one with which the job plans.
+    ``positions`` are the user's path parameter s; ``speed_scale`` is ṡ per unit of the planned parameter's speed
+    at a moving end (not 1 where the B-spline method plans on a stretched parameter, pathpacer.rest_points).
     ``kinds`` and ``joint_names`` (n,) name the joints and their units (prismatic: m, N).
     """
     R, n_var = rows.A.shape
@@ -141,7 +143,7 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
                        f"[{interval[0]:.4f}, {interval[1]:.4f}] (up to {100 * ratio.max():.1f} %), and moving "
                        f"through that stretch cannot make up all of it")
     pose_text = np.array2string(pose, precision=3, separator=", ")
-    boundary = _largest_boundary_speeds(rows, col_lower, col_upper, n_var, z_start, z_end, time_unit)
+    boundary = _largest_boundary_speeds(rows, col_lower, col_upper, n_var, z_start, z_end, time_unit, speed_scale)
     amount = (f"the limit must rise by {excess:.4g} {unit} ({100 * sigma:.3g} %)" if excess is not None
               else f"the rows must stretch by {100 * sigma:.3g} %")
     also = ""
@@ -216,11 +218,11 @@ def _elastic(rows: LinearRows, labels: np.ndarray, col_lower, col_upper, n_var):
 
 
 def _largest_boundary_speeds(rows: LinearRows, col_lower, col_upper, n_var, z_start, z_end,
-                             unit: TimeUnit) -> str:
+                             unit: TimeUnit, speed_scale: float = 1.0) -> str:
     """", the largest start_speed the limits allow is …" for each moving end, from an LP that maximises it."""
     parts = []
     for label, index, value in (("start_speed", 0, z_start), ("end_speed", n_var - 1, z_end)):
-        if value <= 0:
+        if value is None or np.ndim(value) or value <= 0:  # free, or held with its slope: no one speed to raise
             continue
         lower, upper = col_lower.copy(), col_upper.copy()
         lower[index], upper[index] = 0.0, np.inf
@@ -228,5 +230,6 @@ def _largest_boundary_speeds(rows: LinearRows, col_lower, col_upper, n_var, z_st
         c[index] = 1.0
         outcome = solve_lp(LinearProgram(c, rows.A, rows.lower, rows.upper, lower, upper))
         if outcome.x is not None:
-            parts.append(f"the largest {label} the limits allow is {np.sqrt(unit.z_per_s2(max(outcome.x[index], 0.0))):.4g} 1/s")
+            largest = speed_scale * np.sqrt(unit.z_per_s2(max(outcome.x[index], 0.0)))
+            parts.append(f"the largest {label} the limits allow is {largest:.4g} 1/s")
     return ("; " + " and ".join(parts)) if parts else ""
