@@ -53,7 +53,7 @@ def test_the_compiled_dense_check_gives_the_reference_checks_report(seed, method
     robot = pp.robots.racer3()  # Coulomb and viscous friction: points on both sides of every reversal too
     limits = None if torque_share is None else pp.Limits(torque=torque_share * robot.effort_limit)
     result = pp.plan(pp.paths.random_joint_path(robot, seed), limits, robot=robot, grid=grid, method=method)
-    check = DenseCheck(result.trajectory.path, result.grid, result.limits, robot, 10)
+    check = DenseCheck(result.path, result.profile.grid, result.limits, robot, 10)  # the planned parameter
     # the repair threshold at 0.05 % and far below the limits: many peaks and violating points to agree on
     for repair_above in (5e-4, -0.2):
         compiled = check(result.profile, 1e-3, repair_above)

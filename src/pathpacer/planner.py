@@ -19,6 +19,7 @@ from .path import JointPath, take_rows
 from .positions import POSITION_LIMITS, PositionReport, check_positions
 from .positions import enforce as enforce_positions
 from .profiles import BSplineProfile, PiecewiseLinearProfile
+from .rest_points import RestPlan, resolve
 from .robot import Robot
 from .scaling import TimeUnit, time_unit
 from .solvers import for_method
@@ -70,30 +71,47 @@ class PlanResult:
 
     @property
     def duration_s(self) -> float:
-        return self.profile.duration_s
+        """The motion's duration [s], dwells at stops included."""
+        return self.trajectory.duration_s
+
+    @property
+    def path(self) -> JointPath:
+        """The path as planned: ``profile`` is a profile along its parameter (a stretched σ where the B-spline
+        method comes to rest, pathpacer.rest_points; the user's s otherwise)."""
+        return self.trajectory.path
 
     @property
     def grid(self) -> np.ndarray:
-        return self.profile.grid
+        return self._at_nodes()[0]
 
     @property
     def z(self) -> np.ndarray:
-        return self.profile.z
+        return self._at_nodes()[1] ** 2
 
     @property
     def path_speed(self) -> np.ndarray:
-        return self.profile.speed
+        return self._at_nodes()[1]
 
     @property
     def path_acceleration(self) -> np.ndarray:
-        return self.profile.path_acceleration
+        if self.profile.kind != "bspline":  # per interval, constant there (these methods plan on s itself)
+            return self.profile.path_acceleration
+        return self._at_nodes()[2]
+
+    def _at_nodes(self):
+        """s, ṡ [1/s], s̈ [1/s²] at the grid nodes, in the user's path parameter."""
+        profile = self.profile
+        acceleration = profile.path_acceleration if profile.kind == "bspline" else np.zeros(profile.grid.size)
+        return self.trajectory.path_motion(profile.grid, profile.speed, acceleration)
 
     def sample(self, dt_s: float) -> SampledTrajectory:
         """The motion every ``dt_s`` seconds, ending exactly at ``duration_s``."""
         return self.trajectory.sample(dt_s)
 
     def summary(self) -> str:
-        return (f"{self.method} ({self.row_rule} rows), N = {self.grid.size - 1}: duration {self.duration_s:.6f} s, "
+        robot = self.trajectory.robot
+        joints = robot.describe() + "\n" if robot is not None and (robot.locked or robot.mimic) else ""
+        return joints + (f"{self.method} ({self.row_rule} rows), N = {self.grid.size - 1}: duration {self.duration_s:.6f} s, "
                 f"plan {1e3 * self.total_time_s:.2f} ms (build {1e3 * self.build_time_s:.2f}, solve "
                 f"{1e3 * self.solve_time_s:.2f}, verify {1e3 * self.verify_time_s:.2f})\n" + self.report.summary()
                 + ("" if self.positions is None else "\n" + self.positions.summary())
@@ -106,7 +124,8 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
          on_violation: str = "repair", max_repairs: int = 6, max_scp_iterations: int = 30,
          scp_tolerance: float = 1e-7, control_points: int | None = None, degree: int = 3,
          solver: str | None = None, position_limits: str = "raise",
-         progress: Callable[[str], None] | None = None) -> PlanResult:
+         progress: Callable[[str], None] | None = None, start_acceleration=None, end_acceleration=None,
+         stops=(), dwell_s=0.0) -> PlanResult:
     """Time-optimal motion along ``path`` within ``limits``.
 
     path: a JointPath. limits: Limits; with a robot, any limit left unset comes from ``robot.limits()``.
@@ -117,6 +136,14 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     linear method's LP exactly (the paper's optimum; docs/methods.md says where the two differ).
     grid: number of intervals N, or the grid points themselves (increasing, from path start to end).
     start_speed, end_speed: path speed ṡ [1/s] at the ends (0 = rest).
+    start_acceleration, end_acceleration: path acceleration s̈ [1/s²] at the ends, or "free"; by default zero
+    at a rest end when a jerk limit is imposed (the motion starts and stops with q̈ = 0 and its jerk within the
+    limit), free otherwise (from rest, a step of acceleration: an unbounded jerk at that instant). A number
+    needs method "bspline"; at a rest end it is ≥ 0 at the start and ≤ 0 at the end.
+    stops: path parameters s inside the path where the motion comes to rest, with the rule of the ends (zero
+    acceleration under a jerk limit unless an end is "free"); ``dwell_s`` [s], one for all or one per stop,
+    is how long it stays there (in the samples and exports). ``JointPath.waypoint_s`` has the s of the
+    waypoints of ``JointPath.from_waypoints``.
     row_rule: "safe" (rows at both ends of each interval and inside it, at most 1/300 of the path apart, and
     on both sides of every Coulomb-friction reversal; row generation holds only those that bind) or "midpoint" (the
     paper's: one row per interval).
@@ -155,7 +182,10 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     max_repairs = int(max_repairs)
     backend = for_method(method, solver)
     check_boundary_speeds(path, bounds, start_speed, end_speed)
-    family = _family(method, grid_s, control_points, degree, backend)
+    rest = resolve(path, grid_s, np.ndim(grid) == 0, method == "bspline", "jerk" in bounds, start_speed, end_speed,
+                   start_acceleration, end_acceleration, stops, dwell_s)
+    path, grid_s = rest.path, rest.grid  # from here on the path as planned, on its own parameter
+    family = _family(method, grid_s, control_points, degree, backend, rest)
     points = family.initial_points(row_rule)
     if method == "bspline" or row_rule == "safe":  # the paper's midpoint rule is kept as it is
         points = _with_one_sided_points(points, path, grid_s, robot, bounds)
@@ -172,8 +202,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         reference = x if history else None
         baseline = history[-1].duration_s if history else None
         profile, x, outcome, history, build_round = _solve(path, unit.bounds(bounds), unit, family, points,
-                                                           evaluations, state, unit.seconds * start_speed,
-                                                           unit.seconds * end_speed, max_scp_iterations,
+                                                           evaluations, state, rest, max_scp_iterations,
                                                            scp_tolerance, reference, baseline,
                                                            coarse_start=round_index == 0)
         build_s += build_round
@@ -181,19 +210,20 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         iterations += sum(o.iterations for o in outcome)
         t1 = time.perf_counter()
         if dense_check is None:
-            dense_check = DenseCheck(path, grid_s, bounds, robot, points_per_interval, profile.kind)
+            dense_check = DenseCheck(path, grid_s, bounds, robot, points_per_interval, profile.kind, rest.asked)
         state.say(f"checking {dense_check.n_points} points" + (f" (repair round {round_index})" if round_index else ""))
         report = dense_check(profile, tolerance, REPAIR_AIM * tolerance)
         verify_s += time.perf_counter() - t1
         if outcome[-1].status == Status.INACCURATE and not any("inaccurate" in n for n in notes):
             notes.append(f"{outcome[-1].backend} solved to reduced accuracy ({outcome[-1].message}): the plan "
                          f"passed the dense check, but may be slower than the optimum.")
-        result = PlanResult(method, family.rows_label(row_rule), outcome[-1].status, profile, report.with_repairs(repairs),
-                            Trajectory(path, profile, robot), bounds, build_s, solve_s, verify_s,
+        result = PlanResult(method, family.rows_label(row_rule), outcome[-1].status, profile,
+                            report.with_repairs(repairs).on_path_parameter(rest.path_parameter),
+                            Trajectory(path, profile, robot, _dwells(rest, profile)), bounds, build_s, solve_s, verify_s,
                             time.perf_counter() - started, iterations, tuple(history), tuple(notes), positions)
         if report.passed:
             return result
-        worst = report.worst.describe()
+        worst = result.report.worst.describe()
         if on_violation == "raise":
             raise VerificationFailed(f"the dense check failed: {worst} exceeds the tolerance of "
                                      f"{100 * tolerance:g} %.", report=result.report, result=result)
@@ -203,7 +233,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         k, theta = report.violating_points
         points = points.plus(EvaluationPoints(k, theta, np.ones(k.size, dtype=bool)))
         repairs.append(f"round {round_index + 1}: {worst}; added rows at the {k.size} points above "
-                       f"{100 * (1 + REPAIR_AIM * tolerance):.6g} % (s = {_where(grid_s, k, theta)})")
+                       f"{100 * (1 + REPAIR_AIM * tolerance):.6g} % (s = {_where(grid_s, k, theta, rest)})")
     raise VerificationFailed(f"the dense check still fails after {max_repairs} repairs: {worst}; try a finer grid.",
                              report=result.report, result=result)
 
@@ -386,12 +416,12 @@ def _joined(old, new, order):
     return take_rows(joined, order)
 
 
-def _solve(path, bounds, unit, family, points, evaluations, state, start_speed, end_speed, max_iter,
+def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPlan, max_iter,
            scp_tol, x_reference=None, reference_duration=None, coarse_start=True):
     """One solve: a single LP/SOCP, or the sequential scheme when jerk limits or viscous friction are present.
 
-    ``bounds``, the speeds, the evaluations' dynamics and the variables x are in the time unit ``unit``; the
-    profile it returns is in SI.
+    ``bounds``, the evaluations' dynamics and the variables x are in the time unit ``unit``; the profile it
+    returns is in SI. ``rest``: the plan's rest points (for the errors' path parameters and speeds).
 
     ``x_reference``: a solution of the same family to linearise around first (a repair round passes the
     previous round's); without it, the scheme starts from a solve that leaves jerk and viscous terms out.
@@ -411,7 +441,7 @@ def _solve(path, bounds, unit, family, points, evaluations, state, start_speed, 
     batches = [state.batch(points, b, family, node_caps, at_points, bounds) for b in np.unique(points.batch)]
     maps = PointMaps.joined([b.maps for b in batches])
     col_caps = family.column_caps(node_caps)
-    z_start, z_end = start_speed**2, end_speed**2
+    z_start, z_end = (_in_unit(value, unit) for value in family.end_values())
     engine = state.engine(family, bounds, col_caps, z_start, z_end)
     viscous = dynamics is not None and np.any(dynamics.d)
     sequential = "jerk" in bounds or viscous
@@ -428,20 +458,22 @@ def _solve(path, bounds, unit, family, points, evaluations, state, start_speed, 
         build_s += time.perf_counter() - t1 - outcome.solve_time_s  # rows built (or generated) on the way
         outcomes.append(outcome)
         if outcome.status == Status.INFEASIBLE:
-            raise explain_infeasibility(engine.rows(batches, x_ref), positions, at_points.samples.q, col_caps, z_start,
-                                        z_end, bounds, None if dynamics is None else dynamics.c, time_unit=unit,
-                                        rows_at=(lambda x: engine.rows(batches, x)) if sequential else None)
+            raise explain_infeasibility(engine.rows(batches, x_ref), rest.path_parameter(positions),
+                                        at_points.samples.q, col_caps, z_start, z_end, bounds,
+                                        None if dynamics is None else dynamics.c, time_unit=unit,
+                                        rows_at=(lambda x: engine.rows(batches, x)) if sequential else None,
+                                        speed_scale=rest.speed_scale)
         if not outcome.status.usable:
             raise SolverFailed(f"{outcome.backend} could not solve the {family.method} problem "
                                f"({outcome.status.value}: {outcome.message}) on a grid of {grid_s.size - 1} intervals.")
         x = outcome.x[:family.n_var].copy()
         # the first and last variables are z at the ends, fixed: an interior-point solver meets the equality only
         # to its tolerance (ṡ = 0.05 1/s at a rest end of a tiny motion, measured); the rows allow it exactly
-        x[0], x[-1] = z_start, z_end
+        _hold_ends(x, z_start, z_end)
         if not coarse:  # a coarse start is only a linearisation point: its profile is never used
             profile = family.profile(unit.z_per_s2(x))
             if profile.stalled_intervals.size:
-                raise _stalled(profile, "torque" in bounds)
+                raise _stalled(profile, "torque" in bounds, rest)
         if sequential and x_ref is None and not viscous and _jerk_ratio(maps, x, at_points, bounds) <= 1.0 + 1e-9:
             if coarse:  # it may: solve the start on every point before accepting it
                 coarse = False
@@ -508,9 +540,24 @@ class _Problem:
         return self._engine
 
 
-def _family(method, grid_s, control_points, degree, backend):
+def _in_unit(value, unit: TimeUnit):
+    """An end value of ``family.end_values()`` [1/s²] (None, a number, or a pair) in the time unit."""
+    if value is None:
+        return None
+    return unit.z(value) if np.ndim(value) == 0 else tuple(unit.z(np.asarray(value, dtype=float)))
+
+
+def _hold_ends(x, z_start, z_end):
+    """Set the variables the ends hold fixed to their values: an interior-point solver meets the equality only
+    to its tolerance (ṡ = 0.05 1/s at a rest end of a tiny motion, measured); the rows allow it exactly."""
+    for values, columns in ((z_start, np.arange(x.size)), (z_end, np.arange(x.size)[::-1])):
+        for column, value in zip(columns, [] if values is None else np.atleast_1d(values)):
+            x[column] = value
+
+
+def _family(method, grid_s, control_points, degree, backend, rest: RestPlan):
     if method != "bspline":
-        return PiecewiseLinearFamily(grid_s, method, backend)
+        return PiecewiseLinearFamily(grid_s, method, backend, (rest.start, rest.end), rest.stop_nodes)
     if not (_is_number(degree) and float(degree).is_integer() and 2 <= degree <= 7):
         raise InvalidInput(f"plan: degree of the B-spline z must be a whole number from 2 to 7, got {degree!r} "
                            f"(3 gives a continuous jerk; for degree 1 use method 'linear').")
@@ -520,7 +567,7 @@ def _family(method, grid_s, control_points, degree, backend):
         raise InvalidInput(f"plan: control_points must be a whole number from {int(degree) + 1} (degree + 1) to "
                            f"{most} (grid intervals + degree), got {control_points!r}; the knots sit on grid "
                            f"nodes, so a finer z needs a finer grid.")
-    return BSplineFamily(grid_s, int(n_control), int(degree), backend)
+    return BSplineFamily(grid_s, int(n_control), int(degree), backend, (rest.start, rest.end))
 
 
 def _with_one_sided_points(points, path, grid_s, robot, bounds) -> EvaluationPoints:
@@ -553,18 +600,28 @@ def _jerk_ratio(maps, x, at, bounds):
     return float(bounds["jerk"].ratio(bounds["jerk"].values(motion)).max())
 
 
-def _stalled(profile, torque_limited: bool):
+def _stalled(profile, torque_limited: bool, rest: RestPlan):
     grid_s = profile.grid
     k = int(np.searchsorted(grid_s, profile.stalled_position(), side="right") - 1)
     k = min(max(k, 0), grid_s.size - 2)
-    return Infeasible(f"the limits force the path speed to zero on s in [{grid_s[k]:.4f}, {grid_s[k + 1]:.4f}], "
+    start, end = rest.path_parameter(grid_s[[k, k + 1]])
+    return Infeasible(f"the limits force the path speed to zero on s in [{start:.4f}, {end:.4f}], "
                       f"so the motion cannot pass it; " + ("check the torque limits against gravity there."
                                                            if torque_limited else "check the limits there."),
-                      s_interval=(float(grid_s[k]), float(grid_s[k + 1])))
+                      s_interval=(float(start), float(end)))
+
+
+def _dwells(rest: RestPlan, profile) -> list[tuple[float, float]]:
+    """(profile time [s], dwell [s]) of each stop."""
+    if not rest.stop_nodes.size:
+        return []
+    nodes = rest.stop_nodes
+    at = profile.node_times[nodes] if profile.kind != "bspline" else profile.time_at(rest.grid[nodes])
+    return list(zip(np.atleast_1d(at), rest.dwell_s))
 
 
 
-def _where(grid_s, k, theta, most=4) -> str:
-    s = np.unique(np.round(grid_s[k] + theta * np.diff(grid_s)[k], 4))
+def _where(grid_s, k, theta, rest, most=4) -> str:
+    s = np.unique(np.round(rest.path_parameter(grid_s[k] + theta * np.diff(grid_s)[k]), 4))
     listed = ", ".join(f"{x:.4f}" for x in s[:most])
     return listed + (f", … {s[-1]:.4f}" if s.size > most else "")
