@@ -207,7 +207,8 @@ class DenseCheck:
             peak_k = np.floor(keys).astype(int)
             peak_theta = keys - peak_k
             peak_at = profile.at_points(peak_k, peak_theta, with_time=False)
-            peak_worst, peak_violating, _ = self._limits(peak_at, self.path.evaluate(peak_at.s), repair_above, 0, 0)
+            s = self.grid[peak_k] + np.diff(self.grid)[peak_k] * peak_theta  # as the reference does
+            peak_worst, peak_violating, _ = self._limits(peak_at, self.path.evaluate(s), repair_above, 0, 0)
             for name, (index, ratio, value) in peak_worst.items():
                 higher = ratio > worst[name][1]  # strictly: on a tie the regular point, as argmax over both
                 worst[name] = tuple(np.where(higher, new, old) for new, old in
@@ -245,9 +246,11 @@ class DenseCheck:
         checks = []
         for name, (index, largest, values) in worst.items():
             limit = self.bounds[name]
+            # each component's bounds where its largest ratio is, in one call (row j: component j's point)
+            columns = np.arange(index.size)
+            lowers, uppers = (bound[columns, columns].tolist() for bound in limit.bounds_at(at_s[index]))
             for j, (i, ratio, value) in enumerate(zip(index.tolist(), largest, values)):
-                lower, upper = limit.bounds_at(at_s[i:i + 1])
-                lower, upper = float(lower[0, j]), float(upper[0, j])
+                lower, upper = lowers[j], uppers[j]
                 if np.isinf(upper) and np.isinf(lower):
                     continue  # that component's limit is unset: a joint's is reported in ``unset``
                 checks.append(LimitCheck(name, j + 1, float(ratio), float(at_s[i]), float(t_at[i]), float(value),
