@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import ast
 import json
+import re
 import pathlib
 import subprocess
 import sys
@@ -297,3 +298,23 @@ def test_a_broken_pipe_ends_quietly_with_the_plans_code_and_the_files_written(tm
     err = process.stderr.read().decode()
     assert process.wait(timeout=60) == 0, err
     assert err == "" and (tmp_path / "t.csv").is_file()
+
+
+def test_limits_are_printed_as_magnitudes_against_the_upper_or_lower_limit(tmp_path, capsys):
+    waypoints = write_csv(tmp_path, "0,0\n-1,-1.2\n")                    # moving down: lower limits bind
+    code, out, _ = run(capsys, "plan", "--robot", "planar2", "--waypoints", waypoints, "--out", tmp_path / "t.csv")
+    assert code == 0
+    lines = [line for line in out.splitlines() if " against the " in line]
+    assert lines and any("against the lower limit 3 rad/s" in line for line in lines), out
+    assert not any(re.search(r": -\d|limit -\d", line) for line in lines), lines
+    code, out, _ = run(capsys, "check", tmp_path / "t.csv", "--robot", "planar2")
+    assert code == 0 and "against the lower limit" in out and not re.search(r"limit -\d", out)
+
+
+def test_help_names_every_file_a_command_reads_or_writes(capsys):
+    for command, words in (("check", [".yaml", ".goal.yaml", "other tool"]), ("plot", [".yaml"]),
+                           ("demo", ["waypoints.csv", "job.yaml", "trajectory.csv", "trajectory.yaml", "plot.png"])):
+        assert main([command, "--help"]) == 0
+        text = " ".join(capsys.readouterr().out.split())
+        for word in words:
+            assert word in text, (command, word)
