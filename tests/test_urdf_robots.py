@@ -264,3 +264,23 @@ def test_exports_and_plots_say_metres_for_prismatic_joints(tmp_path):
     from pathpacer.plot import plot_samples
     plot_samples(samples, None, tmp_path / "t.png")     # unlimited panels labelled "rad/s or m/s"
     assert pp.limits.units("velocity", samples.joint_kinds) == "rad/s or m/s"
+
+
+def test_inverse_kinematics_works_on_continuous_joints_and_the_users_joint_order():
+    """pathpacer.ik maps the planned angles to the model's (cos, sin) pairs and its Jacobian's columns to the
+    planned order: a pose solved from a seed is the pose of the angles found, by Pinocchio's own kinematics."""
+    from pathpacer import ik
+
+    robot = pp.Robot.from_urdf(KINOVA_URDF, joints=[f"j2s6s200_joint_{i}" for i in (2, 1, 3, 4, 5, 6)])
+    frame = "j2s6s200_end_effector"
+    target = np.array([3.5, 2.9, 2.0, -4.0, 3.0, 6.5])           # planned order: joint 2 first
+    position, rotation = ik.frame_pose(robot, target, frame)
+    full = pinocchio.buildModelFromUrdf(str(KINOVA_URDF))
+    data = full.createData()
+    model_order = target[[1, 0, 2, 3, 4, 5]]
+    pinocchio.framesForwardKinematics(full, data, pinocchio.integrate(full, pinocchio.neutral(full), model_order))
+    placement = data.oMf[full.getFrameId(frame)]
+    assert np.allclose(position[0], placement.translation, atol=1e-12)
+    found = ik.solve_pose(robot, position[0], rotation[0], target + 0.05, ik.IKOptions(frame=frame))
+    again, _ = ik.frame_pose(robot, found, frame)
+    assert np.allclose(again[0], position[0], atol=1e-9)
