@@ -104,3 +104,19 @@ def test_a_bad_frame_limit_in_a_job_names_its_key(limits, message):
     data = {"robot": "racer3", "path": {"paper": "A"}, "grid": 20, "limits": limits}
     with pytest.raises(InvalidJob, match=message):
         pp.Job.from_dict(data).resolve_limits(pp.robots.racer3())
+
+
+def test_the_flags_are_the_kinds_own_spelling():
+    from pathpacer.cli import FLAG_KEYS, LIMIT_FLAGS, TOOL_FLAGS
+    from pathpacer.kinds import FRAME_KINDS, JOINT_KINDS
+    robot = pp.robots.racer3()
+    limits = pp.Limits(velocity=1, acceleration=1, jerk=1, torque=1,
+                       frames=[pp.FrameLimits("ee_link", linear_speed=1, angular_speed=1, linear_acceleration=1,
+                                              linear_velocity=1, linear_acceleration_axes=1)])
+    kinds = limits.bounds(6, robot=robot).values()
+    flagged = {kind.cli_flag: kind for kind in kinds if getattr(kind, "cli_flag", None)}
+    assert set(LIMIT_FLAGS) == set(JOINT_KINDS)
+    for kind in flagged.values():
+        key = kind.job_key.replace("limits.frames[].", "limits.tool.")
+        assert FLAG_KEYS[kind.cli_flag] == key
+    assert {TOOL_FLAGS[f] for f in FRAME_KINDS if f in TOOL_FLAGS} <= set(flagged)

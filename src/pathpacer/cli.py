@@ -27,6 +27,7 @@ from .export import GOAL_SUFFIX, ROS_FORMATS, TRAJECTORY_FORMATS  # noqa: F401  
 from .inputs import (EXAMPLE_ROBOT_DATA, Naming, Validator, limits_over_robot, load_robot, load_trajectory,
                      parse_frame_spec, parse_limit, read_waypoints, resolve_limits)
 from .job import JOB_FORMATS, Job, robot_spec
+from .kinds import JOINT_KINDS
 from .limits import UNITS, Limits, against, joint_label
 from .path import WAYPOINT_SHAPES
 from .planner import METHODS, ROW_RULES
@@ -66,8 +67,8 @@ ARGUMENT_LIMIT_BYTES = 128 * 1024
 TRAJECTORY_FILE_HELP = ("trajectory file: .csv (pathpacer's, or another tool's with a time column and positions, "
                         "optionally velocities and accelerations), .json, .npz, .yaml (ROS 2 JointTrajectory), "
                         ".goal.yaml (FollowJointTrajectory goal); docs/file-formats.md")
-LIMIT_FLAGS = {"velocity": "--max-velocity", "acceleration": "--max-acceleration", "torque": "--max-torque",
-               "jerk": "--max-jerk"}
+#: the joint limit kinds' flags (the registry's names: kinds.JOINT_KINDS), in the order of the help
+LIMIT_FLAGS = {name: f"--max-{name}" for name in ("velocity", "acceleration", "torque", "jerk") if name in JOINT_KINDS}
 #: the flags of one frame point's Cartesian limits (its FrameLimits field, the job key limits.tool.<field>)
 TOOL_FLAGS = {"linear_speed": "--max-tool-speed", "angular_speed": "--max-tool-angular-speed",
               "linear_acceleration": "--max-tool-acceleration", "frame": "--tool-frame"}
