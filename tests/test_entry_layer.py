@@ -188,6 +188,7 @@ def test_a_waypoint_a_million_radians_away_is_planned_or_refused_by_name_never_a
 
 @pytest.mark.parametrize("flag, value, words", [
     ("--grid", "1e9", ["--grid: expected a number of intervals (an integer from 2 to 20000)", "got 1e9"]),
+    ("--grid", "1000000000", ["--grid: expected a number of intervals (an integer from 2 to 20000)"]),
     ("--grid", "0", ["--grid: expected"]), ("--grid", "many", ["--grid: expected"]),
     ("--dt", "1e-12", ["--dt: expected a sampling step ≥ 1e-06 [s]", "got 1e-12"]),
     ("--rate-hz", "1e15", ["--rate-hz: expected a sampling rate > 0 and ≤ 1e+06 [Hz]"]),
