@@ -153,25 +153,26 @@ def tracked(*folders) -> list[str]:
 
 
 def synopsis() -> dict[str, set[str]]:
-    """The flags of each subcommand in README.md's synopsis (the ``text`` block of `pathpacer plan [JOB...`)."""
+    """The flags of each subcommand in README.md's synopsis (the ``text`` block of `pathpacer plan [JOB...`); a
+    group of flags given once (``ROBOT FLAGS: [...]``, ``TOOL FLAGS: [...]``) counts for the subcommands that name it."""
     block = next(b for b in blocks(ROOT / "README.md") if b.language == "text" and b.text.startswith("pathpacer plan"))
     flags: dict[str, set[str]] = {}
-    shared: set[str] = set()                    # ROBOT FLAGS: [...], for the subcommands that say so
-    command, takes_shared = None, set()
+    groups: dict[str, set[str]] = {}
+    takes: set[tuple[str, str]] = set()
+    command = group = None
     for line in block.text.splitlines():
         if line.startswith("pathpacer "):
-            command = line.split()[1]
-        elif line.startswith("ROBOT FLAGS:"):
-            command = None
+            command, group = line.split()[1], None
+        elif re.match(r"^[A-Z ]+ FLAGS:", line):
+            command, group = None, line.split(":", 1)[0]
         found = set(re.findall(r"(?<![\w-])--[a-z][a-z-]*", line))
-        if command is None:
-            shared |= found
-        else:
+        if command is not None:
             flags.setdefault(command, set()).update(found)
-            if "[ROBOT FLAGS]" in line:
-                takes_shared.add(command)
-    for command in takes_shared:
-        flags[command] |= shared
+            takes |= {(command, name) for name in re.findall(r"\[([A-Z ]+ FLAGS)\]", line)}
+        elif group is not None:
+            groups.setdefault(group, set()).update(found)
+    for command, name in takes:
+        flags[command] |= groups.get(name, set())
     return flags
 
 
