@@ -41,6 +41,8 @@ docs-benchmarks: $(STAMP)
 docs-figures: $(STAMP)
 	$(BIN)/pathpacer plan --robot racer3 --waypoints examples/waypoints.csv --method bspline --max-jerk 50% \
 		--plot docs/figures/jerk-example.png --quiet
+	$(BIN)/pathpacer plan --robot racer3 --path C --grid 200 --max-tool-speed 0.25 --max-tool-acceleration 2 \
+		--plot docs/figures/tool-speed-meander.png --quiet
 	$(BIN)/pathpacer bench paper --out-dir docs --quiet
 	$(BIN)/python benchmarks/draw_paths.py --out docs/paths.md
 

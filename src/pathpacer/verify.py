@@ -7,7 +7,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import _core
-from .kinds import JOINT_KINDS, Motion
+from .kinds import Motion, as_kinds, is_joint_limit
 from .limits import UNITS, against
 from .path import JointPath
 from .robot import Robot
@@ -150,7 +150,7 @@ class DenseCheck:
         self.points_per_interval = check_density(grid, kind) if points_per_interval is None else \
             int(points_per_interval)
         points_per_interval = self.points_per_interval
-        self.bounds = {name: limit for name, limit in bounds.items()
+        self.bounds = {name: limit for name, limit in as_kinds(bounds).items()
                        if robot is not None or not getattr(limit, "needs_robot", False)}
         self.need = set(self.bounds)
         self.k, self.theta = check_points(path, grid, points_per_interval, robot if "torque" in self.need else None)
@@ -163,7 +163,7 @@ class DenseCheck:
         self.samples = path.evaluate(s)
         self.robot = robot if "torque" in self.need else None
         # the compiled arithmetic knows the four joint limits; any other kind is checked in numpy
-        self.compiled = all(type(limit) is JOINT_KINDS.get(name) for name, limit in self.bounds.items())
+        self.compiled = all(is_joint_limit(name, limit) for name, limit in self.bounds.items())
         self._sides = {name: (np.ascontiguousarray(bounds[name].lower, dtype=float),
                               np.ascontiguousarray(bounds[name].upper, dtype=float))
                        for name in self.need} if self.compiled else {}
