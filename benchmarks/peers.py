@@ -10,8 +10,8 @@ benchmarks/sweep.py) and the Racer3 (``racer3(friction=False)``, its own limits:
 Path: per robot, the seeded random path ``pathpacer.paths.random_joint_path(robot, 1)`` (a quintic scipy
 spline), handed to every tool as that same spline. Cases: velocity and acceleration limits, and velocity,
 acceleration and torque. Per N, one warm-up round, then ``--repeats`` rounds in which the three tools run one
-after another (interleaved, so that the machine's load hits all alike); times are medians of wall time around
-each tool's whole call:
+after another (interleaved, so that the machine's load hits all alike; a garbage collection before each call,
+outside the timing); times are medians of wall time around each tool's whole call:
 
 - pathpacer: ``pp.plan(path, limits, robot=..., grid=N)``, its defaults (the reachability solver, the dense
   check and any repair inside the call);
@@ -29,6 +29,7 @@ Rewrites the "peers" section of ``--out``.
 from __future__ import annotations
 
 import argparse
+import gc
 import statistics
 import sys
 import time
@@ -137,6 +138,7 @@ def one(path, robot, case, n, repeats):
     outcome = {}
     for round_index in range(repeats + 1):
         for tool, run in TOOLS.items():
+            gc.collect()  # no tool pays for the garbage the one before it left
             started = time.perf_counter()
             z, result = run(path, limits, robot, grid)
             elapsed = time.perf_counter() - started
