@@ -42,6 +42,7 @@ docs-figures: $(STAMP)
 	$(BIN)/pathpacer plan --robot racer3 --waypoints examples/waypoints.csv --method bspline --max-jerk 50% \
 		--plot docs/figures/jerk-example.png --quiet
 	$(BIN)/pathpacer bench paper --out-dir docs --quiet
+	$(BIN)/python benchmarks/smooth_ends.py --figure docs/figures/smooth-start.png
 	$(BIN)/python benchmarks/draw_paths.py --out docs/paths.md
 
 clean:

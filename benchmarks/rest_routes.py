@@ -8,8 +8,11 @@
   g(s) = s^{4/3} (1 − s/ℓ)³ on [0, ℓ] (ℓ two knot spans), mirrored at the other end.
 
 Both on the same seeded random Racer3 paths and the paper's path A, jerk limit at half the Racer3's default,
-N = 50, 100, 200; the reference is today's profile with a free end acceleration (a step at rest).
-Run: .venv/bin/python benchmarks/rest_routes.py [--seeds 5]
+N = 50, 100, 200; the reference is the profile with free end accelerations (a step at rest). With --widths, the
+half-width δ of route 1's stretch instead: zero-end durations for each δ against free ends, with the jerk limit
+at 50 % and at 20× the default (where the jerk phase is ~0.6 ms and zero end accelerations cost nearly nothing).
+Run: .venv/bin/python benchmarks/rest_routes.py --seeds 4 --grids 50 100 200
+     .venv/bin/python benchmarks/rest_routes.py --seeds 4 --grids 50 100 200 --widths 0.02 0.05 0.1 0.2 0.35
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ import numpy as np
 import scipy.sparse as sp
 
 import pathpacer as pp
-import pathpacer.formulations.rows as rows
+import pathpacer.kinds.joint_jerk as joint_jerk
 import pathpacer.planner as planner
 from pathpacer.families import BSplineFamily
 from pathpacer.formulations.rows import PointMaps
@@ -141,12 +144,15 @@ class PowerFamily(BSplineFamily):
         return PowerProfile(self.basis, x, self.grid, self.powers)
 
 
+FLOOR = 1e-14
+
+
 def route2(path, limits, robot, grid):
     """A plan with route 2's family on the user's own parameter, both end coefficients free. Its jerk rows are
-    linearised with the floor of z̄ lowered from 1e-4 to 1e-14 of the largest: z ∝ s^{4/3} is far below the
-    usual floor next to the ends, where the floored tangent would hold the end coefficient near zero (measured:
-    +82 % duration with it, on random path 0)."""
-    family, resolve, floor = planner._family, planner.resolve, rows._floor
+    linearised with the floor of z̄ at FLOOR of the largest (default 1e-14, pathpacer's 1e-4): z ∝ s^{4/3} is far
+    below the usual floor next to the ends, where the floored tangent holds the end coefficient near zero
+    (docs/methods.md gives the durations with --floor 1e-4)."""
+    family, resolve, floor = planner._family, planner.resolve, joint_jerk.floor
 
     def power_family(method, grid_s, control_points, degree, backend, rest):
         return PowerFamily(grid_s, planner.default_control_points(grid_s.size - 1, degree), degree, backend)
@@ -156,18 +162,25 @@ def route2(path, limits, robot, grid):
         return RestPlan(path, grid_s, EndCondition(None), EndCondition(None), empty.astype(int), empty, empty, {})
 
     planner._family, planner.resolve = power_family, plain
-    rows._floor = lambda z: 1e-14 * max(float(np.max(z, initial=0.0)), 1e-6)
+    joint_jerk.floor = lambda z: FLOOR * max(float(np.max(z, initial=0.0)), 1e-6)
     try:
         return planner.plan(path, limits, robot=robot, method="bspline", grid=grid)
     finally:
-        planner._family, planner.resolve, rows._floor = family, resolve, floor
+        planner._family, planner.resolve, joint_jerk.floor = family, resolve, floor
 
 
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--grids", type=int, nargs="+", default=[50, 100, 200])
+    parser.add_argument("--widths", type=float, nargs="+", help="compare these half-widths δ of route 1 instead")
+    parser.add_argument("--floor", type=float, default=1e-14,
+                        help="route 2's floor of z̄ in its jerk tangents, a fraction of the largest (pathpacer's: 1e-4)")
     args = parser.parse_args()
+    global FLOOR
+    FLOOR = args.floor
+    if args.widths:
+        return widths(args)
     robot = pp.robots.racer3(friction=False)
     limits = pp.Limits(jerk=0.5 * pp.robots.RACER3_JERK_LIMIT)
     paths = [("A", pp.paths.paper("A"))] + [(f"random {seed}", pp.paths.random_joint_path(robot, seed, 5))
@@ -183,13 +196,39 @@ def main():
             try:
                 two = route2(path, limits, robot, n)
                 two_s = f"{two.duration_s:.4f} ({100 * (two.duration_s / free.duration_s - 1):+.2f} %)"
-                a2 = np.abs(two.sample(1e-3).qdd[0]).max()
+                a2 = np.abs(two.trajectory.at_time(0.0).qdd).max()  # its time law is slow (a loop): no sampling
             except pp.PathpacerError as err:
                 two_s, a2 = type(err).__name__, np.nan
             a1 = np.abs(one.sample(1e-3).qdd[0]).max()
             print(f"| {name} | {n} | {free.duration_s:.4f} | {one.duration_s:.4f} "
                   f"({100 * (one.duration_s / free.duration_s - 1):+.2f} %) | {two_s} | {a1:.1e}, {a2:.1e} |",
                   flush=True)
+
+
+def widths(args):
+    import pathpacer.rest_points as rest_points
+    robot = pp.robots.racer3(friction=False)
+    paths = [(f"random {seed}", pp.paths.random_joint_path(robot, seed, 5)) for seed in range(args.seeds)]
+    print("| jerk limit | N | " + " | ".join(f"δ = {w:g}" for w in args.widths) + " |")
+    print("|---|---|" + "---|" * len(args.widths))
+    default = rest_points.REST_WIDTH
+    for share in (0.5, 20.0):
+        limits = pp.Limits(jerk=share * pp.robots.RACER3_JERK_LIMIT)
+        for n in args.grids:
+            free = [pp.plan(path, limits, robot=robot, method="bspline", grid=n, start_acceleration="free",
+                            end_acceleration="free").duration_s for _, path in paths]
+            cells = []
+            for width in args.widths:
+                rest_points.REST_WIDTH = width
+                try:
+                    zero = [pp.plan(path, limits, robot=robot, method="bspline", grid=n).duration_s
+                            for _, path in paths]
+                finally:
+                    rest_points.REST_WIDTH = default
+                costs = [100 * (z / f - 1) for z, f in zip(zero, free)]
+                cells.append(f"{np.median(costs):+.2f} % ({min(costs):+.2f} … {max(costs):+.2f})")
+            print(f"| {100 * share:g} % | {n} | " + " | ".join(cells) + " |", flush=True)
+    print("(each cell: median cost of zero end accelerations against free ones over the paths, and its range)")
 
 
 if __name__ == "__main__":

@@ -200,3 +200,49 @@ def _piece(path, a, b):
               for left in breaks[:-1]]
     c = np.array(taylor).transpose(1, 0, 2) * ((b - a) ** np.arange(k, -1, -1))[:, None, None]
     return PPoly.construct_fast(c, (breaks - a) / (b - a))
+
+
+def test_the_command_line_plans_a_jerk_limited_motion_whose_ends_and_stops_are_smooth(tmp_path, capsys):
+    # issue 14, "done when": the first and last accelerations zero, the 1 kHz jerk with rest padded within J;
+    # `pathpacer check` flags the free ends' steps; --stop-at-waypoint and --dwell hold still at a waypoint
+    from pathpacer.cli import main
+    waypoints = tmp_path / "W.csv"
+    np.savetxt(waypoints, RACER3_WAYPOINTS, delimiter=",")
+    smooth, free, stopped = tmp_path / "T.csv", tmp_path / "F.csv", tmp_path / "S.csv"
+    plan = ["plan", "--robot", "racer3", "--waypoints", str(waypoints), "--method", "bspline", "--max-jerk", "50%",
+            "--grid", "60"]
+    assert main(plan + ["--out", str(smooth)]) == 0
+    assert main(plan + ["--start-acceleration", "free", "--end-acceleration", "free", "--out", str(free)]) == 0
+    assert main(plan + ["--stop-at-waypoint", "2", "--dwell", "0.2", "--out", str(stopped)]) == 0
+    samples = pp.SampledTrajectory.load(smooth)
+    assert np.all(samples.qdd[[0, -1]] == 0.0)
+    jerk = pp.Limits(jerk=0.5 * pp.robots.RACER3_JERK_LIMIT).bounds(6)["jerk"]
+    assert jerk.ratio(padded_jerk(samples)).max() <= 1.0 + 2e-3
+    capsys.readouterr()
+    check = ["check", "--robot", "racer3", "--max-jerk", "50%"]
+    assert main(check + [str(smooth)]) == 0 and main(check + [str(stopped)]) == 0
+    assert main(check + [str(free)]) == 1
+    assert "a step of qdd from rest" in capsys.readouterr().out
+    assert main(check + ["--free-ends", str(free)]) == 0
+    held = pp.SampledTrajectory.load(stopped)
+    at = np.flatnonzero(np.all(np.abs(held.q - RACER3_WAYPOINTS[1]) < 1e-9, axis=1))
+    assert at.size >= 199 and np.all(held.qd[at] == 0)
+
+
+def test_a_job_file_stops_at_a_path_parameter_and_at_a_waypoint():
+    job = pp.Job.from_dict({"robot": "racer3", "path": {"waypoints": RACER3_WAYPOINTS.tolist()}, "method": "bspline",
+                            "grid": 60, "stops": [0.3, {"waypoint": 3, "dwell_s": 0.25}], "dwell_s": 0.1,
+                            "start_acceleration": "free"})
+    assert pp.Job.from_dict(job.to_dict()) == job
+    result = job.run(write=False)
+    samples = result.sample(DT)
+    path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS)
+    for s_stop, hold in ((0.3, 0.1), (path.waypoint_s[2], 0.25)):
+        at = np.flatnonzero(np.abs(samples.s - s_stop) < 1e-12)
+        assert at.size >= round(hold / DT) - 1
+    assert np.abs(samples.qdd[0]).max() > 1.0 and np.all(samples.qdd[-1] == 0), "a free start, a smooth end"
+    with pytest.raises(pp.InvalidInput, match=r"stops\[0\].waypoint.*1 to 4"):
+        pp.Job.from_dict({"robot": "racer3", "path": {"waypoints": RACER3_WAYPOINTS.tolist()},
+                          "stops": [{"waypoint": 4}]}).plan()
+    with pytest.raises(pp.InvalidInput, match=r"stops\[1\]"):
+        pp.Job.from_dict({"robot": "racer3", "path": {"paper": "A"}, "stops": [0.2, {"s": 0.3, "waypoint": 2}]})

@@ -41,7 +41,10 @@ EXIT_OK, EXIT_CHECK_FAILED, EXIT_INVALID, EXIT_INFEASIBLE, EXIT_SOLVER = 0, 1, 2
 FLAG_KEYS = {"--robot": "robot.model", "--waypoints": "path.waypoints_file", "--path": "path.paper",
              "--paper-path": "path.paper",
              "--method": "method", "--grid": "grid", "--row-rule": "row_rule", "--tolerance": "tolerance",
-             "--start-speed": "start_speed", "--end-speed": "end_speed", "--max-velocity": "limits.velocity",
+             "--start-speed": "start_speed", "--end-speed": "end_speed",
+             "--start-acceleration": "start_acceleration", "--end-acceleration": "end_acceleration",
+             "--stop-at": "stops", "--stop-at-waypoint": "stops", "--dwell": "dwell_s",
+             "--max-velocity": "limits.velocity",
              "--max-acceleration": "limits.acceleration", "--max-torque": "limits.torque",
              "--max-jerk": "limits.jerk", "--dt": "output.dt_s", "--rate-hz": "output.rate_hz",
              "--out": "output.trajectory", "--plot": "output.plot", "--frame-id": "output.frame_id",
@@ -163,6 +166,9 @@ def plan_overrides(args) -> tuple[dict, dict]:
             value = [os.path.abspath(f) for f in value] if isinstance(value, list) else os.path.abspath(value)
         if key in ("path.waypoints_file", "path.paper"):          # a path flag replaces the file's whole path
             overrides["path"] = {key.split(".", 1)[1]: value}
+        elif key == "stops":  # --stop-at and --stop-at-waypoint together replace the file's stops
+            stops = value if flag == "--stop-at" else [{"waypoint": v} for v in value]
+            overrides["stops"] = overrides.get("stops", []) + stops
         else:
             overrides[key] = value
         given.add(flag)
@@ -321,7 +327,8 @@ def cmd_check(args) -> int:
     if limits is None:
         raise InvalidInput(f"{args.file}: nothing to check it against; give --robot NAME_OR_URDF (its own limits "
                            f"apply) or limits (--max-velocity V, --max-acceleration A, ...).")
-    findings = check_samples(samples, robot, limits, args.tolerance, args.consistency_tolerance)
+    findings = check_samples(samples, robot, limits, args.tolerance, args.consistency_tolerance,
+                             rest_ends=not args.free_ends)
     steps = np.diff(samples.t)
     names = samples.joint_names or (robot.joint_names if robot is not None else None)
     print(f"checking {args.file}: {samples.t.size} samples over {samples.duration_s:.6f} s (dt "
@@ -472,6 +479,21 @@ def build_parser() -> argparse.ArgumentParser:
                         "[start_speed]")
     p.add_argument("--end-speed", metavar="ST",
                    help="path speed ṡ at the end [1/s] (default: 0, rest) [end_speed]")
+    p.add_argument("--start-acceleration", metavar="A0",
+                   help="path acceleration s̈ at the start [1/s²], or free (default: 0 at rest under a jerk limit, "
+                        "so that the motion starts with zero acceleration; free otherwise: a step of acceleration "
+                        "from rest, which a jerk limit cannot hold); a number needs --method bspline "
+                        "[start_acceleration]")
+    p.add_argument("--end-acceleration", metavar="AT",
+                   help="path acceleration s̈ at the end [1/s²], or free (default: as --start-acceleration) "
+                        "[end_acceleration]")
+    p.add_argument("--stop-at", action="append", metavar="S",
+                   help="come to rest at path parameter S in (0, 1) (the same rule of acceleration as the ends); "
+                        "repeat for several [stops]")
+    p.add_argument("--stop-at-waypoint", action="append", metavar="K",
+                   help="come to rest at waypoint K (1-based row of --waypoints); repeat for several [stops]")
+    p.add_argument("--dwell", metavar="T",
+                   help="time to stay at each stop [s] (default: 0) [dwell_s]")
     p.add_argument("--row-rule", choices=ROW_RULES,
                    help="safe: rows at both ends of each interval and inside it; midpoint: the "
                         "paper's rule (default: safe) [row_rule]")
@@ -505,11 +527,12 @@ def build_parser() -> argparse.ArgumentParser:
         "check", help="check an exported trajectory against the limits, independently of the planner",
         description="Check a trajectory file on its own samples: qd and qdd against the velocity and acceleration "
                     "limits, torque recomputed by inverse dynamics of q, qd, qdd (friction included) against the "
-                    "torque limits, positions against the robot's ranges, and the file's consistency: qd against "
-                    "the finite-difference derivative of q (trapezoid rule), relative to the velocity limit. "
-                    "Limits default to the robot's own (without its jerk); without --robot, the flags' limits "
-                    "are checked (no torque). Exit 0 if every limit is within 1 + tolerance and the file is "
-                    "consistent, 1 otherwise.")
+                    "torque limits, positions against the robot's ranges, with --max-jerk the jerk (the worse of "
+                    "qddd and the finite difference of qdd, a rest sample padded before a start and after an end "
+                    "at rest), and the file's consistency: the finite differences of q against qd and qdd "
+                    "(Hermite rule), relative to the velocity limit. Limits default to the robot's own (without "
+                    "its jerk); without --robot, the flags' limits are checked (no torque). Exit 0 if every "
+                    "limit is within 1 + tolerance and the file is consistent, 1 otherwise.")
     c.add_argument("file", metavar="FILE", help=TRAJECTORY_FILE_HELP)
     c.add_argument("--robot", metavar="NAME_OR_URDF",
                    help=f"{robot_help}: its own limits apply where no flag gives one, and its model recomputes the "
@@ -525,6 +548,10 @@ def build_parser() -> argparse.ArgumentParser:
                         "mismatch grows like the jump of qdd times dt / 8); a qd column off by more than 1 %% of "
                         "the limit anywhere fails (e.g. scaled by 2 %% where a joint runs at 50 %% of its limit, "
                         "or taken from another motion). Raise it for coarser sampling.")
+    c.add_argument("--free-ends", action="store_true",
+                   help="with --max-jerk: leave out the step of acceleration at an end at rest (by default a "
+                        "rest sample is padded before the start and after the end, one step away, and a step of "
+                        "qdd from rest counts as the jerk it is; plans made with --end-acceleration free have one)")
     c.set_defaults(run=cmd_check)
 
     g = commands.add_parser(

@@ -43,7 +43,8 @@ DEFAULT_DT_S = 1e-3
 MIN_DT_S = 1e-6
 
 _TOP_KEYS = ("robot", "path", "limits", "method", "grid", "row_rule", "tolerance", "start_speed", "end_speed",
-             "options", "output")
+             "start_acceleration", "end_acceleration", "stops", "dwell_s", "options", "output")
+_STOP_KEYS = ("s", "waypoint", "dwell_s")
 _ROBOT_KEYS = ("model", "coulomb_friction", "viscous_friction", "joints", "locked", "joint_limits", "payload",
                "gravity", "base_rpy")
 _PAYLOAD_KEYS = ("mass_kg", "com_m", "inertia", "frame")
@@ -51,7 +52,7 @@ _PATH_KEYS = PATH_KINDS + ("s", "shape")
 _OUTPUT_KEYS = ("dt_s", "rate_hz", "trajectory", "plot", "frame_id", "with_effort")
 #: the plan() arguments with a key of their own; ``options`` passes any other keyword of plan() through
 _OWN_PLAN_ARGUMENTS = ("path", "limits", "robot", "method", "grid", "start_speed", "end_speed", "row_rule",
-                       "tolerance", "progress")
+                       "tolerance", "progress", "start_acceleration", "end_acceleration", "stops", "dwell_s")
 
 
 # ------------------------------------------------------------------------------------------- the job
@@ -74,6 +75,22 @@ class PathSpec:
         if self.kind == "waypoints":
             return f"{len(self.waypoints)} inline waypoints"
         return f"paper path {self.paper!r}"
+
+
+@dataclass(frozen=True)
+class StopSpec:
+    """A stop along the path: at path parameter ``s`` or at waypoint number ``waypoint`` (1-based, of a waypoint
+    path), for ``dwell_s`` [s] (None: the job's ``dwell_s``)."""
+
+    s: float | None = None
+    waypoint: int | None = None
+    dwell_s: float | None = None
+
+    def plain(self):
+        if self.dwell_s is None and self.waypoint is None:
+            return self.s
+        out = {"s": self.s} if self.waypoint is None else {"waypoint": self.waypoint}
+        return out if self.dwell_s is None else {**out, "dwell_s": self.dwell_s}
 
 
 @dataclass(frozen=True)
@@ -107,6 +124,10 @@ class Job:
     tolerance: float = 1e-3
     start_speed: float = 0.0
     end_speed: float = 0.0
+    start_acceleration: float | str | None = None   # s̈ [1/s²] or "free"; None: plan()'s default
+    end_acceleration: float | str | None = None
+    stops: tuple[StopSpec, ...] = ()
+    dwell_s: float = 0.0
     options: Mapping[str, Any] = field(default_factory=dict)
     output: OutputSpec = field(default_factory=OutputSpec)
     source: Path | None = None
@@ -206,9 +227,35 @@ class Job:
         path = self.build_path(robot, warn)
         limits = self.resolve_limits(robot, path.n_joints)
         self._check_limits_fit(limits, robot)
+        stops, dwell = self._stops(path)
         return plan(path, limits, robot=robot, method=self.method, grid=_grid_argument(self.grid),
                     start_speed=self.start_speed, end_speed=self.end_speed, row_rule=self.row_rule,
-                    tolerance=self.tolerance, **dict(self.options), progress=progress)
+                    tolerance=self.tolerance, start_acceleration=self.start_acceleration,
+                    end_acceleration=self.end_acceleration, stops=stops, dwell_s=dwell, **dict(self.options),
+                    progress=progress)
+
+    def _stops(self, path: JointPath) -> tuple[list[float], list[float]]:
+        """The stops' path parameters (a waypoint's from the path) and dwell times [s]."""
+        s, dwell = [], []
+        for i, stop in enumerate(self.stops):
+            if stop.waypoint is None:
+                s.append(stop.s)
+            else:
+                key = f"stops[{i}].waypoint"
+                count = 0 if path.waypoint_s is None else path.waypoint_s.size
+                if count == 0:
+                    raise InvalidJob(f"{self.naming(key)}: a stop at a waypoint needs a path through waypoints "
+                                     f"(path.waypoints_file or path.waypoints), not {self.path.describe()}; give "
+                                     f"the stop's path parameter s instead.", key=key, expected="a waypoint path",
+                                     value=stop.waypoint)
+                if not 1 < stop.waypoint < count:
+                    raise InvalidJob(f"{self.naming(key)}: waypoint {stop.waypoint} is not inside the path, whose "
+                                     f"waypoints are 1 to {count}; a stop lies between the first and the last (the "
+                                     f"ends are at rest with start_speed and end_speed 0).", key=key,
+                                     expected=f"an integer from 2 to {count - 1}", value=stop.waypoint)
+                s.append(float(path.waypoint_s[stop.waypoint - 1]))
+            dwell.append(self.dwell_s if stop.dwell_s is None else stop.dwell_s)
+        return s, dwell
 
     def _check_limits_fit(self, limits: Limits | None, robot):
         """What plan() would refuse, said in the job's (or the command line's) own terms."""
@@ -308,6 +355,13 @@ class Job:
             out["limits"] = {quantity: spec.plain() for quantity, spec in self.limits.items()}
         out.update(method=self.method, grid=_plain(self.grid), row_rule=self.row_rule, tolerance=self.tolerance,
                    start_speed=self.start_speed, end_speed=self.end_speed)
+        for key in ("start_acceleration", "end_acceleration"):
+            if getattr(self, key) is not None:
+                out[key] = getattr(self, key)
+        if self.stops:
+            out["stops"] = [stop.plain() for stop in self.stops]
+        if self.dwell_s:
+            out["dwell_s"] = self.dwell_s
         if self.options:
             out["options"] = dict(self.options)
         output: dict[str, Any] = {"dt_s": self.output.dt_s}
@@ -451,6 +505,13 @@ class _Reader(Validator):
         for key in ("start_speed", "end_speed"):
             if key in data:
                 changes[key] = self.number(data[key], key, "a path speed ṡ ≥ 0 [1/s] (0 = rest)", low=0.0)
+        for key in ("start_acceleration", "end_acceleration"):
+            if data.get(key) is not None:
+                changes[key] = self.end_acceleration(data[key], key)
+        if data.get("stops") is not None:
+            changes["stops"] = self.stops(data["stops"])
+        if data.get("dwell_s") is not None:
+            changes["dwell_s"] = self.number(data["dwell_s"], "dwell_s", "a time ≥ 0 [s] at each stop", low=0.0)
         if data.get("options") is not None:
             changes["options"] = self.options(data["options"], plan)
         output = self.output(data.get("output"), base)
@@ -624,6 +685,42 @@ class _Reader(Validator):
                     self.fail(f"grid[{i}]", f"a value > grid[{i - 1}] = {points[i - 1]:g} (increasing)", value[i])
             return points
         return self.integer(value, "grid", expected, low=2, high=MAX_GRID_INTERVALS)
+
+    def end_acceleration(self, value, key: str):
+        """A path acceleration s̈ [1/s²], or "free"."""
+        if isinstance(value, str) and value.strip().lower() == "free":
+            return "free"
+        return self.number(value, key, 'a path acceleration s̈ [1/s²] at that end, or "free" (a step of '
+                                       'acceleration at rest; the default under a jerk limit is 0)')
+
+    def stops(self, value) -> tuple[StopSpec, ...]:
+        """Stops: a list of path parameters s, or of mappings with s or waypoint (1-based) and dwell_s."""
+        expected = ("a list of stops, each a path parameter s in (0, 1) or a mapping with s or waypoint (its "
+                    "number, 1-based) and an optional dwell_s [s]")
+        if isinstance(value, (int, float, str, Mapping)) and not isinstance(value, bool):
+            value = [value]
+        if not isinstance(value, (list, tuple)):
+            self.fail("stops", expected, value)
+        out = []
+        for i, item in enumerate(value):
+            key = f"stops[{i}]"
+            if not isinstance(item, Mapping):
+                out.append(StopSpec(s=self.number(item, key, "a path parameter s in (0, 1)", low=0.0, high=1.0,
+                                                  low_open=True, high_open=True)))
+                continue
+            self.keys(item, _STOP_KEYS, f"{key}.")
+            if ("s" in item) == ("waypoint" in item):
+                self.fail(key, "one of s (a path parameter) or waypoint (a waypoint's number)", dict(item))
+            dwell = None if item.get("dwell_s") is None else \
+                self.number(item["dwell_s"], f"{key}.dwell_s", "a time ≥ 0 [s]", low=0.0)
+            if "s" in item:
+                out.append(StopSpec(s=self.number(item["s"], f"{key}.s", "a path parameter s in (0, 1)", low=0.0,
+                                                  high=1.0, low_open=True, high_open=True), dwell_s=dwell))
+            else:
+                out.append(StopSpec(waypoint=self.integer(item["waypoint"], f"{key}.waypoint",
+                                                          "a waypoint's number (1-based)", low=1, high=10**9),
+                                    dwell_s=dwell))
+        return tuple(out)
 
     def options(self, value, plan) -> dict:
         if not isinstance(value, Mapping):

@@ -141,20 +141,24 @@ def draw_figure(results, file) -> Path:
     linear, smooth, jerk = results
     s = np.linspace(0, 1, 2001)
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
-    curve = velocity_limit_curve(linear.trajectory.path, s, linear.limits["velocity"])
+    curve = velocity_limit_curve(linear.trajectory.base_path, s, linear.limits["velocity"])
     axes[0].plot(s, curve, "k--", lw=1, label="velocity-limit curve")
     axes[0].plot(linear.grid, linear.z, "o", ms=3, mfc="none", color="C0", label="piecewise-linear z*")
     for result, colour, label in ((smooth, "C1", "B-spline z*"), (jerk, "C2", "B-spline z*, jerk-limited")):
-        profile = result.profile
-        axes[0].plot(s, profile.z_at(s), color=colour, label=label)
-        axes[1].plot(s, profile.dz_at(s), color=colour, label=label)
-        axes[2].plot(s, profile.d2z_at(s), color=colour, label=label)
+        z, dz, d2z = result.trajectory.z_derivatives(s)  # along s (the plan's own parameter is stretched at rest)
+        axes[0].plot(s, z, color=colour, label=label)
+        axes[1].plot(s, dz, color=colour, label=label)
+        axes[2].plot(s, d2z, color=colour, label=label)
     axes[1].step(linear.grid[:-1], np.diff(linear.z) / np.diff(linear.grid), where="post", color="C0",
                  label="piecewise-linear z*' (constant per interval)")
     axes[2].text(0.02, 0.95, "piecewise-linear z*'' is a train of pulses at the nodes (not drawn)",
                  transform=axes[2].transAxes, va="top", fontsize=8)
-    top = 1.3 * max(float(np.max(linear.z)), float(np.max(smooth.profile.z_at(s))))
+    top = 1.3 * max(float(np.max(linear.z)), float(np.max(smooth.trajectory.z_at(s))))
     axes[0].set_ylim(0, top)
+    # z'' of a B-spline planned on a stretched parameter grows without bound towards the rest ends: scale to the rest
+    inner = (s > 0.05) & (s < 0.95)
+    bend = np.concatenate([result.trajectory.z_derivatives(s[inner])[2] for result in (smooth, jerk)])
+    axes[2].set_ylim(1.3 * np.min(bend), 1.3 * np.max(bend))
     for ax, label in zip(axes, ("z* = ṡ² [1/s²]", "z*' [1/s²]", "z*'' [1/s²]")):
         ax.set_xlabel("path parameter s [-]")
         ax.set_ylabel(label)

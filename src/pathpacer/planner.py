@@ -468,6 +468,7 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
         # the first and last variables are z at the ends, fixed: an interior-point solver meets the equality only
         # to its tolerance (ṡ = 0.05 1/s at a rest end of a tiny motion, measured); the rows allow it exactly
         _hold_ends(x, z_start, z_end)
+        x[getattr(family, "stop_nodes", [])] = 0.0  # z = 0 at a stop, exactly (an interior-point solver: 4e-12)
         if not coarse:  # a coarse start is only a linearisation point: its profile is never used
             profile = family.profile(unit.z_per_s2(x))
             if profile.stalled_intervals.size:

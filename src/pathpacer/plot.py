@@ -106,12 +106,12 @@ def result_figure(result, dt_s: float | None = None, title: str | None = None):
     s_dense = np.linspace(result.grid[0], result.grid[-1], 2000)
     z_max = float(np.max(result.z))
     if "velocity" in bounds:
-        curve = velocity_limit_curve(result.trajectory.path, s_dense, bounds["velocity"])
+        curve = velocity_limit_curve(result.trajectory.base_path, s_dense, bounds["velocity"])
         ax.plot(s_dense, curve, color="0.35", lw=1.5, ls="--", label="velocity-limit curve\n(min over joints)")
         z_max = max(z_max, float(np.min(curve)))
     profile = result.profile
     if getattr(profile, "kind", "") == "bspline":
-        ax.plot(s_dense, profile.z_at(s_dense), color="C3", lw=1.8,
+        ax.plot(s_dense, result.trajectory.z_at(s_dense), color="C3", lw=1.8,
                 label=f"planned z: cubic B-spline,\n{profile.basis.n_control} control points")
         ax.plot(result.grid, result.z, ls="none", color="C3", marker=".", ms=3,
                 label=f"z at the {result.grid.size} grid points")

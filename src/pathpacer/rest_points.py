@@ -28,8 +28,8 @@ from .errors import InvalidInput
 from .path import JointPath, PathSamples
 
 ZERO, FREE = "zero", "free"
-#: half-width δ of the stretch around each rest point, in σ (a fraction of the path): durations on seeded
-#: random Racer3 paths level off from about 0.15 on (benchmarks/rest_routes.py, docs/methods.md)
+#: half-width δ of the stretch around each rest point, in σ (a fraction of the path): narrower ones fall into
+#: a knot span or two of the profile, and cost duration (docs/methods.md, "Starting and stopping")
 REST_WIDTH = 0.2
 #: a stop closer than this to a grid node moves that node onto it (as a fraction of the node's interval)
 SNAP_FRACTION = 0.25
@@ -41,6 +41,8 @@ _DEFICIT_INTEGRAL = {kind: p.integ() for kind, p in _DEFICIT.items()}
 _COEFFICIENTS = {kind: np.array([np.pad(q.coef, (0, 10 - q.coef.size))
                                  for q in (_DEFICIT_INTEGRAL[kind], p, p.deriv(1), p.deriv(2))])
                  for kind, p in _DEFICIT.items()}
+# dν/du at u = 0 of a FREE notch: s̈ at the rest point is ±c (4/δ) w there
+_FREE_SLOPE = 4.0
 
 
 def _horner(coefficients, u):
@@ -49,8 +51,6 @@ def _horner(coefficients, u):
     for d in range(coefficients.shape[2] - 1, -1, -1):
         value = value * u[:, None] + coefficients[:, :, d]
     return value.T
-# dν/du at u = 0 of a FREE notch: s̈ at the rest point is ±c (4/δ) w there
-_FREE_SLOPE = 4.0
 
 
 @dataclass(frozen=True)
@@ -239,8 +239,8 @@ def _stops(stops, dwell_s, path: JointPath):
     if not np.all(np.isfinite(s)) or np.any((s <= path.s_start) | (s >= path.s_end)):
         bad = s[~np.isfinite(s) | (s <= path.s_start) | (s >= path.s_end)][0]
         raise InvalidInput(f"plan: a stop at s = {bad:g} is not inside the path: stops are path parameters "
-                           f"strictly between {path.s_start:g} and {path.s_end:g} (the ends are start_speed and "
-                           f"end_speed).")
+                           f"strictly between {path.s_start:g} and {path.s_end:g} (rest at the ends is "
+                           f"start_speed = 0 and end_speed = 0).")
     order = np.argsort(s, kind="stable")
     s = s[order]
     if np.any(np.diff(s) < 1e-6 * path.length):
@@ -296,7 +296,7 @@ def resolve(path: JointPath, grid_s: np.ndarray, uniform: bool, smooth: bool, je
         rests.insert(0, RestPoint(path.s_start, start_kind, False, True))
     if end_speed == 0:
         rests.append(RestPoint(path.s_end, end_kind, True, False))
-    stretch = Reparametrisation(rests)
+    stretch = Reparametrisation(rests, REST_WIDTH)
     planned = ReparametrisedPath(path, stretch)
     c, delta = stretch.scale, stretch.delta
     grid = np.linspace(0.0, 1.0, grid_s.size) if uniform else stretch.parameter(grid_s)
@@ -304,7 +304,7 @@ def resolve(path: JointPath, grid_s: np.ndarray, uniform: bool, smooth: bool, je
     stop_sigma = stretch.sigma[[i for i, r in enumerate(stretch.rest_points) if r.before and r.after]]
     grid, nodes = _with_nodes(grid, stop_sigma)
 
-    def condition(speed, asked, sign):
+    def condition(speed, asked):
         if speed > 0:  # no stretch here: s = c σ + const, so w = ṡ²/c² and s̈ = c w'/2
             return EndCondition(speed**2 / c**2, None if asked is None else 2.0 * asked / c)
         if asked is None or asked == 0.0:
@@ -322,5 +322,5 @@ def resolve(path: JointPath, grid_s: np.ndarray, uniform: bool, smooth: bool, je
         p = path.evaluate(stretch.evaluate(where)[0])
         speed, acceleration = (np.array([asked[x][i] for x in where])[:, None] for i in (0, 1))
         asked = dict(zip(where.tolist(), p.ddq * speed**2 + p.dq * acceleration))
-    return RestPlan(planned, grid, condition(start_speed, start_a, 1.0), condition(end_speed, end_a, -1.0), nodes,
-                    stops_s, dwell, asked)
+    return RestPlan(planned, grid, condition(start_speed, start_a), condition(end_speed, end_a), nodes, stops_s,
+                    dwell, asked)

@@ -109,6 +109,30 @@ class Trajectory:
         passed = np.concatenate([[0.0], np.cumsum(self._dwell_length)])[last + 1]  # dwells up to and with it
         return np.where(holding, self._dwell_at[last], np.where(started, t - passed, t)), holding
 
+    @property
+    def base_path(self) -> JointPath:
+        """The path in the user's own parameter s (``path`` itself, unless that is a stretched one)."""
+        return getattr(self.path, "base", self.path)
+
+    def z_at(self, s) -> np.ndarray:
+        """The squared path speed z = ṡ² [1/s²] at path parameters ``s`` (M,) of the user's path."""
+        return self.z_derivatives(s)[0]
+
+    def z_derivatives(self, s) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """z, dz/ds, d²z/ds² at path parameters ``s`` (M,) of the user's path (a B-spline profile). On a stretched
+        parameter, z = φ′² w, z′ = 2 φ″ w + φ′ w′ and z″ = (2 φ‴ w + 3 φ″ w′ + φ′ w″) / φ′, which grows without
+        bound towards a rest point (there z ∝ s^{4/3}, or s^{3/2} with free end accelerations)."""
+        s = np.asarray(s, dtype=float)
+        profile = self.profile
+        if not hasattr(self.path, "stretch"):
+            return profile.z_at(s), profile.dz_at(s), profile.d2z_at(s)
+        x = self.path.stretch.parameter(s)
+        _, d1, d2, d3 = self.path.stretch.evaluate(x)
+        w, dw, d2w = profile.z_at(x), profile.dz_at(x), profile.d2z_at(x)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            curvature = (2 * d3 * w + 3 * d2 * dw + d1 * d2w) / d1
+        return d1**2 * w, 2 * d2 * w + d1 * dw, curvature
+
     def path_motion(self, x, speed, acceleration):
         """s, ṡ [1/s], s̈ [1/s²] in the user's path parameter from the planned parameter ``x`` (M,) and its
         first two time derivatives."""
