@@ -30,6 +30,9 @@ from typing import Any, Callable, Mapping
 import numpy as np
 
 from .errors import InvalidInput
+from .export import is_number
+from .frame_kinematics import default_frame, frame_names
+from .frame_limits import FrameLimits, PathTable
 from .limits import QUANTITIES, UNITS, Limits, units
 from .path import JointPath
 from .planner import MAX_GRID
@@ -235,7 +238,7 @@ class RobotSpec:
         out: dict[str, Any] = {"model": self.model}
         for name in ("coulomb_friction", "viscous_friction", "gravity", "base_rpy"):
             if getattr(self, name) is not None:
-                out[name] = _plain(getattr(self, name))
+                out[name] = plain(getattr(self, name))
         if self.joints is not None:
             out["joints"] = list(self.joints)
         if self.locked is not None:
@@ -377,10 +380,10 @@ class LimitSpec:
     def plain(self):
         """The spec as job-file data: a number or list, ``{max, min}``, or ``{scale}``."""
         if self.scale is not None:
-            return {"scale": _plain(self.scale)}
+            return {"scale": plain(self.scale)}
         if self.lower is not None:
-            return {"max": _plain(self.upper), "min": _plain(self.lower)}
-        return _plain(self.upper)
+            return {"max": plain(self.upper), "min": plain(self.lower)}
+        return plain(self.upper)
 
 
 def parse_limit(value, quantity: str, validator: Validator, key: str | None = None) -> LimitSpec:
@@ -450,7 +453,7 @@ def resolve_limits(specs: Mapping[str, LimitSpec], robot, n_joints: int, naming:
             raise InvalidJob(f"{naming(key)}: {share} is a share of the robot's own {quantity} limit, but {whose}; "
                              f"give the limit itself in {units(quantity, robot.joint_kinds if robot else None)}"
                              f"{file}.", key=key,
-                             expected=f"a {quantity} limit in {UNITS[quantity]}", value=_plain(spec.scale))
+                             expected=f"a {quantity} limit in {UNITS[quantity]}", value=plain(spec.scale))
         scale = np.asarray(spec.scale, dtype=float)
         values[quantity] = np.asarray(base_upper, dtype=float) * scale
         base_lower = getattr(own, f"min_{quantity}")
@@ -474,6 +477,132 @@ def limits_over_robot(user: Limits | None, robot) -> Limits | None:
     if own is None:
         return user
     return (user or Limits()).merged_over(own)
+
+
+# ------------------------------------------------------------------------------------------- frame limits
+
+NORM_FIELDS = {"linear_speed": "m/s", "angular_speed": "rad/s", "linear_acceleration": "m/s²"}
+AXIS_FIELDS = {"linear_velocity": "m/s", "linear_acceleration_axes": "m/s²"}
+SPEC_KEYS = ("frame", "point", *NORM_FIELDS, *AXIS_FIELDS)
+
+
+@dataclass(frozen=True)
+class FrameSpec:
+    """One entry of a job's ``limits.frames`` (or ``limits.tool``, which the --max-tool-* flags set), validated:
+    ``frame`` None is the last link of the planned chain, ``limits`` (field, value) pairs: a number, a PathTable,
+    or for a per-axis limit (upper, lower) with each a number or three (lower None: the negatives)."""
+
+    frame: str | None
+    point: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    limits: tuple = ()
+    key: str = field(default="", compare=False)    # where it was given (``limits.frames[0]``), for messages
+
+    def resolve(self, robot, naming=None) -> FrameLimits:
+        """The FrameLimits on ``robot``'s model; InvalidJob naming the key (or flag) if it has no such frame."""
+        if self.frame is not None and not robot.model.existFrame(self.frame):
+            key = f"{self.key}.frame"
+            where = naming(key) if naming is not None else key
+            raise InvalidJob(f"{where}: the robot {robot.name!r} has no frame {self.frame!r}; its frames are: "
+                             f"{', '.join(frame_names(robot.model))}.", key=key, expected="a frame of the robot",
+                             value=self.frame)
+        values = {}
+        for name, value in self.limits:
+            if name in AXIS_FIELDS:
+                values[name], values["min_" + name] = value
+            else:
+                values[name] = value
+        return FrameLimits(self.frame if self.frame is not None else default_frame(robot.model), point=self.point,
+                           **values)
+
+    def plain(self) -> dict:
+        out: dict = {} if self.frame is None else {"frame": self.frame}
+        if any(self.point):
+            out["point"] = list(self.point)
+        for name, value in self.limits:
+            if name in AXIS_FIELDS:
+                upper, lower = value
+                out[name] = _plain_bound(upper) if lower is None else {"max": _plain_bound(upper), "min": _plain_bound(lower)}
+            else:
+                out[name] = value.plain() if isinstance(value, PathTable) else value
+        return out
+
+
+def parse_frame_spec(value, key: str, validator, frame_optional: bool = True) -> FrameSpec:
+    """A FrameSpec from job-file data (or the flags' text), every failure naming ``key`` (``limits.frames[0]``)."""
+    if not isinstance(value, Mapping):
+        validator.fail(key, f"a mapping of a frame's limits ({', '.join(SPEC_KEYS)})", value)
+    validator.keys(value, SPEC_KEYS, f"{key}.")
+    frame = None
+    if value.get("frame") is not None or not frame_optional:
+        frame = validator.text(value.get("frame"), f"{key}.frame", "the name of a frame of the robot model")
+    point = (0.0, 0.0, 0.0)
+    if value.get("point") is not None:
+        point = _three_axes(value["point"], f"{key}.point", "the point's offset in the frame [m]", validator, sign=0)
+    limits = []
+    for name, unit in NORM_FIELDS.items():
+        if value.get(name) is not None:
+            limits.append((name, _frame_norm(value[name], f"{key}.{name}", unit, validator)))
+    for name, unit in AXIS_FIELDS.items():
+        given = value.get(name)
+        if given is None:
+            continue
+        if isinstance(given, Mapping):
+            validator.keys(given, ("max", "min"), f"{key}.{name}.")
+            upper = _three_axes(given.get("max"), f"{key}.{name}.max", f"a positive number [{unit}]", validator, 1)
+            lower = None if given.get("min") is None else _three_axes(given["min"], f"{key}.{name}.min",
+                                                                 f"a negative number [{unit}]", validator, -1)
+        else:
+            upper, lower = _three_axes(given, f"{key}.{name}", f"a positive number [{unit}]", validator, 1), None
+        limits.append((name, (upper, lower)))
+    if not limits:
+        validator.fail(key, f"at least one frame limit ({', '.join((*NORM_FIELDS, *AXIS_FIELDS))})", dict(value))
+    return FrameSpec(frame, point, tuple(limits), key)
+
+
+def _frame_norm(value, key, unit, validator):
+    """A positive number, or {s: [...], value: [...]}: a limit piecewise linear along the path."""
+    if not isinstance(value, Mapping):
+        return validator.number(value, key, f"a positive number [{unit}], or {{s: [...], value: [...]}} along the "
+                                             f"path", low=0.0, low_open=True)
+    validator.keys(value, ("s", "value"), f"{key}.")
+    s, values = value.get("s"), value.get("value")
+    if not isinstance(s, (list, tuple)) or not isinstance(values, (list, tuple)) or len(s) != len(values) or len(s) < 2:
+        validator.fail(key, "s: [...] and value: [...], two lists of equal length ≥ 2", dict(value))
+    s = [validator.number(x, f"{key}.s[{i}]", "a path parameter in [0, 1]", low=0.0, high=1.0) for i, x in enumerate(s)]
+    for i in range(1, len(s)):
+        if s[i] <= s[i - 1]:
+            validator.fail(f"{key}.s[{i}]", f"a value > {key}.s[{i - 1}] = {s[i - 1]:g} (increasing)", s[i])
+    values = [validator.number(x, f"{key}.value[{i}]", f"a positive number [{unit}]", low=0.0, low_open=True)
+              for i, x in enumerate(values)]
+    return PathTable(s, values)
+
+
+def _three_axes(value, key, expected, validator, sign):
+    """One number for all three axes, or three (x, y, z); ``sign`` 1: each > 0 (inf: that axis free), −1: each
+    < 0, 0: any finite number."""
+    if isinstance(value, str) and "," in value:
+        value = [item.strip() for item in value.split(",")]
+    bounds = {1: dict(low=0.0, low_open=True), -1: dict(high=0.0, high_open=True), 0: {}}[sign]
+    if isinstance(value, (list, tuple)):
+        if len(value) != 3:
+            validator.fail(key, f"{expected}: one number, or three (x, y, z)", value)
+        return tuple(_one_axis(v, f"{key}[{i}]", expected, validator, sign, bounds) for i, v in enumerate(value))
+    if sign == 0:
+        validator.fail(key, f"{expected}: three numbers (x, y, z)", value)
+    return _one_axis(value, key, expected, validator, sign, bounds)
+
+
+def _one_axis(value, key, expected, validator, sign, bounds):
+    if sign and (value is None or (isinstance(value, str) and value.strip().lower() in ("inf", "-inf", "none"))):
+        return sign * np.inf  # that axis left free
+    return validator.number(value, key, expected, **bounds)
+
+
+def _plain_bound(value):
+    """A bound as job-file data: a number, or three; a free axis (inf) as null."""
+    if isinstance(value, tuple):
+        return [_plain_bound(v) for v in value]
+    return None if np.isinf(value) else float(value)
 
 
 # ------------------------------------------------------------------------------------------- path files
@@ -502,7 +631,7 @@ def read_waypoints(file, naming: Naming | None = None, key: str = "path.waypoint
                            f"joint [rad].")
     names = None
     first = _split(lines[0][1])
-    numbers = [_is_number(cell) for cell in first]
+    numbers = [is_number(cell) for cell in first]
     if not any(numbers):
         names = first
         lines = lines[1:]
@@ -524,7 +653,7 @@ def read_waypoints(file, naming: Naming | None = None, key: str = "path.waypoint
                                f"value per joint in every row.")
         row = []
         for column, cell in enumerate(cells, start=1):
-            value = float(cell) if _is_number(cell) else None
+            value = float(cell) if is_number(cell) else None
             if value is None or not np.isfinite(value):
                 header = " (a header line holds joint names only, no numbers)" if number == lines[0][0] \
                     and names is None and any(numbers) else ""
@@ -543,14 +672,6 @@ def _split(line: str) -> list[str]:
     if len(cells) > 1 and cells[-1] == "":     # a trailing separator
         cells = cells[:-1]
     return cells
-
-
-def _is_number(cell: str) -> bool:
-    try:
-        float(cell)
-    except ValueError:
-        return False
-    return True
 
 
 def match_columns(waypoints, names, robot, file, warn: Callable[[str], None]):
@@ -622,9 +743,10 @@ def load_trajectory(file, robot=None, warn: Callable[[str], None] | None = None)
     return samples
 
 
-def _plain(value):
+def plain(value):
+    """``value`` as job-file data: tuples and arrays as lists."""
     if isinstance(value, tuple):
-        return [_plain(v) for v in value]
+        return [plain(v) for v in value]
     if isinstance(value, np.ndarray):
         return value.tolist()
     return value

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import _core
-from .kinds import JOINT_KINDS, Motion
+from .kinds import Motion, as_kinds, is_joint_limit
 from .limits import UNITS, against
 from .path import JointPath
 from .robot import Robot
@@ -150,7 +150,7 @@ class DenseCheck:
         self.points_per_interval = check_density(grid, kind) if points_per_interval is None else \
             int(points_per_interval)
         points_per_interval = self.points_per_interval
-        self.bounds = {name: limit for name, limit in bounds.items()
+        self.bounds = {name: limit for name, limit in as_kinds(bounds).items()
                        if robot is not None or not getattr(limit, "needs_robot", False)}
         self.need = set(self.bounds)
         self.k, self.theta = check_points(path, grid, points_per_interval, robot if "torque" in self.need else None)
@@ -163,7 +163,7 @@ class DenseCheck:
         self.samples = path.evaluate(s)
         self.robot = robot if "torque" in self.need else None
         # the compiled arithmetic knows the four joint limits; any other kind is checked in numpy
-        self.compiled = all(type(limit) is JOINT_KINDS.get(name) for name, limit in self.bounds.items())
+        self.compiled = all(is_joint_limit(name, limit) for name, limit in self.bounds.items())
         self._sides = {name: (np.ascontiguousarray(bounds[name].lower, dtype=float),
                               np.ascontiguousarray(bounds[name].upper, dtype=float))
                        for name in self.need} if self.compiled else {}
@@ -207,7 +207,8 @@ class DenseCheck:
             peak_k = np.floor(keys).astype(int)
             peak_theta = keys - peak_k
             peak_at = profile.at_points(peak_k, peak_theta, with_time=False)
-            peak_worst, peak_violating, _ = self._limits(peak_at, self.path.evaluate(peak_at.s), repair_above, 0, 0)
+            s = self.grid[peak_k] + np.diff(self.grid)[peak_k] * peak_theta  # as the reference does
+            peak_worst, peak_violating, _ = self._limits(peak_at, self.path.evaluate(s), repair_above, 0, 0)
             for name, (index, ratio, value) in peak_worst.items():
                 higher = ratio > worst[name][1]  # strictly: on a tie the regular point, as argmax over both
                 worst[name] = tuple(np.where(higher, new, old) for new, old in
@@ -245,9 +246,11 @@ class DenseCheck:
         checks = []
         for name, (index, largest, values) in worst.items():
             limit = self.bounds[name]
+            # each component's bounds where its largest ratio is, in one call (row j: component j's point)
+            columns = np.arange(index.size)
+            lowers, uppers = (bound[columns, columns].tolist() for bound in limit.bounds_at(at_s[index]))
             for j, (i, ratio, value) in enumerate(zip(index.tolist(), largest, values)):
-                lower, upper = limit.bounds_at(at_s[i:i + 1])
-                lower, upper = float(lower[0, j]), float(upper[0, j])
+                lower, upper = lowers[j], uppers[j]
                 if np.isinf(upper) and np.isinf(lower):
                     continue  # that component's limit is unset: a joint's is reported in ``unset``
                 checks.append(LimitCheck(name, j + 1, float(ratio), float(at_s[i]), float(t_at[i]), float(value),
