@@ -4,13 +4,14 @@
 limits (velocity, acceleration and torque each a seeded random share of 60-100 % of the robot's own), method
 ``linear``, N = 100, planned by ``pathpacer.plan_many`` with nothing written (the planning alone), and once
 more with every job's trajectory exported (CSV at 250 Hz into an output folder, as ``pathpacer batch`` does).
-Each executor is started and warmed up first (its start-up is reported apart); then the timed runs go round
-the executors in turn, ``--repeats`` times, and the median of each is reported, so that the machine's noise
-hits all of them alike. The same again for 1000 short jobs (no robot, N = 20), where the cost of a task shows:
+Each executor is started and warmed up first (its start-up is reported apart). The jobs are then planned in
+``--rounds`` slices (100 jobs each for 1000 jobs and 10 rounds): every case plans each slice, the cases taking
+turns within a round in an order that rotates from round to round, so that the noise of a shared machine hits
+all of them alike; a case's throughput is all its jobs over all its time, with the spread of its rounds. The same again for 1000 short jobs (no robot, N = 20), where the cost of a task shows:
 one job per task against the default bundles. The per-task overhead is the time per task of 2000 empty tasks
 through each executor.
 
-    .venv/bin/python benchmarks/batch_throughput.py [--jobs 1000] [--workers 1,2,3] [--repeats 3]
+    .venv/bin/python benchmarks/batch_throughput.py [--jobs 1000] [--workers 1,2,3] [--rounds 10]
         [--out docs/batch.md] [--figure docs/figures/batch-throughput.png] [--json results.json]
 
 Prints a Markdown report; ``--out`` rewrites its section of that file.
@@ -128,7 +129,7 @@ def timed(jobs, executor, chunk=None, out_dir=None) -> dict:
             "plan_median_s": statistics.median(r.plan_time_s for r in records)}
 
 
-def run(count: int, workers: list[int], repeats: int) -> dict:
+def run(count: int, workers: list[int], rounds: int) -> dict:
     workloads = {"racer3": make_jobs(count), "short": make_short_jobs(count)}
     executors, closers = start_executors(workers)
     widest = max(workers, key=lambda n: (n <= machine_workers(), n))          # the most workers the cores hold
@@ -142,33 +143,37 @@ def run(count: int, workers: list[int], repeats: int) -> dict:
         cases += [(f"short: {name}", "short", name, None, False),
                   (f"short: {name} one job per task", "short", name, 1, False)]
     runs: dict[str, list[dict]] = {name: [] for name, *_ in cases}
+    size = -(-count // rounds)
     try:
         overhead = {name: empty_task_time(executor) for name, (executor, _, _) in executors.items()
                     if name != "serial"}
         with tempfile.TemporaryDirectory() as folder:
-            for round_index in range(repeats):
-                for name, workload, executor_name, chunk, outputs in cases:
+            for round_index in range(rounds):
+                turn = round_index % len(cases)
+                for name, workload, executor_name, chunk, outputs in cases[turn:] + cases[:turn]:
+                    jobs = workloads[workload][round_index * size:(round_index + 1) * size]
                     out_dir = Path(folder) / f"{round_index}-{len(runs[name])}" if outputs else None
-                    runs[name].append(timed(workloads[workload], executors[executor_name][0], chunk, out_dir))
-                    print(f"round {round_index + 1}/{repeats} {name}: {runs[name][-1]['jobs_per_s']:.1f} jobs/s",
-                          file=sys.stderr)
+                    runs[name].append(timed(jobs, executors[executor_name][0], chunk, out_dir))
+                print(f"round {round_index + 1}/{rounds}: " + ", ".join(
+                    f"{name} {runs[name][-1]['jobs_per_s']:.0f}" for name, *_ in cases), file=sys.stderr)
     finally:
         for close in reversed(closers):
             close()
-    same = all(np.allclose(r["durations"], runs["serial" if workload == "racer3" else "short: serial"][0]["durations"],
-                           rtol=1e-12, atol=0)
-               for name, workload, *_ in cases for r in runs[name])
+    same = True
     summary = {}
     for name, workload, executor_name, chunk, outputs in cases:
         rs = runs[name]
+        reference = runs["serial" if workload == "racer3" else "short: serial"]
+        same &= all(np.allclose(r["durations"], ref["durations"], rtol=1e-12, atol=0) for r, ref in zip(rs, reference))
+        per_round = [r["jobs_per_s"] for r in rs]
         summary[name] = {"workload": workload, "executor": executor_name, "workers": executors[executor_name][1],
                          "chunk": chunk, "outputs": outputs, "start_s": executors[executor_name][2],
-                         "jobs_per_s_median": statistics.median(r["jobs_per_s"] for r in rs),
-                         "jobs_per_s_all": [r["jobs_per_s"] for r in rs],
-                         "tasks": statistics.median(r["tasks"] for r in rs),
+                         "jobs_per_s": sum(len(r["durations"]) for r in rs) / sum(r["elapsed_s"] for r in rs),
+                         "jobs_per_s_rounds": per_round, "jobs_per_s_low": min(per_round),
+                         "jobs_per_s_high": max(per_round), "tasks": sum(r["tasks"] for r in rs),
                          "wall_median_s": statistics.median(r["wall_median_s"] for r in rs),
                          "plan_median_s": statistics.median(r["plan_median_s"] for r in rs)}
-    return {"jobs": count, "workers": workers, "repeats": repeats, "summary": summary, "empty_task_s": overhead,
+    return {"jobs": count, "workers": workers, "rounds": rounds, "summary": summary, "empty_task_s": overhead,
             "same_durations": same, "task_target_s": TASK_TARGET_S}
 
 
@@ -184,16 +189,18 @@ def markdown(data: dict, command: str, figure: str | None) -> str:
         f"{info['versions'].get('distributed')}). {data['jobs']} jobs of the Racer3 benchmark path "
         f"(benchmarks/plan_speed.py), each with random limits (velocity, acceleration, torque at 60-100 % of the "
         f"robot's own), `linear`, N = 100, planned by `plan_many` with nothing written unless the row says so; "
-        f"workers are processes with one thread each; medians of {data['repeats']} runs, all cases taken in turn "
-        f"in each round. Every executor gave the same durations to the last digit: "
+        f"workers are processes with one thread each; the jobs in {data['rounds']} slices, every case planning "
+        f"each slice in turn (jobs/s: all jobs over all time; in brackets the slowest and fastest slice). Every "
+        f"executor gave the same durations to the last digit: "
         f"{'yes' if data['same_durations'] else 'NO'}.", ""]
     lines += _table(s, "racer3")
     serial = s["serial"]
+    longer = serial["wall_median_s"] >= data["task_target_s"]
     lines += ["", f"A job on its worker (median, serial): {1e3 * serial['wall_median_s']:.1f} ms, of which `plan` "
-                  f"{1e3 * serial['plan_median_s']:.1f} ms; such jobs are longer than the {1e3 * data['task_target_s']:.0f} "
-                  f"ms a task should carry, so the default sends one job per task here too. Start-up: from "
-                  f"creating the executor to its first planned jobs (worker processes starting and importing "
-                  f"pathpacer).", ""]
+                  f"{1e3 * serial['plan_median_s']:.1f} ms" + (
+                      f"; longer than the {1e3 * data['task_target_s']:.0f} ms a task should carry, so the default "
+                      f"sends one job per task here too" if longer else "") + ". Start-up: from creating the "
+                  f"executor to its first planned jobs (worker processes starting and importing pathpacer).", ""]
     if figure:
         lines += [f"![throughput against workers]({Path(figure).relative_to('docs') if figure.startswith('docs/') else figure})", ""]
     short = s["short: serial"]
@@ -208,15 +215,16 @@ def markdown(data: dict, command: str, figure: str | None) -> str:
 
 def _table(s: dict, workload: str) -> list[str]:
     serial = next(row for row in s.values() if row["workload"] == workload and row["executor"] == "serial"
-                  and not row["outputs"])["jobs_per_s_median"]
+                  and not row["outputs"])["jobs_per_s"]
     lines = ["| executor | workers | jobs per task | jobs/s | × serial | tasks | start-up [s] |",
-             "|---|---:|---|---:|---:|---:|---:|"]
+             "|---|---:|---|---|---:|---:|---:|"]
     for name, row in s.items():
         if row["workload"] != workload:
             continue
         chunk = "1" if row["chunk"] == 1 else "default"
-        lines.append(f"| {name} | {row['workers']} | {chunk} | {row['jobs_per_s_median']:.1f} | "
-                     f"{row['jobs_per_s_median'] / serial:.2f} | {row['tasks']:.0f} | {row['start_s']:.2f} |")
+        lines.append(f"| {name} | {row['workers']} | {chunk} | {row['jobs_per_s']:.1f} ({row['jobs_per_s_low']:.0f}–"
+                     f"{row['jobs_per_s_high']:.0f}) | {row['jobs_per_s'] / serial:.2f} | {row['tasks']:.0f} | "
+                     f"{row['start_s']:.2f} |")
     return lines
 
 
@@ -228,12 +236,12 @@ def draw(data: dict, file: str):
     s = data["summary"]
     fig, ax = plt.subplots(figsize=(6.4, 3.8))
     workers = data["workers"]
-    ax.axhline(s["serial"]["jobs_per_s_median"], color="0.4", linestyle=":", label="serial (this process)")
+    ax.axhline(s["serial"]["jobs_per_s"], color="0.4", linestyle=":", label="serial (this process)")
     for label, pattern, style in (("process pool", "pool-{}", "o-"), ("Dask LocalCluster", "dask-{}", "s-"),
                                   ("Dask, one job per task", "dask-{} one job per task", "s--")):
-        ax.plot(workers, [s[pattern.format(n)]["jobs_per_s_median"] for n in workers], style, label=label)
+        ax.plot(workers, [s[pattern.format(n)]["jobs_per_s"] for n in workers], style, label=label)
     ax.set_xlabel("workers (processes, one thread each)")
-    ax.set_ylabel("jobs/s (median)")
+    ax.set_ylabel("jobs/s")
     ax.set_xticks(workers)
     ax.set_ylim(bottom=0)
     ax.set_title(f"{data['jobs']} Racer3 jobs, linear, N = 100, on {data['machine']['cpu_count']} cores")
@@ -246,14 +254,15 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--jobs", type=int, default=1000, help="number of jobs (default 1000)")
     parser.add_argument("--workers", default="1,2,3", help="comma-separated worker counts (default 1,2,3)")
-    parser.add_argument("--repeats", type=int, default=3, help="timed runs of each executor (default 3)")
+    parser.add_argument("--rounds", type=int, default=10, help="slices of the jobs, each planned by every case in "
+                                                                 "turn (default 10)")
     parser.add_argument("--out", help="rewrite the 'batch_throughput' section of this Markdown file")
     parser.add_argument("--figure", help="also draw the throughput against workers into this PNG")
     parser.add_argument("--json", help="also write all figures to this JSON file")
     args = parser.parse_args(argv)
     workers = [int(w) for w in args.workers.split(",") if w.strip()]
     before = machine(("numpy", "scipy", "highspy", "pin", "distributed"))
-    data = run(args.jobs, workers, args.repeats)
+    data = run(args.jobs, workers, args.rounds)
     data["machine"] = before
     data["load_average_after"] = os.getloadavg()
     command = "python benchmarks/batch_throughput.py " + shlex.join(argv if argv is not None else sys.argv[1:])
