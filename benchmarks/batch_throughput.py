@@ -28,7 +28,7 @@ import statistics
 import sys
 import tempfile
 import time
-from concurrent.futures import Executor, wait
+from concurrent.futures import Executor, ProcessPoolExecutor, wait
 from pathlib import Path
 
 import numpy as np
@@ -83,6 +83,30 @@ class Counting(Executor):
 
 def _empty(_):
     return None
+
+
+def _spin(count: int) -> float:
+    total = 0
+    for i in range(count):
+        total += i * i
+    return total
+
+
+def cpu_ceiling(workers: list[int], count: int = 2_000_000) -> dict[int, float]:
+    """What the machine gives right now: the speedup of n processes over one on a pure-Python loop (2n loops
+    of about 0.1-0.3 s each), the most any executor could reach with n workers."""
+    out = {}
+    for n in workers:
+        started = time.perf_counter()
+        for _ in range(2 * n):
+            _spin(count)
+        serial = time.perf_counter() - started
+        with ProcessPoolExecutor(n) as pool:
+            list(pool.map(_spin, [1] * n))
+            started = time.perf_counter()
+            list(pool.map(_spin, [count] * (2 * n)))
+            out[n] = serial / (time.perf_counter() - started)
+    return out
 
 
 def empty_task_time(executor) -> float:
@@ -144,6 +168,7 @@ def run(count: int, workers: list[int], rounds: int) -> dict:
                   (f"short: {name} one job per task", "short", name, 1, False)]
     runs: dict[str, list[dict]] = {name: [] for name, *_ in cases}
     size = -(-count // rounds)
+    ceiling = {"start": cpu_ceiling(workers)}
     try:
         overhead = {name: empty_task_time(executor) for name, (executor, _, _) in executors.items()
                     if name != "serial"}
@@ -159,6 +184,7 @@ def run(count: int, workers: list[int], rounds: int) -> dict:
     finally:
         for close in reversed(closers):
             close()
+    ceiling["end"] = cpu_ceiling(workers)
     same = True
     summary = {}
     for name, workload, executor_name, chunk, outputs in cases:
@@ -174,7 +200,7 @@ def run(count: int, workers: list[int], rounds: int) -> dict:
                          "wall_median_s": statistics.median(r["wall_median_s"] for r in rs),
                          "plan_median_s": statistics.median(r["plan_median_s"] for r in rs)}
     return {"jobs": count, "workers": workers, "rounds": rounds, "summary": summary, "empty_task_s": overhead,
-            "same_durations": same, "task_target_s": TASK_TARGET_S}
+            "same_durations": same, "task_target_s": TASK_TARGET_S, "cpu_ceiling": ceiling}
 
 
 def markdown(data: dict, command: str, figure: str | None) -> str:
@@ -192,7 +218,11 @@ def markdown(data: dict, command: str, figure: str | None) -> str:
         f"workers are processes with one thread each; the jobs in {data['rounds']} slices, every case planning "
         f"each slice in turn (jobs/s: all jobs over all time; in brackets the slowest and fastest slice). Every "
         f"executor gave the same durations to the last digit: "
-        f"{'yes' if data['same_durations'] else 'NO'}.", ""]
+        f"{'yes' if data['same_durations'] else 'NO'}.", "",
+        "What the machine gave at the time, the most any executor could reach: n processes running a pure-Python "
+        "loop against one process, " + "; ".join(
+            f"{n} workers {data['cpu_ceiling']['start'][n]:.2f}× at the start and "
+            f"{data['cpu_ceiling']['end'][n]:.2f}× at the end" for n in data["workers"] if n > 1) + ".", ""]
     lines += _table(s, "racer3")
     serial = s["serial"]
     longer = serial["wall_median_s"] >= data["task_target_s"]
