@@ -8,6 +8,7 @@ import signal
 import socket
 import subprocess
 import sys
+import time
 from concurrent.futures import Future
 from pathlib import Path
 
@@ -157,12 +158,29 @@ def test_jobs_are_bundled_into_tasks_of_the_target_work_or_of_the_given_chunk(mo
     assert all(r.ok for r in records)
     assert executor.task_sizes == [1, 1, 18]                     # nothing measured yet: one job each, then the rest
     monkeypatch.setattr("pathpacer.batch.TASK_TARGET_S", 1e-6)   # far below one job's work: a job per task
+    monkeypatch.setattr("pathpacer.batch.OVERHEAD_SHARE", float("inf"))
     executor = CountingExecutor()
     plan_many(jobs[:5], executor)
     assert executor.task_sizes == [1] * 5
     executor = CountingExecutor()
     plan_many(jobs[:10], executor, chunk=4)
     assert executor.task_sizes == [4, 4, 2]
+
+
+class SlowExecutor(CountingExecutor):
+    """Takes 50 ms to hand over each task, as a busy scheduler might."""
+
+    def submit(self, fn, /, *args, **kwargs) -> Future:
+        time.sleep(0.05)
+        return super().submit(fn, *args, **kwargs)
+
+
+def test_an_executor_with_a_large_overhead_per_task_gets_larger_tasks():
+    jobs = [pp.Job.from_dict(planar_job(grid=10, limits={"velocity": 1.0 + 0.01 * i})) for i in range(20)]
+    executor = SlowExecutor()
+    assert all(r.ok for r in plan_many(jobs, executor))
+    # 50 ms of overhead a task: tasks of 0.5 s of planning (OVERHEAD_SHARE 0.1), far more than 10 ms
+    assert executor.task_sizes[:2] == [1, 1] and executor.task_sizes[2] >= 3 and len(executor.task_sizes) <= 8
 
 
 # ------------------------------------------------------------------------------------------- resume

@@ -3,8 +3,9 @@
     records = pp.plan_many(["examples/sweep.yaml"])                      # a local process pool
     records = pp.plan_many(jobs, client.get_executor())                  # a Dask cluster (or pass the Client)
 
-Jobs are bundled into tasks of at least ``TASK_TARGET_S`` of planning each (sized from the wall times of the
-jobs done so far), at most ``TASKS_PER_WORKER`` tasks per worker in flight; the executor does the scheduling
+Jobs are bundled into tasks of at least ``TASK_TARGET_S`` of planning each, and more where the executor's
+overhead per task is large (sized from the wall times of the jobs done so far and the time the workers spent
+otherwise), at most ``TASKS_PER_WORKER`` tasks per worker in flight; the executor does the scheduling
 (Dask reschedules the tasks of a worker that dies, and retries a task that raises). One ``JobRecord`` per job
 comes back, in the order of the input; a job's failure is its record's status, never an exception.
 
@@ -37,9 +38,13 @@ from .job import JOB_FORMATS, Job, read_job_file
 from .progress import Progress
 from .sweep import expand
 
-#: the least planning a task carries [s]; per-task overheads (about 2 ms a task with Dask on localhost, see
-#: docs/batch.md) stay small against it
+#: the least planning a task carries [s]
 TASK_TARGET_S = 0.01
+#: the largest share of a task's time its overheads may take (sending, scheduling, results; 0.2 ms a task for
+#: a local pool, 3-6 ms for Dask on a busy 2-core machine, docs/batch.md): tasks grow until they do ...
+OVERHEAD_SHARE = 0.1
+#: ... but not beyond this [s], so that the batch stays balanced and a lost task costs little
+MAX_TASK_S = 1.0
 #: tasks in flight per worker thread: one running and one waiting, so that no worker idles between tasks
 TASKS_PER_WORKER = 2
 #: how many of the latest jobs' wall times size the next task
@@ -322,11 +327,13 @@ def _run(executors: list[Executor], renew: Callable[[], Executor] | None, jobs: 
     running: dict[Future, tuple[Executor, list]] = {}
     wall_times: deque[float] = deque(maxlen=TIMING_WINDOW)
     workers = _worker_count(executors[-1])
+    clock = _Clock()
     try:
         while queue or running:
             executor, capacity = executors[-1], workers()
             while queue and len(running) < TASKS_PER_WORKER * capacity:
-                size = 1 if queue[0][1] else chunk or _task_size(wall_times, len(queue), capacity)
+                size = 1 if queue[0][1] else chunk or _task_size(wall_times, len(queue), capacity,
+                                                                 clock.overhead(capacity))
                 bundle = [queue.popleft()]
                 while len(bundle) < size and queue and not queue[0][1]:
                     bundle.append(queue.popleft())
@@ -357,6 +364,8 @@ def _run(executors: list[Executor], renew: Callable[[], Executor] | None, jobs: 
                         continue
                 except Exception as err:      # the task itself failed: a worker lost beyond Dask's retries, ...
                     outcomes = [_lost(err, job) for (_, job), _ in bundle]
+                clock.task_done(sum(record.wall_time_s for record, _ in outcomes
+                                    if record.status is not JobStatus.ERROR))
                 for (item, _), (record, files) in zip(bundle, outcomes):
                     if record.status is not JobStatus.ERROR:
                         wall_times.append(record.wall_time_s)
@@ -366,12 +375,34 @@ def _run(executors: list[Executor], renew: Callable[[], Executor] | None, jobs: 
             future.cancel()
 
 
-def _task_size(wall_times, remaining: int, workers: int) -> int:
-    """Jobs for the next task: enough for TASK_TARGET_S of work, at most an even share of what is left."""
+def _task_size(wall_times, remaining: int, workers: int, overhead_s: float) -> int:
+    """Jobs for the next task: enough work for TASK_TARGET_S, and for ``overhead_s`` a task to be at most
+    OVERHEAD_SHARE of it (up to MAX_TASK_S); at most an even share of what is left."""
     if not wall_times:
         return 1
     per_job = max(statistics.median(wall_times), 1e-6)
-    return max(1, min(math.ceil(TASK_TARGET_S / per_job), math.ceil(remaining / workers)))
+    target = max(TASK_TARGET_S, min(overhead_s / OVERHEAD_SHARE, MAX_TASK_S))
+    return max(1, min(math.ceil(target / per_job), math.ceil(remaining / workers)))
+
+
+class _Clock:
+    """The overhead of a task as the batch has gone so far: the workers' time not spent planning (elapsed
+    time × workers − the jobs' wall times), per completed task. Early on it also counts the work of the tasks
+    still running; that share falls as tasks complete."""
+
+    def __init__(self):
+        self.started = time.perf_counter()
+        self.work_s = 0.0
+        self.tasks = 0
+
+    def task_done(self, work_s: float):
+        self.work_s += work_s
+        self.tasks += 1
+
+    def overhead(self, workers: int) -> float:
+        if not self.tasks:
+            return 0.0
+        return max(0.0, (time.perf_counter() - self.started) * workers - self.work_s) / self.tasks
 
 
 def _worker_count(executor: Executor) -> Callable[[], int]:
