@@ -152,11 +152,12 @@ def test_a_process_of_the_local_pool_killed_during_a_batch_loses_no_job(tmp_path
 
 def test_jobs_are_bundled_into_tasks_of_the_target_work_or_of_the_given_chunk(monkeypatch):
     jobs = [pp.Job.from_dict(planar_job(grid=10, limits={"velocity": 1.0 + 0.01 * i})) for i in range(20)]
-    monkeypatch.setattr("pathpacer.batch.TASK_TARGET_S", 1e3)    # far above 20 jobs' work: one task takes the rest
+    monkeypatch.setattr("pathpacer.batch.TASK_TARGET_S", 1e3)    # far above 20 jobs' work: the even shares
     executor = CountingExecutor()
     records = plan_many(jobs, executor)
     assert all(r.ok for r in records)
-    assert executor.task_sizes == [1, 1, 18]                     # nothing measured yet: one job each, then the rest
+    # nothing measured yet: one job each; then half of what is left (two tasks in flight on one worker)
+    assert executor.task_sizes == [1, 1, 9, 5, 2, 1, 1]
     monkeypatch.setattr("pathpacer.batch.TASK_TARGET_S", 1e-6)   # far below one job's work: a job per task
     monkeypatch.setattr("pathpacer.batch.OVERHEAD_SHARE", float("inf"))
     executor = CountingExecutor()

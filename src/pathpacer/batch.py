@@ -377,12 +377,12 @@ def _run(executors: list[Executor], renew: Callable[[], Executor] | None, jobs: 
 
 def _task_size(wall_times, remaining: int, workers: int, overhead_s: float) -> int:
     """Jobs for the next task: enough work for TASK_TARGET_S, and for ``overhead_s`` a task to be at most
-    OVERHEAD_SHARE of it (up to MAX_TASK_S); at most an even share of what is left."""
+    OVERHEAD_SHARE of it (up to MAX_TASK_S); at most an even share of what is left among the tasks in flight."""
     if not wall_times:
         return 1
     per_job = max(statistics.median(wall_times), 1e-6)
     target = max(TASK_TARGET_S, min(overhead_s / OVERHEAD_SHARE, MAX_TASK_S))
-    return max(1, min(math.ceil(target / per_job), math.ceil(remaining / workers)))
+    return max(1, min(math.ceil(target / per_job), math.ceil(remaining / (TASKS_PER_WORKER * workers))))
 
 
 class _Clock:
