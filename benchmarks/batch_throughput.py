@@ -225,12 +225,10 @@ def markdown(data: dict, command: str, figure: str | None) -> str:
             f"{data['cpu_ceiling']['end'][n]:.2f}× at the end" for n in data["workers"] if n > 1) + ".", ""]
     lines += _table(s, "racer3")
     serial = s["serial"]
-    longer = serial["wall_median_s"] >= data["task_target_s"]
     lines += ["", f"A job on its worker (median, serial): {1e3 * serial['wall_median_s']:.1f} ms, of which `plan` "
-                  f"{1e3 * serial['plan_median_s']:.1f} ms" + (
-                      f"; longer than the {1e3 * data['task_target_s']:.0f} ms a task should carry, so the default "
-                      f"sends one job per task here too" if longer else "") + ". Start-up: from creating the "
-                  f"executor to its first planned jobs (worker processes starting and importing pathpacer).", ""]
+                  f"{1e3 * serial['plan_median_s']:.1f} ms. `tasks`: how many tasks the jobs went in (the default "
+                  f"sizes them, batch.TASK_TARGET_S and OVERHEAD_SHARE). Start-up: from creating the executor to its "
+                  f"first planned jobs (worker processes starting and importing pathpacer).", ""]
     if figure:
         lines += [f"![throughput against workers]({Path(figure).relative_to('docs') if figure.startswith('docs/') else figure})", ""]
     short = s["short: serial"]
