@@ -241,9 +241,46 @@ def test_prismatic_joints_are_reported_in_metres_and_newtons():
     result = pp.plan(pp.JointPath.from_waypoints(waypoints, shape="monotone"), pp.Limits(velocity=[None] * 7 + [0.01]),
                      robot=robot, grid=40)
     velocity = result.report.utilisation()["velocity"]
-    assert velocity.joint == 8 and velocity.unit == "m/s" and " m/s against the limit" in velocity.describe()
+    assert velocity.joint == 8 and velocity.unit == "m/s" and " m/s against the " in velocity.describe()
     torque = [c for c in result.report.checks if c.limit == "torque"]
     assert torque[-1].unit == "N" and torque[0].unit == "N·m"
     findings = check_samples(result.sample(0.002), robot, robot.limits().replace(velocity=[None] * 7 + [0.01]))
     assert next(f for f in findings if f.name == "velocity").unit == "m/s"
     assert pp.limits.unit("jerk", "prismatic") == "m/s³" and pp.limits.unit("torque", "continuous") == "N·m"
+
+
+def test_exports_and_plots_say_metres_for_prismatic_joints(tmp_path):
+    robot = pp.Robot.from_urdf(PANDA_URDF, joints=PANDA_ARM + ["panda_finger_joint1"])
+    waypoints = np.column_stack([PANDA_WAYPOINTS, [0.0, 0.03, 0.01]])
+    result = pp.plan(pp.JointPath.from_waypoints(waypoints, shape="monotone"), pp.Limits(acceleration=5.0),
+                     robot=robot, grid=30)
+    samples = result.sample(0.01)
+    assert samples.joint_kinds[-1] == "prismatic"
+    samples.save(tmp_path / "t.json")
+    units = yaml.safe_load((tmp_path / "t.json").read_text())["units"]
+    assert units["q"] == ["rad"] * 7 + ["m"] and units["tau"][-1] == "N" and units["qdd"][0] == "rad/s^2"
+    samples.save(tmp_path / "t.yaml")
+    assert "(m, m/s, m/s^2, N for prismatic joints)" in (tmp_path / "t.yaml").read_text().splitlines()[0]
+    from pathpacer.plot import plot_samples
+    plot_samples(samples, None, tmp_path / "t.png")     # unlimited panels labelled "rad/s or m/s"
+    assert pp.limits.units("velocity", samples.joint_kinds) == "rad/s or m/s"
+
+
+def test_inverse_kinematics_works_on_continuous_joints_and_the_users_joint_order():
+    """pathpacer.ik maps the planned angles to the model's (cos, sin) pairs and its Jacobian's columns to the
+    planned order: a pose solved from a seed is the pose of the angles found, by Pinocchio's own kinematics."""
+    from pathpacer import ik
+
+    robot = pp.Robot.from_urdf(KINOVA_URDF, joints=[f"j2s6s200_joint_{i}" for i in (2, 1, 3, 4, 5, 6)])
+    frame = "j2s6s200_end_effector"
+    target = np.array([3.5, 2.9, 2.0, -4.0, 3.0, 6.5])           # planned order: joint 2 first
+    position, rotation = ik.frame_pose(robot, target, frame)
+    full = pinocchio.buildModelFromUrdf(str(KINOVA_URDF))
+    data = full.createData()
+    model_order = target[[1, 0, 2, 3, 4, 5]]
+    pinocchio.framesForwardKinematics(full, data, pinocchio.integrate(full, pinocchio.neutral(full), model_order))
+    placement = data.oMf[full.getFrameId(frame)]
+    assert np.allclose(position[0], placement.translation, atol=1e-12)
+    found = ik.solve_pose(robot, position[0], rotation[0], target + 0.05, ik.IKOptions(frame=frame))
+    again, _ = ik.frame_pose(robot, found, frame)
+    assert np.allclose(again[0], position[0], atol=1e-9)

@@ -3,7 +3,9 @@
 ``check_samples`` looks only at the sampled t, q, qd, qdd (and qddd for jerk) of a file and at the robot
 model: velocity and acceleration against their limits, torque recomputed by inverse dynamics (friction
 included) against the torque limits, jerk (when asked) from the samples, positions against the robot's
-joint ranges, and the consistency of the file's columns (qd against the finite-difference derivative of q).
+joint ranges, any other limit kind (a frame point's speed and acceleration: Pinocchio's kinematics on the
+samples' q, qd, qdd, and its speed again from forward kinematics of q alone, between samples), and the
+consistency of the file's columns (qd against the finite-difference derivative of q).
 """
 
 from __future__ import annotations
@@ -13,7 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InvalidInput
-from .limits import UNITS, JointBounds, Limits, joint_label, unit
+from .kinds import Motion, as_kinds, is_joint_limit
+from .limits import UNITS, JointBounds, Limits, against, joint_label, unit
 from .robot import Robot
 from .trajectory import SampledTrajectory
 
@@ -25,6 +28,9 @@ DEFAULT_TOLERANCE = 1e-3
 #: margin of ~5× and still catches a qd column off by more than 1 % of the limit anywhere (scaled by 2 %
 #: where a joint runs at 50 % of its limit, or taken from another motion).
 DEFAULT_CONSISTENCY_TOLERANCE = 1e-2
+#: A sample whose every |qd| is below this fraction of the joint's velocity scale is at rest: a file that starts
+#: (or ends) there is taken to start from (or end in) rest, q̈ = 0 before (after) it
+REST_SPEED = 1e-9
 CHECK_ORDER = ("velocity", "acceleration", "jerk", "torque")
 
 
@@ -43,6 +49,7 @@ class Finding:
     detail: str = ""
     checked: bool = True
     unit: str = ""     # of value and bound: rad/s … N·m, or m/s … N for a prismatic joint
+    label: str = ""    # what the value is of, when not a joint: "frame 'tool0'", "frame 'tool0' along z"
 
     @property
     def passed(self) -> bool:
@@ -52,7 +59,7 @@ class Finding:
 
 def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limits | dict | None,
                   tolerance: float = DEFAULT_TOLERANCE,
-                  consistency_tolerance: float = DEFAULT_CONSISTENCY_TOLERANCE) -> list[Finding]:
+                  consistency_tolerance: float = DEFAULT_CONSISTENCY_TOLERANCE, rest_ends: bool = True) -> list[Finding]:
     """Check ``samples`` against ``limits`` (Limits, or a dict of JointBounds) and the ``robot`` model.
 
     Returns one Finding per imposed limit (its most utilised joint), one for the positions (with a robot whose
@@ -63,7 +70,11 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
     ``travel_direction`` (at a rest sample, the direction of the motion that follows it); it is skipped without
     a robot. Jerk, when imposed, is the larger of the file's qddd and the finite difference of qdd between
     samples (what a controller stepping through the samples sees; a piecewise-linear z profile has jumps
-    of qdd that its qddd column does not show).
+    of qdd that its qddd column does not show); where the file starts or ends at rest (qd = 0) and
+    ``rest_ends``, a rest sample is padded before the first and after the last, one step of the file's own
+    rate away, so that a step of qdd from rest counts as the jerk it is (|qdd| / step). The consistency
+    compares the finite differences of q with qd and qdd (q[k+1] − q[k] against the Hermite rule
+    Δt (qd[k] + qd[k+1]) / 2 + Δt² (qdd[k] − qdd[k+1]) / 12).
     """
     _validate(samples, robot)
     n = samples.n_joints
@@ -74,7 +85,8 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
     values = {"velocity": (samples.qd, "derived from q: the file has no velocities" if "qd" in derived else ""),
               "acceleration": (samples.qdd, "derived: the file has no accelerations" if "qdd" in derived else "")}
     if "jerk" in bounds:
-        values["jerk"] = _jerk(samples, bounds["jerk"])
+        values["jerk"] = _jerk(samples, bounds["jerk"], _rest_ends(samples, bounds.get("velocity")) if rest_ends
+                               else (False, False))
     if "torque" in bounds:
         if robot is None:
             findings.append(Finding("torque", 0, 0.0, 0.0, 0.0, 0.0, 1 + tolerance,
@@ -92,6 +104,7 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
         if unset.size:
             findings.append(Finding(name, int(unset[0]) + 1, 0.0, 0.0, 0.0, 0.0, 1 + tolerance, "no limit set for "
                                     + ", ".join(bounds[name].label(j) for j in unset), checked=False))
+    findings.extend(_other_kinds(samples, robot, bounds, t, 1 + tolerance))
     if robot is not None:
         findings.extend(_positions(samples, robot, 1 + tolerance))
     if "qd" in derived:
@@ -147,14 +160,43 @@ def _validate(samples: SampledTrajectory, robot: Robot | None):
                            f"has {robot.n_joints}.")
 
 
-def _bounds(limits, n: int, robot: Robot | None) -> dict[str, JointBounds]:
+def _bounds(limits, n: int, robot: Robot | None) -> dict:
     if limits is None:
         return {}
     if isinstance(limits, Limits):
         if robot is not None:
-            return limits.bounds(n, robot.joint_kinds, robot.joint_names)
+            return limits.bounds(n, robot.joint_kinds, robot.joint_names, robot)
         return limits.bounds(n)
     return dict(limits)
+
+
+def _other_kinds(samples: SampledTrajectory, robot, bounds: dict, t, allowed) -> list[Finding]:
+    """A finding for each limit kind other than the four joint limits, from its value along the samples' motion;
+    a kind that can also be had from the positions alone (``from_positions``: a frame point's speed, from the
+    chords between forward-kinematics positions) reports the worse of both."""
+    others = [limit for name, limit in as_kinds(bounds).items() if not is_joint_limit(name, limit)]
+    if not others:
+        return []
+    motion = Motion(samples.q, samples.qd, samples.qdd, samples.qddd, robot, travel_direction(samples.qd), samples.s)
+    findings = []
+    for limit in others:
+        candidates = [(limit.values(motion), t, samples.s, "kinematics of q, qd, qdd")]
+        chords = limit.from_positions(samples.q, t, samples.s) if hasattr(limit, "from_positions") else None
+        if chords is not None and chords[1].size:
+            candidates.append((*chords, "forward kinematics of q, between samples"))
+        worst = [_worst_of_kind(limit, values, at_t, at_s, allowed, detail) for values, at_t, at_s, detail in candidates]
+        findings.append(max(worst, key=lambda f: f.ratio))
+    return findings
+
+
+def _worst_of_kind(limit, values, t, s, allowed, detail) -> Finding:
+    ratio = limit.ratio(values, s)
+    i, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+    value = float(values[i, j])
+    lower, upper = limit.bounds_at(s[i:i + 1])
+    bound = float(upper[0, j] if value >= 0 else lower[0, j])
+    return Finding(limit.quantity, int(j) + 1, float(ratio[i, j]), float(t[i]), value, bound, allowed, detail,
+                   unit=limit.unit_of(int(j)), label=limit.label(int(j)) or "the motion")
 
 
 def _worst(name, values, t, bound: JointBounds, allowed, detail) -> Finding:
@@ -183,29 +225,52 @@ def _positions(samples: SampledTrajectory, robot: Robot, allowed: float) -> list
                     f"range [{lower[j]:.6g}, {upper[j]:.6g}]", unit=unit("position", robot.joint_kinds[j]))]
 
 
-def _jerk(samples: SampledTrajectory, bound: JointBounds):
+def _rest_ends(samples: SampledTrajectory, velocity: JointBounds | None) -> tuple[bool, bool]:
+    """Whether the first and the last sample are at rest (every |qd| below REST_SPEED of its scale)."""
+    qd = np.abs(np.asarray(samples.qd, dtype=float))
+    scale = np.minimum(velocity.upper, -velocity.lower) if velocity is not None else np.max(qd, axis=0)
+    scale = np.where(np.isfinite(scale) & (scale > 0), scale, 1.0)
+    return bool(np.all(qd[0] <= REST_SPEED * scale)), bool(np.all(qd[-1] <= REST_SPEED * scale))
+
+
+def _jerk(samples: SampledTrajectory, bound: JointBounds, rest: tuple[bool, bool] = (False, False)):
     """Per-sample jerk: the worse of the qddd column and the forward difference of qdd (steps shorter than
     half the typical step, such as a short last step, are left out of the difference: they would turn a
-    rounding-level change of qdd into a huge jerk)."""
+    rounding-level change of qdd into a huge jerk); at an end at rest (``rest``: start, end), also the step
+    from q̈ = 0 at a padded rest sample one typical step away."""
     t = np.asarray(samples.t, dtype=float)
     steps = np.diff(t)
+    typical = np.median(steps)
     difference = np.zeros_like(samples.qdd)
-    regular = steps >= 0.5 * np.median(steps)
+    regular = steps >= 0.5 * typical
     difference[:-1][regular] = np.diff(samples.qdd, axis=0)[regular] / steps[regular, None]
-    if samples.qddd is None:
-        return difference, "finite difference of qdd"
-    column = np.asarray(samples.qddd, dtype=float)
-    use_column = bound.ratio(column) >= bound.ratio(difference)
-    if use_column.all():
-        return column, "qddd column"
-    return np.where(use_column, column, difference), "finite difference of qdd (the worse of it and qddd)"
+    detail = "finite difference of qdd"
+    if samples.qddd is not None:
+        column = np.asarray(samples.qddd, dtype=float)
+        use_column = bound.ratio(column) >= bound.ratio(difference)
+        detail = "qddd column" if use_column.all() else "finite difference of qdd (the worse of it and qddd)"
+        difference = np.where(use_column, column, difference)
+    for at_rest, row, sign, where in ((rest[0], 0, 1.0, "before the start"), (rest[1], -1, -1.0, "after the end")):
+        if not at_rest:
+            continue
+        step = sign * np.asarray(samples.qdd[row], dtype=float) / typical  # from (to) q̈ = 0 at the padded sample
+        worse = bound.ratio(step) > bound.ratio(difference[row])
+        if worse.any() and bound.ratio(step).max() >= bound.ratio(difference).max():
+            detail = (f"a step of qdd from rest: the finite difference against a rest sample padded {where}, "
+                      f"{typical:g} s away")
+        difference[row] = np.where(worse, step, difference[row])
+    return difference, detail
 
 
 def _consistency(samples: SampledTrajectory, velocity: JointBounds | None, allowed: float) -> Finding:
     t = np.asarray(samples.t, dtype=float)
     q, qd = np.asarray(samples.q, dtype=float), np.asarray(samples.qd, dtype=float)
-    derivative = np.diff(q, axis=0) / np.diff(t)[:, None]
+    step = np.diff(t)[:, None]
+    derivative = np.diff(q, axis=0) / step
     mismatch = derivative - 0.5 * (qd[1:] + qd[:-1])
+    if "qdd" not in getattr(samples, "derived", ()):  # Hermite: exact to O(Δt⁴) where the motion is smooth
+        qdd = np.asarray(samples.qdd, dtype=float)
+        mismatch = mismatch - step * (qdd[:-1] - qdd[1:]) / 12.0
     if velocity is not None:
         scale = np.minimum(velocity.upper, -velocity.lower)
         label = "velocity limit"
@@ -221,26 +286,20 @@ def _consistency(samples: SampledTrajectory, velocity: JointBounds | None, allow
 
 # ------------------------------------------------------------------------------------------- printing
 
-def against(value: float, bound: float, unit: str) -> str:
-    """``10.47 rad/s against the lower limit 10.47 rad/s``: magnitudes, with the side of the limit."""
-    side = "upper" if value >= 0 else "lower"
-    return f"{abs(value):.6g} {unit} against the {side} limit {abs(bound):.6g} {unit}"
-
-
 def format_finding(finding: Finding, joint_names=None) -> str:
     """One line of ``pathpacer check``'s printout."""
     if not finding.checked:
         return f"  {finding.name:<13} not checked: {finding.detail}"
     verdict = "ok" if finding.passed else "EXCEEDED"
-    where = f"{joint_label(finding.joint - 1, joint_names)} at t = {finding.t_s:.4f} s"
+    where = f"{finding.label or joint_label(finding.joint - 1, joint_names)} at t = {finding.t_s:.4f} s"
     if finding.name == "consistency":
         return (f"  {finding.name:<13}{100 * finding.ratio:8.3f} %  {where}: qd differs from the derivative of q "
                 f"by {abs(finding.value):.3g} {finding.unit or 'rad/s'}, relative to the {finding.detail} (allowed "
                 f"{100 * finding.allowed:g} %)  {verdict}")
     source = f" [{finding.detail}]" if finding.detail else ""
     if finding.name == "position":     # signed: a range need not be symmetric about 0
-        return (f"  {finding.name:<13}{100 * finding.ratio:8.2f} %  {where}: {finding.value:.6g} {finding.unit}, "
-                f"the end of its range at {finding.bound:.6g} {finding.unit}{source}  {verdict}")
+        return (f"  {finding.name:<13}{100 * finding.ratio:8.2f} %  {where}: {finding.value:.6g} {finding.unit} in its "
+                f"{finding.detail} {finding.unit}  {verdict}")
     return (f"  {finding.name:<13}{100 * finding.ratio:8.2f} %  {where}: "
             f"{against(finding.value, finding.bound, finding.unit or UNITS[finding.name])}{source}  {verdict}")
 

@@ -36,6 +36,7 @@ from typing import Callable
 import numpy as np
 
 from .errors import InvalidInput
+from .limits import unit, units
 
 ROS_FORMATS = (".yaml", ".yml")
 GOAL_SUFFIX = ".goal.yaml"
@@ -144,16 +145,18 @@ def _field_of(column: str) -> tuple[str | None, str]:
 
 
 def read_csv(file: Path) -> dict:
+    """The fields of a CSV trajectory: a header line naming the columns (lines starting with '#' before it and
+    blank lines are skipped), then one row of numbers per sample."""
     with open(file, newline="", encoding="utf-8-sig") as handle:
-        header = next(csv.reader(handle), None)
-    header = [cell.strip() for cell in header or []]
-    if not header or all(_is_number(cell) for cell in header):
+        lines = [line for line in handle if line.strip() and not line.lstrip().startswith("#")]
+    header = [cell.strip() for cell in next(csv.reader(lines[:1]), [])]
+    if not header or all(is_number(cell) for cell in header):
         raise InvalidInput(f"{file}: a trajectory CSV needs a header line naming its columns: a time column "
                            f"({', '.join(TIME_COLUMNS)}) and one position column per joint (docs/file-formats.md).")
     if header[0].lower() not in TIME_COLUMNS:
         raise InvalidInput(f"{file}: the first column {header[0]!r} is not a time column; name it t (or "
                            f"{', '.join(TIME_COLUMNS[1:])}), in s.")
-    table = _numbers(file)
+    table = _numbers(file, lines[1:], len(header))
     rest = list(enumerate(header))[1:]
     fields: dict = {"t": table[:, 0], "s": np.full(table.shape[0], np.nan), "joint_names": None}
     if rest and rest[0][1].lower() == "s":
@@ -181,20 +184,24 @@ def read_csv(file: Path) -> dict:
     return _complete(fields, file)
 
 
-def _numbers(file: Path) -> np.ndarray:
-    import warnings
+def _numbers(file: Path, rows: list[str], width: int) -> np.ndarray:
+    if not rows:
+        raise InvalidInput(f"{file}: the file has a header but no samples.")
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")      # numpy's "input contained no data": reported below instead
-            table = np.loadtxt(file, delimiter=",", skiprows=1, ndmin=2, encoding="utf-8-sig")
+        table = np.loadtxt(rows, delimiter=",", ndmin=2)
     except ValueError as err:
         raise InvalidInput(f"{file}: cannot read the numbers: {err}") from None
-    if table.shape[0] == 0:
-        raise InvalidInput(f"{file}: the file has a header but no samples.")
+    if table.shape[1] != width:
+        raise InvalidInput(f"{file}: {table.shape[1]} values per row, but the header names {width} columns.")
+    if not np.all(np.isfinite(table)):
+        row, column = np.argwhere(~np.isfinite(table))[0]
+        raise InvalidInput(f"{file}: sample {row + 1}, column {column + 1} is {table[row, column]}; every value must "
+                           f"be a finite number.")
     return table
 
 
-def _is_number(cell: str) -> bool:
+def is_number(cell: str) -> bool:
+    """Whether a CSV cell is a number (``float`` reads it)."""
     try:
         float(cell)
     except ValueError:
@@ -222,8 +229,24 @@ def _complete(fields: dict, file) -> dict:
 
 # ------------------------------------------------------------------------------------------- JSON, NPZ
 
+def field_units(kinds=None) -> dict:
+    """The JSON document's units: one per field, or per joint (a list) where prismatic joints (m, N) are among
+    revolute ones."""
+    if not kinds or "prismatic" not in kinds:
+        return dict(UNITS)
+    quantities = {"q": "position", "qd": "velocity", "qdd": "acceleration", "qddd": "jerk", "tau": "torque"}
+    ascii_unit = {"²": "^2", "³": "^3", "·": "*"}
+    out = {"t": "s"}
+    for field, quantity in quantities.items():
+        per_joint = [unit(quantity, kind).translate(str.maketrans(ascii_unit)) for kind in kinds]
+        out[field] = per_joint[0] if len(set(per_joint)) == 1 else per_joint
+    return out
+
+
 def write_json(samples, file):
-    document = {"joint_names": list(samples.joint_names) if samples.joint_names else None, "units": UNITS,
+    kinds = getattr(samples, "joint_kinds", None)
+    document = {"joint_names": list(samples.joint_names) if samples.joint_names else None,
+                "units": field_units(kinds), "joint_kinds": list(kinds) if kinds else None,
                 "t": np.asarray(samples.t).tolist(), "s": np.asarray(samples.s).tolist()}
     for f in FIELDS:
         value = getattr(samples, f)
@@ -314,25 +337,28 @@ def follow_joint_trajectory_goal(samples, frame_id: str = "", with_effort: bool 
             "component_goal_tolerance": [], "goal_time_tolerance": {"sec": 0, "nanosec": 0}}
 
 
-def _dump_ros(document: dict, file, title: str):
+def _dump_ros(document: dict, file, title: str, kinds=None):
     yaml, dumper, _ = _yaml()
+    names = {"position": "positions", "velocity": "velocities", "acceleration": "accelerations", "torque": "effort"}
+    text = ", ".join(f"{field} [{units(quantity, kinds).replace('²', '^2').replace('·', '*')}]"
+                     for quantity, field in names.items())
     with open(file, "w") as handle:
-        handle.write(f"# {title} written by pathpacer: positions [rad], velocities [rad/s], accelerations "
-                     f"[rad/s^2], effort [N*m]\n")
+        handle.write(f"# {title} written by pathpacer: {text}"
+                     + (" (m, m/s, m/s^2, N for prismatic joints)" if kinds and "prismatic" in kinds else "") + "\n")
         yaml.dump(document, handle, Dumper=dumper, sort_keys=False, default_flow_style=None, width=1 << 16)
 
 
 def write_joint_trajectory(samples, file, frame_id: str = "", with_effort: bool = False) -> Path:
     """Write the JointTrajectory document of ``samples`` as YAML (floats at full precision)."""
     _dump_ros(joint_trajectory_message(samples, frame_id, with_effort=with_effort), file,
-              "trajectory_msgs/msg/JointTrajectory")
+              "trajectory_msgs/msg/JointTrajectory", getattr(samples, "joint_kinds", None))
     return Path(file)
 
 
 def write_goal(samples, file, frame_id: str = "", with_effort: bool = False) -> Path:
     """Write the FollowJointTrajectory goal of ``samples`` as YAML (``examples/send_trajectory.py`` sends it)."""
     _dump_ros(follow_joint_trajectory_goal(samples, frame_id, with_effort), file,
-              "control_msgs/action/FollowJointTrajectory goal")
+              "control_msgs/action/FollowJointTrajectory goal", getattr(samples, "joint_kinds", None))
     return Path(file)
 
 

@@ -30,12 +30,16 @@ from typing import Any, Callable, Mapping
 import numpy as np
 
 from .errors import InvalidInput
-from .limits import QUANTITIES, UNITS, Limits
+from .export import is_number
+from .frame_kinematics import default_frame, frame_names
+from .frame_limits import FrameLimits, PathTable
+from .limits import QUANTITIES, UNITS, Limits, units
 from .path import JointPath
+from .planner import MAX_GRID
 
 #: Largest number of grid intervals a job may ask for: far beyond any useful grid (N = 1000 is already fine),
 #: small enough that the problem fits in memory.
-MAX_GRID_INTERVALS = 100_000
+MAX_GRID_INTERVALS = MAX_GRID   # plan()'s own bound: a job says it in the flag's or key's terms
 
 
 class InvalidJob(InvalidInput):
@@ -142,6 +146,12 @@ class Validator:
             self.fail(key, expected, value)
         return int(number)
 
+    def boolean(self, value, key: str, expected: str) -> bool:
+        """A yes/no value: a boolean, or (from the command line) the flag's presence."""
+        if not isinstance(value, bool):
+            self.fail(key, expected, value)
+        return value
+
     def text(self, value, key: str, expected: str) -> str:
         if not isinstance(value, str) or not value.strip():
             self.fail(key, expected, value)
@@ -184,21 +194,74 @@ def check_joint_count(value, n: int, key: str, owner: str, naming: Naming):
 # ------------------------------------------------------------------------------------------- robots
 
 @dataclass(frozen=True)
+class PayloadSpec:
+    """A payload (``Robot.with_payload``): ``mass_kg``, centre of mass ``com_m`` (x, y, z) [m] and rotational
+    ``inertia`` (six numbers ixx, ixy, ixz, iyy, iyz, izz [kg·m²], or None: a point mass) in ``frame`` (None:
+    the link of the last planned joint)."""
+
+    mass_kg: float
+    com_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    inertia: tuple[float, ...] | None = None
+    frame: str | None = None
+
+    def plain(self):
+        out = {"mass_kg": self.mass_kg, "com_m": list(self.com_m)}
+        if self.inertia is not None:
+            out["inertia"] = list(self.inertia)
+        if self.frame is not None:
+            out["frame"] = self.frame
+        return out
+
+
+@dataclass(frozen=True)
 class RobotSpec:
     """``model``: a built-in robot name or a URDF file; friction overrides per joint (None: the model's own).
 
-    ``coulomb_friction`` [N·m], ``viscous_friction`` [N·m·s/rad]: a number for all joints or one per joint."""
+    ``coulomb_friction`` [N·m], ``viscous_friction`` [N·m·s/rad]: a number for all joints or one per joint.
+    URDF files only: ``joints`` the joints to plan (the rest locked), ``locked`` ((name, position), ...) [rad or
+    m], ``joint_limits`` a MoveIt joint_limits.yaml (``Robot.from_urdf``). Any robot: ``payload``, and
+    ``gravity`` (x, y, z) [m/s²] in the base frame or ``base_rpy`` (roll, pitch, yaw) [rad] of the base in the
+    world, for wall or ceiling mountings."""
 
     model: str
     coulomb_friction: float | tuple[float, ...] | None = None
     viscous_friction: float | tuple[float, ...] | None = None
+    joints: tuple[str, ...] | None = None
+    locked: tuple[tuple[str, float], ...] | None = None
+    joint_limits: str | None = None
+    payload: PayloadSpec | None = None
+    gravity: tuple[float, float, float] | None = None
+    base_rpy: tuple[float, float, float] | None = None
+
+    def plain(self):
+        """The spec as job-file data: the model's name alone, or a mapping."""
+        out: dict[str, Any] = {"model": self.model}
+        for name in ("coulomb_friction", "viscous_friction", "gravity", "base_rpy"):
+            if getattr(self, name) is not None:
+                out[name] = plain(getattr(self, name))
+        if self.joints is not None:
+            out["joints"] = list(self.joints)
+        if self.locked is not None:
+            out["locked"] = dict(self.locked)
+        if self.joint_limits is not None:
+            out["joint_limits"] = self.joint_limits
+        if self.payload is not None:
+            out["payload"] = self.payload.plain()
+        return out if len(out) > 1 else self.model
+
+
+#: a robot model named inside the example-robot-data package: "example-robot-data:panda_description/urdf/panda.urdf"
+EXAMPLE_ROBOT_DATA = "example-robot-data:"
 
 
 def robot_model(name: str, base: Path) -> str:
-    """A built-in robot name as it is (lower case), anything else that looks like a file relative to ``base``."""
+    """A built-in robot name as it is (lower case), a URDF of example-robot-data ("example-robot-data:RELATIVE")
+    as its file, anything else that looks like a file relative to ``base``."""
     from . import robots
     if name.lower() in robots.BUILT_IN:
         return name.lower()
+    if name.startswith(EXAMPLE_ROBOT_DATA):
+        return str(robots.example_robot_data(name.removeprefix(EXAMPLE_ROBOT_DATA)))
     file = Path(os.path.expanduser(name))
     file = file if file.is_absolute() else Path(base) / file
     looks_like_a_file = name.lower().endswith(".urdf") or "/" in name or os.sep in name
@@ -214,14 +277,25 @@ def load_robot(spec: RobotSpec | str, naming: Naming | None = None, key: str = "
     spec = spec if isinstance(spec, RobotSpec) else RobotSpec(str(spec).strip())
     name = spec.model
     known = ", ".join(robots.BUILT_IN)
+    urdf_only = [key for key in ("joints", "locked", "joint_limits") if getattr(spec, key) is not None]
     if name.lower() in robots.BUILT_IN:
+        if urdf_only:
+            raise InvalidJob(f"{naming(f'robot.{urdf_only[0]}')}: the built-in robot {name!r} plans all its joints "
+                             f"with its own limits; joints, locked and joint_limits apply to URDF files.",
+                             key=f"robot.{urdf_only[0]}", expected="a URDF robot", value=name)
         robot = robots.BUILT_IN[name.lower()]()
     elif Path(name).is_file():
+        options = {"joints": spec.joints, "locked": dict(spec.locked) if spec.locked is not None else None,
+                   "joint_limits": spec.joint_limits}
         with _native_stderr() as captured:
             try:
-                robot, error = Robot.from_urdf(name), None
+                robot, error = Robot.from_urdf(name, **options), None
             except InvalidInput as err:
                 robot, error = None, err
+        if error is not None and urdf_only and "is not a URDF" not in str(error):
+            key = _robot_key_of(str(error), spec)
+            raise InvalidJob(f"{naming(key)}: {str(error).removeprefix('Robot.from_urdf: ')}", key=key,
+                             expected="joints of the URDF", value=getattr(spec, key.split('.')[-1], None)) from None
         if error is not None:
             reason = _urdf_reason(captured())
             raise InvalidJob(f"{naming(key)}: {name} is not a URDF file pathpacer can read"
@@ -233,12 +307,33 @@ def load_robot(spec: RobotSpec | str, naming: Naming | None = None, key: str = "
     else:
         raise InvalidJob(f"{naming(key)}: unknown robot {name!r}; give a built-in name ({known}) or the path of a "
                          f"URDF file.", key=key, expected=f"one of {known} or a URDF file", value=name)
-    if spec.coulomb_friction is None and spec.viscous_friction is None:
-        return robot
-    for attribute in ("coulomb_friction", "viscous_friction"):
-        check_joint_count(getattr(spec, attribute), robot.n_joints, f"robot.{attribute}",
-                          f"the robot {robot.name!r}", naming)
-    return robot.with_friction(coulomb=spec.coulomb_friction, viscous=spec.viscous_friction)
+    if spec.coulomb_friction is not None or spec.viscous_friction is not None:
+        for attribute in ("coulomb_friction", "viscous_friction"):
+            check_joint_count(getattr(spec, attribute), robot.n_joints, f"robot.{attribute}",
+                              f"the robot {robot.name!r}", naming)
+        robot = robot.with_friction(coulomb=spec.coulomb_friction, viscous=spec.viscous_friction)
+    try:
+        if spec.payload is not None:
+            robot = robot.with_payload(spec.payload.mass_kg, spec.payload.com_m, spec.payload.inertia,
+                                       spec.payload.frame)
+        if spec.gravity is not None:
+            robot = robot.with_gravity(spec.gravity)
+        if spec.base_rpy is not None:
+            robot = robot.mounted(spec.base_rpy)
+    except InvalidInput as err:
+        key = "robot.payload" if "payload" in str(err) else "robot.gravity" if spec.gravity else "robot.base_rpy"
+        raise InvalidJob(f"{naming(key)}: {err}", key=key, expected="a payload or mounting the robot takes",
+                         value=None) from None
+    return robot
+
+
+def _robot_key_of(message: str, spec: RobotSpec) -> str:
+    """The robot key a loading error is about (joints, locked or joint_limits)."""
+    if spec.joint_limits is not None and (Path(spec.joint_limits).name in message or message.startswith("joint limits")):
+        return "robot.joint_limits"
+    if spec.locked is not None and ("locked" in message or "lock " in message):
+        return "robot.locked"
+    return "robot.joints"
 
 
 @contextmanager
@@ -285,10 +380,10 @@ class LimitSpec:
     def plain(self):
         """The spec as job-file data: a number or list, ``{max, min}``, or ``{scale}``."""
         if self.scale is not None:
-            return {"scale": _plain(self.scale)}
+            return {"scale": plain(self.scale)}
         if self.lower is not None:
-            return {"max": _plain(self.upper), "min": _plain(self.lower)}
-        return _plain(self.upper)
+            return {"max": plain(self.upper), "min": plain(self.lower)}
+        return plain(self.upper)
 
 
 def parse_limit(value, quantity: str, validator: Validator, key: str | None = None) -> LimitSpec:
@@ -353,9 +448,12 @@ def resolve_limits(specs: Mapping[str, LimitSpec], robot, n_joints: int, naming:
             whose = (f"the robot {robot.name!r} has no {quantity} limit of its own" if robot is not None
                      else f"no robot is given ({naming.ask('robot.model', 'NAME_OR_URDF')})")
             share = ",".join(f"{100 * f:g}%" for f in np.atleast_1d(spec.scale))
+            file = (f", or a joint_limits.yaml that gives it ({naming.ask('robot.joint_limits', 'FILE.yaml')})"
+                    if robot is not None and quantity in ("acceleration", "jerk") else "")
             raise InvalidJob(f"{naming(key)}: {share} is a share of the robot's own {quantity} limit, but {whose}; "
-                             f"give the limit itself in {UNITS[quantity]}.", key=key,
-                             expected=f"a {quantity} limit in {UNITS[quantity]}", value=_plain(spec.scale))
+                             f"give the limit itself in {units(quantity, robot.joint_kinds if robot else None)}"
+                             f"{file}.", key=key,
+                             expected=f"a {quantity} limit in {UNITS[quantity]}", value=plain(spec.scale))
         scale = np.asarray(spec.scale, dtype=float)
         values[quantity] = np.asarray(base_upper, dtype=float) * scale
         base_lower = getattr(own, f"min_{quantity}")
@@ -379,6 +477,132 @@ def limits_over_robot(user: Limits | None, robot) -> Limits | None:
     if own is None:
         return user
     return (user or Limits()).merged_over(own)
+
+
+# ------------------------------------------------------------------------------------------- frame limits
+
+NORM_FIELDS = {"linear_speed": "m/s", "angular_speed": "rad/s", "linear_acceleration": "m/s²"}
+AXIS_FIELDS = {"linear_velocity": "m/s", "linear_acceleration_axes": "m/s²"}
+SPEC_KEYS = ("frame", "point", *NORM_FIELDS, *AXIS_FIELDS)
+
+
+@dataclass(frozen=True)
+class FrameSpec:
+    """One entry of a job's ``limits.frames`` (or ``limits.tool``, which the --max-tool-* flags set), validated:
+    ``frame`` None is the last link of the planned chain, ``limits`` (field, value) pairs: a number, a PathTable,
+    or for a per-axis limit (upper, lower) with each a number or three (lower None: the negatives)."""
+
+    frame: str | None
+    point: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    limits: tuple = ()
+    key: str = field(default="", compare=False)    # where it was given (``limits.frames[0]``), for messages
+
+    def resolve(self, robot, naming=None) -> FrameLimits:
+        """The FrameLimits on ``robot``'s model; InvalidJob naming the key (or flag) if it has no such frame."""
+        if self.frame is not None and not robot.model.existFrame(self.frame):
+            key = f"{self.key}.frame"
+            where = naming(key) if naming is not None else key
+            raise InvalidJob(f"{where}: the robot {robot.name!r} has no frame {self.frame!r}; its frames are: "
+                             f"{', '.join(frame_names(robot.model))}.", key=key, expected="a frame of the robot",
+                             value=self.frame)
+        values = {}
+        for name, value in self.limits:
+            if name in AXIS_FIELDS:
+                values[name], values["min_" + name] = value
+            else:
+                values[name] = value
+        return FrameLimits(self.frame if self.frame is not None else default_frame(robot.model), point=self.point,
+                           **values)
+
+    def plain(self) -> dict:
+        out: dict = {} if self.frame is None else {"frame": self.frame}
+        if any(self.point):
+            out["point"] = list(self.point)
+        for name, value in self.limits:
+            if name in AXIS_FIELDS:
+                upper, lower = value
+                out[name] = _plain_bound(upper) if lower is None else {"max": _plain_bound(upper), "min": _plain_bound(lower)}
+            else:
+                out[name] = value.plain() if isinstance(value, PathTable) else value
+        return out
+
+
+def parse_frame_spec(value, key: str, validator, frame_optional: bool = True) -> FrameSpec:
+    """A FrameSpec from job-file data (or the flags' text), every failure naming ``key`` (``limits.frames[0]``)."""
+    if not isinstance(value, Mapping):
+        validator.fail(key, f"a mapping of a frame's limits ({', '.join(SPEC_KEYS)})", value)
+    validator.keys(value, SPEC_KEYS, f"{key}.")
+    frame = None
+    if value.get("frame") is not None or not frame_optional:
+        frame = validator.text(value.get("frame"), f"{key}.frame", "the name of a frame of the robot model")
+    point = (0.0, 0.0, 0.0)
+    if value.get("point") is not None:
+        point = _three_axes(value["point"], f"{key}.point", "the point's offset in the frame [m]", validator, sign=0)
+    limits = []
+    for name, unit in NORM_FIELDS.items():
+        if value.get(name) is not None:
+            limits.append((name, _frame_norm(value[name], f"{key}.{name}", unit, validator)))
+    for name, unit in AXIS_FIELDS.items():
+        given = value.get(name)
+        if given is None:
+            continue
+        if isinstance(given, Mapping):
+            validator.keys(given, ("max", "min"), f"{key}.{name}.")
+            upper = _three_axes(given.get("max"), f"{key}.{name}.max", f"a positive number [{unit}]", validator, 1)
+            lower = None if given.get("min") is None else _three_axes(given["min"], f"{key}.{name}.min",
+                                                                 f"a negative number [{unit}]", validator, -1)
+        else:
+            upper, lower = _three_axes(given, f"{key}.{name}", f"a positive number [{unit}]", validator, 1), None
+        limits.append((name, (upper, lower)))
+    if not limits:
+        validator.fail(key, f"at least one frame limit ({', '.join((*NORM_FIELDS, *AXIS_FIELDS))})", dict(value))
+    return FrameSpec(frame, point, tuple(limits), key)
+
+
+def _frame_norm(value, key, unit, validator):
+    """A positive number, or {s: [...], value: [...]}: a limit piecewise linear along the path."""
+    if not isinstance(value, Mapping):
+        return validator.number(value, key, f"a positive number [{unit}], or {{s: [...], value: [...]}} along the "
+                                             f"path", low=0.0, low_open=True)
+    validator.keys(value, ("s", "value"), f"{key}.")
+    s, values = value.get("s"), value.get("value")
+    if not isinstance(s, (list, tuple)) or not isinstance(values, (list, tuple)) or len(s) != len(values) or len(s) < 2:
+        validator.fail(key, "s: [...] and value: [...], two lists of equal length ≥ 2", dict(value))
+    s = [validator.number(x, f"{key}.s[{i}]", "a path parameter in [0, 1]", low=0.0, high=1.0) for i, x in enumerate(s)]
+    for i in range(1, len(s)):
+        if s[i] <= s[i - 1]:
+            validator.fail(f"{key}.s[{i}]", f"a value > {key}.s[{i - 1}] = {s[i - 1]:g} (increasing)", s[i])
+    values = [validator.number(x, f"{key}.value[{i}]", f"a positive number [{unit}]", low=0.0, low_open=True)
+              for i, x in enumerate(values)]
+    return PathTable(s, values)
+
+
+def _three_axes(value, key, expected, validator, sign):
+    """One number for all three axes, or three (x, y, z); ``sign`` 1: each > 0 (inf: that axis free), −1: each
+    < 0, 0: any finite number."""
+    if isinstance(value, str) and "," in value:
+        value = [item.strip() for item in value.split(",")]
+    bounds = {1: dict(low=0.0, low_open=True), -1: dict(high=0.0, high_open=True), 0: {}}[sign]
+    if isinstance(value, (list, tuple)):
+        if len(value) != 3:
+            validator.fail(key, f"{expected}: one number, or three (x, y, z)", value)
+        return tuple(_one_axis(v, f"{key}[{i}]", expected, validator, sign, bounds) for i, v in enumerate(value))
+    if sign == 0:
+        validator.fail(key, f"{expected}: three numbers (x, y, z)", value)
+    return _one_axis(value, key, expected, validator, sign, bounds)
+
+
+def _one_axis(value, key, expected, validator, sign, bounds):
+    if sign and (value is None or (isinstance(value, str) and value.strip().lower() in ("inf", "-inf", "none"))):
+        return sign * np.inf  # that axis left free
+    return validator.number(value, key, expected, **bounds)
+
+
+def _plain_bound(value):
+    """A bound as job-file data: a number, or three; a free axis (inf) as null."""
+    if isinstance(value, tuple):
+        return [_plain_bound(v) for v in value]
+    return None if np.isinf(value) else float(value)
 
 
 # ------------------------------------------------------------------------------------------- path files
@@ -407,7 +631,7 @@ def read_waypoints(file, naming: Naming | None = None, key: str = "path.waypoint
                            f"joint [rad].")
     names = None
     first = _split(lines[0][1])
-    numbers = [_is_number(cell) for cell in first]
+    numbers = [is_number(cell) for cell in first]
     if not any(numbers):
         names = first
         lines = lines[1:]
@@ -429,7 +653,7 @@ def read_waypoints(file, naming: Naming | None = None, key: str = "path.waypoint
                                f"value per joint in every row.")
         row = []
         for column, cell in enumerate(cells, start=1):
-            value = float(cell) if _is_number(cell) else None
+            value = float(cell) if is_number(cell) else None
             if value is None or not np.isfinite(value):
                 header = " (a header line holds joint names only, no numbers)" if number == lines[0][0] \
                     and names is None and any(numbers) else ""
@@ -450,17 +674,15 @@ def _split(line: str) -> list[str]:
     return cells
 
 
-def _is_number(cell: str) -> bool:
-    try:
-        float(cell)
-    except ValueError:
-        return False
-    return True
-
-
 def match_columns(waypoints, names, robot, file, warn: Callable[[str], None]):
-    """Reorder the columns to the robot's joint order when the header names the robot's joints."""
+    """Take the robot's planned joints' columns by the header's names (reordered, other joints' columns left out),
+    or the columns in order when the header does not name them."""
     n = robot.n_joints
+    if names is not None and set(robot.joint_names) <= set(names) and len(names) > n:
+        extra = [name for name in names if name not in robot.joint_names]
+        warn(f"note: {file} has columns for joints that are not planned ({', '.join(extra)}); the planned joints' "
+             f"columns are taken by name: {', '.join(robot.joint_names)}.")
+        return waypoints[:, [list(names).index(name) for name in robot.joint_names]]
     if waypoints.shape[1] != n:
         raise InvalidInput(f"{file}: {waypoints.shape[1]} joint columns, but the robot {robot.name!r} has {n} "
                            f"joints ({', '.join(robot.joint_names)}); give one column per joint.")
@@ -491,21 +713,40 @@ def paper_path(name: str, robot, naming: Naming | None = None, key: str = "path.
     return path
 
 
-def load_trajectory(file, robot=None):
-    """A trajectory file as SampledTrajectory (``SampledTrajectory.load``), checked against the robot's joints;
-    every problem with the file is an InvalidInput naming it."""
-    from .trajectory import SampledTrajectory
+def load_trajectory(file, robot=None, warn: Callable[[str], None] | None = None):
+    """A trajectory file as SampledTrajectory (``SampledTrajectory.load``), checked against the robot's joints:
+    columns that name the robot's joints in another order are put in the robot's order; every problem with the
+    file is an InvalidInput naming it."""
+    from dataclasses import replace
+
+    from .trajectory import FIELDS, SampledTrajectory
 
     samples = SampledTrajectory.load(file)
-    if robot is not None and samples.n_joints != robot.n_joints:
+    if robot is None:
+        return samples
+    if samples.n_joints != robot.n_joints:
         raise InvalidInput(f"{file}: the trajectory has {samples.n_joints} joints but the robot {robot.name!r} "
                            f"has {robot.n_joints}.")
+    names, own = list(samples.joint_names or []), list(robot.joint_names)
+    if not names or names == own:
+        return samples
+    if sorted(names) == sorted(own):
+        order = [names.index(name) for name in own]
+        if warn is not None:
+            warn(f"note: {file} lists the robot's joints in another order; its columns are taken in the robot's: "
+                 f"{', '.join(own)}.")
+        return replace(samples, joint_names=tuple(own),
+                       **{f: getattr(samples, f)[:, order] for f in FIELDS if getattr(samples, f) is not None})
+    if warn is not None:
+        warn(f"note: the joint names of {file} ({', '.join(names)}) are not those of {robot.name!r} "
+             f"({', '.join(own)}); its columns are taken in order.")
     return samples
 
 
-def _plain(value):
+def plain(value):
+    """``value`` as job-file data: tuples and arrays as lists."""
     if isinstance(value, tuple):
-        return [_plain(v) for v in value]
+        return [plain(v) for v in value]
     if isinstance(value, np.ndarray):
         return value.tolist()
     return value

@@ -24,11 +24,11 @@ import numpy as np
 
 from .errors import InvalidInput
 from .export import TRAJECTORY_FORMATS
-from .inputs import (MAX_GRID_INTERVALS, InvalidJob, LimitSpec, Naming, RobotSpec, Validator,
-                     check_joint_count, load_robot, match_columns, paper_path, parse_limit, read_waypoints,
-                     resolve_limits, robot_model)
+from .inputs import (MAX_GRID_INTERVALS, InvalidJob, LimitSpec, Naming, PayloadSpec, RobotSpec, Validator,
+                     check_joint_count, load_robot, match_columns, paper_path, parse_frame_spec, parse_limit,
+                     plain, read_waypoints, resolve_limits, robot_model)
 from .limits import QUANTITIES, Limits
-from .path import JointPath
+from .path import WAYPOINT_SHAPES, JointPath
 from .trajectory import MAX_SAMPLES
 
 __all__ = ["Job", "InvalidJob", "RobotSpec", "PathSpec", "LimitSpec", "OutputSpec", "read_job_file", "load_robot",
@@ -44,12 +44,14 @@ MIN_DT_S = 1e-6
 
 _TOP_KEYS = ("robot", "path", "limits", "method", "grid", "row_rule", "tolerance", "start_speed", "end_speed",
              "options", "output")
-_ROBOT_KEYS = ("model", "coulomb_friction", "viscous_friction")
-_PATH_KEYS = PATH_KINDS + ("s",)
-_OUTPUT_KEYS = ("dt_s", "rate_hz", "trajectory", "plot", "frame_id")
+_ROBOT_KEYS = ("model", "coulomb_friction", "viscous_friction", "joints", "locked", "joint_limits", "payload",
+               "gravity", "base_rpy")
+_PAYLOAD_KEYS = ("mass_kg", "com_m", "inertia", "frame")
+_PATH_KEYS = PATH_KINDS + ("s", "shape")
+_OUTPUT_KEYS = ("dt_s", "rate_hz", "trajectory", "plot", "frame_id", "with_effort")
 #: the plan() arguments with a key of their own; ``options`` passes any other keyword of plan() through
 _OWN_PLAN_ARGUMENTS = ("path", "limits", "robot", "method", "grid", "start_speed", "end_speed", "row_rule",
-                       "tolerance")
+                       "tolerance", "progress")
 
 
 # ------------------------------------------------------------------------------------------- the job
@@ -64,6 +66,7 @@ class PathSpec:
     waypoints: tuple[tuple[float, ...], ...] | None = None
     paper: str | None = None
     s: tuple[float, ...] | None = None
+    shape: str = "quintic"      # of the interpolant through waypoints: quintic or monotone (JointPath.from_waypoints)
 
     def describe(self) -> str:
         if self.kind == "waypoints_file":
@@ -76,12 +79,14 @@ class PathSpec:
 @dataclass(frozen=True)
 class OutputSpec:
     """``dt_s`` sampling step [s] of the exported trajectory; ``trajectory`` files (format by extension: .csv,
-    .json, .npz, .yaml = ROS 2 JointTrajectory); ``plot`` file (.png, .pdf, .svg); ``frame_id`` of the ROS header."""
+    .json, .npz, .yaml = ROS 2 JointTrajectory, .goal.yaml = FollowJointTrajectory goal); ``plot`` file (.png,
+    .pdf, .svg); ``frame_id`` of the ROS header; ``with_effort``: fill the ROS messages' effort (torques)."""
 
     dt_s: float = DEFAULT_DT_S
     trajectory: tuple[Path, ...] = ()
     plot: Path | None = None
     frame_id: str = ""
+    with_effort: bool = False
 
     @property
     def rate_hz(self) -> float:
@@ -96,6 +101,7 @@ class Job:
     path: PathSpec
     robot: RobotSpec | None = None
     limits: Mapping[str, LimitSpec] = field(default_factory=dict)
+    frames: tuple = ()    # FrameSpec of each frame point's Cartesian limits (limits.tool, then limits.frames)
     method: str = "linear"
     grid: int | tuple[float, ...] = 100
     row_rule: str = "safe"
@@ -183,17 +189,25 @@ class Job:
             raise InvalidJob(f"{naming('path.s')}: {len(spec.s)} values, but there are {waypoints.shape[0]} "
                              f"waypoints in {label}; give one path parameter per waypoint.", key="path.s",
                              expected=f"{waypoints.shape[0]} values", value=list(spec.s))
-        return JointPath.from_waypoints(waypoints, s=spec.s, joint_names=names)
+        return JointPath.from_waypoints(waypoints, s=spec.s, joint_names=names, shape=spec.shape)
 
     def resolve_limits(self, robot=None, n_joints: int | None = None) -> Limits | None:
-        """The job's limits as ``Limits`` (shares applied to the robot's own); None when the job sets none."""
+        """The job's limits as ``Limits`` (shares applied to the robot's own, frame limits on its model); None
+        when the job sets none."""
         n = n_joints if n_joints is not None else robot.n_joints if robot is not None else None
         if n is None:
             n = self.build_path().n_joints
-        return resolve_limits(self.limits, robot, n, self.naming)
+        limits = resolve_limits(self.limits, robot, n, self.naming)
+        if not self.frames:
+            return limits
+        if robot is None:
+            key = "limits.tool" if self.naming.flag("limits.tool") else "limits.frames"
+            raise InvalidJob(f"{self.naming(key)}: a frame limit needs a robot model; give "
+                             f"{self.naming.ask('robot.model', 'NAME_OR_URDF')}.", key=key, expected="a robot")
+        return (limits or Limits()).replace(frames=tuple(spec.resolve(robot, self.naming) for spec in self.frames))
 
-    def plan(self, warn: Callable[[str], None] | None = None):
-        """Plan the job without writing anything; returns the PlanResult."""
+    def plan(self, warn: Callable[[str], None] | None = None, progress: Callable[[str], None] | None = None):
+        """Plan the job without writing anything; returns the PlanResult. ``progress``: see ``plan()``."""
         from .planner import plan
 
         self.check_outputs()
@@ -203,7 +217,7 @@ class Job:
         self._check_limits_fit(limits, robot)
         return plan(path, limits, robot=robot, method=self.method, grid=_grid_argument(self.grid),
                     start_speed=self.start_speed, end_speed=self.end_speed, row_rule=self.row_rule,
-                    tolerance=self.tolerance, **dict(self.options))
+                    tolerance=self.tolerance, **dict(self.options), progress=progress)
 
     def _check_limits_fit(self, limits: Limits | None, robot):
         """What plan() would refuse, said in the job's (or the command line's) own terms."""
@@ -254,7 +268,7 @@ class Job:
             if self.output.trajectory:
                 samples = samples if samples is not None else self.sample(result)
                 for file in self.output.trajectory:
-                    samples.save(partial(file), frame_id=self.output.frame_id)
+                    samples.save(partial(file), frame_id=self.output.frame_id, with_effort=self.output.with_effort)
             if self.output.plot is not None:
                 from .plot import plot_result
                 plot_result(result, partial(self.output.plot), dt_s=min(self.output.dt_s, result.duration_s / 1000))
@@ -286,11 +300,7 @@ class Job:
         """A plain mapping (file names absolute) that ``Job.from_dict`` turns back into this job."""
         out: dict[str, Any] = {}
         if self.robot is not None:
-            robot = {"model": self.robot.model}
-            for name in ("coulomb_friction", "viscous_friction"):
-                if getattr(self.robot, name) is not None:
-                    robot[name] = _plain(getattr(self.robot, name))
-            out["robot"] = robot if len(robot) > 1 else self.robot.model
+            out["robot"] = self.robot.plain()
         path: dict[str, Any] = {}
         if self.path.kind == "waypoints_file":
             path["waypoints_file"] = str(self.path.waypoints_file)
@@ -300,10 +310,14 @@ class Job:
             path["paper"] = self.path.paper
         if self.path.s is not None:
             path["s"] = list(self.path.s)
+        if self.path.shape != "quintic":
+            path["shape"] = self.path.shape
         out["path"] = path
-        if self.limits:
+        if self.limits or self.frames:
             out["limits"] = {quantity: spec.plain() for quantity, spec in self.limits.items()}
-        out.update(method=self.method, grid=_plain(self.grid), row_rule=self.row_rule, tolerance=self.tolerance,
+            if self.frames:
+                out["limits"]["frames"] = [spec.plain() for spec in self.frames]
+        out.update(method=self.method, grid=plain(self.grid), row_rule=self.row_rule, tolerance=self.tolerance,
                    start_speed=self.start_speed, end_speed=self.end_speed)
         if self.options:
             out["options"] = dict(self.options)
@@ -314,6 +328,8 @@ class Job:
             output["plot"] = str(self.output.plot)
         if self.output.frame_id:
             output["frame_id"] = self.output.frame_id
+        if self.output.with_effort:
+            output["with_effort"] = True
         out["output"] = output
         return out
 
@@ -371,12 +387,10 @@ def _grid_argument(grid):
     return np.asarray(grid, dtype=float) if isinstance(grid, tuple) else grid
 
 
-def _plain(value):
-    if isinstance(value, tuple):
-        return [_plain(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    return value
+def robot_spec(value, naming: Naming | None = None, base_dir=None) -> RobotSpec:
+    """A validated RobotSpec from the ``robot`` key's value (a name, or a mapping of the keys in docs/job-file.md);
+    relative file names from ``base_dir`` (default: the working directory)."""
+    return _Reader(naming or Naming()).robot(value, Path(base_dir) if base_dir is not None else Path.cwd())
 
 
 def _with_overrides(data: dict, overrides: Mapping[str, Any]) -> dict:
@@ -426,7 +440,7 @@ class _Reader(Validator):
                       "--waypoints FILE.csv)", data.get("path"))
         path = self.path(data["path"], base)
         limits = self.limits(data.get("limits"))
-        changes: dict[str, Any] = {}
+        changes: dict[str, Any] = {"frames": self.frames(data.get("limits"))}
         if "method" in data:
             changes["method"] = self.choice(data["method"], "method", METHODS)
         if "grid" in data:
@@ -454,11 +468,84 @@ class _Reader(Validator):
         self.keys(value, _ROBOT_KEYS, "robot.")
         if "model" not in value:
             self.fail("robot.model", "a built-in robot name or the path of a URDF file", None)
-        friction = {}
+        options = {}
         for name, unit in (("coulomb_friction", "N·m"), ("viscous_friction", "N·m·s/rad")):
             if value.get(name) is not None:
-                friction[name] = self.per_joint(value[name], f"robot.{name}", f"a number ≥ 0 [{unit}]", low=0.0)
-        return RobotSpec(self._model(value["model"], "robot.model", base), **friction)
+                options[name] = self.per_joint(value[name], f"robot.{name}", f"a number ≥ 0 [{unit}]", low=0.0)
+        if value.get("joints") is not None:
+            options["joints"] = self.names(value["joints"], "robot.joints")
+        if value.get("locked") is not None:
+            options["locked"] = self.locked(value["locked"])
+        if value.get("joint_limits") is not None:
+            file = self.file(value["joint_limits"], "robot.joint_limits", base, (".yaml", ".yml"))
+            if not file.is_file():
+                self.fail("robot.joint_limits", "an existing MoveIt joint_limits.yaml", str(file))
+            options["joint_limits"] = str(file)
+        if value.get("payload") is not None:
+            options["payload"] = self.payload(value["payload"])
+        for name, what in (("gravity", "gravity x, y, z in the robot's base frame [m/s²]"),
+                           ("base_rpy", "the base's roll, pitch, yaw in the world [rad]")):
+            if value.get(name) is not None:
+                options[name] = self.triple(value[name], f"robot.{name}", what)
+        if "gravity" in options and "base_rpy" in options:
+            self.fail("robot.base_rpy", "either gravity or base_rpy (the mounting gives the gravity)",
+                      value["base_rpy"])
+        return RobotSpec(self._model(value["model"], "robot.model", base), **options)
+
+    def names(self, value, key: str) -> tuple[str, ...]:
+        """Joint names: a list, or comma-separated text."""
+        if isinstance(value, str):
+            value = [item.strip() for item in value.split(",") if item.strip()]
+        if not isinstance(value, (list, tuple)) or not value or not all(isinstance(v, str) and v for v in value):
+            self.fail(key, "joint names of the URDF, a list or comma-separated (e.g. panda_joint1,panda_joint2)",
+                      value)
+        return tuple(value)
+
+    def locked(self, value) -> tuple[tuple[str, float], ...]:
+        """Locked positions: a mapping name → position [rad or m], or text "name=0.1,other=0"."""
+        if isinstance(value, str):
+            pairs = [item.split("=", 1) for item in value.split(",") if item.strip()]
+            if not all(len(pair) == 2 for pair in pairs):
+                self.fail("robot.locked", "NAME=POSITION pairs, comma-separated (e.g. finger_joint1=0.02)", value)
+            value = {name.strip(): position for name, position in pairs}
+        if not isinstance(value, Mapping) or not value:
+            self.fail("robot.locked", "a mapping of joint names to positions [rad or m]", value)
+        return tuple((str(name), self.number(position, f"robot.locked.{name}", "a position [rad or m]"))
+                     for name, position in value.items())
+
+    def triple(self, value, key: str, what: str) -> tuple[float, float, float]:
+        numbers = self.per_joint(value, key, f"three numbers: {what}")
+        if not isinstance(numbers, tuple) or len(numbers) != 3:
+            self.fail(key, f"three numbers: {what}", value)
+        return numbers
+
+    def payload(self, value) -> PayloadSpec:
+        """A payload: its mass [kg] alone, "MASS,X,Y,Z" (mass and centre of mass), or a mapping."""
+        if isinstance(value, str) or isinstance(value, (int, float)) and not isinstance(value, bool):
+            numbers = self.per_joint(value, "robot.payload", "a mass > 0 [kg], or mass,x,y,z (centre of mass [m])")
+            numbers = numbers if isinstance(numbers, tuple) else (numbers,)
+            if len(numbers) not in (1, 4):
+                self.fail("robot.payload", "a mass [kg], or mass,x,y,z with the centre of mass [m]", value)
+            value = {"mass_kg": numbers[0], "com_m": list(numbers[1:]) or [0.0, 0.0, 0.0]}
+        if not isinstance(value, Mapping):
+            self.fail("robot.payload", "a mapping with mass_kg, com_m, inertia, frame (or the mass alone)", value)
+        self.keys(value, _PAYLOAD_KEYS, "robot.payload.")
+        if "mass_kg" not in value:
+            self.fail("robot.payload.mass_kg", "the payload's mass > 0 [kg]", None)
+        mass = self.number(value["mass_kg"], "robot.payload.mass_kg", "the payload's mass > 0 [kg]", low=0.0,
+                           low_open=True)
+        com = self.triple(value.get("com_m", [0.0, 0.0, 0.0]), "robot.payload.com_m",
+                          "the centre of mass x, y, z in the frame [m]")
+        inertia = None
+        if value.get("inertia") is not None:
+            inertia = self.per_joint(value["inertia"], "robot.payload.inertia",
+                                     "six numbers ixx, ixy, ixz, iyy, iyz, izz [kg·m²]")
+            if not isinstance(inertia, tuple) or len(inertia) != 6:
+                self.fail("robot.payload.inertia", "six numbers ixx, ixy, ixz, iyy, iyz, izz [kg·m²]",
+                          value["inertia"])
+        frame = self.text(value["frame"], "robot.payload.frame", "a frame (link) name") \
+            if value.get("frame") is not None else None
+        return PayloadSpec(mass, com, inertia, frame)
 
     def _model(self, value, key: str, base: Path) -> str:
         return robot_model(self.text(value, key, "a built-in robot name or the path of a URDF file (a string)"), base)
@@ -477,16 +564,20 @@ class _Reader(Validator):
                              f"(path.paper).", key="path.task_space", expected="not supported yet",
                              value=value["task_space"])
         s = self.parameters(value["s"]) if value.get("s") is not None else None
+        shape = self.choice(value["shape"], "path.shape", WAYPOINT_SHAPES) if value.get("shape") is not None \
+            else "quintic"
         if kind == "paper":
             if s is not None:
                 self.fail("path.s", "no s with a named path (it has its own parametrisation)", value["s"])
+            if value.get("shape") is not None:
+                self.fail("path.shape", "no shape with a named path (it has its own)", value["shape"])
             paper = value["paper"]
             if isinstance(paper, (int, float)) and not isinstance(paper, bool):
                 paper = str(paper)
             return PathSpec("paper", paper=self.text(paper, "path.paper", "the name of a path (a string)"))
         if kind == "waypoints_file":
-            return PathSpec(kind, waypoints_file=self.file(value[kind], "path.waypoints_file", base), s=s)
-        return PathSpec(kind, waypoints=self.waypoints(value[kind]), s=s)
+            return PathSpec(kind, waypoints_file=self.file(value[kind], "path.waypoints_file", base), s=s, shape=shape)
+        return PathSpec(kind, waypoints=self.waypoints(value[kind]), s=s, shape=shape)
 
     def waypoints(self, value) -> tuple[tuple[float, ...], ...]:
         key = "path.waypoints"
@@ -517,13 +608,29 @@ class _Reader(Validator):
         if value is None:
             return {}
         if not isinstance(value, Mapping):
-            self.fail("limits", f"a mapping of {', '.join(QUANTITIES)}", value)
-        self.keys(value, QUANTITIES, "limits.")
+            self.fail("limits", f"a mapping of {', '.join(QUANTITIES)}, frames, tool", value)
+        self.keys(value, QUANTITIES + ("frames", "tool"), "limits.")
         out = {}
         for quantity in QUANTITIES:
             if value.get(quantity) is not None:
                 out[quantity] = parse_limit(value[quantity], quantity, self)
         return out
+
+    def frames(self, value) -> tuple:
+        """``limits.tool`` (one frame point's limits, by default of the last link: what the --max-tool-* flags set)
+        and ``limits.frames`` (a list of them) as FrameSpecs."""
+        if not isinstance(value, Mapping):
+            return ()
+        specs = []
+        if value.get("tool") is not None:
+            specs.append(parse_frame_spec(value["tool"], "limits.tool", self))
+        frames = value.get("frames")
+        if frames is not None:
+            if not isinstance(frames, (list, tuple)):
+                self.fail("limits.frames", "a list of frame limits, each a mapping with frame, linear_speed, ...",
+                          frames)
+            specs += [parse_frame_spec(item, f"limits.frames[{i}]", self) for i, item in enumerate(frames)]
+        return tuple(specs)
 
     def grid(self, value):
         expected = f"a number of intervals (an integer from 2 to {MAX_GRID_INTERVALS}) or a list of grid points"
@@ -580,4 +687,7 @@ class _Reader(Validator):
             if not isinstance(value["frame_id"], str):
                 self.fail("output.frame_id", "a string (the header frame of the ROS message)", value["frame_id"])
             changes["frame_id"] = value["frame_id"]
+        if value.get("with_effort") is not None:
+            changes["with_effort"] = self.boolean(value["with_effort"], "output.with_effort",
+                                               "true or false (fill the ROS messages' effort with the torques)")
         return OutputSpec(**changes)

@@ -18,10 +18,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .formulations.rows import velocity_caps
-from .limits import JointBounds
+from .kinds import AtPoints
 from .robot import ProjectedDynamics
-
-POWER = {"velocity": 1, "acceleration": 2, "torque": 2, "jerk": 3}  # a limit in T-units: value · T^power
 
 
 @dataclass(frozen=True)
@@ -30,9 +28,10 @@ class TimeUnit:
 
     seconds: float = 1.0
 
-    def bounds(self, bounds: dict[str, JointBounds]) -> dict[str, JointBounds]:
-        return {name: replace(b, lower=b.lower * self.seconds ** POWER[name], upper=b.upper * self.seconds ** POWER[name])
-                for name, b in bounds.items()}
+    def bounds(self, bounds: dict) -> dict:
+        """Each limit kind in this unit: its value · seconds^``time_power`` (velocity 1, acceleration and torque 2,
+        jerk 3)."""
+        return {name: limit.in_time_unit(self.seconds) for name, limit in bounds.items()}
 
     def dynamics(self, dynamics: ProjectedDynamics | None) -> ProjectedDynamics | None:
         if dynamics is None:
@@ -47,16 +46,16 @@ class TimeUnit:
         """z of this unit in 1/s²."""
         return z / self.seconds**2
 
-    def limit_in_si(self, name: str, value):
-        """A value of limit ``name`` in this unit back in SI (rad/s, rad/s², N·m, rad/s³)."""
-        return None if value is None else value / self.seconds ** POWER[name]
+    def limit_in_si(self, limit, value):
+        """A value of the limit kind ``limit`` in this unit back in SI (rad/s, rad/s², N·m, rad/s³, m/s …)."""
+        return None if value is None else value / self.seconds ** limit.time_power
 
 
-def time_unit(samples, bounds: dict[str, JointBounds]) -> TimeUnit:
+def time_unit(samples, bounds: dict) -> TimeUnit:
     """The power of two nearest to 1/√z_typ, z_typ the median over the path samples (the grid nodes) of the
     largest z each limit that needs no dynamics allows there on its own: velocity (v/q')², acceleration
     A/|q''| (at constant speed). Without a finite one, 1 s."""
-    candidates = [velocity_caps(samples.dq, bounds.get("velocity"))]
+    candidates = [velocity_caps(AtPoints(samples), bounds)]
     if "acceleration" in bounds:
         a = bounds["acceleration"]
         limit = np.minimum(a.upper, -a.lower)

@@ -7,24 +7,35 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import _core
-from .limits import UNITS, JointBounds
+from .kinds import Motion, as_kinds, is_joint_limit
+from .limits import UNITS, against
 from .path import JointPath
-from .robot import ProjectedDynamics, Robot
+from .robot import Robot
 
-COMPILED_QUANTITIES = {"velocity", "acceleration", "jerk", "torque"}  # what rust/src/check.rs computes
 DEFAULT_TOLERANCE = 1e-3        # a limit may be exceeded by at most 0.1 %
-DEFAULT_POINTS_PER_INTERVAL = 10
-MIN_CHECK_POINTS = 1000         # the interpolation error between check points falls with their spacing
+DEFAULT_POINTS_PER_INTERVAL = None  # as many as CHECK_DENSITY asks for
+# by profile kind, the fewest check points inside an interval and the largest spacing between them (a fraction of
+# the path) by default. With the peak search, the maximum of every limit and joint above 99 % agrees with a 40×
+# denser check's to 5e-6 (benchmarks/check_density.py, seeded random Racer3 paths at N = 50 … 2000) when a
+# piecewise-linear z has 1 point per interval from N = 100 on and 3 at N = 50, a B-spline z 5, and 11 at N = 50;
+# a spline overshooting between near-duplicate waypoints (tests/test_sweep.py, N = 39 and 40) needed 5 and 8 per
+# interval at N = 40, hence 1/400 for linear (9 at N = 40, 3 at N = 100, 1 from N = 400 on)
+CHECK_DENSITY = {"linear": (1, 1 / 400), "bspline": (5, 1 / 600)}
 PEAK_RISE = 1e-3                # how far a peak between check points may rise above them, at most (measured:
 # up to 0.0034 % at N = 100, benchmarks/between_points.py); a check point further below the repair threshold
 # has no peak beside it to look for
+#: a step of q̈ at a rest point (or where an end acceleration is given) counts as a jerk of step × this rate: what
+#: a controller sampling at 1 kHz sees across the boundary
+STEP_RATE_HZ = 1000.0
 PEAK_SLACK = 1e-5               # a parabola's vertex this far below the threshold is looked at too: its estimate
 # of the peak is off by about that much where the quantity is not quite a parabola
 
 
 @dataclass(frozen=True)
 class LimitCheck:
-    """The largest utilisation of one limit on one joint (1-based): ``ratio`` = |value| / limit, at ``s`` and ``t_s``."""
+    """The largest utilisation of one limit on one of its components (a joint, an axis; 1-based): ``ratio`` =
+    |value| / limit, at ``s`` and ``t_s``. ``limit`` is its name among the plan's limits ("velocity", "linear
+    speed of frame 'tool0'"); ``label`` says what it is ("velocity of joint 3"), ``unit`` its unit."""
 
     limit: str
     joint: int
@@ -33,13 +44,19 @@ class LimitCheck:
     t_s: float
     value: float
     bound: float
-    unit: str = ""     # of value and bound (rad/s … N·m, or m/s … N for a prismatic joint)
-    label: str = ""    # the joint, e.g. "joint 3 (panda_joint3)"
+    unit: str = ""      # of value and bound (rad/s … N·m, m/s … N for a prismatic joint, m/s for a frame)
+    label: str = ""     # the component, e.g. "joint 3 (panda_joint3)", "frame 'tool0' along x"
+    quantity: str = ""  # what is limited, when ``limit`` (its name among the plan's limits) says more
+    detail: str = ""    # what the value is, where it is not the quantity itself (a step at a rest point)
 
     def describe(self) -> str:
-        unit = self.unit or UNITS[self.limit]
-        return (f"{self.limit} of {self.label or f'joint {self.joint}'}: {self.value:.6g} {unit} against the limit "
-                f"{self.bound:.6g} {unit} ({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s")
+        quantity = self.quantity or self.limit
+        what = f"{quantity} of {self.label}" if self.label else (quantity if self.quantity else
+                                                                   f"{quantity} of joint {self.joint}")
+        unit = self.unit or UNITS.get(self.limit, "")
+        detail = f" ({self.detail})" if self.detail else ""
+        return (f"{what}: {against(self.value, self.bound, unit)} "
+                f"({100 * self.ratio:.2f} %) at s = {self.s:.4f}, t = {self.t_s:.4f} s{detail}")
 
 
 @dataclass(frozen=True)
@@ -78,6 +95,11 @@ class VerificationReport:
     def with_repairs(self, repairs) -> "VerificationReport":
         return replace(self, repairs=tuple(repairs))
 
+    def on_path_parameter(self, path_parameter) -> "VerificationReport":
+        """The report with each check's ``s`` mapped by ``path_parameter`` (from a planned parameter σ to s)."""
+        s = path_parameter(np.array([c.s for c in self.checks]))
+        return replace(self, checks=tuple(replace(c, s=float(x)) for c, x in zip(self.checks, s)))
+
     def summary(self) -> str:
         peaks = f", and {self.peak_points} at peaks between them" if self.peak_points else ""
         lines = [f"dense check: {self.n_points} points ({self.points_per_interval} inside each interval and its "
@@ -89,40 +111,28 @@ class VerificationReport:
         return "\n".join(lines)
 
 
-def joint_quantities(samples, z, dz, d2z, need: set[str],
-                     dynamics: ProjectedDynamics | None = None) -> dict[str, np.ndarray]:
-    """Velocity, acceleration, jerk and torque (M, n) along a path at M points of a profile (z, z', z'' each (M,)).
-
-    Torque needs the projected ``dynamics`` at the same points."""
-    root = np.sqrt(np.maximum(z, 0.0))[:, None]
-    zc, dzc, d2zc = z[:, None], dz[:, None], d2z[:, None]
-    out = {}
-    if "velocity" in need:
-        out["velocity"] = samples.dq * root
-    if "acceleration" in need:
-        out["acceleration"] = samples.ddq * zc + 0.5 * samples.dq * dzc
-    if "jerk" in need:
-        out["jerk"] = (samples.dddq * zc + 1.5 * samples.ddq * dzc + 0.5 * samples.dq * d2zc) * root
-    if "torque" in need and dynamics is not None:
-        out["torque"] = dynamics.torque(z, dz)
-    return out
-
-
-def verify(path: JointPath, profile, bounds: dict[str, JointBounds], robot: Robot | None = None,
-           points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL,
-           tolerance: float = DEFAULT_TOLERANCE, repair_above: float | None = None) -> VerificationReport:
+def verify(path: JointPath, profile, bounds: dict, robot: Robot | None = None,
+           points_per_interval: int | None = DEFAULT_POINTS_PER_INTERVAL,
+           tolerance: float = DEFAULT_TOLERANCE, repair_above: float | None = None,
+           steps: dict | None = None) -> VerificationReport:
     """Evaluate every limit in ``bounds`` at both ends of each interval and ``points_per_interval`` points inside
-    (more on coarse grids: at least MIN_CHECK_POINTS in all), and on both sides of every point where a joint
+    (by default as many as ``check_density`` gives for the profile's kind), on both sides of every corner of the
+    path, and on both sides of every point where a joint
     with Coulomb friction reverses (its torque jumps there); and where three neighbouring points inside an
     interval bracket a peak whose parabola rises above 1 + ``repair_above``, at the peak itself.
 
     Uses the path's own derivatives and the profile's own z, z', z''; the torque comes from inverse dynamics
     (batched RNEA, friction added) on the motion q, q̇, q̈ at the points, not from the projected form
-    a z' + b z + c + d √z the planner's rows use. Torque is checked only when a robot is given.
+    a z' + b z + c + d √z the planner's rows use, and a frame point's speed and acceleration from Pinocchio's
+    kinematics on that motion, not from the rows' p', p''. Torque is checked only when a robot is given.
+    ``bounds``: the imposed limits by name (``PlanResult.limits``; limit kinds, ``pathpacer.kinds``).
     ``violating_points`` lists the points (interval k, position θ) whose ratio exceeds 1 + ``repair_above``
-    (default: the tolerance).
+    (default: the tolerance). ``steps``: {path parameter of a grid node: q̈ (n,) [rad/s²] asked there} (a
+    plan's rest points, ``RestPlan.asked``): with a jerk limit, a jump of q̈ from it counts as the jerk a
+    controller at STEP_RATE_HZ sees.
     """
-    return DenseCheck(path, profile.grid, bounds, robot, points_per_interval)(profile, tolerance, repair_above)
+    return DenseCheck(path, profile.grid, bounds, robot, points_per_interval, profile.kind, steps)(profile, tolerance,
+                                                                                                   repair_above)
 
 
 class DenseCheck:
@@ -130,13 +140,19 @@ class DenseCheck:
     checking another profile on the same grid (a repair round) costs only the inverse dynamics and the
     arithmetic."""
 
-    def __init__(self, path: JointPath, grid: np.ndarray, bounds: dict[str, JointBounds],
-                 robot: Robot | None = None, points_per_interval: int = DEFAULT_POINTS_PER_INTERVAL):
-        self.bounds = bounds
-        # on a coarse grid the check still samples the path finely: at least MIN_CHECK_POINTS in all
-        self.points_per_interval = max(int(points_per_interval), -(-MIN_CHECK_POINTS // (grid.size - 1)) - 1)
+    def __init__(self, path: JointPath, grid: np.ndarray, bounds: dict,
+                 robot: Robot | None = None, points_per_interval: int | None = DEFAULT_POINTS_PER_INTERVAL,
+                 kind: str = "linear", steps: dict | None = None):
+        """``kind``: of the profiles to check ("linear", "bspline"), for the default density. ``steps``: {parameter
+        of a grid node: q̈ (n,) asked there}: at rest points and given end accelerations a jump from it counts as a
+        jerk (STEP_RATE_HZ), where a jerk limit is imposed."""
+        self.steps = dict(steps or {}) if "jerk" in bounds else {}
+        self.points_per_interval = check_density(grid, kind) if points_per_interval is None else \
+            int(points_per_interval)
         points_per_interval = self.points_per_interval
-        self.need = set(bounds) - ({"torque"} if robot is None else set())
+        self.bounds = {name: limit for name, limit in as_kinds(bounds).items()
+                       if robot is not None or not getattr(limit, "needs_robot", False)}
+        self.need = set(self.bounds)
         self.k, self.theta = check_points(path, grid, points_per_interval, robot if "torque" in self.need else None)
         self.n_extra = self.k.size - (grid.size - 1) * (points_per_interval + 2)  # points at friction reversals
         self.path, self.grid = path, grid
@@ -146,19 +162,22 @@ class DenseCheck:
         self.n_points = int(np.unique(s).size)
         self.samples = path.evaluate(s)
         self.robot = robot if "torque" in self.need else None
+        # the compiled arithmetic knows the four joint limits; any other kind is checked in numpy
+        self.compiled = all(is_joint_limit(name, limit) for name, limit in self.bounds.items())
         self._sides = {name: (np.ascontiguousarray(bounds[name].lower, dtype=float),
-                              np.ascontiguousarray(bounds[name].upper, dtype=float)) for name in self.need}
+                              np.ascontiguousarray(bounds[name].upper, dtype=float))
+                       for name in self.need} if self.compiled else {}
 
     def __call__(self, profile, tolerance: float = DEFAULT_TOLERANCE, repair_above: float | None = None,
                  compiled: bool = True) -> VerificationReport:
         """The report for ``profile``: its arithmetic compiled (rust/src/check.rs), or with ``compiled=False``
         in numpy (the reference the compiled check is tested against)."""
         repair_above = tolerance if repair_above is None else repair_above
-        if compiled and self.need <= COMPILED_QUANTITIES:
+        if compiled and self.compiled:
             return self._compiled(profile, tolerance, repair_above)
         at, values = self._values(profile, self.k, self.theta, self.samples)
         at_s = at.s
-        ratios = {name: self.bounds[name].ratio(value) for name, value in values.items()}
+        ratios = {name: self.bounds[name].ratio(value, at_s) for name, value in values.items()}
         k, theta = self.k, self.theta
         peak_k, peak_theta = self._peaks(ratios, repair_above)
         if peak_k.size:  # the local maxima between check points that may pass the repair threshold
@@ -167,11 +186,11 @@ class DenseCheck:
             k, theta = np.concatenate([k, peak_k]), np.concatenate([theta, peak_theta])
             at_s = np.concatenate([at.s, peak_at.s])
             values = {name: np.concatenate([values[name], peak_values[name]]) for name in values}
-            ratios = {name: np.concatenate([ratios[name], self.bounds[name].ratio(peak_values[name])])
+            ratios = {name: np.concatenate([ratios[name], self.bounds[name].ratio(peak_values[name], peak_at.s)])
                       for name in ratios}
         violating = np.zeros(k.size, dtype=bool)
         worst = {}
-        for name in sorted(values, key=list(UNITS).index):
+        for name in values:
             ratio = ratios[name]
             violating |= (ratio > 1.0 + repair_above).any(axis=1)
             i = np.argmax(ratio, axis=0)
@@ -188,7 +207,8 @@ class DenseCheck:
             peak_k = np.floor(keys).astype(int)
             peak_theta = keys - peak_k
             peak_at = profile.at_points(peak_k, peak_theta, with_time=False)
-            peak_worst, peak_violating, _ = self._limits(peak_at, self.path.evaluate(peak_at.s), repair_above, 0, 0)
+            s = self.grid[peak_k] + np.diff(self.grid)[peak_k] * peak_theta  # as the reference does
+            peak_worst, peak_violating, _ = self._limits(peak_at, self.path.evaluate(s), repair_above, 0, 0)
             for name, (index, ratio, value) in peak_worst.items():
                 higher = ratio > worst[name][1]  # strictly: on a tie the regular point, as argmax over both
                 worst[name] = tuple(np.where(higher, new, old) for new, old in
@@ -226,28 +246,55 @@ class DenseCheck:
         checks = []
         for name, (index, largest, values) in worst.items():
             limit = self.bounds[name]
+            # each component's bounds where its largest ratio is, in one call (row j: component j's point)
+            columns = np.arange(index.size)
+            lowers, uppers = (bound[columns, columns].tolist() for bound in limit.bounds_at(at_s[index]))
             for j, (i, ratio, value) in enumerate(zip(index.tolist(), largest, values)):
-                if np.isinf(limit.upper[j]) and np.isinf(limit.lower[j]):
-                    continue  # that joint's limit is unset: reported in ``unset``
+                lower, upper = lowers[j], uppers[j]
+                if np.isinf(upper) and np.isinf(lower):
+                    continue  # that component's limit is unset: a joint's is reported in ``unset``
                 checks.append(LimitCheck(name, j + 1, float(ratio), float(at_s[i]), float(t_at[i]), float(value),
-                                         float(limit.upper[j] if value >= 0 else limit.lower[j]), limit.unit(j),
-                                         limit.label(j)))
-        unset = tuple(f"{name} of {limit.label(j)}" for name, limit in self.bounds.items() if name in worst
-                      for j in limit.unset)
+                                         upper if value >= 0 else lower, limit.unit_of(j), limit.label(j),
+                                         limit.quantity))
+        if self.steps:
+            checks = self._with_steps(profile, checks)
+        unset = tuple(f"{limit.quantity} of {limit.label(j)}" for name, limit in self.bounds.items()
+                      if name in worst for j in getattr(limit, "unset", ()))
         return VerificationReport(tuple(checks), tolerance, self.points_per_interval, self.n_points,
                                   (k[violating], theta[violating]), peak_points=int(n_peaks), unset=unset)
+
+    def _with_steps(self, profile, checks: list[LimitCheck]) -> list[LimitCheck]:
+        """``checks`` with each joint's jerk check replaced by the jump of q̈ at a rest point (or where an end
+        acceleration is given) from the asked value, as a jerk at STEP_RATE_HZ, where that is larger."""
+        x = np.array(sorted(self.steps))
+        asked = np.array([self.steps[v] for v in x])
+        k = np.clip(np.searchsorted(self.grid, x, side="right") - 1, 0, self.grid.size - 2)
+        theta = np.clip((x - self.grid[k]) / np.diff(self.grid)[k], 0.0, 1.0)
+        at = profile.at_points(k, theta)
+        step = Motion.along(self.path.evaluate(x), at.z, at.dz, at.d2z).qdd - asked
+        jerk = self.bounds["jerk"]
+        value = step * STEP_RATE_HZ
+        ratio = jerk.ratio(value)
+        out = []
+        for check in checks:
+            j = check.joint - 1
+            i = int(np.argmax(ratio[:, j]))
+            if check.limit == "jerk" and ratio[i, j] > check.ratio:
+                check = replace(check, ratio=float(ratio[i, j]), s=float(x[i]), t_s=float(at.t[i]),
+                                value=float(value[i, j]),
+                                bound=float(jerk.upper[j] if value[i, j] >= 0 else jerk.lower[j]),
+                                detail=f"a step of q̈ by {step[i, j]:.4g} from the state asked at this rest point "
+                                       f"or end, seen at {STEP_RATE_HZ:g} Hz")
+            out.append(check)
+        return out
 
     def _values(self, profile, k, theta, samples):
         """The profile at the points (θ of intervals k) and every checked quantity there, (M, n) each."""
         at = profile.at_points(k, theta, with_time=False)
-        values = joint_quantities(samples, at.z, at.dz, at.d2z, self.need - {"torque"})
-        if self.robot is not None:
-            # one RNEA pass on the motion itself: a route to the torque independent of the rows' projection
-            z, dz = np.maximum(at.z, 0.0)[:, None], at.dz[:, None]
-            values["torque"] = self.robot.inverse_dynamics(samples.q, samples.dq * np.sqrt(z),
-                                                           samples.ddq * z + 0.5 * samples.dq * dz,
-                                                           motion_direction=samples.dq)
-        return at, values
+        # the motion itself: torque from one RNEA pass on it, frame points from Pinocchio's kinematics on it,
+        # routes independent of the rows' projections
+        motion = Motion.along(samples, at.z, at.dz, at.d2z, self.robot)
+        return at, {name: limit.values(motion) for name, limit in self.bounds.items()}
 
     def _peaks(self, ratios, repair_above: float):
         """(k, θ) of the local maxima inside intervals whose parabola through three neighbouring check points of
@@ -284,6 +331,14 @@ class DenseCheck:
         key = np.unique(interval[peak] + (m[peak] + 1 + offset[peak]) / (per - 1))  # k + θ names the point
         k = np.floor(key).astype(int)
         return k, key - k
+
+
+def check_density(grid: np.ndarray, kind: str = "linear") -> int:
+    """The default number of check points inside each interval of ``grid`` for profiles of ``kind``: as many as
+    keep them CHECK_DENSITY's spacing apart in the widest interval, and at least its fewest."""
+    fewest, spacing = CHECK_DENSITY[kind]
+    widest = float(np.max(np.diff(grid))) / float(grid[-1] - grid[0])
+    return max(fewest, int(np.ceil(widest / spacing - 1e-9)) - 1)
 
 
 def check_points(path: JointPath, grid: np.ndarray, points_per_interval: int, robot: Robot | None = None):

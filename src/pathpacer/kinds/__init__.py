@@ -1,1 +1,67 @@
-"""Limit kinds: one module per kind (see base.py for what a kind holds)."""
+"""Limit kinds, one module each (``base.py`` says what a kind holds), and the registry of them.
+
+``JOINT_KINDS``: the joint limits by their ``Limits`` field (velocity, acceleration, jerk, torque);
+``FRAME_KINDS``: the frame limits by their ``FrameLimits`` field. ``resolve`` turns both into the dict of
+imposed limits, in this order, that rows, the dense check, diagnosis, plots and ``pathpacer check`` iterate
+over. Adding a kind: docs/adding-a-limit.md.
+"""
+
+from __future__ import annotations
+
+from functools import partial
+
+from .base import AtPoints, LimitKind, Motion, axis_caps, combined_caps, norm_caps, ratio
+from .frame_acceleration import FrameAcceleration
+from .frame_acceleration_axes import FrameAccelerationAxes
+from .frame_speed import FrameSpeed
+from .frame_velocity import FrameVelocity
+from .joint_acceleration import JointAcceleration
+from .joint_jerk import JointJerk
+from .joint_torque import JointTorque
+from .joint_velocity import JointVelocity
+
+JOINT_KINDS = {"velocity": JointVelocity, "acceleration": JointAcceleration, "jerk": JointJerk,
+               "torque": JointTorque}
+FRAME_KINDS = {"linear_speed": partial(FrameSpeed, angular=False), "angular_speed": partial(FrameSpeed, angular=True),
+               "linear_velocity": FrameVelocity, "linear_acceleration": FrameAcceleration,
+               "linear_acceleration_axes": FrameAccelerationAxes}
+
+
+def as_kinds(bounds: dict) -> dict:
+    """``bounds`` with any plain ``limits.JointBounds`` of a joint quantity made its limit kind (same fields)."""
+    from dataclasses import fields
+
+    from ..limits import JointBounds
+    out = {}
+    for name, limit in bounds.items():
+        kind = JOINT_KINDS.get(name)
+        if kind is not None and isinstance(limit, JointBounds) and not isinstance(limit, kind):
+            limit = kind(**{f.name: getattr(limit, f.name) for f in fields(JointBounds)})
+        out[name] = limit
+    return out
+
+
+def is_joint_limit(name: str, limit) -> bool:
+    """True for one of the four joint limits under its own name (what the compiled check and the joint panels
+    know)."""
+    return type(limit) is JOINT_KINDS.get(name)
+
+
+def frame_kinds(limits, robot) -> list:
+    """The kinds of one ``FrameLimits`` on ``robot``, sharing one FrameKinematics."""
+    from ..frame_kinematics import FrameKinematics
+    from ..frame_limits import PathBound
+    kinematics = FrameKinematics(robot, limits.frame, limits.point)
+    out = []
+    for field in limits.imposed():
+        kind = FRAME_KINDS[field](kinematics, None)
+        lower = getattr(limits, "min_" + field, None)
+        kind.bound = PathBound(f"{kind.quantity} of {kind.where}", kind.unit, kind.components,
+                               getattr(limits, field), lower)
+        out.append(kind)
+    return out
+
+
+__all__ = ["as_kinds", "is_joint_limit", "LimitKind", "AtPoints", "Motion", "axis_caps", "combined_caps", "norm_caps", "ratio", "JOINT_KINDS", "FRAME_KINDS", "frame_kinds",
+           "JointVelocity", "JointAcceleration", "JointJerk", "JointTorque", "FrameSpeed", "FrameVelocity",
+           "FrameAcceleration", "FrameAccelerationAxes"]
