@@ -130,13 +130,13 @@ def result_figure(result, dt_s: float | None = None, title: str | None = None):
     z_max = float(np.max(result.z))
     speeds = [limit.quantity for limit in bounds.values() if limit.caps_z]
     if speeds:
-        curve = combined_caps(bounds, AtPoints(result.trajectory.path.evaluate(s_dense)))
+        curve = combined_caps(bounds, AtPoints(result.trajectory.base_path.evaluate(s_dense)))
         what = "min over joints" if speeds == ["velocity"] else ", ".join(dict.fromkeys(speeds))
         ax.plot(s_dense, curve, color="0.35", lw=1.5, ls="--", label=f"speed-limit curve\n({what})")
         z_max = max(z_max, float(np.min(curve)))
     profile = result.profile
     if getattr(profile, "kind", "") == "bspline":
-        ax.plot(s_dense, profile.z_at(s_dense), color="C3", lw=1.8,
+        ax.plot(s_dense, result.trajectory.z_at(s_dense), color="C3", lw=1.8,
                 label=f"planned z: cubic B-spline,\n{profile.basis.n_control} control points")
         ax.plot(result.grid, result.z, ls="none", color="C3", marker=".", ms=3,
                 label=f"z at the {result.grid.size} grid points")
