@@ -178,11 +178,29 @@ def memory_kib(path, robot, case, n):
     return peak / 1024
 
 
+def rnea_threads(robot: pp.Robot, repeats: int, sizes=(100, 1000, 10000)) -> dict:
+    """Median time [ms] of one ``pinocchio.rneaInParallel`` call on M random states with 1 and 2 threads,
+    interleaved (what robot.py's choice of threads rests on)."""
+    pools = {threads: pinocchio.ModelPool(robot.model, threads) for threads in (1, 2)}
+    out = {}
+    for m in sizes:
+        x = np.asfortranarray(np.random.default_rng(0).uniform(-1, 1, (robot.n_joints, m)))
+        times = {threads: [] for threads in pools}
+        for round_index in range(repeats + 1):
+            for threads, pool in pools.items():
+                started = time.perf_counter()
+                pinocchio.rneaInParallel(threads, pool, x, x, x)
+                if round_index:
+                    times[threads].append(time.perf_counter() - started)
+        out[m] = {threads: 1e3 * statistics.median(t) for threads, t in times.items()}
+    return out
+
+
 def slope(ns, values):
     return float(np.polyfit(np.log(ns), np.log(values), 1)[0])
 
 
-def markdown(rows, memory, repeats, seconds, command):
+def markdown(rows, memory, repeats, seconds, command, threads=None):
     m = machine(("numpy", "scipy", "pin", "toppra", "copp-py", "example-robot-data"))
     lines = ["## pathpacer against toppra and COPP (`peers.py`)", "",
              f"Reproduce: `{command}`  ",
@@ -219,6 +237,11 @@ def markdown(rows, memory, repeats, seconds, command):
                           f"{slope(ns, [memory[(robot, case, n)] for n in ns]):.2f} "
                           f"({', '.join(f'{memory[(robot, case, n)]:.0f}' for n in ns)} KiB)"]
             lines.append("")
+    if threads:
+        lines += ["### `rneaInParallel` with 1 and 2 threads (UR5, one call on M states, interleaved medians)", "",
+                  "| M | 1 thread [ms] | 2 threads [ms] |", "|---:|---:|---:|"]
+        lines += [f"| {m} | {t[1]:.3f} | {t[2]:.3f} |" for m, t in threads.items()]
+        lines.append("")
     lines += ["### The issue's targets, from the rows above", "", "| target | measured | met |", "|---|---|---|"]
     for robot in dict.fromkeys(r["robot"] for r in rows):
         for r in rows:
@@ -257,8 +280,10 @@ def main(argv=None):
                 memory[(name, case, n)] = memory_kib(path, robot, case, n)
                 print(f"{name} {case} N={n}: pathpacer {row['pathpacer']['ms']:.2f} ms, toppra "
                       f"{row['toppra']['ms']:.2f}, COPP {row['COPP']['ms']:.2f}", file=sys.stderr, flush=True)
+    threads = rnea_threads(robots()["UR5"], args.repeats)
     command = ".venv/bin/python benchmarks/peers.py" + "".join(" " + a for a in (argv or sys.argv[1:]))
-    write_section(Path(args.out), "peers", markdown(rows, memory, args.repeats, time.perf_counter() - started, command))
+    write_section(Path(args.out), "peers", markdown(rows, memory, args.repeats, time.perf_counter() - started, command,
+                                                    threads))
 
 
 if __name__ == "__main__":

@@ -14,9 +14,10 @@ from .limits import Limits
 from .path import PathSamples
 
 
-# rneaInParallel on a loaded 2-core machine: 1 thread ~0.8 µs per state (UR5, Racer3), 2 threads a flat 8-22 ms
-# per call now and then, whatever the batch, and slower at 3000-10000 states too (benchmarks/peers.py's machine,
-# docs/benchmarks.md): one thread there; with more cores, all of them (at most 4) for batches this large
+# rneaInParallel on a shared 2-core machine (benchmarks/peers.py, docs/benchmarks.md): 1 thread ~0.7-2 µs per
+# state (UR5); 2 threads a flat ~11 ms per call at times (at 1000 states: 11.3 ms against 0.73 ms), ahead only
+# from ~10⁴ states (11.8 against 21 ms) and behind there too when the machine is loaded: one thread there;
+# with more cores, all of them (at most 4) for batches this large
 _THREADS = max(1, min(4, os.cpu_count() or 1)) if (os.cpu_count() or 1) > 2 else 1
 _PARALLEL_FROM = 4096
 
