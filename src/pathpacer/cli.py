@@ -548,7 +548,9 @@ def build_parser() -> argparse.ArgumentParser:
         "check", help="check an exported trajectory against the limits, independently of the planner",
         description="Check a trajectory file on its own samples: qd and qdd against the velocity and acceleration "
                     "limits, torque recomputed by inverse dynamics of q, qd, qdd (friction included) against the "
-                    "torque limits, positions against the robot's ranges, and the file's consistency: qd against "
+                    "torque limits, positions against the robot's ranges, the tool frame's Cartesian limits "
+                    "(--max-tool-*: Pinocchio's kinematics of q, qd, qdd, and the speed again from forward "
+                    "kinematics of q alone), and the file's consistency: qd against "
                     "the finite-difference derivative of q (trapezoid rule), relative to the velocity limit. "
                     "Limits default to the robot's own (without its jerk); without --robot, the flags' limits "
                     "are checked (no torque). Exit 0 if every limit is within 1 + tolerance and the file is "
