@@ -44,6 +44,7 @@ docs-figures: $(STAMP)
 	$(BIN)/pathpacer plan --robot racer3 --path C --grid 200 --max-tool-speed 0.25 --max-tool-acceleration 2 \
 		--plot docs/figures/tool-speed-meander.png --quiet
 	$(BIN)/pathpacer bench paper --out-dir docs --quiet
+	$(BIN)/python benchmarks/smooth_ends.py --figure docs/figures/smooth-start.png
 	$(BIN)/python benchmarks/draw_paths.py --out docs/paths.md
 
 clean:
