@@ -130,3 +130,44 @@ def test_raising_the_named_limit_by_its_excess_makes_the_job_plan_or_fail_elsewh
     # before: "the limit must rise by 0 N·m" (the culprit's rows were relaxed without the others) and raises
     # that left the job infeasible on the same limit and joint
     assert not failures
+
+
+# class 5 (b): SolverFailed with HiGHS status "Unknown" on infeasible B-spline LPs
+
+def test_a_tiny_fast_motion_is_scaled_by_what_its_acceleration_limit_lets_it_reach():
+    from scipy.interpolate import CubicSpline
+    from pathpacer.scaling import time_unit
+    robot = pp.robots.racer3()
+    rng = np.random.default_rng(3)
+    q0 = 0.5 * (robot.position_lower + robot.position_upper) + rng.uniform(-0.5, 0.5, 6)
+    d = rng.uniform(-1, 1, 6) * 10 ** rng.uniform(-6, -4)   # a straight motion of 1e-6 … 1e-4 rad
+    path = pp.JointPath(CubicSpline([0.0, 1.0], np.array([q0, q0 + d]), bc_type="natural"))
+    share = rng.uniform(0.1, 0.5)
+    velocity = share * robot.velocity_limit
+    limits = pp.Limits(velocity=velocity, acceleration=share * robot.acceleration_limit)
+    samples = path.evaluate(np.linspace(0.0, 1.0, 51))
+    reach = np.min(limits.acceleration / np.abs(d))       # z from rest over half the path: ½ q' z' ≤ A
+    unit = time_unit(samples, limits.bounds(6))
+    # before: the unit made the velocity caps (10⁴ times above this) of order one
+    assert 0.5 <= unit.z(reach) <= 2.0
+    end_speed = float(rng.uniform(0.1, 0.5) * np.min(velocity / np.abs(d)))   # reaching the end at speed
+    # before: SolverFailed "HiGHS could not solve the bspline problem (solver_error: Unknown)"
+    with pytest.raises(pp.Infeasible) as error:
+        pp.plan(path, limits, robot=robot, method="bspline", grid=int(rng.integers(20, 60)), end_speed=end_speed)
+    assert error.value.limit == "acceleration" and error.value.excess > 0
+    assert "the largest end_speed the limits allow is" in str(error.value)
+
+
+def test_an_infeasible_bspline_lp_that_the_dual_simplex_leaves_unanswered_is_explained():
+    robot = pp.robots.planar2()
+    path = pp.JointPath.from_waypoints(np.array([[1.361684253781228, -0.10695425534007975],
+                                                 [0.5923157140594187, 1.2028169248648024],
+                                                 [1.2055196503456425, -0.6955330143600257]]))
+    limits = pp.Limits(velocity=[2.8721608287972407, 3.829547771729654],
+                       acceleration=[2.603494595979259, 2.408481074694141],
+                       torque=[15.008456764637016, 6.25352365193209])
+    # before: the live model's dual simplex ended in "Unknown" (SolverFailed); a fresh model finds it infeasible
+    with pytest.raises(pp.Infeasible) as error:
+        pp.plan(path, limits, robot=robot, method="bspline", grid=43, start_speed=0.6299723249238773,
+                end_speed=0.6591525834234162)
+    assert error.value.limit == "acceleration" and error.value.joint == 2

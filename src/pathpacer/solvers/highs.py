@@ -40,6 +40,11 @@ _STATUS = {
     highspy.HighsModelStatus.kIterationLimit: Status.LIMIT_REACHED,
     highspy.HighsModelStatus.kTimeLimit: Status.LIMIT_REACHED,
 }
+# a run that ended without an answer: the dual simplex lost its way (seen: "Unknown" on infeasible B-spline LPs,
+# a torque limit below gravity or boundary speeds the acceleration limits cannot meet, from a warm or the slack
+# basis; a fresh model with presolve found each infeasible at once)
+_NO_ANSWER = (highspy.HighsModelStatus.kUnknown, highspy.HighsModelStatus.kNotset,
+              highspy.HighsModelStatus.kSolveError, highspy.HighsModelStatus.kPostsolveError)
 
 
 def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0) -> SolverOutcome:
@@ -48,13 +53,34 @@ def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0) -> SolverOutcome:
     highs = _new_highs(time_limit_s)
     highs.passModel(_model(lp))
     highs.run()
+    return _outcome(_answered(highs, time_limit_s), start)
+
+
+def _answered(highs, time_limit_s):
+    """``highs`` after its run, or, if that run ended without an answer, a fresh HiGHS that solved the same
+    model from scratch: with presolve, then by interior point (the options of ``_new_highs`` are tuned for
+    speed on feasible LPs; on a badly scaled LP far from feasible, the simplex with presolve ended in "Unknown"
+    too, where the interior-point method found it infeasible at once)."""
+    for options in ({"presolve": "on"}, {"presolve": "on", "solver": "ipm"}):
+        if highs.getModelStatus() not in _NO_ANSWER:
+            break
+        fresh = _new_highs(time_limit_s)
+        for name, value in options.items():
+            fresh.setOptionValue(name, value)
+        fresh.passModel(highs.getLp())
+        fresh.run()
+        highs = fresh
+    return highs
+
+
+def _outcome(highs, start: float) -> SolverOutcome:
     model_status = highs.getModelStatus()
     status = _STATUS.get(model_status, Status.SOLVER_ERROR)
     x = np.array(highs.getSolution().col_value) if status.usable else None
     info = highs.getInfo()
     return SolverOutcome(status, x, float(info.objective_function_value) if x is not None else np.nan,
                          time.perf_counter() - start, "HiGHS", highs.modelStatusToString(model_status),
-                         int(info.simplex_iteration_count))
+                         max(int(info.simplex_iteration_count), 0))
 
 
 def _new_highs(time_limit_s):
@@ -102,6 +128,7 @@ class LiveLp:
 
     def __init__(self, c, col_lower, col_upper, maximize: bool = True, time_limit_s: float = 60.0):
         self._highs = _new_highs(time_limit_s)
+        self._time_limit_s = time_limit_s
         n = int(np.size(c))
         self._highs.addVars(n, _finite(col_lower), _finite(col_upper))
         self._highs.changeColsCost(n, np.arange(n, dtype=np.int32), np.asarray(c, dtype=float))
@@ -172,15 +199,15 @@ class LiveLp:
         start = time.perf_counter()
         self.changed = False
         self._highs.run()
-        model_status = self._highs.getModelStatus()
-        info = self._highs.getInfo()
-        self.unbounded = model_status in (highspy.HighsModelStatus.kUnbounded,
-                                          highspy.HighsModelStatus.kUnboundedOrInfeasible)
-        status = _STATUS.get(model_status, Status.SOLVER_ERROR)
-        x = np.array(self._highs.getSolution().col_value) if status.usable else None
-        return SolverOutcome(status, x, float(info.objective_function_value) if x is not None else np.nan,
-                             time.perf_counter() - start, "HiGHS", self._highs.modelStatusToString(model_status),
-                             max(int(info.simplex_iteration_count), 0))
+        solved = _answered(self._highs, self._time_limit_s)
+        if solved is not self._highs:
+            # the live model goes on from the fresh one's basis (valid after presolve), or from the slack basis
+            self._highs.clearSolver()
+            basis = solved.getBasis()
+            self._highs.setBasis(basis) if basis.valid else self._highs.setBasis()
+        self.unbounded = solved.getModelStatus() in (highspy.HighsModelStatus.kUnbounded,
+                                                     highspy.HighsModelStatus.kUnboundedOrInfeasible)
+        return _outcome(solved, start)
 
 
 def engine(family, bounds, col_caps, z_start, z_end):
