@@ -110,9 +110,12 @@ def run_smooth(repeats=5, grid=100, control_points=61):
     """Path A: piecewise-linear vs B-spline z, without and with the Racer3's default jerk limit."""
     robot = table_robot()
     path = paths.paper("A")
+    # the paper's B-spline z starts and stops at rest with z' free, a step of acceleration there
+    free = dict(start_acceleration="free", end_acceleration="free")
     cases = (("piecewise-linear", False, dict(method="linear", solver=PAPER_SOLVER["linear"])),
-             ("B-spline d=3", False, dict(method="bspline", limits=Limits(jerk=1e12), control_points=control_points)),
-             ("B-spline d=3", True, dict(method="bspline", control_points=control_points)))
+             ("B-spline d=3", False, dict(method="bspline", limits=Limits(jerk=1e12), control_points=control_points,
+                                          **free)),
+             ("B-spline d=3", True, dict(method="bspline", control_points=control_points, **free)))
     rows, results = [], []
     for label, jerk, options in cases:
         times = []
@@ -245,6 +248,15 @@ def _findings(table: list[TableRow]) -> list[str]:
 
 def _check(row: TableRow) -> str:
     return f"{row.worst_limit} j{row.worst_joint} {100 * row.worst_ratio:.1f} %"
+
+
+def fresh_folder(prefix: str) -> Path:
+    """``prefix-<date-time>`` in the working directory, a name no earlier run used."""
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    folder, n = Path(f"{prefix}-{stamp}"), 1
+    while folder.exists():
+        folder, n = Path(f"{prefix}-{stamp}-{n}"), n + 1
+    return folder
 
 
 def write(out_md, out_json, figure, grids, repeats, command, progress=None) -> tuple[Path, Path | None]:

@@ -191,14 +191,22 @@ class LiveLp:
         self._highs.setBasis(basis)
 
     def forget_start(self) -> None:
-        """Back to the slack basis (after a guessed start the simplex could not use)."""
+        """Back to the slack basis (after a start the simplex could not use), with the solver's state cleared:
+        after an "Unknown" end HiGHS may keep it and end the next run at once ("Not Set")."""
+        self._highs.clearSolver()
         self._highs.setBasis()
         self.changed = True
 
-    def solve(self) -> SolverOutcome:
+    def solve(self, primal: bool = False) -> SolverOutcome:
+        """Solve from the last basis, by dual simplex (or primal, a fallback where the dual one ends without an
+        answer)."""
         start = time.perf_counter()
         self.changed = False
+        if primal:
+            self._highs.setOptionValue("simplex_strategy", 4)
         self._highs.run()
+        if primal:
+            self._highs.setOptionValue("simplex_strategy", 1)
         solved = _answered(self._highs, self._time_limit_s)
         if solved is not self._highs:
             # the live model goes on from the fresh one's basis (valid after presolve), or from the slack basis
