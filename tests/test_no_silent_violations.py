@@ -141,7 +141,7 @@ def test_a_tiny_fast_motion_is_scaled_by_what_its_acceleration_limit_lets_it_rea
     from scipy.interpolate import CubicSpline
     from pathpacer.scaling import time_unit
     robot = pp.robots.racer3()
-    rng = np.random.default_rng(3)
+    rng = np.random.default_rng(1)
     q0 = 0.5 * (robot.position_lower + robot.position_upper) + rng.uniform(-0.5, 0.5, 6)
     d = rng.uniform(-1, 1, 6) * 10 ** rng.uniform(-6, -4)   # a straight motion of 1e-6 … 1e-4 rad
     path = pp.JointPath(CubicSpline([0.0, 1.0], np.array([q0, q0 + d]), bc_type="natural"))
@@ -169,7 +169,7 @@ def test_an_infeasible_bspline_lp_that_the_dual_simplex_leaves_unanswered_is_exp
     limits = pp.Limits(velocity=[2.8721608287972407, 3.829547771729654],
                        acceleration=[2.603494595979259, 2.408481074694141],
                        torque=[15.008456764637016, 6.25352365193209])
-    # before: the live model's dual simplex ended in "Unknown" (SolverFailed); a fresh model finds it infeasible
+    # before: the live model's dual simplex ended in "Unknown" (SolverFailed); fixed by issue 14's fallbacks
     with pytest.raises(pp.Infeasible) as error:
         pp.plan(path, limits, robot=robot, method="bspline", grid=43, start_speed=0.6299723249238773,
                 end_speed=0.6591525834234162)

@@ -42,35 +42,39 @@ _STATUS = {
 }
 # a run that ended without an answer: the dual simplex lost its way (seen: "Unknown" on infeasible B-spline LPs,
 # a torque limit below gravity or boundary speeds the acceleration limits cannot meet, from a warm or the slack
-# basis; a fresh model with presolve found each infeasible at once)
+# basis, and on elastic LPs of the diagnosis far from feasible, after 4-25 s; the interior-point method found
+# each infeasible in 0.1-1.5 s)
 _NO_ANSWER = (highspy.HighsModelStatus.kUnknown, highspy.HighsModelStatus.kNotset,
               highspy.HighsModelStatus.kSolveError, highspy.HighsModelStatus.kPostsolveError)
+# a diagnosis LP that the dual simplex has not solved by then is one it struggles with: it answers those it
+# can in 0.02-0.3 s (measured on the elastic LPs of infeasible B-spline plans, 10 000-25 000 rows)
+FIRST_TRY_S = 3.0
 
 
 def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0) -> SolverOutcome:
     """Solve the whole LP with the dual simplex; HiGHS's own infinity stands for unbounded sides."""
     start = time.perf_counter()
-    highs = _new_highs(time_limit_s)
+    highs = _new_highs(min(time_limit_s, FIRST_TRY_S))
     highs.passModel(_model(lp))
     highs.run()
-    return _outcome(_answered(highs, time_limit_s), start)
+    return _outcome(_answered(highs, time_limit_s, highs.getModelStatus() == highspy.HighsModelStatus.kTimeLimit
+                              and time_limit_s > FIRST_TRY_S), start)
 
 
-def _answered(highs, time_limit_s):
-    """``highs`` after its run, or, if that run ended without an answer, a fresh HiGHS that solved the same
-    model from scratch: with presolve, then by interior point (the options of ``_new_highs`` are tuned for
-    speed on feasible LPs; on a badly scaled LP far from feasible, the simplex with presolve ended in "Unknown"
-    too, where the interior-point method found it infeasible at once)."""
-    for options in ({"presolve": "on"}, {"presolve": "on", "solver": "ipm"}):
-        if highs.getModelStatus() not in _NO_ANSWER:
-            break
-        fresh = _new_highs(time_limit_s)
-        for name, value in options.items():
-            fresh.setOptionValue(name, value)
-        fresh.passModel(highs.getLp())
-        fresh.run()
-        highs = fresh
-    return highs
+def _answered(highs, time_limit_s, stuck: bool = False):
+    """``highs`` after its run, or, if that run ended without an answer (or ``stuck``), a fresh HiGHS that
+    solved the same model by interior point (the simplex options of ``_new_highs`` are tuned for speed on
+    feasible LPs; with presolve on, the dual simplex still ended in "Unknown" on some), without crossover to
+    a vertex (which took 20 s on one of them, and ended in "Unknown" too)."""
+    if not stuck and highs.getModelStatus() not in _NO_ANSWER:
+        return highs
+    fresh = _new_highs(time_limit_s)
+    fresh.setOptionValue("presolve", "on")
+    fresh.setOptionValue("solver", "ipm")
+    fresh.setOptionValue("run_crossover", "off")
+    fresh.passModel(highs.getLp())
+    fresh.run()
+    return fresh
 
 
 def _outcome(highs, start: float) -> SolverOutcome:
@@ -209,10 +213,8 @@ class LiveLp:
             self._highs.setOptionValue("simplex_strategy", 1)
         solved = _answered(self._highs, self._time_limit_s)
         if solved is not self._highs:
-            # the live model goes on from the fresh one's basis (valid after presolve), or from the slack basis
-            self._highs.clearSolver()
-            basis = solved.getBasis()
-            self._highs.setBasis(basis) if basis.valid else self._highs.setBasis()
+            self._highs.clearSolver()  # the live model goes on from the slack basis
+            self._highs.setBasis()
         self.unbounded = solved.getModelStatus() in (highspy.HighsModelStatus.kUnbounded,
                                                      highspy.HighsModelStatus.kUnboundedOrInfeasible)
         return _outcome(solved, start)
