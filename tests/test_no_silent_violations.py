@@ -174,3 +174,62 @@ def test_an_infeasible_bspline_lp_that_the_dual_simplex_leaves_unanswered_is_exp
         pp.plan(path, limits, robot=robot, method="bspline", grid=43, start_speed=0.6299723249238773,
                 end_speed=0.6591525834234162)
     assert error.value.limit == "acceleration" and error.value.joint == 2
+
+
+# class 5 (a): coarse-grid stalls of the max-∫z LP (an Infeasible on a feasible job, or a motion of days)
+
+def test_a_coarse_grid_where_the_lp_crawls_is_refined_there():
+    robot = pp.robots.racer3()
+    waypoints = np.array([[0.780445, 0.588616, -1.005177, 0.901401, -0.239134, 0.758581],
+                          [0.286045, -0.445903, -0.125132, -0.455235, 0.660077, 0.448271],
+                          [0.216665, 1.006831, 0.165447, 1.147684, -0.706345, -0.232785],
+                          [0.304880, 0.517442, -0.045961, -0.158030, 0.624684, -0.743378],
+                          [0.389879, 0.417193, -0.930891, 1.229075, -0.697440, -0.213640],
+                          [0.792046, 0.084017, -1.128025, 0.109199, -0.748143, -1.244426]])
+    path = pp.JointPath.from_waypoints(waypoints)
+    limits = pp.Limits(velocity=[0.3841, 0.39285, 0.43652, 0.5238, 0.5238, 0.7857],
+                       acceleration=[4.5009, 15.115, 9.9084, 11.612, 6.8096, 13.825])
+    socp = pp.plan(path, limits, robot=robot, method="socp", grid=20)
+    linear = pp.plan(path, limits, robot=robot, grid=20)
+    # before: 635 700 s (z ≈ 1e-11 at the node before the rest end: the LP traded it for its neighbour's z)
+    assert linear.duration_s < 1.2 * socp.duration_s
+    assert linear.grid.size - 1 > 20 and any("refined on s in [0.9500, 1.0000]" in note for note in linear.notes)
+
+
+def test_a_stall_of_the_exact_lp_next_to_a_rest_end_is_refined_away():
+    from scipy.interpolate import CubicSpline
+    robot = pp.robots.racer3(friction=False)
+    waypoints = np.array([[-0.704328, 0.677016, 0.230255, -0.844053, 0.941095, -0.474267],
+                          [1.211312, -0.391895, 0.173726, 0.109048, 0.542748, -0.319188],
+                          [-0.945461, 0.193384, -0.142850, -0.478886, -0.010104, 0.810458],
+                          [-0.295314, 0.073746, 0.095291, -0.617526, 0.915488, -1.294921],
+                          [-1.187723, 0.737607, -0.214523, -0.913422, -0.271444, -0.269850],
+                          [-0.379100, -0.505041, -1.440891, -0.537356, 0.659541, -0.573663],
+                          [-0.161728, -0.105296, -0.078832, 1.354788, -0.858323, 0.395767]])
+    x = [0.0, 2.430345, 5.080223, 7.489015, 9.458842, 11.650299, 14.631266]
+    path = pp.JointPath(CubicSpline(x, waypoints, bc_type="not-a-knot"))
+    limits = pp.Limits(velocity=[3.5566, 3.6376, 4.0420, 4.8502, 4.8502, 7.2753],
+                       acceleration=[104.75, 104.75, 94.277, 125.70, 125.70, 188.55],
+                       torque=[195.46, 230.41, 95.787, 44.010, 29.772, 23.299])
+    socp = pp.plan(path, limits, robot=robot, method="socp", grid=21)
+    # before: Infeasible "the limits force the path speed to zero on s in [0.0000, 0.0476]"
+    linear = pp.plan(path, limits, robot=robot, grid=21, solver="highs")
+    assert linear.duration_s < 1.2 * socp.duration_s
+
+
+def test_a_stall_the_limits_force_names_the_limit_and_its_raise_plans():
+    robot = pp.robots.racer3(friction=False)
+    q0 = np.array([0.0, 0.4, -0.3, 0.0, 0.5, 0.0])
+    # only the base turns: joint 2 holds gravity alone, and the centrifugal torque of the turn adds to it
+    path = pp.JointPath.from_waypoints(q0 + np.outer([0.0, 0.8, 1.6], [1, 0, 0, 0, 0, 0]))
+    gravity = robot.project(path.evaluate(np.array([0.0]))).c[0, 1]
+    torque = np.array(robot.effort_limit, dtype=float)
+    torque[1] = abs(gravity)
+    with pytest.raises(pp.Infeasible) as error:
+        pp.plan(path, pp.Limits(torque=torque), robot=robot, grid=50)
+    # before: "the limits force the path speed to zero …; check the torque limits against gravity there" (no
+    # limit named); now refined 4 times, then the diagnosis of what keeps the path from moving
+    assert (error.value.limit, error.value.joint) == ("torque", 2) and error.value.excess > 0
+    assert "force the path speed to zero on s in [0.0000, 1.0000]" in str(error.value)
+    torque[1] += 1.02 * error.value.excess
+    assert pp.plan(path, pp.Limits(torque=torque), robot=robot, grid=50).duration_s > 0

@@ -14,7 +14,7 @@ from dataclasses import replace
 import numpy as np
 import scipy.sparse as sp
 
-from .errors import Infeasible
+from .errors import Infeasible, PathpacerError, SolverFailed
 from .formulations.max_speed_lp import LinearProgram, node_bounds
 from .formulations.rows import LinearRows
 from .kinds import Motion
@@ -83,7 +83,7 @@ def _check_resting_joints(ends, acceleration, start_speed: float, end_speed: flo
 def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: np.ndarray,
                           col_caps: np.ndarray, z_start: float, z_end: float, bounds: dict,
                           static_torque: np.ndarray | None = None, time_unit: TimeUnit = TimeUnit(),
-                          rows_at=None, speed_scale: float = 1.0) -> Infeasible:
+                          rows_at=None, speed_scale: float = 1.0, z_floor: np.ndarray | None = None) -> Infeasible:
     """The Infeasible error naming the limit and joint (or frame) that must give, where, and by how much.
 
     ``positions`` (M,) and ``q_at_points`` (M, n) describe the rows' points; ``col_caps`` the variables' upper
@@ -95,10 +95,12 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
     growing, and since those tangents are conservative, a raise found on them is one with which the job plans.
     ``positions`` are the user's path parameter s; ``speed_scale`` is ṡ per unit of the planned parameter's speed
     at a moving end (not 1 where the B-spline method plans on a stretched parameter, pathpacer.rest_points).
-    ``kinds`` and ``joint_names`` (n,) name the joints and their units (prismatic: m, N).
+    ``z_floor`` (n_var,): lower bounds of the variables above zero (what a stall's diagnosis asks for).
     """
     R, n_var = rows.A.shape
     col_lower, col_upper = node_bounds(col_caps, z_start, z_end)
+    if z_floor is not None:
+        col_lower = np.maximum(col_lower, z_floor)
     kinds = list(bounds.values())
     rows = _by_component(rows, kinds)
     # one stretch σ per limit and joint (not per row: an LP of a few more columns, not of thousands)
@@ -156,6 +158,37 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
                       f"{pose_text} {units('position', joint_kinds)}{at_rest}{also}{boundary}; {limit.hint}.",
                       limit=name, **_whose(limit, joint),
                       s_interval=interval, s_worst=s_worst, pose=pose, excess=excess)
+
+
+def explain_stall(rows: LinearRows, positions: np.ndarray, q_at_points: np.ndarray, col_caps: np.ndarray,
+                  z_start, z_end, bounds: dict, columns: np.ndarray, floor: float, stretch: tuple[float, float],
+                  refinements: int, intervals: int, static_torque: np.ndarray | None = None,
+                  time_unit: TimeUnit = TimeUnit(), rows_at=None, speed_scale: float = 1.0) -> PathpacerError:
+    """Why the planned profile stops on s in ``stretch`` (z = 0 at both ends of an interval there, on a grid of
+    ``intervals`` intervals, after ``refinements`` refinements there): the Infeasible that names the limit and
+    joint that keep the variables ``columns`` below ``floor`` (in the time unit), or, if no limit does, a
+    SolverFailed: the stall is then the max-∫z objective's choice on that grid, not the limits'. Arguments as
+    for ``explain_infeasibility``."""
+    n_var = rows.A.shape[1]
+    col_lower, col_upper = node_bounds(col_caps, z_start, z_end)
+    z_floor = np.zeros(n_var)
+    z_floor[columns] = np.minimum(floor, col_upper[columns])
+    where = f"s in [{stretch[0]:.4f}, {stretch[1]:.4f}]"
+    grids = f" (also on a grid refined there {refinements} times, to {intervals} intervals)" if refinements else ""
+    moving = solve_lp(LinearProgram(np.zeros(n_var), rows.A, rows.lower, rows.upper, np.maximum(col_lower, z_floor),
+                                    col_upper, maximize=False))
+    if moving.x is not None:
+        return SolverFailed(f"the max-∫z profile stops on {where}{grids}, although the limits let the path move "
+                            f"there: the max-∫z objective trades speed there for speed next to it on this grid; "
+                            f"plan it with method='socp' (the min-time SOCP), or on a finer grid.")
+    inner = explain_infeasibility(rows, positions, q_at_points, col_caps, z_start, z_end, bounds, static_torque,
+                                  time_unit, rows_at, speed_scale, z_floor=z_floor)
+    speed = np.sqrt(time_unit.z_per_s2(floor)) * speed_scale
+    text = str(inner).replace("no speed profile satisfies", f"no speed profile that keeps ṡ ≥ {speed:.3g} 1/s there "
+                              f"satisfies", 1)
+    return Infeasible(f"the limits force the path speed to zero on {where}{grids}, so the motion cannot pass it: "
+                      f"{text}", limit=inner.limit, joint=inner.joint, frame=inner.frame, s_interval=inner.s_interval,
+                      s_worst=inner.s_worst, pose=inner.pose, excess=inner.excess)
 
 
 def _by_component(rows: LinearRows, kinds) -> LinearRows:

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, replace
 from typing import Callable
 
 import numpy as np
 
-from .diagnose import check_boundary_speeds, explain_infeasibility
-from .errors import Infeasible, InvalidInput, SolverFailed, VerificationFailed
+from .diagnose import check_boundary_speeds, explain_infeasibility, explain_stall
+from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
 from .families import BSplineFamily, PiecewiseLinearFamily, default_control_points
 from .formulations.points import EvaluationPoints
 from .formulations.rows import PointMaps, velocity_caps
@@ -36,6 +36,9 @@ ON_VIOLATION = ("repair", "raise")
 REPAIR_AIM = 0.5
 MIN_TOLERANCE = 1e-6  # below the solvers' own accuracy no plan could pass
 MAX_GRID = 20000      # intervals; a linear plan on 4000 takes over a second, and it grows faster than N
+MAX_REFINEMENTS = 4   # grids refined where a piecewise-linear profile stalls or crawls, before the plan gives up
+CRAWL_SHARE = 1e-6    # an interval crawls if z stays below this share of the profile's largest z at both its ends
+STALL_FLOOR = 1e-3    # a stall's diagnosis asks what keeps z below this there (in the time unit: z of order one)
 
 
 @dataclass(frozen=True)
@@ -182,8 +185,106 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     check_boundary_speeds(path, bounds, start_speed, end_speed)
     rest = resolve(path, grid_s, np.ndim(grid) == 0, method == "bspline", "jerk" in bounds, start_speed, end_speed,
                    start_acceleration, end_acceleration, stops, dwell_s)
+    settings = _Settings(method, row_rule, backend, control_points, degree, robot, bounds, tolerance,
+                         points_per_interval, on_violation, max_repairs, max_scp_iterations, scp_tolerance, progress,
+                         started, positions)
+    return _on_refined_grids(settings, rest, notes)
+
+
+@dataclass(frozen=True)
+class _Settings:
+    """What a plan keeps from its arguments, validated, for every grid it plans on."""
+
+    method: str
+    row_rule: str
+    backend: object
+    control_points: int | None
+    degree: int
+    robot: Robot | None
+    bounds: dict
+    tolerance: float
+    points_per_interval: int | None
+    on_violation: str
+    max_repairs: int
+    max_scp_iterations: int
+    scp_tolerance: float
+    progress: Callable[[str], None] | None
+    started: float
+    positions: PositionReport | None
+
+
+class _Stalled(Exception):
+    """The profile stops on some intervals (z = 0 at both their ends): it never gets across, so it is no plan.
+    ``explain(refinements)``: the error that names what keeps it from moving there."""
+
+    def __init__(self, profile, explain: Callable[[int], Exception]):
+        super().__init__("stalled")
+        self.profile, self.explain = profile, explain
+
+
+def _on_refined_grids(settings: _Settings, rest: RestPlan, notes: list[str]) -> PlanResult:
+    """The plan on ``rest``'s grid or, where its piecewise-linear profile stalls or crawls there, on grids
+    refined where it does (up to MAX_REFINEMENTS times).
+
+    On a coarse grid the max-∫z LP can trade the z of one node for its neighbour's, through rows whose
+    coefficients on both share a sign (an acceleration row where |q''| Δ outweighs |q'|/2); its optimum then
+    has z = 0 at a node next to a rest end (a stall: no motion) or z ≈ 1e-11 there (a motion of days), although
+    a profile that keeps moving keeps every row: the SOCP finds one. Halving the intervals there makes those
+    rows monotone (measured on a Z1 path that stalled at N = 20 and 21 and crawled for 1.6e5 s at N = 40: one
+    refinement each, 14–16 s)."""
+    best, refined = None, []
+    for attempt in range(MAX_REFINEMENTS + 1):
+        try:
+            result = _plan_on(settings, rest, list(notes))
+        except _Stalled as stall:
+            where, last = stall.profile.stalled_intervals, stall
+        except PathpacerError:
+            if best is None:
+                raise
+            break  # a crawling plan stands; its refinement was only a try at a faster one
+        else:
+            if best is None or result.duration_s < best.duration_s:
+                best = result
+            where = _crawling(result.profile)
+        if not where.size or settings.method == "bspline" or attempt == MAX_REFINEMENTS:
+            break
+        stretch = rest.path_parameter(rest.grid[[where[0], where[0] + 1]])
+        refined.append(f"[{stretch[0]:.4f}, {stretch[1]:.4f}]")
+        rest = _refined(rest, where)
+        if settings.progress is not None:
+            settings.progress(f"refining the grid on s in {refined[-1]} ({rest.grid.size - 1} intervals)")
+    if best is None:
+        raise last.explain(len(refined))
+    if refined:
+        where = ", ".join(dict.fromkeys(refined))
+        best.notes = best.notes + (f"the grid was refined on s in {where}, to {best.grid.size - 1} intervals: on "
+                                   f"the coarser grid the max-∫z profile stopped or crawled there (z near zero at "
+                                   f"both ends of an interval).",)
+    return best
+
+
+def _crawling(profile) -> np.ndarray:
+    """The intervals of a piecewise-linear profile whose z stays below CRAWL_SHARE of its largest at both ends."""
+    if profile.kind == "bspline":
+        return np.empty(0, dtype=int)
+    z = profile.z
+    return np.flatnonzero(np.maximum(z[:-1], z[1:]) <= CRAWL_SHARE * z.max())
+
+
+def _refined(rest: RestPlan, intervals: np.ndarray) -> RestPlan:
+    """``rest`` on its grid with the intervals ``intervals`` and their neighbours halved."""
+    grid = rest.grid
+    k = np.unique(np.clip(np.concatenate([intervals - 1, intervals, intervals + 1]), 0, grid.size - 2))
+    finer = np.union1d(grid, 0.5 * (grid[k] + grid[k + 1]))
+    return replace(rest, grid=finer, stop_nodes=np.searchsorted(finer, grid[rest.stop_nodes]))
+
+
+def _plan_on(settings: _Settings, rest: RestPlan, notes: list[str]) -> PlanResult:
+    """Solve, check and repair on ``rest``'s path and grid."""
+    method, row_rule, robot, bounds = settings.method, settings.row_rule, settings.robot, settings.bounds
+    tolerance, max_repairs = settings.tolerance, settings.max_repairs
     path, grid_s = rest.path, rest.grid  # from here on the path as planned, on its own parameter
-    family = _family(method, grid_s, control_points, degree, backend, rest)
+    family = _family(method, grid_s, settings.control_points, settings.degree, settings.backend, rest)
     points = family.initial_points(row_rule)
     if method == "bspline" or row_rule == "safe":  # the paper's midpoint rule is kept as it is
         points = _with_one_sided_points(points, path, grid_s, robot, bounds)
@@ -191,7 +292,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     # the solvers see the problem in a time unit of its own (z of order one), the check in SI
     unit = time_unit(path.evaluate(grid_s), bounds)
     evaluations = _Evaluations(path, robot, robot is not None and "torque" in bounds, bounds, unit)
-    state = _Problem(progress)
+    state = _Problem(settings.progress)
     repairs: list[str] = []
     build_s = solve_s = verify_s = 0.0
     iterations = 0
@@ -200,15 +301,16 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         reference = x if history else None
         baseline = history[-1].duration_s if history else None
         profile, x, outcome, history, build_round = _solve(path, unit.bounds(bounds), unit, family, points,
-                                                           evaluations, state, rest, max_scp_iterations,
-                                                           scp_tolerance, reference, baseline,
+                                                           evaluations, state, rest, settings.max_scp_iterations,
+                                                           settings.scp_tolerance, reference, baseline,
                                                            coarse_start=round_index == 0)
         build_s += build_round
         solve_s += sum(o.solve_time_s for o in outcome)
         iterations += sum(o.iterations for o in outcome)
         t1 = time.perf_counter()
         if dense_check is None:
-            dense_check = DenseCheck(path, grid_s, bounds, robot, points_per_interval, profile.kind, rest.asked)
+            dense_check = DenseCheck(path, grid_s, bounds, robot, settings.points_per_interval, profile.kind,
+                                     rest.asked)
         state.say(f"checking {dense_check.n_points} points" + (f" (repair round {round_index})" if round_index else ""))
         report = dense_check(profile, tolerance, REPAIR_AIM * tolerance)
         verify_s += time.perf_counter() - t1
@@ -218,11 +320,12 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         result = PlanResult(method, family.rows_label(row_rule), outcome[-1].status, profile,
                             report.with_repairs(repairs).on_path_parameter(rest.path_parameter),
                             Trajectory(path, profile, robot, _dwells(rest, profile)), bounds, build_s, solve_s, verify_s,
-                            time.perf_counter() - started, iterations, tuple(history), tuple(notes), positions)
+                            time.perf_counter() - settings.started, iterations, tuple(history), tuple(notes),
+                            settings.positions)
         if report.passed:
             return result
         worst = result.report.worst.describe()
-        if on_violation == "raise":
+        if settings.on_violation == "raise":
             raise VerificationFailed(f"the dense check failed: {worst} exceeds the tolerance of "
                                      f"{100 * tolerance:g} %.", report=result.report, result=result)
         if round_index == max_repairs:
@@ -471,7 +574,16 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
         if not coarse:  # a coarse start is only a linearisation point: its profile is never used
             profile = family.profile(unit.z_per_s2(x))
             if profile.stalled_intervals.size:
-                raise _stalled(profile, "torque" in bounds, rest)
+                def explain(refinements, profile=profile, x=x, x_ref=x_ref):
+                    floor = STALL_FLOOR * max(float(np.max(x)), 1.0)  # z of order one in the time unit
+                    return explain_stall(engine.rows(batches, x_ref), rest.path_parameter(positions),
+                                         at_points.samples.q, col_caps, z_start, z_end, bounds,
+                                         _stalled_columns(family, profile), floor,
+                                         _stalled_stretch(profile, rest), refinements, grid_s.size - 1,
+                                         None if dynamics is None else dynamics.c, time_unit=unit,
+                                         rows_at=(lambda x: engine.rows(batches, x)) if sequential else None,
+                                         speed_scale=rest.speed_scale)
+                raise _Stalled(profile, explain)
         if sequential and x_ref is None and not viscous and _jerk_ratio(maps, x, at_points, bounds) <= 1.0 + 1e-9:
             if coarse:  # it may: solve the start on every point before accepting it
                 coarse = False
@@ -598,15 +710,30 @@ def _jerk_ratio(maps, x, at, bounds):
     return float(bounds["jerk"].ratio(bounds["jerk"].values(motion)).max())
 
 
-def _stalled(profile, torque_limited: bool, rest: RestPlan):
-    grid_s = profile.grid
-    k = int(np.searchsorted(grid_s, profile.stalled_position(), side="right") - 1)
-    k = min(max(k, 0), grid_s.size - 2)
-    start, end = rest.path_parameter(grid_s[[k, k + 1]])
-    return Infeasible(f"the limits force the path speed to zero on s in [{start:.4f}, {end:.4f}], "
-                      f"so the motion cannot pass it; " + ("check the torque limits against gravity there."
-                                                           if torque_limited else "check the limits there."),
-                      s_interval=(float(start), float(end)))
+def _stalled_stretch(profile, rest: RestPlan) -> tuple[float, float]:
+    """The first stretch (in the user's s) where ``profile`` stops: its first run of stalled intervals."""
+    if profile.kind == "bspline":
+        breaks = profile.grid
+        k = int(np.clip(np.searchsorted(breaks, profile.stalled_position(), side="right") - 1, 0, breaks.size - 2))
+        first = last = k
+    else:
+        breaks, k = profile.grid, profile.stalled_intervals
+        first = last = int(k[0])
+        while last + 1 in k:
+            last += 1
+    start, end = rest.path_parameter(breaks[[first, last + 1]])
+    return float(start), float(end)
+
+
+def _stalled_columns(family, profile) -> np.ndarray:
+    """The variables that set z where ``profile`` stops: the inner nodes of its stalled intervals, or the inner
+    control point nearest to the first stalled span of a B-spline."""
+    if profile.kind == "bspline":
+        greville = family.basis.greville()
+        return np.array([1 + int(np.argmin(np.abs(greville[1:-1] - profile.stalled_position())))])
+    k = profile.stalled_intervals
+    nodes = np.unique(np.concatenate([k, k + 1]))
+    return nodes[(nodes > 0) & (nodes < profile.grid.size - 1) & ~np.isin(nodes, family.stop_nodes)]
 
 
 def _dwells(rest: RestPlan, profile) -> list[tuple[float, float]]:
