@@ -159,7 +159,10 @@ def write_report(args, info, results, started, elapsed):
                      f"{theirs['duration_s'] / ours['duration_s'] - 1:+.2e} | {100 * ours['tool']:.3f} % | "
                      f"{100 * theirs['tool']:.3f} % | {'yes' if ours['passed'] else 'no'} | "
                      f"{'yes' if theirs['passed'] else 'no'} |")
-    lines += ["", "The worst limit of each result on the dense check:", ""]
+    lines += ["", "rel. diff.: Drake's duration over pathpacer's, minus one. tool speed / V: the largest tool speed of each "
+              "result on the dense check (Pinocchio's kinematics on the motion, between grid points too), over the "
+              "limit. Drake imposes its constraints at the grid points only; pathpacer's rows sit between them too.",
+              "", "The worst limit of each result on the dense check:", ""]
     for case in results:
         lines.append(f"- V = {case['speed']:g} m/s, N = {case['n']}: pathpacer {case['pathpacer']['worst']}; "
                      f"Drake {case['drake']['worst']}")

@@ -25,8 +25,9 @@ from .check import DEFAULT_CONSISTENCY_TOLERANCE, DEFAULT_TOLERANCE, check_sampl
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
 from .export import GOAL_SUFFIX, ROS_FORMATS, TRAJECTORY_FORMATS  # noqa: F401  (cli.TRAJECTORY_FORMATS, as before)
 from .inputs import (EXAMPLE_ROBOT_DATA, Naming, Validator, limits_over_robot, load_robot, load_trajectory,
-                     parse_limit, read_waypoints, resolve_limits)
+                     parse_frame_spec, parse_limit, read_waypoints, resolve_limits)
 from .job import JOB_FORMATS, Job, robot_spec
+from .kinds import JOINT_KINDS
 from .limits import UNITS, Limits, against, joint_label
 from .path import WAYPOINT_SHAPES
 from .planner import METHODS, ROW_RULES
@@ -41,9 +42,15 @@ EXIT_OK, EXIT_CHECK_FAILED, EXIT_INVALID, EXIT_INFEASIBLE, EXIT_SOLVER = 0, 1, 2
 FLAG_KEYS = {"--robot": "robot.model", "--waypoints": "path.waypoints_file", "--path": "path.paper",
              "--paper-path": "path.paper",
              "--method": "method", "--grid": "grid", "--row-rule": "row_rule", "--tolerance": "tolerance",
-             "--start-speed": "start_speed", "--end-speed": "end_speed", "--max-velocity": "limits.velocity",
+             "--start-speed": "start_speed", "--end-speed": "end_speed",
+             "--start-acceleration": "start_acceleration", "--end-acceleration": "end_acceleration",
+             "--stop-at": "stops", "--stop-at-waypoint": "stops", "--dwell": "dwell_s",
+             "--max-velocity": "limits.velocity",
              "--max-acceleration": "limits.acceleration", "--max-torque": "limits.torque",
-             "--max-jerk": "limits.jerk", "--dt": "output.dt_s", "--rate-hz": "output.rate_hz",
+             "--max-jerk": "limits.jerk", "--max-tool-speed": "limits.tool.linear_speed",
+             "--max-tool-angular-speed": "limits.tool.angular_speed",
+             "--max-tool-acceleration": "limits.tool.linear_acceleration", "--tool-frame": "limits.tool.frame",
+             "--dt": "output.dt_s", "--rate-hz": "output.rate_hz",
              "--out": "output.trajectory", "--plot": "output.plot", "--frame-id": "output.frame_id",
              "--with-effort": "output.with_effort",
              "--shape": "path.shape",
@@ -63,8 +70,11 @@ ARGUMENT_LIMIT_BYTES = 128 * 1024
 TRAJECTORY_FILE_HELP = ("trajectory file: .csv (pathpacer's, or another tool's with a time column and positions, "
                         "optionally velocities and accelerations), .json, .npz, .yaml (ROS 2 JointTrajectory), "
                         ".goal.yaml (FollowJointTrajectory goal); docs/file-formats.md")
-LIMIT_FLAGS = {"velocity": "--max-velocity", "acceleration": "--max-acceleration", "torque": "--max-torque",
-               "jerk": "--max-jerk"}
+#: the joint limit kinds' flags (the registry's names: kinds.JOINT_KINDS), in the order of the help
+LIMIT_FLAGS = {name: f"--max-{name}" for name in ("velocity", "acceleration", "torque", "jerk") if name in JOINT_KINDS}
+#: the flags of one frame point's Cartesian limits (its FrameLimits field, the job key limits.tool.<field>)
+TOOL_FLAGS = {"linear_speed": "--max-tool-speed", "angular_speed": "--max-tool-angular-speed",
+              "linear_acceleration": "--max-tool-acceleration", "frame": "--tool-frame"}
 
 
 # ---------------------------------------------------------------------------------------------- inputs
@@ -86,7 +96,29 @@ def flag_limits(args, n_joints: int, robot=None, names=tuple(LIMIT_FLAGS)) -> Li
     validator = Validator(naming)
     specs = {name: parse_limit(getattr(args, f"max_{name}"), name, validator) for name in names
              if getattr(args, f"max_{name}", None) is not None}
-    return resolve_limits(specs, robot, n_joints, naming)
+    limits = resolve_limits(specs, robot, n_joints, naming)
+    tool = tool_flags(args)
+    if tool is None:
+        return limits
+    naming = Naming(flags={f"limits.tool.{name}": flag for name, flag in TOOL_FLAGS.items()})
+    if robot is None:
+        raise InvalidInput(f"{', '.join(TOOL_FLAGS[name] for name in tool if name != 'frame')}: a frame limit needs "
+                           f"the robot model; give --robot NAME_OR_URDF.")
+    frame = parse_frame_spec(tool, "limits.tool", Validator(naming)).resolve(robot, naming)
+    return (limits or Limits()).replace(frames=(frame,))
+
+
+def tool_flags(args) -> dict | None:
+    """The --max-tool-* and --tool-frame flags given, by FrameLimits field (None if none); --tool-frame alone is
+    refused (it names the frame those limits are of)."""
+    given = {name: getattr(args, flag[2:].replace("-", "_"), None) for name, flag in TOOL_FLAGS.items()}
+    given = {name: value for name, value in given.items() if value is not None}
+    if not given:
+        return None
+    if set(given) == {"frame"}:
+        raise InvalidInput("--tool-frame names the frame of the tool limits: give --max-tool-speed V (m/s), "
+                           "--max-tool-angular-speed W (rad/s) or --max-tool-acceleration A (m/s²) too.")
+    return given
 
 
 def _fraction(text):
@@ -163,9 +195,13 @@ def plan_overrides(args) -> tuple[dict, dict]:
             value = [os.path.abspath(f) for f in value] if isinstance(value, list) else os.path.abspath(value)
         if key in ("path.waypoints_file", "path.paper"):          # a path flag replaces the file's whole path
             overrides["path"] = {key.split(".", 1)[1]: value}
+        elif key == "stops":  # --stop-at and --stop-at-waypoint together replace the file's stops
+            stops = value if flag == "--stop-at" else [{"waypoint": v} for v in value]
+            overrides["stops"] = overrides.get("stops", []) + stops
         else:
             overrides[key] = value
         given.add(flag)
+    tool_flags(args)  # --tool-frame alone is refused
     if args.dt is not None:
         overrides["output.rate_hz"] = None
     if args.rate_hz is not None:
@@ -242,7 +278,8 @@ def _run_job(job: Job, args, echo, warn) -> int:
     echo(f"largest utilisation of each limit (dense check, tolerance {100 * report.tolerance:g} %: "
          f"{'passed' if report.passed else 'FAILED'}):")
     for name, check in report.utilisation().items():
-        echo(f"  {name:<13}{100 * check.ratio:8.2f} %  {joint_label(check.joint - 1, names)} at t = "
+        echo(f"  {check.quantity or name:<13}{100 * check.ratio:8.2f} %  "
+             f"{check.label or joint_label(check.joint - 1, names)} at t = "
              f"{check.t_s:.4f} s, s = {check.s:.4f}: {against(check.value, check.bound, check.unit or UNITS[name])}")
     for repair in report.repairs:
         echo(f"repair: {repair}")
@@ -321,7 +358,8 @@ def cmd_check(args) -> int:
     if limits is None:
         raise InvalidInput(f"{args.file}: nothing to check it against; give --robot NAME_OR_URDF (its own limits "
                            f"apply) or limits (--max-velocity V, --max-acceleration A, ...).")
-    findings = check_samples(samples, robot, limits, args.tolerance, args.consistency_tolerance)
+    findings = check_samples(samples, robot, limits, args.tolerance, args.consistency_tolerance,
+                             rest_ends=not args.free_ends)
     steps = np.diff(samples.t)
     names = samples.joint_names or (robot.joint_names if robot is not None else None)
     print(f"checking {args.file}: {samples.t.size} samples over {samples.duration_s:.6f} s (dt "
@@ -349,8 +387,9 @@ def cmd_plot(args) -> int:
         samples = replace(samples, tau=robot.inverse_dynamics(samples.q, samples.qd, samples.qdd),
                           joint_names=samples.joint_names or robot.joint_names, joint_kinds=robot.joint_kinds)
     limits = _limits_of_files(args, robot, samples.n_joints)
-    plot_samples(samples, limits, out, title=f"{file.name}{f' on {robot.name}' if robot else ''}: duration "
-                                             f"{samples.duration_s:.4f} s, {samples.t.size} samples")
+    plot_samples(samples, limits, out, robot=robot,
+                 title=f"{file.name}{f' on {robot.name}' if robot else ''}: duration {samples.duration_s:.4f} s, "
+                       f"{samples.t.size} samples")
     print(f"wrote {out}")
     return EXIT_OK
 
@@ -396,6 +435,17 @@ def _add_limit_flags(parser, jerk=False, keys=False):
                             f"any){key('acceleration')}")
     group.add_argument("--max-torque", metavar="T",
                        help=f"joint torque limit [N·m] (default: the robot's URDF effort limits){key('torque')}")
+    tool = parser.add_argument_group("Cartesian limits of the tool frame (need --robot; docs/frame-limits.md)")
+    tool.add_argument("--max-tool-speed", metavar="V",
+                      help=f"linear speed limit of the tool frame's origin [m/s]{key('tool.linear_speed')}")
+    tool.add_argument("--max-tool-angular-speed", metavar="W",
+                      help=f"angular speed limit of the tool frame [rad/s]{key('tool.angular_speed')}")
+    tool.add_argument("--max-tool-acceleration", metavar="A",
+                      help=f"limit of the norm of the tool frame origin's acceleration [m/s²]"
+                           f"{key('tool.linear_acceleration')}")
+    tool.add_argument("--tool-frame", metavar="NAME",
+                      help=f"the frame these limits are of (default: the last link of the planned chain, e.g. tool0)"
+                           f"{key('tool.frame')}")
     if jerk and keys:
         group.add_argument("--max-jerk", metavar="J",
                            help="joint jerk limit [rad/s³]; needs a method with a smooth speed profile (linear "
@@ -472,6 +522,21 @@ def build_parser() -> argparse.ArgumentParser:
                         "[start_speed]")
     p.add_argument("--end-speed", metavar="ST",
                    help="path speed ṡ at the end [1/s] (default: 0, rest) [end_speed]")
+    p.add_argument("--start-acceleration", metavar="A0",
+                   help="path acceleration s̈ at the start [1/s²], or free (default: 0 at rest under a jerk limit, "
+                        "so that the motion starts with zero acceleration; free otherwise: a step of acceleration "
+                        "from rest, which a jerk limit cannot hold); a number needs --method bspline "
+                        "[start_acceleration]")
+    p.add_argument("--end-acceleration", metavar="AT",
+                   help="path acceleration s̈ at the end [1/s²], or free (default: as --start-acceleration) "
+                        "[end_acceleration]")
+    p.add_argument("--stop-at", action="append", metavar="S",
+                   help="come to rest at path parameter S in (0, 1) (the same rule of acceleration as the ends); "
+                        "repeat for several [stops]")
+    p.add_argument("--stop-at-waypoint", action="append", metavar="K",
+                   help="come to rest at waypoint K (1-based row of --waypoints); repeat for several [stops]")
+    p.add_argument("--dwell", metavar="T",
+                   help="time to stay at each stop [s] (default: 0) [dwell_s]")
     p.add_argument("--row-rule", choices=ROW_RULES,
                    help="safe: rows at both ends of each interval and inside it; midpoint: the "
                         "paper's rule (default: safe) [row_rule]")
@@ -505,11 +570,12 @@ def build_parser() -> argparse.ArgumentParser:
         "check", help="check an exported trajectory against the limits, independently of the planner",
         description="Check a trajectory file on its own samples: qd and qdd against the velocity and acceleration "
                     "limits, torque recomputed by inverse dynamics of q, qd, qdd (friction included) against the "
-                    "torque limits, positions against the robot's ranges, and the file's consistency: qd against "
-                    "the finite-difference derivative of q (trapezoid rule), relative to the velocity limit. "
-                    "Limits default to the robot's own (without its jerk); without --robot, the flags' limits "
-                    "are checked (no torque). Exit 0 if every limit is within 1 + tolerance and the file is "
-                    "consistent, 1 otherwise.")
+                    "torque limits, positions against the robot's ranges, with --max-jerk the jerk (the worse of "
+                    "qddd and the finite difference of qdd, a rest sample padded before a start and after an end "
+                    "at rest), and the file's consistency: the finite differences of q against qd and qdd "
+                    "(Hermite rule), relative to the velocity limit. Limits default to the robot's own (without "
+                    "its jerk); without --robot, the flags' limits are checked (no torque). Exit 0 if every "
+                    "limit is within 1 + tolerance and the file is consistent, 1 otherwise.")
     c.add_argument("file", metavar="FILE", help=TRAJECTORY_FILE_HELP)
     c.add_argument("--robot", metavar="NAME_OR_URDF",
                    help=f"{robot_help}: its own limits apply where no flag gives one, and its model recomputes the "
@@ -525,6 +591,10 @@ def build_parser() -> argparse.ArgumentParser:
                         "mismatch grows like the jump of qdd times dt / 8); a qd column off by more than 1 %% of "
                         "the limit anywhere fails (e.g. scaled by 2 %% where a joint runs at 50 %% of its limit, "
                         "or taken from another motion). Raise it for coarser sampling.")
+    c.add_argument("--free-ends", action="store_true",
+                   help="with --max-jerk: leave out the step of acceleration at an end at rest (by default a "
+                        "rest sample is padded before the start and after the end, one step away, and a step of "
+                        "qdd from rest counts as the jerk it is; plans made with --end-acceleration free have one)")
     c.set_defaults(run=cmd_check)
 
     g = commands.add_parser(

@@ -25,8 +25,8 @@ import numpy as np
 from .errors import InvalidInput
 from .export import TRAJECTORY_FORMATS
 from .inputs import (MAX_GRID_INTERVALS, InvalidJob, LimitSpec, Naming, PayloadSpec, RobotSpec, Validator,
-                     check_joint_count, load_robot, match_columns, paper_path, parse_limit, read_waypoints,
-                     resolve_limits, robot_model)
+                     check_joint_count, load_robot, match_columns, paper_path, parse_frame_spec, parse_limit,
+                     plain, read_waypoints, resolve_limits, robot_model)
 from .limits import QUANTITIES, Limits
 from .path import WAYPOINT_SHAPES, JointPath
 from .trajectory import MAX_SAMPLES
@@ -43,7 +43,8 @@ DEFAULT_DT_S = 1e-3
 MIN_DT_S = 1e-6
 
 _TOP_KEYS = ("robot", "path", "limits", "method", "grid", "row_rule", "tolerance", "start_speed", "end_speed",
-             "options", "output")
+             "start_acceleration", "end_acceleration", "stops", "dwell_s", "options", "output")
+_STOP_KEYS = ("s", "waypoint", "dwell_s")
 _ROBOT_KEYS = ("model", "coulomb_friction", "viscous_friction", "joints", "locked", "joint_limits", "payload",
                "gravity", "base_rpy")
 _PAYLOAD_KEYS = ("mass_kg", "com_m", "inertia", "frame")
@@ -51,7 +52,7 @@ _PATH_KEYS = PATH_KINDS + ("s", "shape")
 _OUTPUT_KEYS = ("dt_s", "rate_hz", "trajectory", "plot", "frame_id", "with_effort")
 #: the plan() arguments with a key of their own; ``options`` passes any other keyword of plan() through
 _OWN_PLAN_ARGUMENTS = ("path", "limits", "robot", "method", "grid", "start_speed", "end_speed", "row_rule",
-                       "tolerance", "progress")
+                       "tolerance", "progress", "start_acceleration", "end_acceleration", "stops", "dwell_s")
 
 
 # ------------------------------------------------------------------------------------------- the job
@@ -74,6 +75,22 @@ class PathSpec:
         if self.kind == "waypoints":
             return f"{len(self.waypoints)} inline waypoints"
         return f"paper path {self.paper!r}"
+
+
+@dataclass(frozen=True)
+class StopSpec:
+    """A stop along the path: at path parameter ``s`` or at waypoint number ``waypoint`` (1-based, of a waypoint
+    path), for ``dwell_s`` [s] (None: the job's ``dwell_s``)."""
+
+    s: float | None = None
+    waypoint: int | None = None
+    dwell_s: float | None = None
+
+    def plain(self):
+        if self.dwell_s is None and self.waypoint is None:
+            return self.s
+        out = {"s": self.s} if self.waypoint is None else {"waypoint": self.waypoint}
+        return out if self.dwell_s is None else {**out, "dwell_s": self.dwell_s}
 
 
 @dataclass(frozen=True)
@@ -101,12 +118,17 @@ class Job:
     path: PathSpec
     robot: RobotSpec | None = None
     limits: Mapping[str, LimitSpec] = field(default_factory=dict)
+    frames: tuple = ()    # FrameSpec of each frame point's Cartesian limits (limits.tool, then limits.frames)
     method: str = "linear"
     grid: int | tuple[float, ...] = 100
     row_rule: str = "safe"
     tolerance: float = 1e-3
     start_speed: float = 0.0
     end_speed: float = 0.0
+    start_acceleration: float | str | None = None   # s̈ [1/s²] or "free"; None: plan()'s default
+    end_acceleration: float | str | None = None
+    stops: tuple[StopSpec, ...] = ()
+    dwell_s: float = 0.0
     options: Mapping[str, Any] = field(default_factory=dict)
     output: OutputSpec = field(default_factory=OutputSpec)
     source: Path | None = None
@@ -191,11 +213,19 @@ class Job:
         return JointPath.from_waypoints(waypoints, s=spec.s, joint_names=names, shape=spec.shape)
 
     def resolve_limits(self, robot=None, n_joints: int | None = None) -> Limits | None:
-        """The job's limits as ``Limits`` (shares applied to the robot's own); None when the job sets none."""
+        """The job's limits as ``Limits`` (shares applied to the robot's own, frame limits on its model); None
+        when the job sets none."""
         n = n_joints if n_joints is not None else robot.n_joints if robot is not None else None
         if n is None:
             n = self.build_path().n_joints
-        return resolve_limits(self.limits, robot, n, self.naming)
+        limits = resolve_limits(self.limits, robot, n, self.naming)
+        if not self.frames:
+            return limits
+        if robot is None:
+            key = "limits.tool" if self.naming.flag("limits.tool") else "limits.frames"
+            raise InvalidJob(f"{self.naming(key)}: a frame limit needs a robot model; give "
+                             f"{self.naming.ask('robot.model', 'NAME_OR_URDF')}.", key=key, expected="a robot")
+        return (limits or Limits()).replace(frames=tuple(spec.resolve(robot, self.naming) for spec in self.frames))
 
     def plan(self, warn: Callable[[str], None] | None = None, progress: Callable[[str], None] | None = None):
         """Plan the job without writing anything; returns the PlanResult. ``progress``: see ``plan()``."""
@@ -206,9 +236,35 @@ class Job:
         path = self.build_path(robot, warn)
         limits = self.resolve_limits(robot, path.n_joints)
         self._check_limits_fit(limits, robot)
+        stops, dwell = self._stops(path)
         return plan(path, limits, robot=robot, method=self.method, grid=_grid_argument(self.grid),
                     start_speed=self.start_speed, end_speed=self.end_speed, row_rule=self.row_rule,
-                    tolerance=self.tolerance, **dict(self.options), progress=progress)
+                    tolerance=self.tolerance, start_acceleration=self.start_acceleration,
+                    end_acceleration=self.end_acceleration, stops=stops, dwell_s=dwell, **dict(self.options),
+                    progress=progress)
+
+    def _stops(self, path: JointPath) -> tuple[list[float], list[float]]:
+        """The stops' path parameters (a waypoint's from the path) and dwell times [s]."""
+        s, dwell = [], []
+        for i, stop in enumerate(self.stops):
+            if stop.waypoint is None:
+                s.append(stop.s)
+            else:
+                key = f"stops[{i}].waypoint"
+                count = 0 if path.waypoint_s is None else path.waypoint_s.size
+                if count == 0:
+                    raise InvalidJob(f"{self.naming(key)}: a stop at a waypoint needs a path through waypoints "
+                                     f"(path.waypoints_file or path.waypoints), not {self.path.describe()}; give "
+                                     f"the stop's path parameter s instead.", key=key, expected="a waypoint path",
+                                     value=stop.waypoint)
+                if not 1 < stop.waypoint < count:
+                    raise InvalidJob(f"{self.naming(key)}: waypoint {stop.waypoint} is not inside the path, whose "
+                                     f"waypoints are 1 to {count}; a stop lies between the first and the last (the "
+                                     f"ends are at rest with start_speed and end_speed 0).", key=key,
+                                     expected=f"an integer from 2 to {count - 1}", value=stop.waypoint)
+                s.append(float(path.waypoint_s[stop.waypoint - 1]))
+            dwell.append(self.dwell_s if stop.dwell_s is None else stop.dwell_s)
+        return s, dwell
 
     def _check_limits_fit(self, limits: Limits | None, robot):
         """What plan() would refuse, said in the job's (or the command line's) own terms."""
@@ -304,10 +360,19 @@ class Job:
         if self.path.shape != "quintic":
             path["shape"] = self.path.shape
         out["path"] = path
-        if self.limits:
+        if self.limits or self.frames:
             out["limits"] = {quantity: spec.plain() for quantity, spec in self.limits.items()}
-        out.update(method=self.method, grid=_plain(self.grid), row_rule=self.row_rule, tolerance=self.tolerance,
+            if self.frames:
+                out["limits"]["frames"] = [spec.plain() for spec in self.frames]
+        out.update(method=self.method, grid=plain(self.grid), row_rule=self.row_rule, tolerance=self.tolerance,
                    start_speed=self.start_speed, end_speed=self.end_speed)
+        for key in ("start_acceleration", "end_acceleration"):
+            if getattr(self, key) is not None:
+                out[key] = getattr(self, key)
+        if self.stops:
+            out["stops"] = [stop.plain() for stop in self.stops]
+        if self.dwell_s:
+            out["dwell_s"] = self.dwell_s
         if self.options:
             out["options"] = dict(self.options)
         output: dict[str, Any] = {"dt_s": self.output.dt_s}
@@ -376,14 +441,6 @@ def _grid_argument(grid):
     return np.asarray(grid, dtype=float) if isinstance(grid, tuple) else grid
 
 
-def _plain(value):
-    if isinstance(value, tuple):
-        return [_plain(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    return value
-
-
 def robot_spec(value, naming: Naming | None = None, base_dir=None) -> RobotSpec:
     """A validated RobotSpec from the ``robot`` key's value (a name, or a mapping of the keys in docs/job-file.md);
     relative file names from ``base_dir`` (default: the working directory)."""
@@ -437,7 +494,7 @@ class _Reader(Validator):
                       "--waypoints FILE.csv)", data.get("path"))
         path = self.path(data["path"], base)
         limits = self.limits(data.get("limits"))
-        changes: dict[str, Any] = {}
+        changes: dict[str, Any] = {"frames": self.frames(data.get("limits"))}
         if "method" in data:
             changes["method"] = self.choice(data["method"], "method", METHODS)
         if "grid" in data:
@@ -451,6 +508,13 @@ class _Reader(Validator):
         for key in ("start_speed", "end_speed"):
             if key in data:
                 changes[key] = self.number(data[key], key, "a path speed ṡ ≥ 0 [1/s] (0 = rest)", low=0.0)
+        for key in ("start_acceleration", "end_acceleration"):
+            if data.get(key) is not None:
+                changes[key] = self.end_acceleration(data[key], key)
+        if data.get("stops") is not None:
+            changes["stops"] = self.stops(data["stops"])
+        if data.get("dwell_s") is not None:
+            changes["dwell_s"] = self.number(data["dwell_s"], "dwell_s", "a time ≥ 0 [s] at each stop", low=0.0)
         if data.get("options") is not None:
             changes["options"] = self.options(data["options"], plan)
         output = self.output(data.get("output"), base)
@@ -605,13 +669,29 @@ class _Reader(Validator):
         if value is None:
             return {}
         if not isinstance(value, Mapping):
-            self.fail("limits", f"a mapping of {', '.join(QUANTITIES)}", value)
-        self.keys(value, QUANTITIES, "limits.")
+            self.fail("limits", f"a mapping of {', '.join(QUANTITIES)}, frames, tool", value)
+        self.keys(value, QUANTITIES + ("frames", "tool"), "limits.")
         out = {}
         for quantity in QUANTITIES:
             if value.get(quantity) is not None:
                 out[quantity] = parse_limit(value[quantity], quantity, self)
         return out
+
+    def frames(self, value) -> tuple:
+        """``limits.tool`` (one frame point's limits, by default of the last link: what the --max-tool-* flags set)
+        and ``limits.frames`` (a list of them) as FrameSpecs."""
+        if not isinstance(value, Mapping):
+            return ()
+        specs = []
+        if value.get("tool") is not None:
+            specs.append(parse_frame_spec(value["tool"], "limits.tool", self))
+        frames = value.get("frames")
+        if frames is not None:
+            if not isinstance(frames, (list, tuple)):
+                self.fail("limits.frames", "a list of frame limits, each a mapping with frame, linear_speed, ...",
+                          frames)
+            specs += [parse_frame_spec(item, f"limits.frames[{i}]", self) for i, item in enumerate(frames)]
+        return tuple(specs)
 
     def grid(self, value):
         expected = f"a number of intervals (an integer from 2 to {MAX_GRID_INTERVALS}) or a list of grid points"
@@ -624,6 +704,42 @@ class _Reader(Validator):
                     self.fail(f"grid[{i}]", f"a value > grid[{i - 1}] = {points[i - 1]:g} (increasing)", value[i])
             return points
         return self.integer(value, "grid", expected, low=2, high=MAX_GRID_INTERVALS)
+
+    def end_acceleration(self, value, key: str):
+        """A path acceleration s̈ [1/s²], or "free"."""
+        if isinstance(value, str) and value.strip().lower() == "free":
+            return "free"
+        return self.number(value, key, 'a path acceleration s̈ [1/s²] at that end, or "free" (a step of '
+                                       'acceleration at rest; the default under a jerk limit is 0)')
+
+    def stops(self, value) -> tuple[StopSpec, ...]:
+        """Stops: a list of path parameters s, or of mappings with s or waypoint (1-based) and dwell_s."""
+        expected = ("a list of stops, each a path parameter s in (0, 1) or a mapping with s or waypoint (its "
+                    "number, 1-based) and an optional dwell_s [s]")
+        if isinstance(value, (int, float, str, Mapping)) and not isinstance(value, bool):
+            value = [value]
+        if not isinstance(value, (list, tuple)):
+            self.fail("stops", expected, value)
+        out = []
+        for i, item in enumerate(value):
+            key = f"stops[{i}]"
+            if not isinstance(item, Mapping):
+                out.append(StopSpec(s=self.number(item, key, "a path parameter s in (0, 1)", low=0.0, high=1.0,
+                                                  low_open=True, high_open=True)))
+                continue
+            self.keys(item, _STOP_KEYS, f"{key}.")
+            if ("s" in item) == ("waypoint" in item):
+                self.fail(key, "one of s (a path parameter) or waypoint (a waypoint's number)", dict(item))
+            dwell = None if item.get("dwell_s") is None else \
+                self.number(item["dwell_s"], f"{key}.dwell_s", "a time ≥ 0 [s]", low=0.0)
+            if "s" in item:
+                out.append(StopSpec(s=self.number(item["s"], f"{key}.s", "a path parameter s in (0, 1)", low=0.0,
+                                                  high=1.0, low_open=True, high_open=True), dwell_s=dwell))
+            else:
+                out.append(StopSpec(waypoint=self.integer(item["waypoint"], f"{key}.waypoint",
+                                                          "a waypoint's number (1-based)", low=1, high=10**9),
+                                    dwell_s=dwell))
+        return tuple(out)
 
     def options(self, value, plan) -> dict:
         if not isinstance(value, Mapping):

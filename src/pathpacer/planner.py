@@ -112,7 +112,9 @@ class PlanResult:
         return self.trajectory.sample(dt_s)
 
     def summary(self) -> str:
-        return (f"{self.method} ({self.row_rule} rows), N = {self.grid.size - 1}: duration {self.duration_s:.6f} s, "
+        robot = self.trajectory.robot
+        joints = robot.describe() + "\n" if robot is not None and (robot.locked or robot.mimic) else ""
+        return joints + (f"{self.method} ({self.row_rule} rows), N = {self.grid.size - 1}: duration {self.duration_s:.6f} s, "
                 f"plan {1e3 * self.total_time_s:.2f} ms (build {1e3 * self.build_time_s:.2f}, solve "
                 f"{1e3 * self.solve_time_s:.2f}, verify {1e3 * self.verify_time_s:.2f})\n" + self.report.summary()
                 + ("" if self.positions is None else "\n" + self.positions.summary())
@@ -571,6 +573,7 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
         # the first and last variables are z at the ends, fixed: an interior-point solver meets the equality only
         # to its tolerance (ṡ = 0.05 1/s at a rest end of a tiny motion, measured); the rows allow it exactly
         _hold_ends(x, z_start, z_end)
+        x[getattr(family, "stop_nodes", [])] = 0.0  # z = 0 at a stop, exactly (an interior-point solver: 4e-12)
         if not coarse:  # a coarse start is only a linearisation point: its profile is never used
             profile = family.profile(unit.z_per_s2(x))
             if profile.stalled_intervals.size:

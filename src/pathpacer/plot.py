@@ -1,9 +1,10 @@
 """PNG plots of a plan or a sampled trajectory (matplotlib, Agg backend: no display needed).
 
-``plot_result``: z(s) against the velocity-limit curve, with a bar per limit along s where it binds; then
-joint velocity, acceleration, jerk (when a jerk limit is imposed) and torque over time, each divided by its
-limit so that all joints share one axis with ±1 lines, shaded where some joint is above 99 % of its limit.
-``plot_samples``: the time panels alone, for an exported trajectory. ``result_figure`` and ``samples_figure``
+``plot_result``: z(s) against the speed-limit curve (joint velocities and frame speeds), with a bar per limit
+along s where it binds; then joint velocity, acceleration, jerk (when a jerk limit is imposed) and torque over
+time, each divided by its limit so that all joints share one axis with ±1 lines, shaded where some joint is
+above 99 % of its limit; then a panel for each other limit (a frame point's speed, velocity, acceleration:
+each component divided by its limit). ``plot_samples``: the time panels alone, for an exported trajectory. ``result_figure`` and ``samples_figure``
 give the matplotlib Figure instead, to change before saving. Legends sit right of the panels (in columns for
 many joints), so that none covers a curve; the title names the robot and the method.
 """
@@ -15,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InvalidInput
+from .kinds import AtPoints, Motion, as_kinds, combined_caps, is_joint_limit
 from .kinds.base import axis_caps
 from .limits import JointBounds, Limits, units
 
@@ -25,6 +27,7 @@ MERGE_GAP = 0.02
 _PANELS = (("velocity", "qd", "joint velocity"), ("acceleration", "qdd", "joint acceleration"),
            ("jerk", "qddd", "joint jerk"), ("torque", "tau", "joint torque"))
 _COLOURS = {"velocity": "C0", "acceleration": "C2", "jerk": "C6", "torque": "C4"}
+_OTHER_COLOURS = ("C5", "C8", "C9", "C7", "C3", "C1")   # the bars of the other limits, in turn
 _FORMATS = (".png", ".pdf", ".svg")
 FIGURE_WIDTH_IN = 12.0
 DPI = 110
@@ -55,14 +58,32 @@ def velocity_limit_curve(path, s, velocity: JointBounds) -> np.ndarray:
 
 
 def binding_masks(samples, bounds, level: float = BINDING) -> dict[str, np.ndarray]:
-    """Per imposed limit, the samples (M,) where some joint is above ``level`` of it (|value| / limit)."""
+    """Per imposed limit, the samples (M,) where some joint (or component) is above ``level`` of it."""
     masks = {}
     for quantity, attribute, _ in _PANELS:
         values = getattr(samples, attribute)
         if quantity in bounds and values is not None:
             masks[quantity] = np.any(np.abs(_normalised(np.asarray(values, dtype=float), bounds[quantity])) > level,
                                      axis=1)
+    for name, shown in _other_limits(samples, bounds).items():
+        masks[name] = np.any(np.abs(shown) > level, axis=1)
     return masks
+
+
+def _other_limits(samples, bounds) -> dict[str, np.ndarray]:
+    """Each limit other than the four joint limits (a frame point's speed …) along the samples, each component
+    divided by its limit on the side of its sign (+1 the upper limit, −1 the lower one): (M, c) by name."""
+    others = {name: limit for name, limit in as_kinds(bounds).items() if not is_joint_limit(name, limit)}
+    if not others:
+        return {}
+    s = samples.s if samples.s is not None else np.zeros_like(samples.t)
+    motion = Motion(samples.q, samples.qd, samples.qdd, samples.qddd, None, None, s)
+    out = {}
+    for name, limit in others.items():
+        values = limit.values(motion)
+        lower, upper = limit.bounds_at(s)
+        out[name] = np.where(values >= 0, values / upper, values / -lower)
+    return out
 
 
 def binding_spans(x, mask, merge_gap: float = 0.0) -> list[tuple[float, float]]:
@@ -98,20 +119,24 @@ def result_figure(result, dt_s: float | None = None, title: str | None = None):
     """The matplotlib Figure ``plot_result`` writes, to change before saving it."""
     plt = _pyplot()
     samples = result.sample(dt_s if dt_s is not None else result.duration_s / 2000)
-    bounds = result.limits
+    bounds = as_kinds(result.limits)
     panels = _present_panels(samples, bounds)
-    fig, axes = plt.subplots(1 + len(panels), 1, figsize=(FIGURE_WIDTH_IN, 3.0 * (1 + len(panels))),
-                             gridspec_kw={"height_ratios": [1.2] + [1] * len(panels)})
+    other = _other_limits(samples, bounds)
+    count = len(panels) + len(other)
+    fig, axes = plt.subplots(1 + count, 1, figsize=(FIGURE_WIDTH_IN, 3.0 * (1 + count)),
+                             gridspec_kw={"height_ratios": [1.2] + [1] * count})
     ax = axes[0]
     s_dense = np.linspace(result.grid[0], result.grid[-1], 2000)
     z_max = float(np.max(result.z))
-    if "velocity" in bounds:
-        curve = velocity_limit_curve(result.trajectory.path, s_dense, bounds["velocity"])
-        ax.plot(s_dense, curve, color="0.35", lw=1.5, ls="--", label="velocity-limit curve\n(min over joints)")
+    speeds = [limit.quantity for limit in bounds.values() if limit.caps_z]
+    if speeds:
+        curve = combined_caps(bounds, AtPoints(result.trajectory.base_path.evaluate(s_dense)))
+        what = "min over joints" if speeds == ["velocity"] else ", ".join(dict.fromkeys(speeds))
+        ax.plot(s_dense, curve, color="0.35", lw=1.5, ls="--", label=f"speed-limit curve\n({what})")
         z_max = max(z_max, float(np.min(curve)))
     profile = result.profile
     if getattr(profile, "kind", "") == "bspline":
-        ax.plot(s_dense, profile.z_at(s_dense), color="C3", lw=1.8,
+        ax.plot(s_dense, result.trajectory.z_at(s_dense), color="C3", lw=1.8,
                 label=f"planned z: cubic B-spline,\n{profile.basis.n_control} control points")
         ax.plot(result.grid, result.z, ls="none", color="C3", marker=".", ms=3,
                 label=f"z at the {result.grid.size} grid points")
@@ -120,14 +145,19 @@ def result_figure(result, dt_s: float | None = None, title: str | None = None):
                 label=f"planned z: piecewise linear,\n{result.grid.size - 1} intervals")
     # one bar per limit along s, where some joint is above 99 % of it
     span = float(result.grid[-1] - result.grid[0])
+    others = iter(_OTHER_COLOURS * len(bounds))
     for row, (quantity, mask) in enumerate(binding_masks(samples, bounds).items()):
         bottom = 0.012 + 0.05 * row
+        colour = _COLOURS.get(quantity) or next(others)
         spans = binding_spans(samples.s, mask, MERGE_GAP * span)
         for start, stop in spans:
-            ax.axvspan(start, max(stop, start + 1e-3 * span), bottom, bottom + 0.04, color=_COLOURS[quantity],
-                       alpha=0.75, lw=0)
+            ax.axvspan(start, max(stop, start + 1e-3 * span), bottom, bottom + 0.04, color=colour, alpha=0.75, lw=0)
+        limit = bounds[quantity]
+        if not is_joint_limit(quantity, limit):   # "linear speed (tool0)": the legend is narrow
+            frame = getattr(limit, "frame", "")
+            quantity = f"{limit.quantity} ({frame})" if frame else limit.quantity
         label = f"{quantity} binds (> {100 * BINDING:g} %)" if spans else f"{quantity} never above {100 * BINDING:g} %"
-        ax.plot([], [], color=_COLOURS[quantity], lw=6, alpha=0.75 if spans else 0.2, label=label)
+        ax.plot([], [], color=colour, lw=6, alpha=0.75 if spans else 0.2, label=label)
     ax.set_ylim(0, 1.5 * z_max if z_max > 0 else 1.0)
     ax.set_xlim(result.grid[0], result.grid[-1])
     ax.set_xlabel("path parameter s [-]")
@@ -136,38 +166,43 @@ def result_figure(result, dt_s: float | None = None, title: str | None = None):
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False, borderaxespad=0.0)
     ax.grid(alpha=0.3)
     _time_panels(axes[1:], samples, bounds, panels)
+    _other_panels(axes[1 + len(panels):], samples, bounds, other)
     robot = result.trajectory.robot
     heading = title or (f"{robot.name if robot is not None else 'no robot'}: {result.method} method, grid "
                         f"{result.grid.size - 1} (rows: {result.row_rule}), duration {result.duration_s:.4f} s, "
                         f"dense check {'passed' if result.report.passed else 'FAILED'}")
-    _finish(fig, axes, len(panels), heading)
+    _finish(fig, axes[:1 + len(panels)], len(panels), heading)   # the joints' legend, beside their panels
     return fig
 
 
-def plot_samples(samples, limits, file, title: str | None = None) -> Path:
-    """Write the time panels of a SampledTrajectory to ``file``; ``limits`` (Limits, a dict of JointBounds
-    or None) normalises each quantity, a quantity without a limit is drawn in its own unit."""
+def plot_samples(samples, limits, file, title: str | None = None, robot=None) -> Path:
+    """Write the time panels of a SampledTrajectory to ``file``; ``limits`` (Limits, a dict of limit kinds
+    or None) normalises each quantity, a quantity without a limit is drawn in its own unit; frame limits need
+    the ``robot``."""
     file = check_plot_file(file)
-    fig = samples_figure(samples, limits, title)
+    fig = samples_figure(samples, limits, title, robot)
     fig.savefig(file, dpi=DPI)
     _pyplot().close(fig)
     return file
 
 
-def samples_figure(samples, limits, title: str | None = None):
+def samples_figure(samples, limits, title: str | None = None, robot=None):
     """The matplotlib Figure ``plot_samples`` writes."""
     plt = _pyplot()
     if limits is None:
         bounds = {}
     elif isinstance(limits, Limits):
-        bounds = limits.bounds(samples.n_joints)
+        bounds = limits.bounds(samples.n_joints, robot=robot)
     else:
         bounds = dict(limits)
     panels = _present_panels(samples, bounds)
-    fig, axes = plt.subplots(len(panels), 1, figsize=(FIGURE_WIDTH_IN, 3.0 * len(panels)), squeeze=False)
+    other = _other_limits(samples, bounds)
+    count = len(panels) + len(other)
+    fig, axes = plt.subplots(count, 1, figsize=(FIGURE_WIDTH_IN, 3.0 * count), squeeze=False)
     axes = axes[:, 0]
     _time_panels(axes, samples, bounds, panels)
-    _finish(fig, axes, len(panels), title or f"trajectory: duration {samples.duration_s:.4f} s, "
+    _other_panels(axes[len(panels):], samples, bounds, other)
+    _finish(fig, axes[:len(panels)], len(panels), title or f"trajectory: duration {samples.duration_s:.4f} s, "
                                          f"{samples.t.size} samples")
     return fig
 
@@ -211,6 +246,31 @@ def _time_panels(axes, samples, bounds, panels):
             ax.set_title(f"{label} (no limit imposed)", fontsize=10)
         for j in range(samples.n_joints):
             ax.plot(t, shown[:, j], lw=1.2, color=f"C{j % 10}", label=names[j])
+        ax.set_xlim(t[0], t[-1])
+        ax.grid(alpha=0.3)
+        ax.set_xlabel("time t [s]")
+
+
+def _other_panels(axes, samples, bounds, shown: dict):
+    """A panel per other limit (``_other_limits``): each component over time, divided by its limit."""
+    t = samples.t
+    for ax, (name, values) in zip(axes, shown.items()):
+        limit = bounds[name]
+        binding = np.any(np.abs(values) > BINDING, axis=1)
+        for start, stop in binding_spans(t, binding, MERGE_GAP * (t[-1] - t[0])):
+            ax.axvspan(start, max(stop, start + 1e-3 * (t[-1] - t[0])), color="C1", alpha=0.18, lw=0)
+        signed = bool((values < 0).any())
+        for level in (1.0, -1.0) if signed else (1.0,):
+            ax.axhline(level, color="k", lw=1.0, ls="--")
+        several = values.shape[1] > 1
+        for j in range(values.shape[1]):
+            ax.plot(t, values[:, j], lw=1.4, color=f"C{j}" if several else "C3", label=f"along {'xyz'[j]}")
+        if several:
+            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False, borderaxespad=0.0)
+        ax.set_ylim(-1.15 if signed else 0.0, 1.15)
+        ax.set_ylabel(f"{limit.quantity} / limit [-]")
+        ax.set_title(f"{name} [{limit.unit_of(0)}], divided by its limit (largest "
+                     f"{100 * float(np.max(np.abs(values))):.1f} %)", fontsize=10)
         ax.set_xlim(t[0], t[-1])
         ax.grid(alpha=0.3)
         ax.set_xlabel("time t [s]")
