@@ -40,21 +40,51 @@ _STATUS = {
     highspy.HighsModelStatus.kIterationLimit: Status.LIMIT_REACHED,
     highspy.HighsModelStatus.kTimeLimit: Status.LIMIT_REACHED,
 }
+# a run that ended without an answer: the dual simplex lost its way (seen: "Unknown" on infeasible B-spline LPs,
+# a torque limit below gravity or boundary speeds the acceleration limits cannot meet, from a warm or the slack
+# basis, and on elastic LPs of the diagnosis far from feasible, after 4-25 s; the interior-point method found
+# each infeasible in 0.1-1.5 s)
+_NO_ANSWER = (highspy.HighsModelStatus.kUnknown, highspy.HighsModelStatus.kNotset,
+              highspy.HighsModelStatus.kSolveError, highspy.HighsModelStatus.kPostsolveError)
+# a diagnosis LP that the dual simplex has not solved by then is one it struggles with: it answers those it
+# can in 0.02-0.3 s (measured on the elastic LPs of infeasible B-spline plans, 10 000-25 000 rows)
+FIRST_TRY_S = 3.0
 
 
 def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0) -> SolverOutcome:
     """Solve the whole LP with the dual simplex; HiGHS's own infinity stands for unbounded sides."""
     start = time.perf_counter()
-    highs = _new_highs(time_limit_s)
+    highs = _new_highs(min(time_limit_s, FIRST_TRY_S))
     highs.passModel(_model(lp))
     highs.run()
+    return _outcome(_answered(highs, time_limit_s, highs.getModelStatus() == highspy.HighsModelStatus.kTimeLimit
+                              and time_limit_s > FIRST_TRY_S), start)
+
+
+def _answered(highs, time_limit_s, stuck: bool = False):
+    """``highs`` after its run, or, if that run ended without an answer (or ``stuck``), a fresh HiGHS that
+    solved the same model by interior point (the simplex options of ``_new_highs`` are tuned for speed on
+    feasible LPs; with presolve on, the dual simplex still ended in "Unknown" on some), without crossover to
+    a vertex (which took 20 s on one of them, and ended in "Unknown" too)."""
+    if not stuck and highs.getModelStatus() not in _NO_ANSWER:
+        return highs
+    fresh = _new_highs(time_limit_s)
+    fresh.setOptionValue("presolve", "on")
+    fresh.setOptionValue("solver", "ipm")
+    fresh.setOptionValue("run_crossover", "off")
+    fresh.passModel(highs.getLp())
+    fresh.run()
+    return fresh
+
+
+def _outcome(highs, start: float) -> SolverOutcome:
     model_status = highs.getModelStatus()
     status = _STATUS.get(model_status, Status.SOLVER_ERROR)
     x = np.array(highs.getSolution().col_value) if status.usable else None
     info = highs.getInfo()
     return SolverOutcome(status, x, float(info.objective_function_value) if x is not None else np.nan,
                          time.perf_counter() - start, "HiGHS", highs.modelStatusToString(model_status),
-                         int(info.simplex_iteration_count))
+                         max(int(info.simplex_iteration_count), 0))
 
 
 def _new_highs(time_limit_s):
@@ -102,6 +132,7 @@ class LiveLp:
 
     def __init__(self, c, col_lower, col_upper, maximize: bool = True, time_limit_s: float = 60.0):
         self._highs = _new_highs(time_limit_s)
+        self._time_limit_s = time_limit_s
         n = int(np.size(c))
         self._highs.addVars(n, _finite(col_lower), _finite(col_upper))
         self._highs.changeColsCost(n, np.arange(n, dtype=np.int32), np.asarray(c, dtype=float))
@@ -180,15 +211,13 @@ class LiveLp:
         self._highs.run()
         if primal:
             self._highs.setOptionValue("simplex_strategy", 1)
-        model_status = self._highs.getModelStatus()
-        info = self._highs.getInfo()
-        self.unbounded = model_status in (highspy.HighsModelStatus.kUnbounded,
-                                          highspy.HighsModelStatus.kUnboundedOrInfeasible)
-        status = _STATUS.get(model_status, Status.SOLVER_ERROR)
-        x = np.array(self._highs.getSolution().col_value) if status.usable else None
-        return SolverOutcome(status, x, float(info.objective_function_value) if x is not None else np.nan,
-                             time.perf_counter() - start, "HiGHS", self._highs.modelStatusToString(model_status),
-                             max(int(info.simplex_iteration_count), 0))
+        solved = _answered(self._highs, self._time_limit_s)
+        if solved is not self._highs:
+            self._highs.clearSolver()  # the live model goes on from the slack basis
+            self._highs.setBasis()
+        self.unbounded = solved.getModelStatus() in (highspy.HighsModelStatus.kUnbounded,
+                                                     highspy.HighsModelStatus.kUnboundedOrInfeasible)
+        return _outcome(solved, start)
 
 
 def engine(family, bounds, col_caps, z_start, z_end):
