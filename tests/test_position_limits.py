@@ -64,6 +64,21 @@ def test_waypoints_in_degrees_are_refused_with_a_hint_to_radians():
                     position_limits=mode)
 
 
+def test_radians_that_overshoot_a_range_get_no_degrees_hint():
+    racer3 = pp.robots.racer3()
+    # joint 3 overshoots its upper limit 1.57 rad by 0.093 rad; read as degrees these would fit every range too
+    waypoints = np.array([[0, 0, 0, 0, 0, 0], [0.2, 0.1, 1.45, 0, 0, 0], [0.3, 0.2, 1.56, 0, 0, 0],
+                          [0.6, 0.1, -1.0, 0, 0, 0]])
+    with pytest.raises(pp.InvalidInput) as error:
+        pp.plan(pp.JointPath.from_waypoints(waypoints), robot=racer3, grid=20)
+    # before: "read as degrees it would fit every range: give the waypoints in radians" (issue 9's sweep, seeds
+    # 47 and 114: cubic splines through waypoints in the middle of the ranges)
+    assert "degrees" not in str(error.value) and "shape='monotone'" in str(error.value)
+    degrees = np.degrees(np.array([[0, 0, 0, 0, 0, 0], [0.5, 0.3, 0.4, 0.2, 0.1, 0.3]]))
+    with pytest.raises(pp.InvalidInput, match="read as degrees"):
+        pp.plan(pp.JointPath.from_waypoints(degrees), robot=racer3, grid=20)
+
+
 def test_position_check_in_the_check_passes_within_the_ranges():
     path = pp.JointPath.from_waypoints(NEAR_THE_END, shape="monotone")
     result = pp.plan(path, pp.Limits(acceleration=10.0), robot=PANDA, grid=40)

@@ -11,20 +11,12 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 import sweep  # noqa: E402
 
-# owned elsewhere, reported by the sweep but not failed here until those land: positions outside the joint
-# ranges (issue 10, position limits) and the B-spline time law at a rest end (issue 14, class 1 of issue 9:
-# the sampled positions jump, seen as finite-difference and consistency findings)
-ELSEWHERE = {"position"}
-
 
 def _failures(outcomes):
     bad = []
     for o in outcomes:
-        findings = [f for f in o.findings if f["kind"] not in ELSEWHERE]
-        if o.method == "bspline" and any(f["kind"] == "consistency" for f in findings):
-            findings = []  # class 1 (issue 14)
-        if findings or o.problems or o.outcome == "crash":
-            bad.append((o.seed, o.robot, o.path_kind, o.method, o.grid, o.outcome, findings, o.problems,
+        if o.findings or o.problems or o.outcome == "crash":
+            bad.append((o.seed, o.robot, o.path_kind, o.method, o.grid, o.outcome, o.findings, o.problems,
                         o.message[:300] if o.outcome == "crash" else ""))
     return bad
 

@@ -125,9 +125,14 @@ def _outside(path: JointPath, joint: int, bound: float, sign: float, s_worst: fl
 
 
 def looks_like_degrees(report: PositionReport) -> bool:
-    """Out of range as given, but inside every range once multiplied by π/180: degrees where radians belong."""
+    """Out of range as given, past a full turn on some revolute joint (no range in radians goes there, and a
+    radian path that only overshoots a range does not), but inside every range once multiplied by π/180:
+    degrees where radians belong."""
     ranged = np.isfinite(report.lower) & np.isfinite(report.upper)
     if report.passed or not ranged.any():
+        return False
+    revolute = ranged & (np.array(report.units) == "rad")
+    if not np.any(np.maximum(np.abs(report.lowest), np.abs(report.highest))[revolute] > 2 * np.pi + RANGE_SLACK):
         return False
     low, high = report.lowest[ranged] * DEGREES, report.highest[ranged] * DEGREES
     return bool(np.all(low >= report.lower[ranged] - RANGE_SLACK) and np.all(high <= report.upper[ranged] + RANGE_SLACK))
