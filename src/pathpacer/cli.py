@@ -572,10 +572,12 @@ def build_parser() -> argparse.ArgumentParser:
                     "limits, torque recomputed by inverse dynamics of q, qd, qdd (friction included) against the "
                     "torque limits, positions against the robot's ranges, with --max-jerk the jerk (the worse of "
                     "qddd and the finite difference of qdd, a rest sample padded before a start and after an end "
-                    "at rest), and the file's consistency: the finite differences of q against qd and qdd "
-                    "(Hermite rule), relative to the velocity limit. Limits default to the robot's own (without "
-                    "its jerk); without --robot, the flags' limits are checked (no torque). Exit 0 if every "
-                    "limit is within 1 + tolerance and the file is consistent, 1 otherwise.")
+                    "at rest), the tool frame's Cartesian limits (--max-tool-*: Pinocchio's kinematics of q, qd, "
+                    "qdd, and the speed again from forward kinematics of q alone), and the file's consistency: the "
+                    "finite differences of q against qd and qdd (Hermite rule), relative to the velocity limit. "
+                    "Limits default to the robot's own (without its jerk); without --robot, the flags' limits are "
+                    "checked (no torque). Exit 0 if every limit is within 1 + tolerance and the file is "
+                    "consistent, 1 otherwise.")
     c.add_argument("file", metavar="FILE", help=TRAJECTORY_FILE_HELP)
     c.add_argument("--robot", metavar="NAME_OR_URDF",
                    help=f"{robot_help}: its own limits apply where no flag gives one, and its model recomputes the "
