@@ -20,12 +20,16 @@ const SET_MARGIN: f64 = 1e-12;
 /// Rounding allowed in the two-variable LPs, relative to the size of the numbers involved.
 const RELATIVE_TOLERANCE: f64 = 1e-13;
 
-/// Half-plane a·p ≤ b with |a| = 1.
+/// Half-plane a·p ≤ b with |a| = 1; ``slot``: its place among its interval's half-planes (before the shuffle).
 #[derive(Clone, Copy, Debug)]
 struct HalfPlane {
     a: [f64; 2],
     b: f64,
+    slot: u32,
 }
+
+/// No half-plane (the box) defines a vertex.
+const NO_SLOT: u32 = u32::MAX;
 
 /// Why a solve stopped without a profile.
 #[derive(Debug, PartialEq)]
@@ -67,7 +71,7 @@ fn half_planes(rows: &Rows, indices: &[usize], out: &mut Vec<HalfPlane>) -> Resu
     out.clear();
     for &r in indices {
         let (alpha, beta) = (rows.alpha[r], rows.beta[r]);
-        let norm = alpha.hypot(beta);
+        let norm = (alpha * alpha + beta * beta).sqrt(); // not hypot: 10× slower, and rows are in units of their limit
         let (lower, upper) = (rows.lower[r], rows.upper[r]);
         if norm == 0.0 {
             if lower > 0.0 || upper < 0.0 {
@@ -75,11 +79,12 @@ fn half_planes(rows: &Rows, indices: &[usize], out: &mut Vec<HalfPlane>) -> Resu
             }
             continue;
         }
+        let slot = out.len() as u32;
         if upper.is_finite() {
-            out.push(HalfPlane { a: [alpha / norm, beta / norm], b: upper / norm });
+            out.push(HalfPlane { a: [alpha / norm, beta / norm], b: upper / norm, slot });
         }
         if lower.is_finite() {
-            out.push(HalfPlane { a: [-alpha / norm, -beta / norm], b: -lower / norm });
+            out.push(HalfPlane { a: [-alpha / norm, -beta / norm], b: -lower / norm, slot: slot + 1 });
         }
     }
     Ok(())
@@ -91,7 +96,7 @@ fn shuffle(items: &mut [HalfPlane], seed: &mut u64) {
         *seed ^= *seed << 13;
         *seed ^= *seed >> 7;
         *seed ^= *seed << 17;
-        let j = (*seed % (i as u64 + 1)) as usize;
+        let j = (((*seed >> 32) * (i as u64 + 1)) >> 32) as usize; // in 0 ..= i, without a division
         items.swap(i, j);
     }
 }
@@ -104,7 +109,7 @@ fn slack(b: f64) -> f64 {
 
 /// Lexicographic maximum of (c·p, c2·p) over the box [x0, x1] × [y0, y1] and the half-planes (Seidel), or None
 /// if they leave nothing. c and c2 orthonormal.
-fn lp2d(c: [f64; 2], c2: [f64; 2], bbox: [f64; 4], planes: &[HalfPlane]) -> Option<[f64; 2]> {
+fn lp2d(c: [f64; 2], c2: [f64; 2], bbox: [f64; 4], planes: &[HalfPlane]) -> Option<([f64; 2], [u32; 2])> {
     let [x0, x1, y0, y1] = bbox;
     if x0 > x1 + slack(x1) || y0 > y1 + slack(y1) {
         return None;
@@ -115,11 +120,12 @@ fn lp2d(c: [f64; 2], c2: [f64; 2], bbox: [f64; 4], planes: &[HalfPlane]) -> Opti
     let cy = if c[1] != 0.0 { c[1] > 0.0 } else { c2[1] > 0.0 };
     let mut p = [pick(x0, x1, cx), pick(y0, y1, cy)];
     let boxes = [
-        HalfPlane { a: [1.0, 0.0], b: x1 },
-        HalfPlane { a: [-1.0, 0.0], b: -x0 },
-        HalfPlane { a: [0.0, 1.0], b: y1 },
-        HalfPlane { a: [0.0, -1.0], b: -y0 },
+        HalfPlane { a: [1.0, 0.0], b: x1, slot: NO_SLOT },
+        HalfPlane { a: [-1.0, 0.0], b: -x0, slot: NO_SLOT },
+        HalfPlane { a: [0.0, 1.0], b: y1, slot: NO_SLOT },
+        HalfPlane { a: [0.0, -1.0], b: -y0, slot: NO_SLOT },
     ];
+    let mut defining = [NO_SLOT; 2];
     for (i, h) in planes.iter().enumerate() {
         if h.a[0] * p[0] + h.a[1] * p[1] <= h.b + slack(h.b) {
             continue;
@@ -128,6 +134,7 @@ fn lp2d(c: [f64; 2], c2: [f64; 2], bbox: [f64; 4], planes: &[HalfPlane]) -> Opti
         let d = [-h.a[1], h.a[0]];
         let p0 = [h.a[0] * h.b, h.a[1] * h.b];
         let (mut t_lo, mut t_hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        let (mut by_lo, mut by_hi) = (NO_SLOT, NO_SLOT);
         for g in boxes.iter().chain(planes[..i].iter()) {
             let slope = g.a[0] * d[0] + g.a[1] * d[1];
             let room = g.b - (g.a[0] * p0[0] + g.a[1] * p0[1]);
@@ -136,9 +143,13 @@ fn lp2d(c: [f64; 2], c2: [f64; 2], bbox: [f64; 4], planes: &[HalfPlane]) -> Opti
                     return None; // parallel and on the wrong side
                 }
             } else if slope > 0.0 {
-                t_hi = t_hi.min(room / slope);
-            } else {
-                t_lo = t_lo.max(room / slope);
+                if room / slope < t_hi {
+                    t_hi = room / slope;
+                    by_hi = g.slot;
+                }
+            } else if room / slope > t_lo {
+                t_lo = room / slope;
+                by_lo = g.slot;
             }
         }
         if t_lo > t_hi {
@@ -157,8 +168,24 @@ fn lp2d(c: [f64; 2], c2: [f64; 2], bbox: [f64; 4], planes: &[HalfPlane]) -> Opti
             return None; // cannot happen inside a finite box
         }
         p = [p0[0] + t * d[0], p0[1] + t * d[1]];
+        defining = [h.slot, if up { by_hi } else { by_lo }];
     }
-    Some(p)
+    Some((p, defining))
+}
+
+/// Moves the half-planes of ``slots`` to the front (the ones that defined the neighbouring interval's optimum:
+/// met first, they make most of the others pass at once, instead of each moving the optimum again).
+fn to_front(planes: &mut [HalfPlane], slots: [u32; 2]) {
+    let mut front = 0;
+    for slot in slots {
+        if slot == NO_SLOT {
+            continue;
+        }
+        if let Some(i) = planes[front..].iter().position(|h| h.slot == slot) {
+            planes.swap(front, front + i);
+            front += 1;
+        }
+    }
 }
 
 /// The greedy profile z (N + 1) of the LP, or where it fails.
@@ -177,13 +204,18 @@ pub fn solve(rows: &Rows, col_lower: &[f64], col_upper: &[f64]) -> Result<Vec<f6
     }
     let mut planes = Vec::new();
     let mut seed = 0x9E3779B97F4A7C15u64;
+    let (mut hint_top, mut hint_bottom) = ([NO_SLOT; 2], [NO_SLOT; 2]);
     for k in (0..n_intervals).rev() {
         let indices = &order[start[k]..start[k + 1]];
         half_planes(rows, indices, &mut planes).map_err(|_| Failure::EmptySet(k))?;
         shuffle(&mut planes, &mut seed);
         let bbox = [col_lower[k], cap(k), low[k + 1], high[k + 1]];
-        let top = lp2d([1.0, 0.0], [0.0, 1.0], bbox, &planes).ok_or(Failure::EmptySet(k))?;
-        let bottom = lp2d([-1.0, 0.0], [0.0, 1.0], bbox, &planes).ok_or(Failure::EmptySet(k))?;
+        to_front(&mut planes, hint_top);
+        let (top, defining) = lp2d([1.0, 0.0], [0.0, 1.0], bbox, &planes).ok_or(Failure::EmptySet(k))?;
+        hint_top = defining;
+        to_front(&mut planes, hint_bottom);
+        let (bottom, defining) = lp2d([-1.0, 0.0], [0.0, 1.0], bbox, &planes).ok_or(Failure::EmptySet(k))?;
+        hint_bottom = defining;
         let (lo, hi) = (bottom[0].max(bbox[0]), top[0].min(bbox[1]));
         if lo > hi {
             return Err(Failure::EmptySet(k));
