@@ -216,10 +216,10 @@ pub fn solve(rows: &Rows, col_lower: &[f64], col_upper: &[f64]) -> Result<Vec<f6
         to_front(&mut planes, hint_bottom);
         let (bottom, defining) = lp2d([-1.0, 0.0], [0.0, 1.0], bbox, &planes).ok_or(Failure::EmptySet(k))?;
         hint_bottom = defining;
-        let (lo, hi) = (bottom[0].max(bbox[0]), top[0].min(bbox[1]));
-        if lo > hi {
-            return Err(Failure::EmptySet(k));
-        }
+        // both LPs found a point, so the set is not empty; their x may stray from the box by rounding (a box of
+        // one value, z at a rest end, gave x = 2.8e-17 for x ≤ 0): clamp, and a crossing of the ends is rounding
+        let hi = top[0].clamp(bbox[0], bbox[1]);
+        let lo = bottom[0].clamp(bbox[0], bbox[1]).min(hi);
         // shrink by a hair, so that the forward pass never meets an empty range from rounding
         let shrink = SET_MARGIN * hi.abs().max(1e-300);
         let (lo_m, hi_m) = (lo + shrink, hi - shrink);

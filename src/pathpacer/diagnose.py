@@ -28,6 +28,8 @@ def check_boundary_speeds(path: JointPath, bounds: dict, start_speed: float, end
     """Raise Infeasible if a boundary path speed alone drives a joint (or a frame point) over a speed limit, or,
     for a joint that rests at that end of the path (q' = 0: a clamped spline), over its acceleration limit
     (q̈ = q'' ṡ² there, whatever s̈)."""
+    if start_speed == 0 and end_speed == 0:
+        return  # at rest no speed limit is met and a resting joint does not accelerate (q̈ = q'' · 0)
     ends = path.evaluate(np.array([path.s_start, path.s_end]))
     scale = float(np.abs(path.evaluate(np.linspace(path.s_start, path.s_end, 17)).dq).max())
     _check_resting_joints(ends, bounds.get("acceleration"), start_speed, end_speed, scale)

@@ -168,6 +168,8 @@ class Limits:
 
 
 def _as_float_array(value, name: str) -> np.ndarray:
+    if isinstance(value, np.ndarray) and value.dtype == float and value.ndim <= 1 and not value.flags.writeable:
+        return value  # another Limits' own (read-only) array: nothing to convert or check again
     if isinstance(value, (list, tuple)):  # None in a per-joint list: that joint's limit is unset
         value = [(-np.inf if name.startswith("min_") else np.inf) if v is None else v for v in value]
     try:
@@ -202,6 +204,8 @@ def joint_label(j: int, joint_names=None) -> str:
 
 
 def _check_sign(array: np.ndarray, name: str, positive: bool, kinds=None, joint_names=None) -> np.ndarray:
+    if np.all(array > 0) if positive else np.all(array < 0):  # every joint's limit set and of its sign (or inf)
+        return array
     for j, value in enumerate(array):
         symbol = unit(name, kinds[j] if kinds else None)
         label = joint_label(j, joint_names)

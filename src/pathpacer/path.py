@@ -78,6 +78,7 @@ class JointPath:
         self._direction_changes = None
         self.waypoint_s = None  # from_waypoints: the s of each waypoint (to stop at some: plan(stops=...))
         self._pieces = None
+        self._corners = None
         knots = _interior_knots(spline)
         self._knots_s = (knots - self._x_start) / self._x_length
         segments = np.diff(np.concatenate([[0.0], self._knots_s, [1.0]]))
@@ -181,6 +182,12 @@ class JointPath:
     def corners(self) -> np.ndarray:
         """Parameters s (sorted) inside the path where q‴ may jump (the knots of a cubic spline, any PPoly's
         breakpoints): there acceleration, jerk and torque have corners, which rows and the check must sit on."""
+        if self._corners is None:  # the spline never changes: once per path
+            self._corners = self._find_corners()
+            self._corners.setflags(write=False)
+        return self._corners
+
+    def _find_corners(self) -> np.ndarray:
         spline = self.spline
         if hasattr(spline, "t") and hasattr(spline, "k"):  # BSpline: continuity C^(k - multiplicity)
             values, counts = np.unique(spline.t[spline.k + 1:-spline.k - 1], return_counts=True)

@@ -8,6 +8,7 @@ from typing import Callable
 
 import numpy as np
 
+from . import compiled_linear
 from .diagnose import check_boundary_speeds, explain_infeasibility, explain_stall
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
 from .families import BSplineFamily, PiecewiseLinearFamily, default_control_points
@@ -190,6 +191,10 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     settings = _Settings(method, row_rule, backend, control_points, degree, robot, bounds, tolerance,
                          points_per_interval, on_violation, max_repairs, max_scp_iterations, scp_tolerance, progress,
                          started, positions)
+    if compiled_linear.serves(settings, rest):  # the joint limits of a linear plan: rows, solve in one compiled call
+        result = compiled_linear.plan(settings, rest, list(notes))
+        if result is not None:
+            return result
     return _on_refined_grids(settings, rest, notes)
 
 
@@ -433,7 +438,7 @@ def _check_types(limits, robot):
 def unset_limit_notes(path: JointPath, bounds: dict[str, JointBounds], smooth: bool, names, kinds) -> list[str]:
     """Notes naming each joint whose limit is unset (and asking for it where the joint moves), and each joint
     without any acceleration limit."""
-    moving = np.abs(path.evaluate(np.linspace(path.s_start, path.s_end, 201)).dq).max(axis=0) > 0
+    moving = None  # which joints move along the path: asked only where a limit is unset
     notes = []
     quantities = ("velocity", "acceleration", "torque") + (("jerk",) if smooth else ())
     for quantity in quantities:
@@ -448,6 +453,8 @@ def unset_limit_notes(path: JointPath, bounds: dict[str, JointBounds], smooth: b
         if not unset.size:
             continue
         labels = ", ".join(joint_label(j, names) for j in unset)
+        if moving is None:
+            moving = np.abs(path.evaluate(np.linspace(path.s_start, path.s_end, 201)).dq).max(axis=0) > 0
         moved = [joint_label(j, names) for j in unset if moving[j]]
         symbol = units(quantity, [kinds[j] for j in unset] if kinds else None)
         if moved:

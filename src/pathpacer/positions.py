@@ -9,6 +9,7 @@ refined by bisection) instead.
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -84,8 +85,22 @@ class PositionReport:
 
 
 def check_positions(path: JointPath, lower, upper, joint_names=None, kinds=None) -> PositionReport:
-    """Every joint's extremes along ``path`` against its range [``lower``, ``upper``] (n,) [rad or m]."""
+    """Every joint's extremes along ``path`` against its range [``lower``, ``upper``] (n,) [rad or m]; the same
+    path checked against the same ranges again (a replan with other limits) gets the report of the first time."""
     lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+    key = (lower.tobytes(), upper.tobytes(), None if joint_names is None else tuple(joint_names),
+           None if kinds is None else tuple(kinds))
+    reports = _REPORTS.setdefault(path, {})
+    if key not in reports:
+        reports[key] = _checked(path, lower, upper, joint_names, kinds)
+    return reports[key]
+
+
+# per path (while it lives), its reports by ranges: a path never changes, nor does what it passes through
+_REPORTS: "weakref.WeakKeyDictionary[JointPath, dict]" = weakref.WeakKeyDictionary()
+
+
+def _checked(path: JointPath, lower: np.ndarray, upper: np.ndarray, joint_names, kinds) -> PositionReport:
     n = path.n_joints
     s = np.linspace(path.s_start, path.s_end, SAMPLES)
     samples = path.evaluate(s)

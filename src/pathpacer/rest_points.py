@@ -153,6 +153,9 @@ class ReparametrisedPath(JointPath):
     def corners(self) -> np.ndarray:
         return self.stretch.parameter(self.base.corners())
 
+    def _polynomial_pieces(self):
+        return None  # q(φ(σ)) is no polynomial in σ: evaluate() composes the base path's
+
     def _find_direction_changes(self, samples):
         found = [self.base.direction_changes(j) for j in range(self.n_joints)]
         sigma = self.stretch.parameter(np.concatenate(found))  # φ is increasing: a reversal in s is one in σ
@@ -232,6 +235,8 @@ def _acceleration(name, value, speed, at_start: bool, smooth: bool):
 
 def _stops(stops, dwell_s, path: JointPath):
     """Stops (K,) sorted and their dwell times (K,) [s], validated."""
+    if isinstance(stops, (tuple, list)) and not stops and isinstance(dwell_s, (int, float, np.floating)):
+        return np.empty(0), np.empty(0)  # no stop (the default), one dwell for all: what the checks below give
     try:
         s = np.atleast_1d(np.asarray(stops if stops is not None else [], dtype=float)).ravel()
     except (TypeError, ValueError) as err:

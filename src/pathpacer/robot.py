@@ -284,10 +284,14 @@ class Robot:
         """The robot's own limits: URDF velocity and effort, acceleration and jerk from a joint_limits.yaml
         or the documented defaults; a joint whose limit is unset has inf there, a quantity unset for every
         joint is None."""
-        def usable(values):
-            return None if values is None or np.all(np.isinf(values)) else values
-        return Limits(velocity=usable(self.velocity_limit), torque=usable(self.effort_limit),
-                      acceleration=usable(self.acceleration_limit), jerk=usable(self.jerk_limit))
+        own = self.__dict__.get("_own_limits")
+        if own is None:  # the robot never changes (a changed copy is another Robot): made once
+            def usable(values):
+                return None if values is None or np.all(np.isinf(values)) else values
+            own = Limits(velocity=usable(self.velocity_limit), torque=usable(self.effort_limit),
+                         acceleration=usable(self.acceleration_limit), jerk=usable(self.jerk_limit))
+            object.__setattr__(self, "_own_limits", own)
+        return own
 
     def unset_limits(self) -> dict[str, tuple[str, ...]]:
         """Per quantity, the planned joints whose own limit is unset (inf, or no such limit at all)."""

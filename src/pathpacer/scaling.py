@@ -51,20 +51,22 @@ class TimeUnit:
         return None if value is None else value / self.seconds ** limit.time_power
 
 
-def time_unit(samples, bounds: dict) -> TimeUnit:
+def time_unit(samples, bounds: dict, caps: np.ndarray | None = None) -> TimeUnit:
     """The power of two nearest to 1/√z_typ, z_typ the median over the path samples (the grid nodes) of the
     largest z each limit that needs no dynamics allows there on its own: velocity (v/q')², acceleration
     A/|q''| (at constant speed) and A/|q'| (speeding up from rest over half the path: ½ q' z' ≤ A, the limit
-    of a short motion, whose velocity caps lie far above anything it can reach). Without a finite one, 1 s."""
-    candidates = [velocity_caps(AtPoints(samples), bounds)]
+    of a short motion, whose velocity caps lie far above anything it can reach). Without a finite one, 1 s.
+    ``caps``: the speed-like limits' caps at the samples, if already at hand (``velocity_caps``)."""
+    z = velocity_caps(AtPoints(samples), bounds) if caps is None else caps
     if "acceleration" in bounds:
         a = bounds["acceleration"]
         limit = np.minimum(a.upper, -a.lower)
         with np.errstate(divide="ignore"):
-            candidates.append(np.min(limit / np.abs(samples.ddq), axis=1))
-            candidates.append(np.min(limit / np.abs(samples.dq), axis=1))
-    z = np.min(candidates, axis=0)
-    z = z[np.isfinite(z) & (z > 0)]
+            z = np.minimum(np.minimum(z, np.min(limit / np.abs(samples.ddq), axis=1)),
+                           np.min(limit / np.abs(samples.dq), axis=1))
+    z = np.sort(z[np.isfinite(z) & (z > 0)])
     if z.size == 0:
         return TimeUnit()
-    return TimeUnit(float(2.0 ** np.round(-0.5 * np.log2(np.median(z)))))
+    middle = z.size // 2  # the median, as numpy's (the mean of the two middle values for an even count)
+    median = z[middle] if z.size % 2 else 0.5 * (z[middle - 1] + z[middle])
+    return TimeUnit(float(2.0 ** np.round(-0.5 * np.log2(median))))

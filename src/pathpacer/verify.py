@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -149,24 +151,50 @@ class DenseCheck:
         self.steps = dict(steps or {}) if "jerk" in bounds else {}
         self.points_per_interval = check_density(grid, kind) if points_per_interval is None else \
             int(points_per_interval)
-        points_per_interval = self.points_per_interval
         self.bounds = {name: limit for name, limit in as_kinds(bounds).items()
                        if robot is not None or not getattr(limit, "needs_robot", False)}
         self.need = set(self.bounds)
-        self.k, self.theta = check_points(path, grid, points_per_interval, robot if "torque" in self.need else None)
-        self.n_extra = self.k.size - (grid.size - 1) * (points_per_interval + 2)  # points at friction reversals
         self.path, self.grid = path, grid
-        s = grid[self.k] + np.diff(grid)[self.k] * self.theta
-        # neighbouring intervals share their end node: it counts once (evaluating it twice costs less than
-        # gathering the rows of one evaluation)
-        self.n_points = int(np.unique(s).size)
-        self.samples = path.evaluate(s)
         self.robot = robot if "torque" in self.need else None
+        # both sides of the path's corners and of friction reversals, after the regular points
+        self._extra = extra_points(path, grid, self.robot)
+        self.n_extra = self._extra[0].size
         # the compiled arithmetic knows the four joint limits; any other kind is checked in numpy
         self.compiled = all(is_joint_limit(name, limit) for name, limit in self.bounds.items())
         self._sides = {name: (np.ascontiguousarray(bounds[name].lower, dtype=float),
                               np.ascontiguousarray(bounds[name].upper, dtype=float))
                        for name in self.need} if self.compiled else {}
+        # a piecewise-linear profile on a path of polynomial pieces without jerk: the whole check compiled
+        self._pieces = path._polynomial_pieces() if self.compiled and kind == "linear" and "jerk" not in self.need \
+            else None
+
+    @cached_property
+    def _points(self):
+        """(k, θ) of every check point (``check_points``) and the path there, evaluated once."""
+        n = self.grid.size - 1
+        u = np.linspace(0.0, 1.0, self.points_per_interval + 2)
+        k = np.concatenate([np.repeat(np.arange(n), u.size), self._extra[0]])
+        theta = np.concatenate([np.tile(u, n), self._extra[1]])
+        s = self.grid[k] + np.diff(self.grid)[k] * theta
+        return k, theta, self.path.evaluate(s)
+
+    @property
+    def k(self) -> np.ndarray:
+        return self._points[0]
+
+    @property
+    def theta(self) -> np.ndarray:
+        return self._points[1]
+
+    @property
+    def samples(self):
+        return self._points[2]
+
+    @cached_property
+    def n_points(self) -> int:
+        """The check points, each once (neighbouring intervals share their end node: it counts once; evaluating
+        it twice costs less than gathering the rows of one evaluation)."""
+        return int(np.unique(self.samples.s).size)
 
     def __call__(self, profile, tolerance: float = DEFAULT_TOLERANCE, repair_above: float | None = None,
                  compiled: bool = True) -> VerificationReport:
@@ -199,6 +227,8 @@ class DenseCheck:
         return self._report(profile, tolerance, k, theta, at_s, worst, violating, peak_k.size)
 
     def _compiled(self, profile, tolerance, repair_above) -> VerificationReport:
+        if self._pieces is not None and profile.kind == "linear":
+            return self._compiled_linear(profile, tolerance, repair_above)
         at = profile.at_points(self.k, self.theta, with_time=False)
         per = self.points_per_interval + 2
         worst, violating, keys = self._limits(at, self.samples, repair_above, self.k.size - self.n_extra, per)
@@ -217,6 +247,25 @@ class DenseCheck:
             at_s = np.concatenate([at_s, peak_at.s])
             violating = np.concatenate([violating, peak_violating])
         return self._report(profile, tolerance, k, theta, at_s, worst, violating, keys.size)
+
+    def _compiled_linear(self, profile, tolerance, repair_above) -> VerificationReport:
+        """The whole check of a piecewise-linear profile in one compiled call (rust/src/dense.rs): the same points,
+        arithmetic and peaks as ``_compiled``; the torque from inverse dynamics on the motion, called back."""
+        torque = None
+        if self.robot is not None:
+            robot = self.robot
+
+            def torque(q, qd, qdd, direction):
+                return np.ascontiguousarray(robot.inverse_dynamics(q, qd, qdd, motion_direction=direction))
+        names = [name for name in UNITS if name in self.need]
+        breaks, coef = self._pieces
+        k, theta, s, largest, violating, n_peaks, n_points = _core.check_linear(
+            breaks, coef, self.path._x_start, self.path._x_length, self.grid, profile.z, profile.node_times,
+            self.points_per_interval + 2,
+            *self._extra, tuple(self._sides.get(name) for name in ("velocity", "acceleration", "torque")),
+            (1.0 + repair_above, 1.0 + repair_above - PEAK_RISE, 1.0 + repair_above - PEAK_SLACK, PEAK_RISE), torque)
+        self.__dict__["n_points"] = n_points
+        return self._report(profile, tolerance, k, theta, s, dict(zip(names, largest)), violating, n_peaks)
 
     def _limits(self, at, samples, repair_above, n_regular, per):
         """The compiled arithmetic at the points of ``at`` (with the path's ``samples`` there): per checked
@@ -239,23 +288,24 @@ class DenseCheck:
 
     def _report(self, profile, tolerance, k, theta, at_s, worst, violating, n_peaks) -> VerificationReport:
         """The report from each checked quantity's (index, ratio, value) of every joint's largest ratio among
-        the points (k, θ) at ``at_s``."""
-        # the time law is the costly part of the profile: evaluate it only where the report needs it
-        where = np.unique(np.concatenate([i for i, _, _ in worst.values()] or [np.empty(0, dtype=int)]))
-        t_at = dict(zip(where.tolist(), profile.at_points(k[where], theta[where]).t)) if where.size else {}
+        the points (k, θ) at ``at_s`` (or (index, ratio, value, s, t), its places already known)."""
+        worst = _placed(profile, k, theta, at_s, worst)
         checks = []
-        for name, (index, largest, values) in worst.items():
+        for name, (_, largest, values, s_at, t_at) in worst.items():
             limit = self.bounds[name]
             # each component's bounds where its largest ratio is, in one call (row j: component j's point)
-            columns = np.arange(index.size)
-            lowers, uppers = (bound[columns, columns].tolist() for bound in limit.bounds_at(at_s[index]))
-            for j, (i, ratio, value) in enumerate(zip(index.tolist(), largest, values)):
+            if is_joint_limit(name, limit):  # constant bounds
+                lowers, uppers = limit.lower.tolist(), limit.upper.tolist()
+            else:
+                columns = np.arange(len(s_at))
+                lowers, uppers = (bound[columns, columns].tolist() for bound in limit.bounds_at(np.asarray(s_at)))
+            quantity = limit.quantity
+            for j, (ratio, value) in enumerate(zip(largest.tolist(), values.tolist())):
                 lower, upper = lowers[j], uppers[j]
-                if np.isinf(upper) and np.isinf(lower):
+                if math.isinf(upper) and math.isinf(lower):
                     continue  # that component's limit is unset: a joint's is reported in ``unset``
-                checks.append(LimitCheck(name, j + 1, float(ratio), float(at_s[i]), float(t_at[i]), float(value),
-                                         upper if value >= 0 else lower, limit.unit_of(j), limit.label(j),
-                                         limit.quantity))
+                checks.append(LimitCheck(name, j + 1, ratio, s_at[j], t_at[j], value, upper if value >= 0 else lower,
+                                         limit.unit_of(j), limit.label(j), quantity))
         if self.steps:
             checks = self._with_steps(profile, checks)
         unset = tuple(f"{limit.quantity} of {limit.label(j)}" for name, limit in self.bounds.items()
@@ -333,6 +383,27 @@ class DenseCheck:
         return k, key - k
 
 
+def _placed(profile, k, theta, at_s, worst: dict) -> dict:
+    """``worst`` {name: (index, ratio, value)} with the s and t [s] (lists) of each index's point added; an entry
+    that has them already stays."""
+    missing = [entry[0] for entry in worst.values() if len(entry) == 3]
+    if not missing:
+        return worst
+    # the time law is the costly part of the profile: evaluate it only where the report needs it
+    index = np.concatenate(missing)
+    where, inverse = np.unique(index, return_inverse=True)
+    times = profile.at_points(k[where], theta[where]).t[inverse].tolist() if where.size else []
+    positions = at_s[index].tolist()
+    out, first = {}, 0
+    for name, entry in worst.items():
+        if len(entry) == 3:
+            last = first + entry[0].size
+            entry = (*entry, positions[first:last], times[first:last])
+            first = last
+        out[name] = entry
+    return out
+
+
 def check_density(grid: np.ndarray, kind: str = "linear") -> int:
     """The default number of check points inside each interval of ``grid`` for profiles of ``kind``: as many as
     keep them CHECK_DENSITY's spacing apart in the widest interval, and at least its fewest."""
@@ -342,15 +413,22 @@ def check_density(grid: np.ndarray, kind: str = "linear") -> int:
 
 
 def check_points(path: JointPath, grid: np.ndarray, points_per_interval: int, robot: Robot | None = None):
-    """(k, θ) of the dense check: both ends and ``points_per_interval`` points inside each interval, both sides
-    of every corner of the path (``path_corners``), and with a robot, both sides of each reversal of a joint with
-    Coulomb friction (``friction_reversals``)."""
+    """(k, θ) of the dense check: both ends and ``points_per_interval`` points inside each interval, then the
+    ``extra_points``."""
     n = grid.size - 1
     u = np.linspace(0.0, 1.0, points_per_interval + 2)
-    k, theta = np.repeat(np.arange(n), u.size), np.tile(u, n)
+    k_extra, theta_extra = extra_points(path, grid, robot)
+    return np.concatenate([np.repeat(np.arange(n), u.size), k_extra]), np.concatenate([np.tile(u, n), theta_extra])
+
+
+def extra_points(path: JointPath, grid: np.ndarray, robot: Robot | None = None):
+    """(k, θ) on both sides of every corner of the path (``path_corners``), and with a robot, both sides of each
+    reversal of a joint with Coulomb friction (``friction_reversals``)."""
     k_corner, theta_corner = path_corners(path, grid)
-    k_extra, theta_extra = friction_reversals(path, grid, robot)
-    return np.concatenate([k, k_corner, k_extra]), np.concatenate([theta, theta_corner, theta_extra])
+    k_turn, theta_turn = friction_reversals(path, grid, robot)
+    if not k_turn.size:
+        return k_corner, theta_corner
+    return np.concatenate([k_corner, k_turn]), np.concatenate([theta_corner, theta_turn])
 
 
 def path_corners(path: JointPath, grid: np.ndarray):
