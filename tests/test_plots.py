@@ -116,3 +116,70 @@ def test_the_title_names_the_robot_and_the_method_and_the_z_label_the_profile():
         labels = fig.axes[0].get_legend_handles_labels()[1]
         assert any(all(word in label for word in words) for label in labels), labels
         assert not any("intervals" in label for label in labels) or method == "linear"
+
+
+@pytest.fixture(scope="module")
+def frame_plan():
+    """A Racer3 tool tip under a speed limit that rises along the path, an acceleration norm and a velocity
+    limit along z: three frame limits with long names."""
+    robot = pp.robots.racer3()
+    frame = pp.FrameLimits("ee_link", linear_speed=lambda s: 0.6 + 0.6 * s, linear_acceleration=6.0,
+                           linear_velocity=[np.inf, np.inf, 0.5], point=(0, 0, 0.1))
+    return pp.plan(pp.paths.random_joint_path(robot, seed=3), pp.Limits(frames=[frame]), robot=robot, grid=60)
+
+
+def _panel(fig, title_start):
+    axes, = [ax for ax in fig.axes if ax.get_title().startswith(title_start)]
+    return {line.get_label(): line for line in axes.get_lines()}
+
+
+def test_a_frame_panel_draws_the_tool_speed_against_its_limit_along_the_path(frame_plan):
+    """The frame kind's own panel: the tip's speed in m/s (recomputed here by Pinocchio's kinematics of the
+    samples) under the dashed limit 0.6 + 0.6 s at each sample's s; it reaches the limit and stays below it."""
+    from pathpacer.frame_kinematics import FrameKinematics
+    from pathpacer.plot import result_figure
+    fig = result_figure(frame_plan, dt_s=frame_plan.duration_s / 500)
+    lines = _panel(fig, "linear speed of frame 'ee_link' at (0, 0, 0.1) m [m/s] against its limit")
+    samples = frame_plan.sample(frame_plan.duration_s / 500)
+    tip = FrameKinematics(frame_plan.trajectory.robot, "ee_link", (0, 0, 0.1))
+    speed = np.linalg.norm(tip.of_motion(samples.q, samples.qd, samples.qdd).velocity, axis=1)
+    np.testing.assert_allclose(lines["linear speed"].get_ydata(), speed, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(lines["limit"].get_ydata(), 0.6 + 0.6 * samples.s)
+    ratio = speed / (0.6 + 0.6 * samples.s)
+    assert 0.999 < ratio.max() <= 1 + 1e-3
+    axes = _panel(fig, "linear velocity of frame")          # per axis: only z is bounded, on both sides
+    assert {"along x", "along y", "along z", "limit along z"} <= set(axes)
+    assert "limit along x" not in axes
+
+
+def test_a_limit_of_ones_own_gets_its_panel_from_its_kind(tmp_path):
+    """A kind without a panel of its own gets the base's: each component divided by its limit."""
+    namespace = {}
+    guide = Path(__file__).resolve().parents[1] / "docs" / "adding-a-limit.md"
+    import re
+    source, = re.findall(r"```python\n(.*?)```", guide.read_text(), flags=re.S)
+    exec(compile(source.split("robot = pp.robots")[0], str(guide), "exec"), namespace)
+    robot = pp.robots.racer3()
+    result = pp.plan(pp.paths.random_joint_path(robot, seed=1), pp.Limits(extra=[namespace["JointSpaceSpeed"](3.0)]),
+                     robot=robot, grid=40)
+    from pathpacer.plot import result_figure
+    fig = result_figure(result, dt_s=result.duration_s / 400)
+    line = _panel(fig, "joint-space speed [rad/s], divided by its limit")["joint-space speed"]
+    samples = result.sample(result.duration_s / 400)
+    np.testing.assert_allclose(line.get_ydata(), np.linalg.norm(samples.qd, axis=1) / 3.0)
+
+
+def test_no_legend_of_a_plot_with_long_frame_limit_names_leaves_the_figure(frame_plan):
+    from pathpacer.plot import result_figure
+    fig = result_figure(frame_plan)
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    legends = list(fig.legends) + [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
+    assert len(legends) == 5                                     # z panel's, the joints', one per frame limit
+    labels = [text.get_text() for text in fig.axes[0].get_legend().get_texts()]
+    assert any(label.startswith("linear acceleration norm") for label in labels)
+    for legend in legends:
+        box = legend.get_window_extent(renderer)
+        assert fig.bbox.x0 <= box.x0 and box.x1 <= fig.bbox.x1, [t.get_text() for t in legend.get_texts()]
+        for ax in fig.axes:
+            assert not _overlaps(box, ax.get_window_extent(renderer)), (legend, ax.get_title())

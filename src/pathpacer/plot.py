@@ -1,37 +1,38 @@
 """PNG plots of a plan or a sampled trajectory (matplotlib, Agg backend: no display needed).
 
-``plot_result``: z(s) against the speed-limit curve (joint velocities and frame speeds), with a bar per limit
-along s where it binds; then joint velocity, acceleration, jerk (when a jerk limit is imposed) and torque over
-time, each divided by its limit so that all joints share one axis with ±1 lines, shaded where some joint is
-above 99 % of its limit; then a panel for each other limit (a frame point's speed, velocity, acceleration:
-each component divided by its limit). ``plot_samples``: the time panels alone, for an exported trajectory. ``result_figure`` and ``samples_figure``
-give the matplotlib Figure instead, to change before saving. Legends sit right of the panels (in columns for
-many joints), so that none covers a curve; the title names the robot and the method.
+``plot_result``: z(s) against the speed-limit curve (every limit that caps z alone: joint velocities, frame
+speeds), with a bar per limit along s where it binds; then a panel over time for each limit, drawn by its
+limit kind (``LimitKind.panel``: the joint limits each joint divided by its limit, so that all joints share
+one axis with ±1 lines; a frame point's speed or acceleration against its limit, which may vary along the
+path), shaded where it is above 99 %; a joint quantity without a limit is drawn in its unit. ``plot_samples``:
+the time panels alone, for an exported trajectory. ``result_figure`` and ``samples_figure`` give the matplotlib
+Figure instead, to change before saving. Legends sit right of the panels (the joints' in columns for many
+joints), so that none covers a curve; the title names the robot and the method.
 """
 
 from __future__ import annotations
 
+import textwrap
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from .errors import InvalidInput
-from .kinds import AtPoints, Motion, as_kinds, combined_caps, is_joint_limit
+from .kinds import JOINT_KINDS, AtPoints, Motion, as_kinds, combined_caps
 from .kinds.base import axis_caps
-from .limits import JointBounds, Limits, units
+from .limits import JointBounds, Limits
 
 BINDING = 0.99          # shade where some joint is above this fraction of its limit
 #: binding stretches closer than this fraction of the plotted span are drawn as one (a piecewise-linear z
 #: touches a limit at both ends of each interval and dips between them)
 MERGE_GAP = 0.02
-_PANELS = (("velocity", "qd", "joint velocity"), ("acceleration", "qdd", "joint acceleration"),
-           ("jerk", "qddd", "joint jerk"), ("torque", "tau", "joint torque"))
-_COLOURS = {"velocity": "C0", "acceleration": "C2", "jerk": "C6", "torque": "C4"}
-_OTHER_COLOURS = ("C5", "C8", "C9", "C7", "C3", "C1")   # the bars of the other limits, in turn
+_SPARE_COLOURS = ("C5", "C8", "C9", "C7", "C3", "C1")   # the bars of limits without a colour of their own, in turn
 _FORMATS = (".png", ".pdf", ".svg")
 FIGURE_WIDTH_IN = 12.0
 DPI = 110
 LEGEND_FROM = 0.80      # the axes end here (a fraction of the width); the legends are drawn right of it
+LEGEND_CHARACTERS = 30  # longer legend entries are wrapped: the column right of LEGEND_FROM holds about this many
 
 
 def _pyplot():
@@ -57,33 +58,73 @@ def velocity_limit_curve(path, s, velocity: JointBounds) -> np.ndarray:
     return axis_caps(path.evaluate(np.asarray(s, dtype=float)).dq, velocity.lower, velocity.upper).min(axis=1)
 
 
-def binding_masks(samples, bounds, level: float = BINDING) -> dict[str, np.ndarray]:
-    """Per imposed limit, the samples (M,) where some joint (or component) is above ``level`` of it."""
+@dataclass(eq=False)
+class PanelView:
+    """What a limit kind's ``panel`` draws from: the motion (``kinds.Motion``) at the times ``t`` (M,) [s] and
+    path parameters ``s`` (M,), the joints' names, and the drawing the panels share."""
+
+    t: np.ndarray
+    s: np.ndarray
+    motion: Motion
+    joint_names: tuple
+    binding: float = BINDING
+
+    @classmethod
+    def of(cls, samples) -> "PanelView":
+        """The view of a SampledTrajectory (its tau column as the torque; s = 0 where the file has none)."""
+        s = samples.s if samples.s is not None else np.zeros_like(samples.t)
+        names = samples.joint_names or tuple(f"joint {j + 1}" for j in range(samples.n_joints))
+        return cls(samples.t, s, Motion(samples.q, samples.qd, samples.qdd, samples.qddd, s=s, torque=samples.tau),
+                   tuple(names))
+
+    def shade(self, ax, mask, label: str | None = None):
+        """Shade the stretches of time where ``mask`` (M,) holds (the first one labelled ``label``)."""
+        t = self.t
+        for number, (start, stop) in enumerate(binding_spans(t, mask, MERGE_GAP * (t[-1] - t[0]))):
+            ax.axvspan(start, max(stop, start + 1e-3 * (t[-1] - t[0])), color="C1", alpha=0.18, lw=0,
+                       label=label if number == 0 else None)
+
+    def side_legend(self, ax):
+        """The panel's own legend, right of it (long entries wrapped)."""
+        handles, labels = ax.get_legend_handles_labels()
+        ax.legend(handles, [_wrapped(label) for label in labels], loc="upper left", bbox_to_anchor=(1.01, 1.0),
+                  fontsize=8, frameon=False, borderaxespad=0.0)
+
+    def finish(self, ax, ylabel: str, title: str):
+        ax.set_ylabel(ylabel)
+        ax.set_title(title, fontsize=10)
+        ax.set_xlim(self.t[0], self.t[-1])
+        ax.grid(alpha=0.3)
+        ax.set_xlabel("time t [s]")
+
+
+def binding_masks(samples, bounds, level: float = BINDING, view: PanelView | None = None) -> dict[str, np.ndarray]:
+    """Per imposed limit, the samples (M,) where some joint (or component) is above ``level`` of it (limits the
+    samples hold no values of, such as a jerk without a qddd column, are left out); ``view``: the samples'
+    PanelView, if made already."""
+    view = view or PanelView.of(samples)
     masks = {}
-    for quantity, attribute, _ in _PANELS:
-        values = getattr(samples, attribute)
-        if quantity in bounds and values is not None:
-            masks[quantity] = np.any(np.abs(_normalised(np.asarray(values, dtype=float), bounds[quantity])) > level,
-                                     axis=1)
-    for name, shown in _other_limits(samples, bounds).items():
-        masks[name] = np.any(np.abs(shown) > level, axis=1)
+    for name, limit in as_kinds(bounds).items():
+        values = limit.values(view.motion)
+        if values is not None:
+            masks[name] = np.any(np.abs(limit.normalised(np.asarray(values, dtype=float), view.s)) > level, axis=1)
     return masks
 
 
-def _other_limits(samples, bounds) -> dict[str, np.ndarray]:
-    """Each limit other than the four joint limits (a frame point's speed …) along the samples, each component
-    divided by its limit on the side of its sign (+1 the upper limit, −1 the lower one): (M, c) by name."""
-    others = {name: limit for name, limit in as_kinds(bounds).items() if not is_joint_limit(name, limit)}
-    if not others:
-        return {}
-    s = samples.s if samples.s is not None else np.zeros_like(samples.t)
-    motion = Motion(samples.q, samples.qd, samples.qdd, samples.qddd, None, None, s)
-    out = {}
-    for name, limit in others.items():
-        values = limit.values(motion)
-        lower, upper = limit.bounds_at(s)
-        out[name] = np.where(values >= 0, values / upper, values / -lower)
-    return out
+def drawn_limits(samples, bounds, view: PanelView | None = None) -> dict:
+    """The limits drawn over time, in the order of their panels: those whose components are the joints first
+    (each joint quantity of the registry: its limit, or without one that quantity in its unit, when its kind
+    draws it unlimited), then the others; only those the samples hold values of."""
+    bounds = as_kinds(bounds)
+    kinds = getattr(samples, "joint_kinds", None)
+    candidates = {}
+    for name, kind in JOINT_KINDS.items():
+        if name in bounds or kind.drawn_unlimited:
+            candidates[name] = bounds.get(name) or kind.unlimited(name, samples.n_joints, kinds, samples.joint_names)
+    candidates.update(bounds)
+    view = view or PanelView.of(samples)
+    drawn = {name: limit for name, limit in candidates.items() if limit.values(view.motion) is not None}
+    return dict(sorted(drawn.items(), key=lambda item: not item[1].shares_legend))
 
 
 def binding_spans(x, mask, merge_gap: float = 0.0) -> list[tuple[float, float]]:
@@ -120,58 +161,56 @@ def result_figure(result, dt_s: float | None = None, title: str | None = None):
     plt = _pyplot()
     samples = result.sample(dt_s if dt_s is not None else result.duration_s / 2000)
     bounds = as_kinds(result.limits)
-    panels = _present_panels(samples, bounds)
-    other = _other_limits(samples, bounds)
-    count = len(panels) + len(other)
+    view = PanelView.of(samples)
+    drawn = drawn_limits(samples, bounds, view)
+    count = len(drawn)
     fig, axes = plt.subplots(1 + count, 1, figsize=(FIGURE_WIDTH_IN, 3.0 * (1 + count)),
                              gridspec_kw={"height_ratios": [1.2] + [1] * count})
     ax = axes[0]
     s_dense = np.linspace(result.grid[0], result.grid[-1], 2000)
     z_max = float(np.max(result.z))
-    speeds = [limit.quantity for limit in bounds.values() if limit.caps_z]
+    speeds = [limit.short_label for limit in bounds.values() if limit.caps_z]
     if speeds:
         curve = combined_caps(bounds, AtPoints(result.trajectory.base_path.evaluate(s_dense)))
-        what = "min over joints" if speeds == ["velocity"] else ", ".join(dict.fromkeys(speeds))
-        ax.plot(s_dense, curve, color="0.35", lw=1.5, ls="--", label=f"speed-limit curve\n({what})")
+        ax.plot(s_dense, curve, color="0.35", lw=1.5, ls="--", label=f"speed-limit curve ({', '.join(speeds)})")
         z_max = max(z_max, float(np.min(curve)))
     profile = result.profile
     if getattr(profile, "kind", "") == "bspline":
         ax.plot(s_dense, result.trajectory.z_at(s_dense), color="C3", lw=1.8,
-                label=f"planned z: cubic B-spline,\n{profile.basis.n_control} control points")
+                label=f"planned z: cubic B-spline, {profile.basis.n_control} control points")
         ax.plot(result.grid, result.z, ls="none", color="C3", marker=".", ms=3,
                 label=f"z at the {result.grid.size} grid points")
     else:
         ax.plot(result.grid, result.z, color="C3", lw=1.8, marker=".", ms=3,
-                label=f"planned z: piecewise linear,\n{result.grid.size - 1} intervals")
+                label=f"planned z: piecewise linear, {result.grid.size - 1} intervals")
     # one bar per limit along s, where some joint is above 99 % of it
     span = float(result.grid[-1] - result.grid[0])
-    others = iter(_OTHER_COLOURS * len(bounds))
-    for row, (quantity, mask) in enumerate(binding_masks(samples, bounds).items()):
+    spare = iter(_SPARE_COLOURS * len(bounds))
+    for row, (name, mask) in enumerate(binding_masks(samples, bounds, view=view).items()):
         bottom = 0.012 + 0.05 * row
-        colour = _COLOURS.get(quantity) or next(others)
+        limit = bounds[name]
+        colour = limit.colour or next(spare)
         spans = binding_spans(samples.s, mask, MERGE_GAP * span)
         for start, stop in spans:
             ax.axvspan(start, max(stop, start + 1e-3 * span), bottom, bottom + 0.04, color=colour, alpha=0.75, lw=0)
-        limit = bounds[quantity]
-        if not is_joint_limit(quantity, limit):   # "linear speed (tool0)": the legend is narrow
-            frame = getattr(limit, "frame", "")
-            quantity = f"{limit.quantity} ({frame})" if frame else limit.quantity
-        label = f"{quantity} binds (> {100 * BINDING:g} %)" if spans else f"{quantity} never above {100 * BINDING:g} %"
+        label = (f"{limit.short_label} binds (> {100 * BINDING:g} %)" if spans
+                 else f"{limit.short_label} never above {100 * BINDING:g} %")
         ax.plot([], [], color=colour, lw=6, alpha=0.75 if spans else 0.2, label=label)
     ax.set_ylim(0, 1.5 * z_max if z_max > 0 else 1.0)
     ax.set_xlim(result.grid[0], result.grid[-1])
     ax.set_xlabel("path parameter s [-]")
     ax.set_ylabel("z = ṡ² [1/s²]")
     ax.set_title("squared path speed along the path; bars: where each limit binds", fontsize=10)
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False, borderaxespad=0.0)
+    handles, labels = ax.get_legend_handles_labels()
+    ax.legend(handles, [_wrapped(label) for label in labels], loc="upper left", bbox_to_anchor=(1.01, 1.0),
+              fontsize=8, frameon=False, borderaxespad=0.0)
     ax.grid(alpha=0.3)
-    _time_panels(axes[1:], samples, bounds, panels)
-    _other_panels(axes[1 + len(panels):], samples, bounds, other)
+    shared = _draw(axes[1:], view, drawn)
     robot = result.trajectory.robot
     heading = title or (f"{robot.name if robot is not None else 'no robot'}: {result.method} method, grid "
                         f"{result.grid.size - 1} (rows: {result.row_rule}), duration {result.duration_s:.4f} s, "
                         f"dense check {'passed' if result.report.passed else 'FAILED'}")
-    _finish(fig, axes[:1 + len(panels)], len(panels), heading)   # the joints' legend, beside their panels
+    _finish(fig, shared, heading)   # the joints' legend, beside their panels
     return fig
 
 
@@ -195,92 +234,36 @@ def samples_figure(samples, limits, title: str | None = None, robot=None):
         bounds = limits.bounds(samples.n_joints, robot=robot)
     else:
         bounds = dict(limits)
-    panels = _present_panels(samples, bounds)
-    other = _other_limits(samples, bounds)
-    count = len(panels) + len(other)
-    fig, axes = plt.subplots(count, 1, figsize=(FIGURE_WIDTH_IN, 3.0 * count), squeeze=False)
-    axes = axes[:, 0]
-    _time_panels(axes, samples, bounds, panels)
-    _other_panels(axes[len(panels):], samples, bounds, other)
-    _finish(fig, axes[:len(panels)], len(panels), title or f"trajectory: duration {samples.duration_s:.4f} s, "
-                                         f"{samples.t.size} samples")
+    view = PanelView.of(samples)
+    drawn = drawn_limits(samples, bounds, view)
+    fig, axes = plt.subplots(len(drawn), 1, figsize=(FIGURE_WIDTH_IN, 3.0 * len(drawn)), squeeze=False)
+    shared = _draw(axes[:, 0], view, drawn)
+    _finish(fig, shared, title or f"trajectory: duration {samples.duration_s:.4f} s, {samples.t.size} samples")
     return fig
 
 
 def panel_quantities(samples, bounds) -> list[str]:
-    """The quantities drawn over time: velocity, acceleration, jerk (only with a jerk limit), torque (only with
-    torques in the samples)."""
-    return [quantity for quantity, _, _ in _present_panels(samples, bounds)]
+    """The limits (by name) drawn over time, in order: velocity, acceleration, jerk (only with a jerk limit),
+    torque (only with torques in the samples), then the other limits (a frame point's …)."""
+    return list(drawn_limits(samples, bounds))
 
 
-def _present_panels(samples, bounds):
-    return [p for p in _PANELS if getattr(samples, p[1]) is not None and (p[0] != "jerk" or "jerk" in bounds)]
+def _draw(axes, view: PanelView, drawn: dict) -> list:
+    """Each limit's panel on its axes; returns the axes whose curves share the joints' legend."""
+    for ax, limit in zip(axes, drawn.values()):
+        limit.panel(ax, view)
+    return [ax for ax, limit in zip(axes, drawn.values()) if limit.shares_legend]
 
 
-def _normalised(values: np.ndarray, bound: JointBounds) -> np.ndarray:
-    """value / limit on the side of its sign: +1 is the upper limit, −1 the lower one."""
-    return np.where(values >= 0, values / bound.upper, values / -bound.lower)
+def _wrapped(label: str) -> str:
+    """``label`` in lines of at most LEGEND_CHARACTERS (a number and its "%" kept together)."""
+    return "\n".join(textwrap.fill(line.replace(" %", "\u00a0%"), LEGEND_CHARACTERS) for line in label.split("\n"))
 
 
-def _time_panels(axes, samples, bounds, panels):
-    t = samples.t
-    names = samples.joint_names or tuple(f"joint {j + 1}" for j in range(samples.n_joints))
-    for ax, (quantity, attribute, label) in zip(axes, panels):
-        values = np.asarray(getattr(samples, attribute), dtype=float)
-        bound = bounds.get(quantity)
-        if bound is not None:
-            shown = _normalised(values, bound)
-            binding = np.any(np.abs(shown) > BINDING, axis=1)
-            for number, (start, stop) in enumerate(binding_spans(t, binding, MERGE_GAP * (t[-1] - t[0]))):
-                ax.axvspan(start, max(stop, start + 1e-3 * (t[-1] - t[0])), color="C1", alpha=0.18, lw=0,
-                           label=f"some joint > {100 * BINDING:g} % of its limit" if number == 0 else None)
-            for level in (1.0, -1.0):
-                ax.axhline(level, color="k", lw=1.0, ls="--")
-            ax.set_ylabel(f"{quantity} / limit [-]")
-            ax.set_ylim(-1.15, 1.15)
-            worst = float(np.max(np.abs(shown)))
-            ax.set_title(f"{label}, divided by its limit (largest {100 * worst:.1f} %)", fontsize=10)
-        else:
-            shown = values
-            ax.set_ylabel(f"{quantity} [{units(quantity, getattr(samples, 'joint_kinds', None))}]")
-            ax.set_title(f"{label} (no limit imposed)", fontsize=10)
-        for j in range(samples.n_joints):
-            ax.plot(t, shown[:, j], lw=1.2, color=f"C{j % 10}", label=names[j])
-        ax.set_xlim(t[0], t[-1])
-        ax.grid(alpha=0.3)
-        ax.set_xlabel("time t [s]")
-
-
-def _other_panels(axes, samples, bounds, shown: dict):
-    """A panel per other limit (``_other_limits``): each component over time, divided by its limit."""
-    t = samples.t
-    for ax, (name, values) in zip(axes, shown.items()):
-        limit = bounds[name]
-        binding = np.any(np.abs(values) > BINDING, axis=1)
-        for start, stop in binding_spans(t, binding, MERGE_GAP * (t[-1] - t[0])):
-            ax.axvspan(start, max(stop, start + 1e-3 * (t[-1] - t[0])), color="C1", alpha=0.18, lw=0)
-        signed = bool((values < 0).any())
-        for level in (1.0, -1.0) if signed else (1.0,):
-            ax.axhline(level, color="k", lw=1.0, ls="--")
-        several = values.shape[1] > 1
-        for j in range(values.shape[1]):
-            ax.plot(t, values[:, j], lw=1.4, color=f"C{j}" if several else "C3", label=f"along {'xyz'[j]}")
-        if several:
-            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False, borderaxespad=0.0)
-        ax.set_ylim(-1.15 if signed else 0.0, 1.15)
-        ax.set_ylabel(f"{limit.quantity} / limit [-]")
-        ax.set_title(f"{name} [{limit.unit_of(0)}], divided by its limit (largest "
-                     f"{100 * float(np.max(np.abs(values))):.1f} %)", fontsize=10)
-        ax.set_xlim(t[0], t[-1])
-        ax.grid(alpha=0.3)
-        ax.set_xlabel("time t [s]")
-
-
-def _finish(fig, axes, n_time_panels, title):
-    """Title, and the joints' legend (with the shading) right of the time panels, in as many columns as it needs
-    to stay within their height: no legend covers a curve."""
+def _finish(fig, time_axes, title):
+    """Title, and the joints' legend (with the shading) right of the panels ``time_axes``, in as many columns
+    as it needs to stay within their height: no legend covers a curve."""
     handles, labels = [], []
-    time_axes = list(axes[-n_time_panels:]) if n_time_panels else []
     for ax in time_axes:
         for handle, label in zip(*ax.get_legend_handles_labels()):
             if label not in labels:
@@ -295,8 +278,9 @@ def _finish(fig, axes, n_time_panels, title):
         bottom = time_axes[-1].get_position().y0
         rows = max(1, int((top - bottom) * height_in / 0.22))          # 9 pt entries, ~0.22 in apart
         columns = -(-len(labels) // rows)
-        fig.legend(handles, labels, loc="upper left", bbox_to_anchor=(LEGEND_FROM + 0.01, top), ncol=columns,
-                   fontsize=8, frameon=False, borderaxespad=0.0)
+        fig.legend(handles, [_wrapped(label) for label in labels], loc="upper left",
+                   bbox_to_anchor=(LEGEND_FROM + 0.01, top), ncol=columns, fontsize=8, frameon=False,
+                   borderaxespad=0.0)
         if columns > 1:
             fig.set_figwidth(FIGURE_WIDTH_IN + (columns - 1) * 1.6)
             fig.subplots_adjust(right=LEGEND_FROM * FIGURE_WIDTH_IN / fig.get_figwidth())

@@ -13,7 +13,9 @@ planner, the dense check, the diagnosis, the plots and ``pathpacer check`` itera
   column bounds where z is a variable itself and rows elsewhere (``cap_rows``);
 - ``values(motion)`` (M, c) along a motion: the profile's motion at the check points, or sampled;
 - ``hint`` (what to change when it makes a path infeasible) and ``raise_in_units(σ, scale)``;
-- ``panel`` (its plot: a title) and its job/CLI spelling (``job_key``, ``cli_flag``).
+- ``panel(ax, view)``: its plot over time (``plot.PanelView``: the motion, t, s, the shared drawing);
+  ``short_label``, ``colour`` and ``shares_legend`` for the plot's legends;
+- its job/CLI spelling (``job_key``, ``cli_flag``: ``kinds.spelling``).
 """
 
 from __future__ import annotations
@@ -40,6 +42,8 @@ class LimitKind:
     rows_in_square = False  # its rows bound the square of the quantity (speeds: ‖p'‖² z ≤ V²)
     time_power = 0          # in a time unit of T seconds the limit's value is value · T^time_power
     _factor = 1.0           # that T^time_power, once in a time unit
+    colour = None           # its bar's colour in a plan's plot (None: the next spare one)
+    shares_legend = False   # its components are the joints: their legend stands once beside all such panels
 
     def label(self, j: int) -> str:
         """What component j (0-based) is: "joint 3", "frame 'tool0' along x" ("" for a single value)."""
@@ -69,6 +73,35 @@ class LimitKind:
 
     def ratio(self, values: np.ndarray, s) -> np.ndarray:
         return ratio(values, *self.bounds_at(s))
+
+    def normalised(self, values: np.ndarray, s) -> np.ndarray:
+        """Each value divided by its limit on the side of its sign, signed: +1 the upper limit, −1 the lower one."""
+        lower, upper = self.bounds_at(s)
+        return np.where(values >= 0, values / upper, values / -lower)
+
+    @property
+    def short_label(self) -> str:
+        """What the plot's legends call it: "linear speed (tool0)", "joint velocity"."""
+        return self.quantity
+
+    def panel(self, ax, view) -> None:
+        """Draw it over time on the matplotlib Axes ``ax``; ``view`` (``plot.PanelView``) holds the motion, its
+        times t and path parameters s, and the panels' shared drawing. By default each component divided by its
+        limit, shaded where some component is above ``view.binding`` of it."""
+        shown = self.normalised(self.values(view.motion), view.s)
+        view.shade(ax, np.any(np.abs(shown) > view.binding, axis=1))
+        signed = bool((shown < 0).any())
+        for level in (1.0, -1.0) if signed else (1.0,):
+            ax.axhline(level, color="k", lw=1.0, ls="--")
+        several = shown.shape[1] > 1
+        for j in range(shown.shape[1]):
+            ax.plot(view.t, shown[:, j], lw=1.4, color=f"C{j % 10}" if several else "C3",
+                    label=self.label(j) or self.quantity)
+        if several:
+            view.side_legend(ax)
+        ax.set_ylim(-1.15 if signed else 0.0, 1.15)
+        view.finish(ax, f"{self.quantity} / limit [-]", f"{self.name} [{self.unit_of(0)}], divided by its limit "
+                    f"(largest {100 * float(np.max(np.abs(shown))):.1f} %)")
 
     def in_time_unit(self, seconds: float) -> "LimitKind":
         """The same limit in a time unit of ``seconds``, for the solvers' well-scaled problem."""
@@ -141,14 +174,17 @@ class AtPoints:
 
 
 class Motion:
-    """A motion at M instants: joint positions ``q`` [rad], ``qd``, ``qdd``, ``qddd`` (each (M, n)) and, when first
-    asked, its joint torque (inverse dynamics of ``robot``, friction against sign(``direction``)) and the motion
-    of any frame point (Pinocchio's kinematics on q, q̇, q̈)."""
+    """A motion at M instants: joint positions ``q`` [rad], ``qd``, ``qdd``, ``qddd`` (each (M, n); ``qddd`` None
+    when unknown) and, when first asked, its joint torque (inverse dynamics of ``robot``, friction against
+    sign(``direction``); ``torque`` when given, None without either) and the motion of any frame point
+    (Pinocchio's kinematics on q, q̇, q̈)."""
 
-    def __init__(self, q, qd, qdd, qddd=None, robot=None, direction=None, s=None):
+    def __init__(self, q, qd, qdd, qddd=None, robot=None, direction=None, s=None, torque=None):
         self.q, self.qd, self.qdd, self.qddd = q, qd, qdd, qddd
         self.robot, self.direction, self.s = robot, direction, s
         self._frames = {}
+        if torque is not None:
+            self.__dict__["torque"] = torque   # the cached property's value
 
     @classmethod
     def along(cls, samples, z, dz, d2z, robot=None) -> "Motion":
@@ -160,8 +196,10 @@ class Motion:
                    samples.dq, samples.s)
 
     @cached_property
-    def torque(self) -> np.ndarray:
+    def torque(self) -> np.ndarray | None:
         """Joint torque (M, n) [N·m] from inverse dynamics on the motion itself (RNEA plus friction)."""
+        if self.robot is None:
+            return None
         return self.robot.inverse_dynamics(self.q, self.qd, self.qdd, motion_direction=self.direction)
 
     def frame(self, kinematics):

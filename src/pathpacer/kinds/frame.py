@@ -42,6 +42,33 @@ class FrameLimit(LimitKind):
         return f"{self.where} along {AXES[j]}" if self.axes else self.where
 
     @property
+    def short_label(self) -> str:
+        return f"{self.quantity} ({self.frame})"
+
+    def panel(self, ax, view) -> None:
+        """The quantity over time in its unit, each component against its limit (dashed: it may vary along the
+        path, so with s(t)), shaded where some component is above ``view.binding`` of it."""
+        values = self.values(view.motion)
+        lower, upper = self.bounds_at(view.s)
+        ratio = self.ratio(values, view.s)
+        view.shade(ax, np.any(ratio > view.binding, axis=1))
+        several = values.shape[1] > 1
+        for j in range(values.shape[1]):
+            colour = f"C{j}" if several else "C3"
+            ax.plot(view.t, values[:, j], lw=1.4, color=colour, label=f"along {AXES[j]}" if several else self.quantity)
+            for side, bound in (("upper", upper[:, j]), ("lower", lower[:, j])):
+                if np.isfinite(bound).all():
+                    ax.plot(view.t, bound, lw=1.0, ls="--", color=colour if several else "k",
+                            label=None if side == "lower" else f"limit along {AXES[j]}" if several else "limit")
+        finite = [a[np.isfinite(a)] for a in (values, upper, lower)]
+        top = max([float(np.max(a)) for a in finite if a.size] + [0.0])
+        bottom = min([float(np.min(a)) for a in finite if a.size] + [0.0])
+        ax.set_ylim(1.15 * bottom, 1.15 * top if top > 0 else 1.0)
+        view.side_legend(ax)
+        view.finish(ax, f"{self.quantity} [{self.unit}]", f"{self.name} [{self.unit}] against its limit (largest "
+                    f"{100 * float(np.max(ratio)):.1f} % of it)")
+
+    @property
     def job_key(self) -> str:
         return f"limits.frames[].{self.field}"
 

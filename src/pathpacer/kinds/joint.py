@@ -7,13 +7,21 @@ from dataclasses import replace
 import numpy as np
 
 from ..formulations.rows import RowBlock
-from ..limits import JointBounds
+from ..limits import JointBounds, units
 from .base import LimitKind
 
 
 class JointLimit(JointBounds, LimitKind):
     """A limit on one quantity of every joint, within [lower_j, upper_j]; a kind subclasses it with its rows
     and its value along a motion."""
+
+    shares_legend = True
+    drawn_unlimited = True   # a trajectory's plot shows this quantity in its unit where no limit is imposed
+
+    @classmethod
+    def unlimited(cls, name: str, n_joints: int, kinds=None, joint_names=None) -> "JointLimit":
+        """The kind with every joint's limit unset: what a plot draws for a quantity without a limit."""
+        return cls(name, np.full(n_joints, -np.inf), np.full(n_joints, np.inf), kinds, joint_names)
 
     @property
     def quantity(self) -> str:
@@ -36,6 +44,32 @@ class JointLimit(JointBounds, LimitKind):
 
     def unit_of(self, j: int) -> str:
         return self.unit(j)
+
+    @property
+    def short_label(self) -> str:
+        return f"joint {self.name}"
+
+    def panel(self, ax, view) -> None:
+        """Every joint's value over time divided by its limit (±1 the limits), shaded where some joint is above
+        ``view.binding`` of its limit; in its unit when no joint's limit is set."""
+        values = np.asarray(self.values(view.motion), dtype=float)
+        if self.unset.size < self.components:
+            shown = self.normalised(values, view.s)
+            view.shade(ax, np.any(np.abs(shown) > view.binding, axis=1),
+                       f"some joint > {100 * view.binding:g} % of its limit")
+            for level in (1.0, -1.0):
+                ax.axhline(level, color="k", lw=1.0, ls="--")
+            ax.set_ylim(-1.15, 1.15)
+            ylabel = f"{self.name} / limit [-]"
+            title = f"{self.short_label}, divided by its limit (largest {100 * float(np.max(np.abs(shown))):.1f} %)"
+        else:
+            shown = values
+            ylabel = f"{self.name} [{units(self.name, self.kinds)}]"
+            title = f"{self.short_label} (no limit imposed)"
+        names = view.joint_names
+        for j in range(shown.shape[1]):
+            ax.plot(view.t, shown[:, j], lw=1.2, color=f"C{j % 10}", label=names[j])
+        view.finish(ax, ylabel, title)
 
     def bounds_at(self, s) -> tuple[np.ndarray, np.ndarray]:
         shape = (np.size(s), self.upper.size)

@@ -11,6 +11,7 @@ class JointAcceleration(JointLimit):
     """Acceleration [rad/s²] of every joint."""
 
     time_power = 2
+    colour = "C2"
     hint = "raise the acceleration limit or lower the boundary speeds"
 
     def blocks(self, at, quantity: int, **_):

@@ -12,6 +12,8 @@ class JointJerk(JointLimit):
     """Jerk [rad/s³] of every joint (needs a smooth profile: z'' bounded)."""
 
     time_power = 3
+    colour = "C6"
+    drawn_unlimited = False   # a plot shows the jerk only under a jerk limit
     hint = "raise the jerk limit or lower the boundary speeds"
 
     def moves(self, at) -> bool:

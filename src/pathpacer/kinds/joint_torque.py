@@ -16,6 +16,7 @@ class JointTorque(JointLimit):
     """Torque [N·m] of every joint (needs a robot model)."""
 
     needs_robot = True
+    colour = "C4"
     time_power = 2
     hint = "raise the torque limit, slow the boundary speeds, or move the path away from this pose"
 

@@ -14,6 +14,7 @@ class JointVelocity(JointLimit):
     caps_z = True
     rows_in_square = True
     time_power = 1
+    colour = "C0"
     hint = "raise the velocity limit or lower the boundary speeds"
 
     def joint_caps(self, dq: np.ndarray) -> np.ndarray:
