@@ -54,6 +54,14 @@ def test_check_recomputes_the_tool_speed_and_fails_a_lower_limit_naming_the_fram
     assert code == 1 and "EXCEEDED" in out and "frame 'tool0'" in out and "125.0" in out
 
 
+def test_checks_printout_keeps_its_columns_for_long_frame_limit_names(ur5_plan, capsys):
+    code, out, _ = run(capsys, "check", ur5_plan / "T.csv", "--robot", UR5, "--max-tool-speed", 0.25,
+                       "--max-tool-acceleration", 100)
+    rows = [line for line in out.splitlines() if line.startswith("  ") and " %  " in line]
+    assert code == 0 and any("linear acceleration norm " in row for row in rows) and len(rows) >= 5
+    assert len({row.index(" %  ") for row in rows}) == 1, rows        # the percentages stand in one column
+
+
 def test_the_plot_has_a_panel_per_frame_limit(ur5_plan, capsys):
     code, _, _ = run(capsys, "plot", ur5_plan / "T.csv", "--robot", UR5, "--max-tool-speed", 0.25, "--out",
                      ur5_plan / "plot.png")

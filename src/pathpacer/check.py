@@ -286,23 +286,30 @@ def _consistency(samples: SampledTrajectory, velocity: JointBounds | None, allow
 
 # ------------------------------------------------------------------------------------------- printing
 
-def format_finding(finding: Finding, joint_names=None) -> str:
-    """One line of ``pathpacer check``'s printout."""
+def format_finding(finding: Finding, joint_names=None, width: int = 13) -> str:
+    """One line of ``pathpacer check``'s printout, the finding's name in a column ``width`` wide."""
+    name = f"{finding.name:<{width}}"
     if not finding.checked:
-        return f"  {finding.name:<13} not checked: {finding.detail}"
+        return f"  {name} not checked: {finding.detail}"
     verdict = "ok" if finding.passed else "EXCEEDED"
     where = f"{finding.label or joint_label(finding.joint - 1, joint_names)} at t = {finding.t_s:.4f} s"
     if finding.name == "consistency":
-        return (f"  {finding.name:<13}{100 * finding.ratio:8.3f} %  {where}: qd differs from the derivative of q "
+        return (f"  {name}{100 * finding.ratio:8.3f} %  {where}: qd differs from the derivative of q "
                 f"by {abs(finding.value):.3g} {finding.unit or 'rad/s'}, relative to the {finding.detail} (allowed "
                 f"{100 * finding.allowed:g} %)  {verdict}")
     source = f" [{finding.detail}]" if finding.detail else ""
     if finding.name == "position":     # signed: a range need not be symmetric about 0
-        return (f"  {finding.name:<13}{100 * finding.ratio:8.2f} %  {where}: {finding.value:.6g} {finding.unit} in its "
+        return (f"  {name}{100 * finding.ratio:8.2f} %  {where}: {finding.value:.6g} {finding.unit} in its "
                 f"{finding.detail} {finding.unit}  {verdict}")
-    return (f"  {finding.name:<13}{100 * finding.ratio:8.2f} %  {where}: "
+    return (f"  {name}{100 * finding.ratio:8.2f} %  {where}: "
             f"{against(finding.value, finding.bound, finding.unit or UNITS[finding.name])}{source}  {verdict}")
 
 
+def name_width(names) -> int:
+    """The width of a printout's name column: 13, or one more than its longest name ("linear acceleration norm")."""
+    return max([13] + [len(name) + 1 for name in names])
+
+
 def format_findings(findings, joint_names=None) -> str:
-    return "\n".join(format_finding(f, joint_names) for f in findings)
+    width = name_width(f.name for f in findings)
+    return "\n".join(format_finding(f, joint_names, width) for f in findings)

@@ -21,7 +21,7 @@ import numpy as np
 
 from . import __version__, robots
 from .batch_cli import add_batch_parser
-from .check import DEFAULT_CONSISTENCY_TOLERANCE, DEFAULT_TOLERANCE, check_samples, format_findings
+from .check import DEFAULT_CONSISTENCY_TOLERANCE, DEFAULT_TOLERANCE, check_samples, format_findings, name_width
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
 from .export import GOAL_SUFFIX, ROS_FORMATS, TRAJECTORY_FORMATS  # noqa: F401  (cli.TRAJECTORY_FORMATS, as before)
 from .inputs import (EXAMPLE_ROBOT_DATA, Naming, Validator, limits_over_robot, load_robot, load_trajectory,
@@ -277,8 +277,10 @@ def _run_job(job: Job, args, echo, warn) -> int:
     report = result.report
     echo(f"largest utilisation of each limit (dense check, tolerance {100 * report.tolerance:g} %: "
          f"{'passed' if report.passed else 'FAILED'}):")
-    for name, check in report.utilisation().items():
-        echo(f"  {check.quantity or name:<13}{100 * check.ratio:8.2f} %  "
+    utilisation = report.utilisation()
+    width = name_width(check.quantity or name for name, check in utilisation.items())
+    for name, check in utilisation.items():
+        echo(f"  {check.quantity or name:<{width}}{100 * check.ratio:8.2f} %  "
              f"{check.label or joint_label(check.joint - 1, names)} at t = "
              f"{check.t_s:.4f} s, s = {check.s:.4f}: {against(check.value, check.bound, check.unit or UNITS[name])}")
     for repair in report.repairs:
