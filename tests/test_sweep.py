@@ -32,3 +32,34 @@ def test_a_few_hundred_random_problems_plan_within_their_limits_or_fail_with_the
 def test_thousands_of_random_problems():
     outcomes = [sweep.run(seed) for seed in range(1000, 4000)]
     assert not _failures(outcomes), _failures(outcomes)
+
+
+def test_the_excess_of_an_infeasible_jerk_limited_plan_works_when_applied():
+    # seed 10331 of benchmarks/sweep.py: an xArm7 motion of 1e-5 rad, jerk-limited B-spline z, joint 4's torque
+    # limit below gravity all along the path, so that motion must make it up
+    case = sweep.Case(
+        seed=10331, robot="xarm7", friction=True, path_kind="tiny", spline="not-a-knot", knots="random",
+        waypoints=[[0.2429384621410468, -0.5552272272209556, 0.43899305765888447, 1.6430649600105962,
+                    -0.7596084138686712, 1.16216656330081, -0.7876800367868633],
+                   [0.24294524779207338, -0.5552411403488979, 0.4389998644985617, 1.6430634242004651,
+                    -0.75961111131653, 1.1621654000444805, -0.7876798009314593],
+                   [0.24294739394909093, -0.5552329994248123, 0.43899099169672706, 1.64306183403797,
+                    -0.7596087766833087, 1.162164307521299, -0.7876701558499235],
+                   [0.24294786314715794, -0.5552299495836391, 0.4389857508677882, 1.6430532857454538,
+                    -0.7596177848689206, 1.1621595626310135, -0.7876744618727257]],
+        x=[0.0, 19.596092639061546, 67.112775610235, 83.58141549369178], method="bspline", grid=21,
+        limits={"velocity": [0.26558467087755855] * 7, "acceleration": [6.07727687040089] * 7,
+                "torque": [12.806009410779017] * 2 + [7.683605646467411] * 3 + [5.122403764311607] * 2,
+                "jerk": [319.5033808488153] * 7},
+        start_speed=0.0, end_speed=0.0)
+    if "xarm7" not in sweep.available_robots():
+        pytest.skip("example-robot-data is not installed")
+    a, path, limits, kwargs = sweep.build(case)
+    with pytest.raises(sweep.pp.Infeasible) as error:
+        sweep.pp.plan(path, limits, robot=a.robot, **kwargs)
+    assert (error.value.limit, error.value.joint) == ("torque", 4)
+    raised = sweep._raised(limits, a.robot, path.n_joints, "torque", 3, error.value.excess)
+    # before: still infeasible, "must rise by 0.03493 N·m" more: the sequential scheme's first tangents (at the
+    # jerk-free optimum) cut off every profile the raised limit allows; it now goes on from one that keeps them
+    result = sweep.pp.plan(path, raised, robot=a.robot, **kwargs)
+    assert not sweep.check_plan(a, path, raised, result)

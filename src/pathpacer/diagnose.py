@@ -191,6 +191,29 @@ def explain_stall(rows: LinearRows, positions: np.ndarray, q_at_points: np.ndarr
                       s_worst=inner.s_worst, pose=inner.pose, excess=inner.excess)
 
 
+def feasible_point(rows_at, x: np.ndarray, col_caps: np.ndarray, z_start, z_end) -> np.ndarray | None:
+    """A point that keeps every row linearised at itself, found from ``x`` (whose linearised rows cannot all
+    hold): each round minimises the rows' stretch (one slack per limit and joint) on the rows linearised at the
+    last round's point. A point with no stretch keeps the rows of the round before, which lie within the true
+    (convex) limits, so it keeps the true limits and the rows linearised at it. None if the stretch does not
+    vanish within MAX_RELINEARISATIONS rounds (the caller then explains the infeasibility).
+
+    The sequential scheme needs it where its first linearisation point, the optimum without jerk rows, lies
+    so far from jerk-feasible that the tangents there cut off every profile the torque limits leave (a torque
+    limit below gravity that motion must make up)."""
+    col_lower, col_upper = node_bounds(col_caps, z_start, z_end)
+    for _ in range(MAX_RELINEARISATIONS):
+        rows = rows_at(x)
+        _, labels = np.unique(np.stack([rows.quantity, rows.joint], axis=1), axis=0, return_inverse=True)
+        solved = _elastic(rows, labels.ravel(), col_lower, col_upper, x.size)
+        if solved is None:
+            return None
+        sigmas, x = solved
+        if sigmas.max(initial=0.0) <= 1e-9:
+            return x
+    return None
+
+
 def _by_component(rows: LinearRows, kinds) -> LinearRows:
     """``rows`` with ``joint`` the component each row limits: a norm's rows (the sides of its polygon) all 0."""
     norm = np.array([limit.components == 1 for limit in kinds])

@@ -8,7 +8,7 @@ from typing import Callable
 
 import numpy as np
 
-from .diagnose import check_boundary_speeds, explain_infeasibility, explain_stall
+from .diagnose import check_boundary_speeds, explain_infeasibility, explain_stall, feasible_point
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
 from .families import BSplineFamily, PiecewiseLinearFamily, default_control_points
 from .formulations.points import EvaluationPoints
@@ -553,6 +553,7 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
     x_ref = x_reference if sequential else None
     # the scheme's start only gives the first linearisation point: row generation may solve it on the nodes
     coarse = sequential and x_ref is None and family.coarse_start and coarse_start
+    restarted = False  # from a feasible point, after a step whose linearised rows could not all hold
     for step in range(max_iter + 2 if sequential else 1):  # the start (on the nodes, then maybe on every point)
         t1 = time.perf_counter()
         state.say(f"solving {grid_s.size - 1} intervals" + (f", step {step + 1} of the sequential scheme"
@@ -560,6 +561,13 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
         outcome = engine.solve(batches, x_ref, coarse)
         build_s += time.perf_counter() - t1 - outcome.solve_time_s  # rows built (or generated) on the way
         outcomes.append(outcome)
+        if outcome.status == Status.INFEASIBLE and x_ref is not None and not restarted:
+            # the tangents at x_ref may cut off every profile although some keeps the true limits: go on from one
+            restarted = True
+            start = feasible_point(lambda x: engine.rows(batches, x), x_ref, col_caps, z_start, z_end)
+            if start is not None:
+                x_ref = start
+                continue
         if outcome.status == Status.INFEASIBLE:
             raise explain_infeasibility(engine.rows(batches, x_ref), rest.path_parameter(positions),
                                         at_points.samples.q, col_caps, z_start, z_end, bounds,
