@@ -606,9 +606,11 @@ def _stalled(profile, torque_limited: bool, rest: RestPlan):
     k = int(np.searchsorted(grid_s, profile.stalled_position(), side="right") - 1)
     k = min(max(k, 0), grid_s.size - 2)
     start, end = rest.path_parameter(grid_s[[k, k + 1]])
+    coarse = (f" (or the B-spline z, {profile.basis.n_control} control points on {grid_s.size - 1} intervals, is "
+              f"too coarse to pass there: try a finer grid)") if profile.kind == "bspline" else ""
     return Infeasible(f"the limits force the path speed to zero on s in [{start:.4f}, {end:.4f}], "
-                      f"so the motion cannot pass it; " + ("check the torque limits against gravity there."
-                                                           if torque_limited else "check the limits there."),
+                      f"so the motion cannot pass it{coarse}; " + ("check the torque limits against gravity there."
+                                                                   if torque_limited else "check the limits there."),
                       s_interval=(float(start), float(end)))
 
 
