@@ -114,17 +114,32 @@ def test_a_bad_frame_limit_in_a_job_names_its_key(limits, message):
         pp.Job.from_dict(data).resolve_limits(pp.robots.racer3())
 
 
-def test_the_flags_are_the_kinds_own_spelling():
-    from pathpacer.cli import FLAG_KEYS, LIMIT_FLAGS, TOOL_FLAGS
+def test_the_flags_and_job_keys_are_the_kinds_own_spelling():
+    """Each registered kind's spelling makes its flag of plan, check and plot (its help with its unit; plan's naming
+    the job key it sets) and its job key; a frame kind is a field of FrameLimits and a key of a job's frame entry."""
+    import argparse
+    from dataclasses import fields
+
+    from pathpacer.cli import FLAG_KEYS, build_parser
+    from pathpacer.inputs import SPEC_KEYS
     from pathpacer.kinds import FRAME_KINDS, JOINT_KINDS
+    commands, = [a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction)]
+    spelled = [(f"limits.{name}", kind) for name, kind in JOINT_KINDS.items()] + \
+              [(f"limits.tool.{name}", kind) for name, kind in FRAME_KINDS.items() if kind.spelling.flag]
+    assert len(spelled) == 7
+    for command in ("plan", "check", "plot"):
+        actions = {flag: action for action in commands.choices[command]._actions for flag in action.option_strings}
+        for key, kind in spelled:
+            action = actions[kind.spelling.flag]
+            assert action.metavar == kind.spelling.metavar and f"[{kind.spelling.unit}]" in action.help
+            assert action.help.endswith(f"[{key}]") == (command == "plan")
+            assert FLAG_KEYS[kind.spelling.flag] == key
+    limit_fields = {f.name for f in fields(pp.FrameLimits)}
+    for name, kind in FRAME_KINDS.items():
+        assert name in SPEC_KEYS and name in limit_fields and (f"min_{name}" in limit_fields) == kind.axes
     robot = pp.robots.racer3()
     limits = pp.Limits(velocity=1, acceleration=1, jerk=1, torque=1,
-                       frames=[pp.FrameLimits("ee_link", linear_speed=1, angular_speed=1, linear_acceleration=1,
-                                              linear_velocity=1, linear_acceleration_axes=1)])
-    kinds = limits.bounds(6, robot=robot).values()
-    flagged = {kind.cli_flag: kind for kind in kinds if getattr(kind, "cli_flag", None)}
-    assert set(LIMIT_FLAGS) == set(JOINT_KINDS)
-    for kind in flagged.values():
-        key = kind.job_key.replace("limits.frames[].", "limits.tool.")
-        assert FLAG_KEYS[kind.cli_flag] == key
-    assert {TOOL_FLAGS[f] for f in FRAME_KINDS if f in TOOL_FLAGS} <= set(flagged)
+                       frames=[pp.FrameLimits("ee_link", **{name: 1 for name in FRAME_KINDS})])
+    for limit in limits.bounds(6, robot=robot).values():      # an imposed limit says how it was spelled
+        assert limit.cli_flag == limit.spelling.flag
+        assert limit.job_key in [key for key, _ in spelled] + [f"limits.frames[].{name}" for name in FRAME_KINDS]

@@ -27,7 +27,7 @@ from .export import GOAL_SUFFIX, ROS_FORMATS, TRAJECTORY_FORMATS  # noqa: F401  
 from .inputs import (EXAMPLE_ROBOT_DATA, Naming, Validator, limits_over_robot, load_robot, load_trajectory,
                      parse_frame_spec, parse_limit, read_waypoints, resolve_limits)
 from .job import JOB_FORMATS, Job, robot_spec
-from .kinds import JOINT_KINDS
+from .kinds import FRAME_KINDS, JOINT_KINDS
 from .limits import UNITS, Limits, against, joint_label
 from .path import WAYPOINT_SHAPES
 from .planner import METHODS, ROW_RULES
@@ -37,19 +37,23 @@ __all__ = ["main", "check_samples", "read_waypoints", "load_robot", "load_trajec
            "FLAG_KEYS"]
 
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_INVALID, EXIT_INFEASIBLE, EXIT_SOLVER = 0, 1, 2, 3, 4
+#: the joint limit kinds' flags by name (their spelling: kinds.JOINT_KINDS), the job key limits.<name>
+LIMIT_FLAGS = {name: kind.spelling.flag for name, kind in JOINT_KINDS.items()}
+#: the flags of the tool frame's Cartesian limits: the frame kinds that have one (kinds.FRAME_KINDS), by their
+#: FrameLimits field, the job key limits.tool.<field>; and the frame they are of
+TOOL_FLAGS = {name: kind.spelling.flag for name, kind in FRAME_KINDS.items() if kind.spelling.flag} | \
+    {"frame": "--tool-frame"}
 #: The job-file key each `pathpacer plan` flag sets (docs/job-file.md lists them too). A new flag of `plan`
-#: needs an entry here and its key in job.py; its value reaches the job as the text given (the job validates it).
+#: needs an entry here and its key in job.py (a limit kind's come from its spelling); its value reaches the job
+#: as the text given (the job validates it).
 FLAG_KEYS = {"--robot": "robot.model", "--waypoints": "path.waypoints_file", "--path": "path.paper",
              "--paper-path": "path.paper",
              "--method": "method", "--grid": "grid", "--row-rule": "row_rule", "--tolerance": "tolerance",
              "--start-speed": "start_speed", "--end-speed": "end_speed",
              "--start-acceleration": "start_acceleration", "--end-acceleration": "end_acceleration",
              "--stop-at": "stops", "--stop-at-waypoint": "stops", "--dwell": "dwell_s",
-             "--max-velocity": "limits.velocity",
-             "--max-acceleration": "limits.acceleration", "--max-torque": "limits.torque",
-             "--max-jerk": "limits.jerk", "--max-tool-speed": "limits.tool.linear_speed",
-             "--max-tool-angular-speed": "limits.tool.angular_speed",
-             "--max-tool-acceleration": "limits.tool.linear_acceleration", "--tool-frame": "limits.tool.frame",
+             **{flag: f"limits.{name}" for name, flag in LIMIT_FLAGS.items()},
+             **{flag: f"limits.tool.{name}" for name, flag in TOOL_FLAGS.items()},
              "--dt": "output.dt_s", "--rate-hz": "output.rate_hz",
              "--out": "output.trajectory", "--plot": "output.plot", "--frame-id": "output.frame_id",
              "--with-effort": "output.with_effort",
@@ -70,11 +74,6 @@ ARGUMENT_LIMIT_BYTES = 128 * 1024
 TRAJECTORY_FILE_HELP = ("trajectory file: .csv (pathpacer's, or another tool's with a time column and positions, "
                         "optionally velocities and accelerations), .json, .npz, .yaml (ROS 2 JointTrajectory), "
                         ".goal.yaml (FollowJointTrajectory goal); docs/file-formats.md")
-#: the joint limit kinds' flags (the registry's names: kinds.JOINT_KINDS), in the order of the help
-LIMIT_FLAGS = {name: f"--max-{name}" for name in ("velocity", "acceleration", "torque", "jerk") if name in JOINT_KINDS}
-#: the flags of one frame point's Cartesian limits (its FrameLimits field, the job key limits.tool.<field>)
-TOOL_FLAGS = {"linear_speed": "--max-tool-speed", "angular_speed": "--max-tool-angular-speed",
-              "linear_acceleration": "--max-tool-acceleration", "frame": "--tool-frame"}
 
 
 # ---------------------------------------------------------------------------------------------- inputs
@@ -94,8 +93,8 @@ def flag_limits(args, n_joints: int, robot=None, names=tuple(LIMIT_FLAGS)) -> Li
     naming = Naming(flags={f"limits.{name}": flag for name, flag in LIMIT_FLAGS.items()} |
                     {"robot.model": "--robot"})
     validator = Validator(naming)
-    specs = {name: parse_limit(getattr(args, f"max_{name}"), name, validator) for name in names
-             if getattr(args, f"max_{name}", None) is not None}
+    given = {name: getattr(args, _dest(LIMIT_FLAGS[name]), None) for name in names}
+    specs = {name: parse_limit(value, name, validator) for name, value in given.items() if value is not None}
     limits = resolve_limits(specs, robot, n_joints, naming)
     tool = tool_flags(args)
     if tool is None:
@@ -111,14 +110,21 @@ def flag_limits(args, n_joints: int, robot=None, names=tuple(LIMIT_FLAGS)) -> Li
 def tool_flags(args) -> dict | None:
     """The --max-tool-* and --tool-frame flags given, by FrameLimits field (None if none); --tool-frame alone is
     refused (it names the frame those limits are of)."""
-    given = {name: getattr(args, flag[2:].replace("-", "_"), None) for name, flag in TOOL_FLAGS.items()}
+    given = {name: getattr(args, _dest(flag), None) for name, flag in TOOL_FLAGS.items()}
     given = {name: value for name, value in given.items() if value is not None}
     if not given:
         return None
     if set(given) == {"frame"}:
-        raise InvalidInput("--tool-frame names the frame of the tool limits: give --max-tool-speed V (m/s), "
-                           "--max-tool-angular-speed W (rad/s) or --max-tool-acceleration A (m/s²) too.")
+        forms = [f"{kind.spelling.flag} {kind.spelling.metavar} ({kind.unit})" for name, kind in FRAME_KINDS.items()
+                 if name in TOOL_FLAGS]
+        raise InvalidInput(f"--tool-frame names the frame of the tool limits: give {', '.join(forms[:-1])} or "
+                           f"{forms[-1]} too.")
     return given
+
+
+def _dest(flag: str) -> str:
+    """The argparse attribute of ``flag``: --max-tool-speed is max_tool_speed."""
+    return flag[2:].replace("-", "_")
 
 
 def _fraction(text):
@@ -186,7 +192,7 @@ def plan_overrides(args) -> tuple[dict, dict]:
     flag that set each key (named in messages)."""
     overrides, given = {}, set()
     for flag, key in FLAG_KEYS.items():
-        value = getattr(args, flag[2:].replace("-", "_"), None)
+        value = getattr(args, _dest(flag), None)
         if value is None or flag in given or (flag == "--paper-path" and "--path" in given):
             continue
         if flag == "--robot":
@@ -328,7 +334,7 @@ def _describe_file(file: Path, samples, job: Job) -> str:
 def _robot_of_flags(args, file=None):
     """The robot of `check` or `plot`: --robot with the robot flags; without --joints, a URDF's joints named by the
     trajectory file (when it names fewer than the URDF has) are the planned ones, the rest locked."""
-    given = {flag: getattr(args, flag[2:].replace("-", "_")) for flag in ROBOT_FLAGS}
+    given = {flag: getattr(args, _dest(flag)) for flag in ROBOT_FLAGS}
     given = {flag: value for flag, value in given.items() if value is not None}
     if args.robot is None:
         if given:
@@ -423,39 +429,26 @@ def cmd_bench(args) -> int:
 
 # ---------------------------------------------------------------------------------------------- parser
 
-def _add_limit_flags(parser, jerk=False, keys=False):
+def _add_limit_flags(parser, command: str):
+    """The limit kinds' flags (their spelling): the joint limits', then the tool frame's; `plan`'s help gives
+    each flag's job key."""
     group = parser.add_argument_group("limits (a number for all joints, a comma-separated per-joint list, or a "
                                       "percentage of the robot's own limit such as 80%)")
+    tool = parser.add_argument_group("Cartesian limits of the tool frame (need --robot; docs/frame-limits.md)")
 
     def key(name):
-        return f" [limits.{name}]" if keys else ""
+        return f" [limits.{name}]" if command == "plan" else ""
 
-    group.add_argument("--max-velocity", metavar="V",
-                       help=f"joint velocity limit [rad/s] (default: the robot's URDF velocity limits){key('velocity')}")
-    group.add_argument("--max-acceleration", metavar="A",
-                       help=f"joint acceleration limit [rad/s²] (default: the robot's documented defaults, if "
-                            f"any){key('acceleration')}")
-    group.add_argument("--max-torque", metavar="T",
-                       help=f"joint torque limit [N·m] (default: the robot's URDF effort limits){key('torque')}")
-    tool = parser.add_argument_group("Cartesian limits of the tool frame (need --robot; docs/frame-limits.md)")
-    tool.add_argument("--max-tool-speed", metavar="V",
-                      help=f"linear speed limit of the tool frame's origin [m/s]{key('tool.linear_speed')}")
-    tool.add_argument("--max-tool-angular-speed", metavar="W",
-                      help=f"angular speed limit of the tool frame [rad/s]{key('tool.angular_speed')}")
-    tool.add_argument("--max-tool-acceleration", metavar="A",
-                      help=f"limit of the norm of the tool frame origin's acceleration [m/s²]"
-                           f"{key('tool.linear_acceleration')}")
+    for name, kind in JOINT_KINDS.items():
+        spelling = kind.spelling
+        group.add_argument(spelling.flag, metavar=spelling.metavar, help=spelling.help(command) + key(name))
+    for name, kind in FRAME_KINDS.items():
+        spelling = kind.spelling
+        if spelling.flag:
+            tool.add_argument(spelling.flag, metavar=spelling.metavar, help=spelling.help(command) + key(f"tool.{name}"))
     tool.add_argument("--tool-frame", metavar="NAME",
                       help=f"the frame these limits are of (default: the last link of the planned chain, e.g. tool0)"
                            f"{key('tool.frame')}")
-    if jerk and keys:
-        group.add_argument("--max-jerk", metavar="J",
-                           help="joint jerk limit [rad/s³]; needs a method with a smooth speed profile (linear "
-                                "and socp refuse it, exit 2) [limits.jerk]")
-    elif jerk:
-        group.add_argument("--max-jerk", metavar="J",
-                           help="joint jerk limit [rad/s³] (default: not checked); the jerk is the worse of the "
-                                "file's qddd and the finite difference of qdd between samples")
 
 
 def _add_robot_flags(parser, keys=False):
@@ -518,7 +511,7 @@ def build_parser() -> argparse.ArgumentParser:
                         + " (default: linear) [method]")
     p.add_argument("--grid", metavar="N",
                    help="number of grid intervals along the path (default: 100) [grid]")
-    _add_limit_flags(p, jerk=True, keys=True)
+    _add_limit_flags(p, "plan")
     p.add_argument("--start-speed", metavar="S0",
                    help="path speed ṡ at the start [1/s]; the path parameter runs from 0 to 1 (default: 0, rest) "
                         "[start_speed]")
@@ -585,7 +578,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"{robot_help}: its own limits apply where no flag gives one, and its model recomputes the "
                         f"torque (without it: kinematic limits only)")
     _add_robot_flags(c)
-    _add_limit_flags(c, jerk=True)
+    _add_limit_flags(c, "check")
     c.add_argument("--tolerance", type=_fraction, default=DEFAULT_TOLERANCE, metavar="TOL",
                    help="allowed relative excess of a limit (default: 0.001 = 0.1 %%)")
     c.add_argument("--consistency-tolerance", type=_fraction, default=DEFAULT_CONSISTENCY_TOLERANCE,
@@ -610,7 +603,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--robot", metavar="NAME_OR_URDF",
                    help=f"{robot_help}: its limits normalise the plot and its model gives the torque")
     _add_robot_flags(g)
-    _add_limit_flags(g, jerk=True)
+    _add_limit_flags(g, "plot")
     g.add_argument("--out", metavar="FILE.png", help="plot file (default: FILE with the extension .png)")
     g.set_defaults(run=cmd_plot)
 

@@ -33,7 +33,8 @@ from .errors import InvalidInput
 from .export import is_number
 from .frame_kinematics import default_frame, frame_names
 from .frame_limits import FrameLimits, PathTable
-from .limits import QUANTITIES, UNITS, Limits, units
+from .kinds import FRAME_KINDS, JOINT_KINDS
+from .limits import Limits, units
 from .path import JointPath
 from .planner import MAX_GRID
 
@@ -391,7 +392,7 @@ def parse_limit(value, quantity: str, validator: Validator, key: str | None = No
     one per joint; a share of the robot's own limit ("80%", "80%,90%", or ``{scale: 0.8}``); or
     ``{max: ..., min: ...}`` (asymmetric)."""
     key = key or f"limits.{quantity}"
-    unit = UNITS[quantity]
+    unit = JOINT_KINDS[quantity].spelling.unit
     positive = f"a positive number [{unit}]"
     forms = f" (a limit is one number for all joints, a comma-separated list with one per joint such as 3,3.5,4, " \
             f"or a share of the robot's own limit such as 80%)"
@@ -449,11 +450,12 @@ def resolve_limits(specs: Mapping[str, LimitSpec], robot, n_joints: int, naming:
                      else f"no robot is given ({naming.ask('robot.model', 'NAME_OR_URDF')})")
             share = ",".join(f"{100 * f:g}%" for f in np.atleast_1d(spec.scale))
             file = (f", or a joint_limits.yaml that gives it ({naming.ask('robot.joint_limits', 'FILE.yaml')})"
-                    if robot is not None and quantity in ("acceleration", "jerk") else "")
+                    if robot is not None else "")
             raise InvalidJob(f"{naming(key)}: {share} is a share of the robot's own {quantity} limit, but {whose}; "
                              f"give the limit itself in {units(quantity, robot.joint_kinds if robot else None)}"
                              f"{file}.", key=key,
-                             expected=f"a {quantity} limit in {UNITS[quantity]}", value=plain(spec.scale))
+                             expected=f"a {quantity} limit in {JOINT_KINDS[quantity].spelling.unit}",
+                             value=plain(spec.scale))
         scale = np.asarray(spec.scale, dtype=float)
         values[quantity] = np.asarray(base_upper, dtype=float) * scale
         base_lower = getattr(own, f"min_{quantity}")
@@ -481,9 +483,11 @@ def limits_over_robot(user: Limits | None, robot) -> Limits | None:
 
 # ------------------------------------------------------------------------------------------- frame limits
 
-NORM_FIELDS = {"linear_speed": "m/s", "angular_speed": "rad/s", "linear_acceleration": "m/s²"}
-AXIS_FIELDS = {"linear_velocity": "m/s", "linear_acceleration_axes": "m/s²"}
-SPEC_KEYS = ("frame", "point", *NORM_FIELDS, *AXIS_FIELDS)
+#: a frame entry's limits: the frame kinds' fields (kinds.FRAME_KINDS) and their units; a per-axis one takes one
+#: number or three, or {max, min} of them, any other one a number or {s, value} along the path
+FRAME_FIELDS = {name: kind.unit for name, kind in FRAME_KINDS.items()}
+AXIS_FIELDS = {name: kind.unit for name, kind in FRAME_KINDS.items() if kind.axes}
+SPEC_KEYS = ("frame", "point", *FRAME_FIELDS)
 
 
 @dataclass(frozen=True)
@@ -539,12 +543,12 @@ def parse_frame_spec(value, key: str, validator, frame_optional: bool = True) ->
     if value.get("point") is not None:
         point = _three_axes(value["point"], f"{key}.point", "the point's offset in the frame [m]", validator, sign=0)
     limits = []
-    for name, unit in NORM_FIELDS.items():
-        if value.get(name) is not None:
-            limits.append((name, _frame_norm(value[name], f"{key}.{name}", unit, validator)))
-    for name, unit in AXIS_FIELDS.items():
+    for name, unit in FRAME_FIELDS.items():
         given = value.get(name)
         if given is None:
+            continue
+        if name not in AXIS_FIELDS:
+            limits.append((name, _frame_norm(given, f"{key}.{name}", unit, validator)))
             continue
         if isinstance(given, Mapping):
             validator.keys(given, ("max", "min"), f"{key}.{name}.")
@@ -555,7 +559,7 @@ def parse_frame_spec(value, key: str, validator, frame_optional: bool = True) ->
             upper, lower = _three_axes(given, f"{key}.{name}", f"a positive number [{unit}]", validator, 1), None
         limits.append((name, (upper, lower)))
     if not limits:
-        validator.fail(key, f"at least one frame limit ({', '.join((*NORM_FIELDS, *AXIS_FIELDS))})", dict(value))
+        validator.fail(key, f"at least one frame limit ({', '.join(FRAME_FIELDS)})", dict(value))
     return FrameSpec(frame, point, tuple(limits), key)
 
 

@@ -27,7 +27,8 @@ from .export import TRAJECTORY_FORMATS
 from .inputs import (MAX_GRID_INTERVALS, InvalidJob, LimitSpec, Naming, PayloadSpec, RobotSpec, Validator,
                      check_joint_count, load_robot, match_columns, paper_path, parse_frame_spec, parse_limit,
                      plain, read_waypoints, resolve_limits, robot_model)
-from .limits import QUANTITIES, Limits
+from .kinds import JOINT_KINDS
+from .limits import Limits
 from .path import WAYPOINT_SHAPES, JointPath
 from .trajectory import MAX_SAMPLES
 
@@ -274,13 +275,17 @@ class Job:
             raise InvalidJob(f"no limits to plan with: give a robot ({robot_form}), whose own limits apply, or "
                              f"limits ({naming.ask('limits.velocity', 'V')}, "
                              f"{naming.ask('limits.acceleration', 'A')}).", key="limits", expected="limits or a robot")
-        if limits is not None and limits.jerk is not None and self.method != "bspline":
-            raise InvalidJob(f"{naming('limits.jerk')}: a jerk limit needs a smooth speed profile, and method "
-                             f"{self.method!r} has a piecewise-linear one; give {naming.ask('method', 'bspline')}.",
-                             key="limits.jerk", expected="method bspline", value=self.method)
-        if limits is not None and limits.torque is not None and robot is None:
-            raise InvalidJob(f"{naming('limits.torque')}: a torque limit needs a robot model; give {robot_form}.",
-                             key="limits.torque", expected="a robot")
+        for name, kind in JOINT_KINDS.items():
+            if limits is None or getattr(limits, name) is None:
+                continue
+            key = f"limits.{name}"
+            if kind.needs_smooth_profile and self.method != "bspline":
+                raise InvalidJob(f"{naming(key)}: a {name} limit needs a smooth speed profile, and method "
+                                 f"{self.method!r} has a piecewise-linear one; give {naming.ask('method', 'bspline')}.",
+                                 key=key, expected="method bspline", value=self.method)
+            if kind.needs_robot and robot is None:
+                raise InvalidJob(f"{naming(key)}: a {name} limit needs a robot model; give {robot_form}.", key=key,
+                                 expected="a robot")
 
     def run(self, write: bool = True, warn: Callable[[str], None] | None = None):
         """Plan the job and (``write``) write its trajectory files and plot; returns the PlanResult."""
@@ -669,10 +674,10 @@ class _Reader(Validator):
         if value is None:
             return {}
         if not isinstance(value, Mapping):
-            self.fail("limits", f"a mapping of {', '.join(QUANTITIES)}, frames, tool", value)
-        self.keys(value, QUANTITIES + ("frames", "tool"), "limits.")
+            self.fail("limits", f"a mapping of {', '.join(JOINT_KINDS)}, frames, tool", value)
+        self.keys(value, (*JOINT_KINDS, "frames", "tool"), "limits.")
         out = {}
-        for quantity in QUANTITIES:
+        for quantity in JOINT_KINDS:
             if value.get(quantity) is not None:
                 out[quantity] = parse_limit(value[quantity], quantity, self)
         return out

@@ -8,12 +8,11 @@ over. Adding a kind: docs/adding-a-limit.md.
 
 from __future__ import annotations
 
-from functools import partial
-
-from .base import AtPoints, LimitKind, Motion, axis_caps, combined_caps, norm_caps, ratio
+from .base import AtPoints, LimitKind, Motion, Spelling, axis_caps, combined_caps, norm_caps, ratio
+from .frame import AXES, PathBound
 from .frame_acceleration import FrameAcceleration
 from .frame_acceleration_axes import FrameAccelerationAxes
-from .frame_speed import FrameSpeed
+from .frame_speed import FrameAngularSpeed, FrameSpeed
 from .frame_velocity import FrameVelocity
 from .joint_acceleration import JointAcceleration
 from .joint_jerk import JointJerk
@@ -22,9 +21,8 @@ from .joint_velocity import JointVelocity
 
 JOINT_KINDS = {"velocity": JointVelocity, "acceleration": JointAcceleration, "jerk": JointJerk,
                "torque": JointTorque}
-FRAME_KINDS = {"linear_speed": partial(FrameSpeed, angular=False), "angular_speed": partial(FrameSpeed, angular=True),
-               "linear_velocity": FrameVelocity, "linear_acceleration": FrameAcceleration,
-               "linear_acceleration_axes": FrameAccelerationAxes}
+FRAME_KINDS = {kind.field: kind for kind in (FrameSpeed, FrameAngularSpeed, FrameVelocity, FrameAcceleration,
+                                             FrameAccelerationAxes)}
 
 
 def as_kinds(bounds: dict) -> dict:
@@ -50,7 +48,6 @@ def is_joint_limit(name: str, limit) -> bool:
 def frame_kinds(limits, robot) -> list:
     """The kinds of one ``FrameLimits`` on ``robot``, sharing one FrameKinematics."""
     from ..frame_kinematics import FrameKinematics
-    from ..frame_limits import PathBound
     kinematics = FrameKinematics(robot, limits.frame, limits.point)
     out = []
     for field in limits.imposed():
@@ -62,6 +59,7 @@ def frame_kinds(limits, robot) -> list:
     return out
 
 
-__all__ = ["as_kinds", "is_joint_limit", "LimitKind", "AtPoints", "Motion", "axis_caps", "combined_caps", "norm_caps", "ratio", "JOINT_KINDS", "FRAME_KINDS", "frame_kinds",
-           "JointVelocity", "JointAcceleration", "JointJerk", "JointTorque", "FrameSpeed", "FrameVelocity",
-           "FrameAcceleration", "FrameAccelerationAxes"]
+__all__ = ["as_kinds", "is_joint_limit", "LimitKind", "AtPoints", "Motion", "Spelling", "axis_caps", "combined_caps",
+           "norm_caps", "ratio", "JOINT_KINDS", "FRAME_KINDS", "frame_kinds", "AXES", "PathBound",
+           "JointVelocity", "JointAcceleration", "JointJerk", "JointTorque", "FrameSpeed", "FrameAngularSpeed",
+           "FrameVelocity", "FrameAcceleration", "FrameAccelerationAxes"]

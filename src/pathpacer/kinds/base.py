@@ -15,7 +15,8 @@ planner, the dense check, the diagnosis, the plots and ``pathpacer check`` itera
 - ``hint`` (what to change when it makes a path infeasible) and ``raise_in_units(σ, scale)``;
 - ``panel(ax, view)``: its plot over time (``plot.PanelView``: the motion, t, s, the shared drawing);
   ``short_label``, ``colour`` and ``shares_legend`` for the plot's legends;
-- its job/CLI spelling (``job_key``, ``cli_flag``: ``kinds.spelling``).
+- ``spelling`` (a ``Spelling``): how the command line and job files write it (flag, help, unit); the CLI's
+  flags, their help and the job keys are made from it (``job_key``, ``cli_flag``).
 """
 
 from __future__ import annotations
@@ -25,6 +26,27 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
+
+
+@dataclass(frozen=True)
+class Spelling:
+    """How users write a kind's limit outside Python: its command-line ``flag`` (None: job files only) with its
+    ``metavar``, ``what`` the flag's help calls it and the ``unit`` of its values (a joint's: a revolute one's), a
+    ``note`` after the unit (its default), and what the help of `pathpacer plan` (``plan``) and of `check` and
+    `plot` (``files``) add. Its job key follows from where the kind is registered: ``limits.<name>`` for a joint
+    limit, ``limits.tool.<field>`` and ``limits.frames[i].<field>`` for a frame limit."""
+
+    flag: str | None
+    metavar: str
+    what: str
+    unit: str
+    note: str = ""
+    plan: str = ""
+    files: str = ""
+
+    def help(self, command: str = "plan") -> str:
+        """The flag's help in ``command`` ("plan", "check", "plot"), without its job key."""
+        return f"{self.what} [{self.unit}]{self.note}{self.plan if command == 'plan' else self.files}"
 
 
 class LimitKind:
@@ -42,6 +64,9 @@ class LimitKind:
     rows_in_square = False  # its rows bound the square of the quantity (speeds: ‖p'‖² z ≤ V²)
     time_power = 0          # in a time unit of T seconds the limit's value is value · T^time_power
     _factor = 1.0           # that T^time_power, once in a time unit
+    spelling = None         # a Spelling, for a kind the CLI and job files take
+    needs_robot = False     # its rows or values need the robot's dynamics (a torque)
+    needs_smooth_profile = False  # bounded only for a profile with a bounded z'' (a jerk): method "bspline"
     colour = None           # its bar's colour in a plan's plot (None: the next spare one)
     shares_legend = False   # its components are the joints: their legend stands once beside all such panels
 

@@ -1,19 +1,84 @@
 """What the frame limit kinds share: one point of one frame (``FrameKinematics``), bounds that may vary
-along the path (``frame_limits.PathBound``), components that are base axes or one norm."""
+along the path (``PathBound``), components that are base axes or one norm."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-from ..frame_limits import AXES
+from ..errors import InvalidInput
 from .base import LimitKind
+
+AXES = ("x", "y", "z")
+
+
+@dataclass(frozen=True)
+class PathBound:
+    """One limit of a frame along the path: its upper and lower bounds at any s, validated where evaluated.
+
+    ``upper`` and ``lower``: numbers, (c,) arrays, or functions of s; ``components`` c values each (1 for a
+    norm, 3 for axes); ``lower`` None for a norm (bounded by 0 below)."""
+
+    what: str          # e.g. "linear speed of frame 'tool0'"
+    unit: str
+    components: int
+    upper: object
+    lower: object = None
+
+    def at(self, s) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) (M, c) at ``s`` (M,): upper > 0 > lower (inf where an axis is free; a norm's lower
+        bound is −inf: a norm is never negative)."""
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        upper = self._checked(self._evaluate(self.upper, s, ""), s, "upper", 1.0)
+        if self.lower is not None:
+            lower = self._checked(self._evaluate(self.lower, s, "lower bound of the "), s, "lower", -1.0)
+        else:
+            lower = -upper if self.components > 1 else np.full_like(upper, -np.inf)
+        return lower, upper
+
+    def _checked(self, values, s, side: str, sign: float) -> np.ndarray:
+        bad = ~(sign * values > 0)  # NaN too
+        if bad.any():
+            i, j = np.argwhere(bad)[0]
+            axis = f" along {AXES[j]}" if self.components == 3 else ""
+            raise InvalidInput(f"frame limits: the {side} bound of the {self.what}{axis} is {values[i, j]:g} "
+                               f"{self.unit} at s = {s[i]:.4g}; it must be {'> 0' if sign > 0 else '< 0'} so that "
+                               f"standing still is allowed (inf leaves an axis free).")
+        return values
+
+    def _evaluate(self, value, s, label) -> np.ndarray:
+        shape = (s.size, self.components)
+        if callable(value):
+            try:
+                out = np.asarray(value(s), dtype=float)
+            except Exception as err:  # noqa: BLE001 — the user's function: say whose it was
+                raise InvalidInput(f"frame limits: the {label}{self.what}, a function of s, failed on an array "
+                                   f"of {s.size} path parameters: {err!r}; it must take an array s and "
+                                   f"return one value per s.") from err
+            if out.ndim == 1 and out.size == s.size:
+                out = out[:, None]
+            try:
+                return np.broadcast_to(out, shape).astype(float)
+            except ValueError as err:
+                raise InvalidInput(f"frame limits: the {label}{self.what}, a function of s, returned shape "
+                                   f"{out.shape} for {s.size} values of s; return ({s.size},)" +
+                                   (f" or ({s.size}, 3)" if self.components == 3 else "") + ".") from err
+        return np.broadcast_to(np.asarray(value, dtype=float), shape).astype(float)
+
+
 
 
 class FrameLimit(LimitKind):
-    """A limit on one Cartesian quantity of the point of ``kinematics``; ``bound`` a PathBound."""
+    """A limit on one Cartesian quantity of the point of ``kinematics``; ``bound`` a PathBound.
+
+    A kind registered in ``FRAME_KINDS`` is a field of ``FrameLimits`` (``field``; with ``axes`` also
+    ``min_<field>``), the job key ``limits.frames[i].<field>`` (and ``limits.tool.<field>``), and with a
+    ``spelling.flag`` a flag of the tool frame's limits; ``doc`` says what it limits, in FrameLimits' docstring."""
 
     field = ""         # its FrameLimits field, e.g. "linear_speed"
     axes = False       # per base axis (3 components) or a norm (1)
+    doc = ""           # "‖v‖ of the point"
     time_power = 1
 
     def __init__(self, kinematics, bound):
@@ -71,6 +136,10 @@ class FrameLimit(LimitKind):
     @property
     def job_key(self) -> str:
         return f"limits.frames[].{self.field}"
+
+    @property
+    def cli_flag(self) -> str | None:
+        return self.spelling.flag if self.spelling is not None else None
 
     def limits_at(self, s) -> tuple[np.ndarray, np.ndarray]:
         return self.bound.at(s)

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..formulations.rows import RowBlock
+from .base import Spelling
 from .frame import FrameLimit
 
 POLYGON_SIDES = 16
@@ -25,7 +26,9 @@ class FrameAcceleration(FrameLimit):
     field = "linear_acceleration"
     time_power = 2
     unit = "m/s²"
-    cli_flag = "--max-tool-acceleration"
+    doc = "‖a‖ of the point (a = p̈, the classical acceleration, gravity not included)"
+    spelling = Spelling("--max-tool-acceleration", "A", "limit of the norm of the tool frame origin's acceleration",
+                        "m/s²")
     hint = "raise the frame's acceleration limit or lower the boundary speeds"
 
     def __init__(self, kinematics, bound, sides: int = POLYGON_SIDES):

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..formulations.rows import RowBlock
+from .base import Spelling
 from .frame import FrameLimit
 
 
@@ -16,6 +17,8 @@ class FrameAccelerationAxes(FrameLimit):
     field = "linear_acceleration_axes"
     time_power = 2
     unit = "m/s²"
+    doc = "each axis of a within [min_linear_acceleration_axes, linear_acceleration_axes]"
+    spelling = Spelling(None, "A", "limit of each base axis of the point's acceleration", "m/s²")
     hint = "raise the frame's acceleration limit along that axis or lower the boundary speeds"
 
     def rows_along(self, path, quantity: int, points: np.ndarray) -> list[RowBlock]:

@@ -9,24 +9,29 @@ from __future__ import annotations
 import numpy as np
 
 from ..formulations.rows import RowBlock
-from .base import norm_caps
+from .base import Spelling, norm_caps
 from .frame import FrameLimit
 
 
 class FrameSpeed(FrameLimit):
-    """‖v‖ ≤ V(s) [m/s] of the point of ``kinematics`` (``angular``: ‖ω‖ ≤ W(s) [rad/s] of its frame)."""
+    """‖v‖ ≤ V(s) [m/s] of the point of ``kinematics`` (``FrameAngularSpeed``: ‖ω‖ ≤ W(s) [rad/s] of its frame;
+    ``angular=True`` makes one)."""
 
     caps_z = True
     rows_in_square = True
+    angular = False
+    quantity = "linear speed"
+    field = "linear_speed"
+    unit = "m/s"
+    doc = "‖v‖ of the point"
+    spelling = Spelling("--max-tool-speed", "V", "linear speed limit of the tool frame's origin", "m/s")
+    hint = "raise the linear speed limit of the frame or lower the boundary speeds"
 
-    def __init__(self, kinematics, bound, angular: bool = False):
+    def __new__(cls, kinematics=None, bound=None, angular: bool | None = None):
+        return super().__new__(FrameAngularSpeed if angular and cls is FrameSpeed else cls)
+
+    def __init__(self, kinematics, bound, angular: bool | None = None):
         super().__init__(kinematics, bound)
-        self.angular = angular
-        self.quantity = "angular speed" if angular else "linear speed"
-        self.field = "angular_speed" if angular else "linear_speed"
-        self.unit = "rad/s" if angular else "m/s"
-        self.cli_flag = "--max-tool-angular-speed" if angular else "--max-tool-speed"
-        self.hint = f"raise the {self.quantity} limit of the frame or lower the boundary speeds"
 
     def _rate(self, path) -> np.ndarray:
         return path.turn if self.angular else path.dp
@@ -59,3 +64,15 @@ class FrameSpeed(FrameLimit):
         frame = self.motion_of(motion)
         vector = frame.angular_velocity if self.angular else frame.velocity
         return np.linalg.norm(vector, axis=1, keepdims=True)
+
+
+class FrameAngularSpeed(FrameSpeed):
+    """‖ω‖ ≤ W(s) [rad/s] of the frame of ``kinematics`` (its turn rate ω/ṡ for p')."""
+
+    angular = True
+    quantity = "angular speed"
+    field = "angular_speed"
+    unit = "rad/s"
+    doc = "‖ω‖ of the frame"
+    spelling = Spelling("--max-tool-angular-speed", "W", "angular speed limit of the tool frame", "rad/s")
+    hint = "raise the angular speed limit of the frame or lower the boundary speeds"

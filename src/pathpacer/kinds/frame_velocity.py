@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..formulations.rows import RowBlock
-from .base import axis_caps
+from .base import Spelling, axis_caps
 from .frame import FrameLimit
 
 
@@ -22,6 +22,9 @@ class FrameVelocity(FrameLimit):
     quantity = "linear velocity"
     field = "linear_velocity"
     unit = "m/s"
+    doc = ("each axis of v within [min_linear_velocity, linear_velocity] (a number for all three axes, three "
+           "numbers, inf for an axis left free; the lower bounds default to the negatives)")
+    spelling = Spelling(None, "V", "limit of each base axis of the point's velocity", "m/s")
     hint = "raise the frame's velocity limit along that axis or lower the boundary speeds"
 
     def caps_along(self, path) -> np.ndarray:

@@ -33,7 +33,7 @@ class JointLimit(JointBounds, LimitKind):
 
     @property
     def cli_flag(self) -> str:
-        return f"--max-{self.name}"
+        return self.spelling.flag
 
     @property
     def components(self) -> int:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .base import Spelling
 from .joint import JointLimit
 
 
@@ -12,6 +13,8 @@ class JointAcceleration(JointLimit):
 
     time_power = 2
     colour = "C2"
+    spelling = Spelling("--max-acceleration", "A", "joint acceleration limit", "rad/s²",
+                        " (default: the robot's documented defaults, if any)")
     hint = "raise the acceleration limit or lower the boundary speeds"
 
     def blocks(self, at, quantity: int, **_):

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .base import Spelling
 from .joint import JointLimit, floor
 
 
@@ -14,6 +15,11 @@ class JointJerk(JointLimit):
     time_power = 3
     colour = "C6"
     drawn_unlimited = False   # a plot shows the jerk only under a jerk limit
+    needs_smooth_profile = True
+    spelling = Spelling("--max-jerk", "J", "joint jerk limit", "rad/s³",
+                        plan="; needs a method with a smooth speed profile (linear and socp refuse it, exit 2)",
+                        files=" (default: not checked); the jerk is the worse of the file's qddd and the finite "
+                              "difference of qdd between samples")
     hint = "raise the jerk limit or lower the boundary speeds"
 
     def moves(self, at) -> bool:

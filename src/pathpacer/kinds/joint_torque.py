@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .base import Spelling
 from .joint import JointLimit, floor
 
 
@@ -17,6 +18,7 @@ class JointTorque(JointLimit):
 
     needs_robot = True
     colour = "C4"
+    spelling = Spelling("--max-torque", "T", "joint torque limit", "N·m", " (default: the robot's URDF effort limits)")
     time_power = 2
     hint = "raise the torque limit, slow the boundary speeds, or move the path away from this pose"
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import axis_caps
+from .base import Spelling, axis_caps
 from .joint import JointLimit
 
 
@@ -15,6 +15,8 @@ class JointVelocity(JointLimit):
     rows_in_square = True
     time_power = 1
     colour = "C0"
+    spelling = Spelling("--max-velocity", "V", "joint velocity limit", "rad/s",
+                        " (default: the robot's URDF velocity limits)")
     hint = "raise the velocity limit or lower the boundary speeds"
 
     def joint_caps(self, dq: np.ndarray) -> np.ndarray:
