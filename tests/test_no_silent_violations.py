@@ -233,3 +233,21 @@ def test_a_stall_the_limits_force_names_the_limit_and_its_raise_plans():
     assert "force the path speed to zero on s in [0.0000, 1.0000]" in str(error.value)
     torque[1] += 1.02 * error.value.excess
     assert pp.plan(path, pp.Limits(torque=torque), robot=robot, grid=50).duration_s > 0
+
+
+# the dense check where a piecewise-linear z falls steeply across an interval (|q'| √z bends sharply there)
+
+def test_the_velocity_holds_between_check_points_where_z_falls_steeply():
+    robot = pp.robots.planar2()
+    waypoints = np.array([[-1.278759, 1.078115], [0.832296, -0.149135], [-0.641487, -0.989724],
+                          [-0.494700, -0.456989], [-0.727497, 0.586771], [0.373529, -0.841177],
+                          [0.034174, -0.247433]])
+    path = pp.JointPath.from_waypoints(waypoints)
+    limits = pp.Limits(velocity=[0.168446, 0.224595], acceleration=[10.233637, 15.350455])
+    result = pp.plan(path, limits, robot=robot, grid=270, end_speed=0.0037486)
+    s = np.linspace(0.0, 1.0, 1_000_001)
+    k = np.clip(np.searchsorted(result.grid, s, side="right") - 1, 0, result.grid.size - 2)
+    at = result.profile.at_points(k, (s - result.grid[k]) / np.diff(result.grid)[k], with_time=False)
+    velocity = path.evaluate(s).dq * np.sqrt(at.z)[:, None]
+    # before: 100.52 % on joint 2 at s = 0.7042, next to a node where z had fallen to 1e-13, with the check passed
+    assert np.max(np.abs(velocity) / limits.velocity) <= 1 + 1e-3

@@ -27,6 +27,12 @@ PEAK_RISE = 1e-3                # how far a peak between check points may rise a
 #: a step of q̈ at a rest point (or where an end acceleration is given) counts as a jerk of step × this rate: what
 #: a controller sampling at 1 kHz sees across the boundary
 STEP_RATE_HZ = 1000.0
+#: a z that falls (or rises) by this factor or more across an interval is checked at STEEP_POINTS more points
+#: there: |q'| √z then bends too sharply for the peak search's parabolas (seen: velocity 100.1–100.5 % next to a
+#: node where the LP left z near zero, at N = 88–270, with the check passing)
+STEEP_SHARE = 0.25
+STEEP_POINTS = 24
+REST_QUARTER = 0.25
 PEAK_SLACK = 1e-5               # a parabola's vertex this far below the threshold is looked at too: its estimate
 # of the peak is off by about that much where the quantity is not quite a parabola
 
@@ -156,6 +162,7 @@ class DenseCheck:
         self.k, self.theta = check_points(path, grid, points_per_interval, robot if "torque" in self.need else None)
         self.n_extra = self.k.size - (grid.size - 1) * (points_per_interval + 2)  # points at friction reversals
         self.path, self.grid = path, grid
+        self.near_rest = near_rest_points(path, grid)
         s = grid[self.k] + np.diff(grid)[self.k] * self.theta
         # neighbouring intervals share their end node: it counts once (evaluating it twice costs less than
         # gathering the rows of one evaluation)
@@ -179,7 +186,7 @@ class DenseCheck:
         at_s = at.s
         ratios = {name: self.bounds[name].ratio(value, at_s) for name, value in values.items()}
         k, theta = self.k, self.theta
-        peak_k, peak_theta = self._peaks(ratios, repair_above)
+        peak_k, peak_theta = _joined_points(self._peaks(ratios, repair_above), steep_points(profile), self.near_rest)
         if peak_k.size:  # the local maxima between check points that may pass the repair threshold
             s = self.grid[peak_k] + np.diff(self.grid)[peak_k] * peak_theta
             peak_at, peak_values = self._values(profile, peak_k, peak_theta, self.path.evaluate(s))
@@ -203,9 +210,9 @@ class DenseCheck:
         per = self.points_per_interval + 2
         worst, violating, keys = self._limits(at, self.samples, repair_above, self.k.size - self.n_extra, per)
         k, theta, at_s = self.k, self.theta, at.s
-        if keys.size:  # the local maxima between check points that may pass the repair threshold
-            peak_k = np.floor(keys).astype(int)
-            peak_theta = keys - peak_k
+        peak_k = np.floor(keys).astype(int)
+        peak_k, peak_theta = _joined_points((peak_k, keys - peak_k), steep_points(profile), self.near_rest)
+        if peak_k.size:  # the local maxima between check points that may pass the repair threshold
             peak_at = profile.at_points(peak_k, peak_theta, with_time=False)
             s = self.grid[peak_k] + np.diff(self.grid)[peak_k] * peak_theta  # as the reference does
             peak_worst, peak_violating, _ = self._limits(peak_at, self.path.evaluate(s), repair_above, 0, 0)
@@ -216,7 +223,7 @@ class DenseCheck:
             k, theta = np.concatenate([k, peak_k]), np.concatenate([theta, peak_theta])
             at_s = np.concatenate([at_s, peak_at.s])
             violating = np.concatenate([violating, peak_violating])
-        return self._report(profile, tolerance, k, theta, at_s, worst, violating, keys.size)
+        return self._report(profile, tolerance, k, theta, at_s, worst, violating, peak_k.size)
 
     def _limits(self, at, samples, repair_above, n_regular, per):
         """The compiled arithmetic at the points of ``at`` (with the path's ``samples`` there): per checked
@@ -331,6 +338,38 @@ class DenseCheck:
         key = np.unique(interval[peak] + (m[peak] + 1 + offset[peak]) / (per - 1))  # k + θ names the point
         k = np.floor(key).astype(int)
         return k, key - k
+
+
+def steep_points(profile) -> tuple[np.ndarray, np.ndarray]:
+    """(k, θ): STEEP_POINTS evenly spaced points inside each interval across whose ends z changes by a factor of
+    1/STEEP_SHARE or more (a B-spline z next to a rest end, on its stretched parameter, bent its acceleration
+    between the check points too: 100.10 % at N = 144)."""
+    z = profile.z
+    steep = np.flatnonzero(np.minimum(z[:-1], z[1:]) < STEEP_SHARE * np.maximum(z[:-1], z[1:]))
+    theta = np.arange(1, STEEP_POINTS + 1) / (STEEP_POINTS + 1)
+    return np.repeat(steep, theta.size), np.tile(theta, steep.size)
+
+
+def near_rest_points(path: JointPath, grid: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(k, θ): STEEP_POINTS evenly spaced points inside each interval that meets the inner quarter of a rest
+    point's stretch, on a path planned on a stretched parameter (pathpacer.rest_points): the path's derivatives
+    bend sharply there (a B-spline plan's acceleration passed its limit between the check points of its last
+    interval, 5 % of the stretch from the rest point: 100.13 % at N = 59)."""
+    stretch = getattr(path, "stretch", None)
+    if stretch is None or not len(stretch.rest_points):
+        return np.empty(0, dtype=int), np.empty(0)
+    low, high = stretch.sigma - REST_QUARTER * stretch.delta, stretch.sigma + REST_QUARTER * stretch.delta
+    meets = (grid[1:, None] > low[None, :]) & (grid[:-1, None] < high[None, :])
+    intervals = np.flatnonzero(meets.any(axis=1))
+    theta = np.arange(1, STEEP_POINTS + 1) / (STEEP_POINTS + 1)
+    return np.repeat(intervals, theta.size), np.tile(theta, intervals.size)
+
+
+def _joined_points(*points) -> tuple[np.ndarray, np.ndarray]:
+    """The point sets (k, θ) as one, each point once."""
+    keys = np.unique(np.concatenate([k + theta for k, theta in points]))
+    k = np.floor(keys).astype(int)
+    return k, keys - k
 
 
 def check_density(grid: np.ndarray, kind: str = "linear") -> int:
