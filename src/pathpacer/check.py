@@ -31,6 +31,9 @@ DEFAULT_CONSISTENCY_TOLERANCE = 1e-2
 #: A sample whose every |qd| is below this fraction of the joint's velocity scale is at rest: a file that starts
 #: (or ends) there is taken to start from (or end in) rest, q̈ = 0 before (after) it
 REST_SPEED = 1e-9
+#: the joint limits checked from the file's own columns, each by a route of its own (the jerk also from the finite
+#: difference of qdd, the torque by inverse dynamics), in this order; every other kind from its values along the
+#: samples' motion
 CHECK_ORDER = ("velocity", "acceleration", "jerk", "torque")
 
 
@@ -171,16 +174,24 @@ def _bounds(limits, n: int, robot: Robot | None) -> dict:
 
 
 def _other_kinds(samples: SampledTrajectory, robot, bounds: dict, t, allowed) -> list[Finding]:
-    """A finding for each limit kind other than the four joint limits, from its value along the samples' motion;
-    a kind that can also be had from the positions alone (``from_positions``: a frame point's speed, from the
-    chords between forward-kinematics positions) reports the worse of both."""
-    others = [limit for name, limit in as_kinds(bounds).items() if not is_joint_limit(name, limit)]
+    """A finding for each limit kind other than the joint limits of CHECK_ORDER, from its value along the samples'
+    motion (not checked where the motion does not give it: a limit of the dynamics without a robot, a jerk without
+    a qddd column); a kind that can also be had from the positions alone (``from_positions``: a frame point's
+    speed, from the chords between forward-kinematics positions) reports the worse of both."""
+    others = [limit for name, limit in as_kinds(bounds).items()
+              if not (name in CHECK_ORDER and is_joint_limit(name, limit))]
     if not others:
         return []
     motion = Motion(samples.q, samples.qd, samples.qdd, samples.qddd, robot, travel_direction(samples.qd), samples.s)
     findings = []
     for limit in others:
-        candidates = [(limit.values(motion), t, samples.s, "kinematics of q, qd, qdd")]
+        values = limit.values(motion)
+        if values is None:
+            needs = "a robot model" if limit.needs_robot and robot is None else "a qddd column in the file"
+            findings.append(Finding(limit.quantity, 0, 0.0, 0.0, 0.0, 0.0, allowed, f"needs {needs}", checked=False,
+                                    label=limit.label(0)))
+            continue
+        candidates = [(values, t, samples.s, "kinematics of q, qd, qdd")]
         chords = limit.from_positions(samples.q, t, samples.s) if hasattr(limit, "from_positions") else None
         if chords is not None and chords[1].size:
             candidates.append((*chords, "forward kinematics of q, between samples"))

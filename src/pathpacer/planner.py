@@ -13,7 +13,7 @@ from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, Veri
 from .families import BSplineFamily, PiecewiseLinearFamily, default_control_points
 from .formulations.points import EvaluationPoints
 from .formulations.rows import PointMaps, velocity_caps
-from .kinds import AtPoints, Motion
+from .kinds import JOINT_KINDS, AtPoints, Motion
 from .limits import JointBounds, Limits, joint_label, units
 from .path import JointPath, take_rows
 from .positions import POSITION_LIMITS, PositionReport, check_positions
@@ -185,8 +185,8 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     max_repairs = int(max_repairs)
     backend = for_method(method, solver)
     check_boundary_speeds(path, bounds, start_speed, end_speed)
-    rest = resolve(path, grid_s, np.ndim(grid) == 0, method == "bspline", "jerk" in bounds, start_speed, end_speed,
-                   start_acceleration, end_acceleration, stops, dwell_s)
+    rest = resolve(path, grid_s, np.ndim(grid) == 0, method == "bspline", bool(_needing_smooth(bounds)), start_speed,
+                   end_speed, start_acceleration, end_acceleration, stops, dwell_s)
     settings = _Settings(method, row_rule, backend, control_points, degree, robot, bounds, tolerance,
                          points_per_interval, on_violation, max_repairs, max_scp_iterations, scp_tolerance, progress,
                          started, positions)
@@ -293,7 +293,8 @@ def _plan_on(settings: _Settings, rest: RestPlan, notes: list[str]) -> PlanResul
     x, history, dense_check, outcome = None, [], None, []
     # the solvers see the problem in a time unit of its own (z of order one), the check in SI
     unit = time_unit(path.evaluate(grid_s), bounds)
-    evaluations = _Evaluations(path, robot, robot is not None and "torque" in bounds, bounds, unit)
+    evaluations = _Evaluations(path, robot, robot is not None and any(limit.needs_robot for limit in bounds.values()),
+                               bounds, unit)
     state = _Problem(settings.progress)
     repairs: list[str] = []
     build_s = solve_s = verify_s = 0.0
@@ -373,16 +374,17 @@ def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_ru
         effective = user.merged_over(own)
     else:
         effective = user
-    if effective.jerk is not None and not smooth:
-        raise InvalidInput(f"plan: jerk limits need a smooth speed profile; method {method!r} uses a "
-                           f"piecewise-linear z, whose jerk is not bounded between grid points. Use "
-                           f"method='bspline' (CLI: --method bspline).")
-    if effective.torque is not None and robot is None:
-        raise InvalidInput("plan: torque limits need a robot model; pass robot=Robot.from_urdf(...) or "
-                           "pathpacer.robots.racer3().")
     kinds = robot.joint_kinds if robot is not None else None
     names = robot.joint_names if robot is not None else path.joint_names
     bounds = effective.bounds(path.n_joints, kinds, names, robot)
+    for limit in bounds.values():
+        if limit.needs_smooth_profile and not smooth:
+            raise InvalidInput(f"plan: {limit.quantity} limits need a smooth speed profile; method {method!r} uses a "
+                               f"piecewise-linear z, whose {limit.quantity} is not bounded between grid points. Use "
+                               f"method='bspline' (CLI: --method bspline).")
+        if limit.needs_robot and robot is None:
+            raise InvalidInput(f"plan: {limit.quantity} limits need a robot model; pass robot=Robot.from_urdf(...) "
+                               f"or pathpacer.robots.racer3().")
     if not bounds:
         raise InvalidInput("plan: no limit is imposed, so the time-optimal motion is infinitely fast; give at "
                            "least a velocity or acceleration limit.")
@@ -432,17 +434,17 @@ def _check_types(limits, robot):
 
 def unset_limit_notes(path: JointPath, bounds: dict[str, JointBounds], smooth: bool, names, kinds) -> list[str]:
     """Notes naming each joint whose limit is unset (and asking for it where the joint moves), and each joint
-    without any acceleration limit."""
+    limit missing altogether whose kind says what that means (``missing``: acceleration)."""
     moving = np.abs(path.evaluate(np.linspace(path.s_start, path.s_end, 201)).dq).max(axis=0) > 0
     notes = []
-    quantities = ("velocity", "acceleration", "torque") + (("jerk",) if smooth else ())
-    for quantity in quantities:
+    for quantity, kind in JOINT_KINDS.items():
+        if kind.needs_smooth_profile and not smooth:
+            continue
         limit = bounds.get(quantity)
         if limit is None:
-            if quantity == "acceleration":
-                notes.append("no acceleration limit on any joint: the plan accelerates as hard as the other "
-                             "limits allow; give acceleration limits (Limits(acceleration=...), --max-acceleration, "
-                             "or max_acceleration in a joint_limits.yaml).")
+            if kind.missing:
+                notes.append(f"no {quantity} limit on any joint: {kind.missing}; give {quantity} limits "
+                             f"(Limits({quantity}=...), {kind.spelling.flag}, or max_{quantity} in a joint_limits.yaml).")
             continue
         unset = limit.unset
         if not unset.size:
@@ -452,7 +454,7 @@ def unset_limit_notes(path: JointPath, bounds: dict[str, JointBounds], smooth: b
         symbol = units(quantity, [kinds[j] for j in unset] if kinds else None)
         if moved:
             ask = f"; {', '.join(moved)} {'moves' if len(moved) == 1 else 'move'} along the path: give the limit [{symbol}]"
-        elif quantity == "torque":
+        elif limit.needs_robot:   # a torque
             ask = f"; give it [{symbol}] (a joint carries its load even where it does not move)"
         else:
             ask = " (not moving along this path)"
@@ -547,7 +549,7 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
     z_start, z_end = (_in_unit(value, unit) for value in family.end_values())
     engine = state.engine(family, bounds, col_caps, z_start, z_end)
     viscous = dynamics is not None and np.any(dynamics.d)
-    sequential = "jerk" in bounds or viscous
+    sequential = any(limit.moves(at_points) for limit in bounds.values())  # a jerk, viscous friction
     build_s = time.perf_counter() - t0
     history, outcomes = [], []
     x_ref = x_reference if sequential else None
@@ -595,14 +597,14 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
                                          rows_at=(lambda x: engine.rows(batches, x)) if sequential else None,
                                          speed_scale=rest.speed_scale)
                 raise _Stalled(profile, explain)
-        if sequential and x_ref is None and not viscous and _jerk_ratio(maps, x, at_points, bounds) <= 1.0 + 1e-9:
+        if sequential and x_ref is None and not viscous and _smooth_ratio(maps, x, at_points, bounds) <= 1.0 + 1e-9:
             if coarse:  # it may: solve the start on every point before accepting it
                 coarse = False
                 continue
             break  # the jerk-free optimum keeps the jerk limit: it is optimal for the jerk-limited LP too
         coarse = False
         if sequential and x_ref is not None:
-            history.append(ScpIterate(outcome.objective, profile.duration_s, _jerk_ratio(maps, x, at_points, bounds)))
+            history.append(ScpIterate(outcome.objective, profile.duration_s, _smooth_ratio(maps, x, at_points, bounds)))
             settled = max(scp_tol, family.backend.precision)
             previous = history[-2].duration_s if len(history) >= 2 else reference_duration
             if previous is not None:
@@ -696,7 +698,7 @@ def _with_one_sided_points(points, path, grid_s, robot, bounds) -> EvaluationPoi
     with Coulomb friction (where its torque jumps): the dense check looks there, and without rows there a
     repair round would add them."""
     k, theta = path_corners(path, grid_s)
-    if "torque" in bounds:
+    if any(limit.needs_robot for limit in bounds.values()):   # a torque: it jumps where friction reverses
         k_reversal, theta_reversal = friction_reversals(path, grid_s, robot)
         k, theta = np.concatenate([k, k_reversal]), np.concatenate([theta, theta_reversal])
     return points.joined(EvaluationPoints(k, theta, np.ones(k.size, dtype=bool))) if k.size else points
@@ -713,12 +715,19 @@ def _bounded_where_the_path_stops(node_caps, grid_s, evaluations, bounds):
     return np.where(open_nodes, neighbours, node_caps)
 
 
-def _jerk_ratio(maps, x, at, bounds):
-    """Largest |jerk|/limit at the rows' points for the variables x (None without a jerk limit)."""
-    if "jerk" not in bounds:
+def _needing_smooth(bounds) -> list:
+    """The limits that hold only for a smooth profile (a jerk)."""
+    return [limit for limit in bounds.values() if limit.needs_smooth_profile]
+
+
+def _smooth_ratio(maps, x, at, bounds):
+    """Largest value/limit at the rows' points for the variables x of the limits that need a smooth profile (a
+    jerk: the sequential scheme's start leaves them free), None without one."""
+    limits = _needing_smooth(bounds)
+    if not limits:
         return None
     motion = Motion.along(at.samples, maps.value @ x, maps.slope @ x, maps.curvature @ x)
-    return float(bounds["jerk"].ratio(bounds["jerk"].values(motion)).max())
+    return max(float(limit.ratio(limit.values(motion), at.samples.s).max()) for limit in limits)
 
 
 def _stalled_stretch(profile, rest: RestPlan) -> tuple[float, float]:

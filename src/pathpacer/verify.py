@@ -27,6 +27,9 @@ PEAK_RISE = 1e-3                # how far a peak between check points may rise a
 #: a step of q̈ at a rest point (or where an end acceleration is given) counts as a jerk of step × this rate: what
 #: a controller sampling at 1 kHz sees across the boundary
 STEP_RATE_HZ = 1000.0
+#: the limits the compiled arithmetic (rust/src/check.rs) computes, in its order: the joint limit kinds of these
+#: names; a plan with any other kind is checked in numpy
+COMPILED_LIMITS = ("velocity", "acceleration", "jerk", "torque")
 #: a z that falls (or rises) by this factor or more across an interval is checked at STEEP_POINTS more points
 #: there: |q'| √z then bends too sharply for the peak search's parabolas (seen: velocity 100.1–100.5 % next to a
 #: node where the LP left z near zero, at N = 88–270, with the check passing)
@@ -159,7 +162,8 @@ class DenseCheck:
         self.bounds = {name: limit for name, limit in as_kinds(bounds).items()
                        if robot is not None or not getattr(limit, "needs_robot", False)}
         self.need = set(self.bounds)
-        self.k, self.theta = check_points(path, grid, points_per_interval, robot if "torque" in self.need else None)
+        dynamics = any(getattr(limit, "needs_robot", False) for limit in self.bounds.values())
+        self.k, self.theta = check_points(path, grid, points_per_interval, robot if dynamics else None)
         self.n_extra = self.k.size - (grid.size - 1) * (points_per_interval + 2)  # points at friction reversals
         self.path, self.grid = path, grid
         self.near_rest = near_rest_points(path, grid)
@@ -168,9 +172,9 @@ class DenseCheck:
         # gathering the rows of one evaluation)
         self.n_points = int(np.unique(s).size)
         self.samples = path.evaluate(s)
-        self.robot = robot if "torque" in self.need else None
-        # the compiled arithmetic knows the four joint limits; any other kind is checked in numpy
-        self.compiled = all(is_joint_limit(name, limit) for name, limit in self.bounds.items())
+        self.robot = robot if dynamics else None
+        self.compiled = all(name in COMPILED_LIMITS and is_joint_limit(name, limit)
+                            for name, limit in self.bounds.items())
         self._sides = {name: (np.ascontiguousarray(bounds[name].lower, dtype=float),
                               np.ascontiguousarray(bounds[name].upper, dtype=float))
                        for name in self.need} if self.compiled else {}
@@ -235,7 +239,7 @@ class DenseCheck:
             values = self.robot.inverse_dynamics(samples.q, samples.dq * np.sqrt(z),
                                                  samples.ddq * z + 0.5 * samples.dq * dz, motion_direction=samples.dq)
             torque = (np.ascontiguousarray(values, dtype=float), *self._sides["torque"])
-        names = [name for name in UNITS if name in self.need]
+        names = [name for name in COMPILED_LIMITS if name in self.need]
         largest, violating, keys = _core.check_limits(
             samples.dq, samples.ddq, samples.dddq, np.ascontiguousarray(at.z, dtype=float),
             np.ascontiguousarray(at.dz, dtype=float), np.ascontiguousarray(at.d2z, dtype=float),

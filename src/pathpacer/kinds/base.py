@@ -67,6 +67,7 @@ class LimitKind:
     spelling = None         # a Spelling, for a kind the CLI and job files take
     needs_robot = False     # its rows or values need the robot's dynamics (a torque)
     needs_smooth_profile = False  # bounded only for a profile with a bounded z'' (a jerk): method "bspline"
+    missing = ""            # what a plan without this limit does, for a note (acceleration: "accelerates as hard …")
     colour = None           # its bar's colour in a plan's plot (None: the next spare one)
     shares_legend = False   # its components are the joints: their legend stands once beside all such panels
 
@@ -140,6 +141,11 @@ class LimitKind:
 
     def caps(self, at) -> np.ndarray | None:
         return None
+
+    def typical_z(self, at) -> list[np.ndarray]:
+        """Rough largest z (M,) it allows on its own at the points of ``at``, besides its ``caps``: what the
+        solvers' time unit is chosen from (``scaling.time_unit``); none by default."""
+        return []
 
     def raise_in_units(self, sigma: float, scale: float) -> float | None:
         """The raise of the limit itself from a stretch σ of its rows in units of ``scale``, the rows' unit."""
