@@ -49,8 +49,8 @@ def run_method(robot, method, grids, limits, n_paths):
             path = pp.paths.random_joint_path(robot, seed)
             result = pp.plan(path, limits, robot=robot, grid=N, method=method)
             for P in DENSITIES:
-                coarse = DenseCheck(path, result.grid, result.limits, robot, P)(result.profile)
-                fine = DenseCheck(path, result.grid, result.limits, robot, 40 * (P + 1) - 1)(result.profile)
+                coarse = DenseCheck(result.path, result.profile.grid, result.limits, robot, P)(result.profile)
+                fine = DenseCheck(result.path, result.profile.grid, result.limits, robot, 40 * (P + 1) - 1)(result.profile)
                 a, b = maxima(coarse), maxima(fine)
                 worst = abs(coarse.worst.ratio - fine.worst.ratio) / fine.worst.ratio
                 binding = [abs(a[key] - b[key]) / b[key] for key in b if b[key] > 0.99]

@@ -186,7 +186,7 @@ def span_agreement():
     worst = 0.0
     for path in [pp.JointPath.from_waypoints(WAYPOINTS)] + [random_racer3_path(seed) for seed in (1, 2, 3)]:
         r = pp.plan(path, JERK, robot=robot, method="bspline", grid=100)
-        durations = [BSplineProfile(r.profile.basis, r.profile.p, r.grid, spans_per_interval=k).duration_s
+        durations = [BSplineProfile(r.profile.basis, r.profile.p, r.profile.grid, spans_per_interval=k).duration_s
                      for k in (1, 2, 4, 8)]
         worst = max(worst, max(abs(d - durations[-1]) / durations[-1] for d in durations))
     return worst

@@ -86,8 +86,10 @@ class BSplineFamily:
     conic = False
     coarse_start = True    # the sequential scheme's start may leave out the rows between the nodes
 
-    def __init__(self, grid: np.ndarray, n_control: int, degree: int, backend: Backend, ends=AT_REST):
+    def __init__(self, grid: np.ndarray, n_control: int, degree: int, backend: Backend, ends=AT_REST,
+                 stretch=None):
         self.grid = grid
+        self.stretch = stretch  # the Reparametrisation the grid is along (None: the path's own s), for its profiles
         self.backend = backend  # HiGHS row generation: 61 variables meet thousands of rows (row_generation.py)
         self.ends = ends  # (start, end) EndCondition: what the end control points are held to
         # knots on grid nodes: z'' has corners at knots, and so has the jerk; rows and the dense check sit at
@@ -167,7 +169,7 @@ class BSplineFamily:
         return build_max_speed_lp(self.objective_weights(), rows, col_caps, z_start, z_end)
 
     def profile(self, x):
-        return BSplineProfile(self.basis, x, self.grid)
+        return BSplineProfile(self.basis, x, self.grid, stretch=self.stretch)
 
 
 # rows inside the grid intervals at most this fraction of the path apart: the excess between rows falls with

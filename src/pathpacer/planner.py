@@ -71,6 +71,9 @@ class PlanResult:
     scp_history: tuple[ScpIterate, ...] = ()
     notes: tuple[str, ...] = field(default=())
     positions: PositionReport | None = None   # the joint ranges along the path (with a robot)
+    #: q̈ (n,) [rad/s²] asked at the rest points and given end accelerations, by planned parameter (the dense
+    #: check's steps: RestPlan.asked)
+    steps: dict = field(default_factory=dict, repr=False)
 
     @property
     def duration_s(self) -> float:
@@ -110,6 +113,17 @@ class PlanResult:
     def sample(self, dt_s: float) -> SampledTrajectory:
         """The motion every ``dt_s`` seconds, ending exactly at ``duration_s``."""
         return self.trajectory.sample(dt_s)
+
+    def verify(self, tolerance: float | None = None, points_per_interval: int | None = DEFAULT_POINTS_PER_INTERVAL,
+               repair_above: float | None = None) -> VerificationReport:
+        """The dense check run again on what was planned: this plan's path and profile (along its own parameter),
+        limits, robot and steps at rest points, with ``tolerance`` (default: the plan's) and
+        ``points_per_interval`` check points inside each interval (a denser check than the plan's, e.g. 100).
+        Its positions are the user's s and its times the motion's (dwells included), as in ``report``."""
+        tolerance = self.report.tolerance if tolerance is None else tolerance
+        report = DenseCheck(self.path, self.profile.grid, self.limits, self.trajectory.robot, points_per_interval,
+                            self.profile.kind, self.steps)(self.profile, tolerance, repair_above)
+        return report.on_path_parameter(self.trajectory.path_parameter, self.trajectory.real_time)
 
     def summary(self) -> str:
         robot = self.trajectory.robot
@@ -319,11 +333,11 @@ def _plan_on(settings: _Settings, rest: RestPlan, notes: list[str]) -> PlanResul
         if outcome[-1].status == Status.INACCURATE and not any("inaccurate" in n for n in notes):
             notes.append(f"{outcome[-1].backend} solved to reduced accuracy ({outcome[-1].message}): the plan "
                          f"passed the dense check, but may be slower than the optimum.")
+        trajectory = Trajectory(path, profile, robot, _dwells(rest, profile))
         result = PlanResult(method, family.rows_label(row_rule), outcome[-1].status, profile,
-                            report.with_repairs(repairs).on_path_parameter(rest.path_parameter),
-                            Trajectory(path, profile, robot, _dwells(rest, profile)), bounds, build_s, solve_s, verify_s,
-                            time.perf_counter() - settings.started, iterations, tuple(history), tuple(notes),
-                            settings.positions)
+                            report.with_repairs(repairs).on_path_parameter(rest.path_parameter, trajectory.real_time),
+                            trajectory, bounds, build_s, solve_s, verify_s, time.perf_counter() - settings.started,
+                            iterations, tuple(history), tuple(notes), settings.positions, dict(rest.asked))
         if report.passed:
             return result
         worst = result.report.worst.describe()
@@ -688,7 +702,7 @@ def _family(method, grid_s, control_points, degree, backend, rest: RestPlan):
         raise InvalidInput(f"plan: control_points must be a whole number from {int(degree) + 1} (degree + 1) to "
                            f"{most} (grid intervals + degree), got {control_points!r}; the knots sit on grid "
                            f"nodes, so a finer z needs a finer grid.")
-    return BSplineFamily(grid_s, int(n_control), int(degree), backend, (rest.start, rest.end))
+    return BSplineFamily(grid_s, int(n_control), int(degree), backend, (rest.start, rest.end), rest.stretch)
 
 
 def _with_one_sided_points(points, path, grid_s, robot, bounds) -> EvaluationPoints:

@@ -254,8 +254,13 @@ class BSplineProfile:
 
     kind = "bspline"
 
-    def __init__(self, basis: BSplineBasis, p: np.ndarray, grid: np.ndarray, spans_per_interval: int = 2):
+    def __init__(self, basis: BSplineBasis, p: np.ndarray, grid: np.ndarray, spans_per_interval: int = 2,
+                 stretch=None):
         self.basis = basis
+        #: the parameter the profile is along: None for the user's path parameter s, or the stretched σ of a plan
+        #: that comes to rest (a ``pathpacer.rest_points.Reparametrisation``, s = φ(σ)); ``grid`` and every
+        #: position the profile takes or gives are then σ
+        self.stretch = stretch
         self.p = np.maximum(np.asarray(p, dtype=float), 0.0)  # solver tolerance: −1e-12 is zero
         self.grid = np.asarray(grid, dtype=float)
         self._z = basis.spline(self.p)

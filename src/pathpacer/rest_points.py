@@ -94,6 +94,11 @@ class Reparametrisation:
         self._before, self._after = before.astype(bool), after.astype(bool)
         self._coefficients = np.array([_COEFFICIENTS[r.kind] for r in self.rest_points]).reshape(-1, 4, 10)
 
+    def same_as(self, other) -> bool:
+        """Whether ``other`` is the same φ (the same rest points and half-width)."""
+        return other is self or (isinstance(other, Reparametrisation) and other.rest_points == self.rest_points
+                                 and other.delta == self.delta)
+
     def evaluate(self, sigma) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """φ, φ′, φ″, φ‴ at ``sigma`` (M,)."""
         sigma = np.asarray(sigma, dtype=float)
@@ -167,6 +172,34 @@ class ReparametrisedPath(JointPath):
         phi, d1, d2, d3 = self.stretch.evaluate(sigma)
         return (phi, d1 * speed, d2 * speed**2 + d1 * acceleration,
                 d3 * speed**3 + 3 * d2 * speed * acceleration + d1 * jerk)
+
+
+def along_profile(path: JointPath, profile, steps: dict | None = None):
+    """``path`` on the parameter ``profile`` is along, for checking the one with the other: (path, steps, to_s).
+
+    A B-spline profile planned to rest is along a stretched σ (``profile.stretch``): the user's path in s is
+    then checked as q(φ(σ)), and ``steps`` ({parameter: q̈ asked}) are keyed in the parameter of the ``path``
+    given (s of the user's path, σ of ``PlanResult.path``). ``to_s`` maps the check's positions back to the
+    user's s (None where the profile is along s itself). A path stretched otherwise than the profile (another
+    plan's ``PlanResult.path``), or a stretched path with a profile along s, is refused: either would check the
+    motion along another path."""
+    stretch, own = getattr(profile, "stretch", None), getattr(path, "stretch", None)
+    if stretch is None:
+        if own is not None:
+            raise InvalidInput("verify: the path is a B-spline plan's stretched path (PlanResult.path) but the "
+                               "profile is along the path's own parameter s; pass the path in s (path.base), or "
+                               "check a plan with result.verify().")
+        return path, steps, None
+    if own is None:
+        path = ReparametrisedPath(path, stretch)
+        if steps:
+            sigma = stretch.parameter(np.array(list(steps), dtype=float))
+            steps = dict(zip(sigma.tolist(), steps.values()))
+    elif not own.same_as(stretch):
+        raise InvalidInput("verify: the path is stretched around other rest points than the profile (the "
+                           "PlanResult.path of another plan); pass the path you planned (in s) with this plan's "
+                           "profile, or check a plan with result.verify().")
+    return path, steps, path.path_parameter
 
 
 @dataclass(frozen=True)

@@ -109,6 +109,15 @@ class Trajectory:
         passed = np.concatenate([[0.0], np.cumsum(self._dwell_length)])[last + 1]  # dwells up to and with it
         return np.where(holding, self._dwell_at[last], np.where(started, t - passed, t)), holding
 
+    def real_time(self, profile_time) -> np.ndarray:
+        """The motion's time [s] at the profile's own times ``profile_time`` (M,): each dwell that began before
+        added (at a stop itself, the time the motion arrives there)."""
+        profile_time = np.asarray(profile_time, dtype=float)
+        if not self._dwell_at.size:
+            return profile_time
+        before = np.searchsorted(self._dwell_at, profile_time, side="left")  # dwells strictly before
+        return profile_time + np.concatenate([[0.0], np.cumsum(self._dwell_length)])[before]
+
     @property
     def base_path(self) -> JointPath:
         """The path in the user's own parameter s (``path`` itself, unless that is a stretched one)."""
@@ -132,6 +141,10 @@ class Trajectory:
         with np.errstate(divide="ignore", invalid="ignore"):
             curvature = (2 * d3 * w + 3 * d2 * dw + d1 * d2w) / d1
         return d1**2 * w, 2 * d2 * w + d1 * dw, curvature
+
+    def path_parameter(self, x) -> np.ndarray:
+        """The user's path parameter s of planned parameters ``x`` (M,)."""
+        return self.path.path_parameter(x) if hasattr(self.path, "path_parameter") else np.asarray(x, dtype=float)
 
     def path_motion(self, x, speed, acceleration):
         """s, ṡ [1/s], s̈ [1/s²] in the user's path parameter from the planned parameter ``x`` (M,) and its
@@ -160,7 +173,7 @@ class Trajectory:
         x, xd, xdd, xddd = self.profile.at_time(profile_time)
         p = self.path.evaluate(x)
         sd, sdd, sddd = (np.where(holding, 0.0, v)[:, None] for v in (xd, xdd, xddd))
-        s = self.path.path_parameter(x) if hasattr(self.path, "path_parameter") else x
+        s = self.path_parameter(x)
         qd = p.dq * sd
         qdd = p.ddq * sd**2 + p.dq * sdd
         qddd = p.dddq * sd**3 + 3 * p.ddq * sd * sdd + p.dq * sddd

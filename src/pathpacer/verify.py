@@ -10,6 +10,7 @@ from . import _core
 from .kinds import Motion, as_kinds, is_joint_limit
 from .limits import UNITS, against
 from .path import JointPath
+from .rest_points import along_profile
 from .robot import Robot
 
 DEFAULT_TOLERANCE = 1e-3        # a limit may be exceeded by at most 0.1 %
@@ -95,10 +96,13 @@ class VerificationReport:
     def with_repairs(self, repairs) -> "VerificationReport":
         return replace(self, repairs=tuple(repairs))
 
-    def on_path_parameter(self, path_parameter) -> "VerificationReport":
-        """The report with each check's ``s`` mapped by ``path_parameter`` (from a planned parameter σ to s)."""
+    def on_path_parameter(self, path_parameter, real_time=None) -> "VerificationReport":
+        """The report with each check's ``s`` mapped by ``path_parameter`` (from a planned parameter σ to s), and
+        its ``t_s`` by ``real_time`` if given (from the profile's time to the motion's, dwells at stops added)."""
         s = path_parameter(np.array([c.s for c in self.checks]))
-        return replace(self, checks=tuple(replace(c, s=float(x)) for c, x in zip(self.checks, s)))
+        t = np.array([c.t_s for c in self.checks]) if real_time is None else \
+            real_time(np.array([c.t_s for c in self.checks]))
+        return replace(self, checks=tuple(replace(c, s=float(x), t_s=float(y)) for c, x, y in zip(self.checks, s, t)))
 
     def summary(self) -> str:
         peaks = f", and {self.peak_points} at peaks between them" if self.peak_points else ""
@@ -130,9 +134,16 @@ def verify(path: JointPath, profile, bounds: dict, robot: Robot | None = None,
     (default: the tolerance). ``steps``: {path parameter of a grid node: q̈ (n,) [rad/s²] asked there} (a
     plan's rest points, ``RestPlan.asked``): with a jerk limit, a jump of q̈ from it counts as the jerk a
     controller at STEP_RATE_HZ sees.
+
+    A B-spline plan that comes to rest is planned along a stretched parameter (``pathpacer.rest_points``); its
+    ``result.profile`` knows it, so ``path`` may be the path you planned (in s) or ``result.path``: the check
+    runs on the stretched path either way, and reports positions s of your path. ``result.verify()`` checks a
+    plan with its own rest points' steps.
     """
-    return DenseCheck(path, profile.grid, bounds, robot, points_per_interval, profile.kind, steps)(profile, tolerance,
-                                                                                                   repair_above)
+    path, steps, to_s = along_profile(path, profile, steps)
+    report = DenseCheck(path, profile.grid, bounds, robot, points_per_interval, profile.kind, steps)(
+        profile, tolerance, repair_above)
+    return report if to_s is None else report.on_path_parameter(to_s)
 
 
 class DenseCheck:
