@@ -54,6 +54,32 @@ def test_path_derivatives_match_finite_differences_of_forward_kinematics(racer3,
     np.testing.assert_allclose(along.turn, turn, atol=1e-6 * np.abs(turn).max())
 
 
+def test_the_third_path_derivative_is_that_of_the_forward_kinematics_positions(racer3):
+    """p''' (a central difference of Pinocchio's classical acceleration) against the third difference of the tip's
+    positions alone, h = 1e-3 (error ~h² p⁽⁵⁾)."""
+    path = random_joint_path(racer3, 4)
+    tip = FrameKinematics(racer3, "ee_link", POINT, derivatives=3)
+    s = np.linspace(0.05, 0.95, 7)
+    h = 1e-3
+    p = {k: tip.positions(path.evaluate(s + k * h).q) for k in (-2, -1, 1, 2)}
+    third = (p[2] - 2 * p[1] + 2 * p[-1] - p[-2]) / (2 * h**3)
+    along = tip.along_path(path.evaluate(s))
+    np.testing.assert_allclose(along.dddp, third, atol=1e-4 * np.abs(third).max())
+    assert FrameKinematics(racer3, "ee_link", POINT).along_path(path.evaluate(s)).dddp.shape == (7, 0)
+
+
+def test_the_jerk_along_a_motion_is_the_rate_of_its_acceleration(racer3):
+    result = pp.plan(random_joint_path(racer3, 5), robot=racer3, method="bspline", grid=40)
+    samples = result.sample(1e-3)
+    tip = FrameKinematics(racer3, "ee_link", POINT, derivatives=3)
+    motion = tip.of_motion(samples.q, samples.qd, samples.qdd, samples.qddd)
+    rate = np.diff(motion.acceleration, axis=0) / np.diff(samples.t)[:, None]  # at the steps' middles
+    middle = 0.5 * (motion.jerk[1:] + motion.jerk[:-1])
+    # the trapezoid's own error: Δt/2 times a jump of the snap (the joints' q⃛ against q̈ show 3.6e-3 here)
+    np.testing.assert_allclose(middle, rate, atol=5e-3 * np.abs(motion.jerk).max())
+    assert tip.of_motion(samples.q, samples.qd, samples.qdd).jerk is None      # no q⃛, no jerk
+
+
 def test_a_point_off_the_frame_moves_with_the_frame(racer3):
     path = random_joint_path(racer3, 3)
     samples = path.evaluate(np.linspace(0, 1, 7))

@@ -48,7 +48,8 @@ def is_joint_limit(name: str, limit) -> bool:
 def frame_kinds(limits, robot) -> list:
     """The kinds of one ``FrameLimits`` on ``robot``, sharing one FrameKinematics."""
     from ..frame_kinematics import FrameKinematics
-    kinematics = FrameKinematics(robot, limits.frame, limits.point)
+    derivatives = max(FRAME_KINDS[field].derivatives for field in limits.imposed())
+    kinematics = FrameKinematics(robot, limits.frame, limits.point, derivatives)
     out = []
     for field in limits.imposed():
         kind = FRAME_KINDS[field](kinematics, None)

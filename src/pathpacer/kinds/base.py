@@ -236,5 +236,5 @@ class Motion:
     def frame(self, kinematics):
         """The FrameMotion of ``kinematics``' point along this motion."""
         if kinematics not in self._frames:
-            self._frames[kinematics] = kinematics.of_motion(self.q, self.qd, self.qdd)
+            self._frames[kinematics] = kinematics.of_motion(self.q, self.qd, self.qdd, self.qddd)
         return self._frames[kinematics]

@@ -79,6 +79,7 @@ class FrameLimit(LimitKind):
     field = ""         # its FrameLimits field, e.g. "linear_speed"
     axes = False       # per base axis (3 components) or a norm (1)
     doc = ""           # "‖v‖ of the point"
+    derivatives = 2    # the highest path derivative of the point it needs (3: the jerk's)
     time_power = 1
 
     def __init__(self, kinematics, bound):
