@@ -12,6 +12,7 @@ from .base import AtPoints, LimitKind, Motion, Spelling, axis_caps, combined_cap
 from .frame import AXES, PathBound
 from .frame_acceleration import FrameAcceleration
 from .frame_acceleration_axes import FrameAccelerationAxes
+from .frame_jerk_axes import FrameJerkAxes
 from .frame_speed import FrameAngularSpeed, FrameSpeed
 from .frame_velocity import FrameVelocity
 from .joint_acceleration import JointAcceleration
@@ -22,7 +23,7 @@ from .joint_velocity import JointVelocity
 JOINT_KINDS = {"velocity": JointVelocity, "acceleration": JointAcceleration, "jerk": JointJerk,
                "torque": JointTorque}
 FRAME_KINDS = {kind.field: kind for kind in (FrameSpeed, FrameAngularSpeed, FrameVelocity, FrameAcceleration,
-                                             FrameAccelerationAxes)}
+                                             FrameAccelerationAxes, FrameJerkAxes)}
 
 
 def as_kinds(bounds: dict) -> dict:
@@ -63,4 +64,4 @@ def frame_kinds(limits, robot) -> list:
 __all__ = ["as_kinds", "is_joint_limit", "LimitKind", "AtPoints", "Motion", "Spelling", "axis_caps", "combined_caps",
            "norm_caps", "ratio", "JOINT_KINDS", "FRAME_KINDS", "frame_kinds", "AXES", "PathBound",
            "JointVelocity", "JointAcceleration", "JointJerk", "JointTorque", "FrameSpeed", "FrameAngularSpeed",
-           "FrameVelocity", "FrameAcceleration", "FrameAccelerationAxes"]
+           "FrameVelocity", "FrameAcceleration", "FrameAccelerationAxes", "FrameJerkAxes"]

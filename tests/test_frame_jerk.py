@@ -1,0 +1,49 @@
+"""The jerk of a frame point per base axis (kinds/frame_jerk_axes.py), through the sequential scheme of the B-spline
+method: plans that hold it between grid points and bind it, on seeded random Racer3 paths (its kinematics are
+tested in tests/test_frame_limits.py)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import pathpacer as pp
+from pathpacer.frame_kinematics import FrameKinematics
+
+TIP = (0.0, 0.0, 0.1)
+
+
+@pytest.fixture(scope="module")
+def racer3():
+    return pp.robots.racer3()
+
+
+@pytest.mark.parametrize("seed, limit", [(3, 200.0), (6, (np.inf, 150.0, np.inf))])
+def test_a_plan_holds_the_tips_jerk_between_grid_points_and_binds_it(racer3, seed, limit):
+    """The jerk recomputed from the exported 1 kHz samples (the rate of Pinocchio's acceleration of the tip between
+    samples, an independent route) stays within the limit on every bounded axis and reaches it."""
+    frame = pp.FrameLimits("ee_link", linear_jerk_axes=limit, point=TIP)
+    result = pp.plan(pp.paths.random_joint_path(racer3, seed=seed), pp.Limits(frames=[frame]), robot=racer3,
+                     method="bspline", grid=60)
+    assert result.report.passed
+    samples = result.sample(1e-3)
+    acceleration = FrameKinematics(racer3, "ee_link", TIP).of_motion(samples.q, samples.qd, samples.qdd).acceleration
+    jerk = np.diff(acceleration, axis=0) / np.diff(samples.t)[:, None]
+    ratio = np.abs(jerk) / np.broadcast_to(limit, (3,))
+    assert ratio.max() <= 1 + 2e-3
+    assert ratio.max() >= 0.99
+    check = result.report.utilisation()["linear jerk of frame 'ee_link' at (0, 0, 0.1) m"]
+    assert check.unit == "m/s³" and 0.99 <= check.ratio <= 1 + 1e-3
+
+
+def test_a_frame_jerk_needs_the_bspline_method_and_is_a_key_of_a_jobs_frame_entry(racer3):
+    frame = pp.FrameLimits("ee_link", linear_jerk_axes=200.0)
+    with pytest.raises(pp.InvalidInput, match="linear jerk limits need a smooth speed profile.*bspline"):
+        pp.plan(pp.paths.random_joint_path(racer3, seed=3), pp.Limits(frames=[frame]), robot=racer3)
+    data = {"robot": "racer3", "path": {"paper": "A"}, "method": "bspline", "grid": 40,
+            "limits": {"frames": [{"frame": "ee_link", "linear_jerk_axes": {"max": [100, 100, 50], "min": -80}}]}}
+    job = pp.Job.from_dict(data)
+    assert pp.Job.from_dict(job.to_dict()) == job
+    (limits,) = job.resolve_limits(racer3).frames
+    np.testing.assert_array_equal(limits.linear_jerk_axes, [100, 100, 50])
+    assert limits.min_linear_jerk_axes == -80
