@@ -251,3 +251,22 @@ def test_the_velocity_holds_between_check_points_where_z_falls_steeply():
     velocity = path.evaluate(s).dq * np.sqrt(at.z)[:, None]
     # before: 100.52 % on joint 2 at s = 0.7042, next to a node where z had fallen to 1e-13, with the check passed
     assert np.max(np.abs(velocity) / limits.velocity) <= 1 + 1e-3
+
+
+def test_the_acceleration_holds_inside_a_spline_segment_shorter_than_the_check_spacing():
+    from scipy.interpolate import CubicSpline
+    robot = pp.robots.racer3(friction=False)
+    waypoints = np.array([[1.290149, 0.894888, 1.173629, 0.455122, 1.066940, -0.134294],
+                          [1.290163, 0.894873, 1.173680, 0.455155, 1.066933, -0.134264],
+                          [-0.545883, 1.001317, -0.128507, -0.371300, -0.772414, -0.421977],
+                          [-1.324994, 0.257082, 0.569444, -0.453587, 0.012648, -0.045670]])
+    # a clamped cubic whose first segment is 1.6e-5 of the path long, inside the first of 435 intervals
+    path = pp.JointPath(CubicSpline([0.0, 7.535e-05, 3.102469, 4.692124], waypoints, bc_type="clamped"))
+    result = pp.plan(path, pp.Limits(velocity=0.35, acceleration=1.33), robot=robot, grid=435)
+    s = np.concatenate([np.linspace(0.0, 2e-4, 200001), np.linspace(0.0, 1.0, 200001)])
+    k = np.clip(np.searchsorted(result.grid, s, side="right") - 1, 0, result.grid.size - 2)
+    at = result.profile.at_points(k, (s - result.grid[k]) / np.diff(result.grid)[k], with_time=False)
+    samples = path.evaluate(s)
+    acceleration = samples.ddq * at.z[:, None] + 0.5 * samples.dq * at.dz[:, None]
+    # before: 180 % at s = 9.6e-6, between the segment's ends (the only check points on it), the check passed
+    assert np.max(np.abs(acceleration)) / 1.33 <= 1 + 1e-3

@@ -163,6 +163,10 @@ class DenseCheck:
         self.n_extra = self.k.size - (grid.size - 1) * (points_per_interval + 2)  # points at friction reversals
         self.path, self.grid = path, grid
         self.near_rest = near_rest_points(path, grid)
+        pieces = short_pieces(path, grid, points_per_interval)
+        # each short piece at its ends, quarters and middle: the peaks between them are found for each profile
+        self._piece_s = (pieces[:, :1] + np.diff(pieces, axis=1) * np.linspace(0.0, 1.0, 5)).ravel()
+        self._piece_samples = path.evaluate(self._piece_s) if pieces.size else None
         s = grid[self.k] + np.diff(grid)[self.k] * self.theta
         # neighbouring intervals share their end node: it counts once (evaluating it twice costs less than
         # gathering the rows of one evaluation)
@@ -186,7 +190,8 @@ class DenseCheck:
         at_s = at.s
         ratios = {name: self.bounds[name].ratio(value, at_s) for name, value in values.items()}
         k, theta = self.k, self.theta
-        peak_k, peak_theta = _joined_points(self._peaks(ratios, repair_above), steep_points(profile), self.near_rest)
+        peak_k, peak_theta = _joined_points(self._peaks(ratios, repair_above), steep_points(profile), self.near_rest,
+                                            self._piece_peaks(profile))
         if peak_k.size:  # the local maxima between check points that may pass the repair threshold
             s = self.grid[peak_k] + np.diff(self.grid)[peak_k] * peak_theta
             peak_at, peak_values = self._values(profile, peak_k, peak_theta, self.path.evaluate(s))
@@ -211,7 +216,8 @@ class DenseCheck:
         worst, violating, keys = self._limits(at, self.samples, repair_above, self.k.size - self.n_extra, per)
         k, theta, at_s = self.k, self.theta, at.s
         peak_k = np.floor(keys).astype(int)
-        peak_k, peak_theta = _joined_points((peak_k, keys - peak_k), steep_points(profile), self.near_rest)
+        peak_k, peak_theta = _joined_points((peak_k, keys - peak_k), steep_points(profile), self.near_rest,
+                                            self._piece_peaks(profile))
         if peak_k.size:  # the local maxima between check points that may pass the repair threshold
             peak_at = profile.at_points(peak_k, peak_theta, with_time=False)
             s = self.grid[peak_k] + np.diff(self.grid)[peak_k] * peak_theta  # as the reference does
@@ -303,6 +309,25 @@ class DenseCheck:
         motion = Motion.along(samples, at.z, at.dz, at.d2z, self.robot)
         return at, {name: limit.values(motion) for name, limit in self.bounds.items()}
 
+    def _piece_peaks(self, profile) -> tuple[np.ndarray, np.ndarray]:
+        """(k, θ): the five points of each short piece of the path (``short_pieces``) and the vertices of the
+        parabolas through each three neighbouring ones, for every checked quantity and component (on a cubic
+        segment with a piecewise-linear z, acceleration and torque without friction are parabolas there)."""
+        if self._piece_samples is None:
+            return np.empty(0, dtype=int), np.empty(0)
+        k, theta = _in_grid(self._piece_s, self.grid)
+        _, values = self._values(profile, k, theta, self._piece_samples)
+        ratio = np.concatenate([self.bounds[name].ratio(value, self._piece_s) for name, value in values.items()],
+                               axis=1).reshape(-1, 5, sum(v.shape[1] for v in values.values()))
+        left, middle, right = ratio[:, :-2], ratio[:, 1:-1], ratio[:, 2:]
+        bend, rising = left - 2.0 * middle + right, left - right
+        with np.errstate(divide="ignore", invalid="ignore"):
+            offset = np.clip(0.5 * rising / bend, -1.0, 1.0)  # in quarters of the piece, from the middle point
+        piece, m, column = np.nonzero((bend < 0) & np.isfinite(offset))
+        s_from, width = self._piece_s[0::5], self._piece_s[4::5] - self._piece_s[0::5]
+        s = np.concatenate([self._piece_s, s_from[piece] + width[piece] * 0.25 * (m + 1 + offset[piece, m, column])])
+        return _in_grid(np.unique(s), self.grid)
+
     def _peaks(self, ratios, repair_above: float):
         """(k, θ) of the local maxima inside intervals whose parabola through three neighbouring check points of
         the interval rises above 1 + ``repair_above`` (less PEAK_SLACK): there the quantity is evaluated again
@@ -390,6 +415,28 @@ def check_points(path: JointPath, grid: np.ndarray, points_per_interval: int, ro
     k_corner, theta_corner = path_corners(path, grid)
     k_extra, theta_extra = friction_reversals(path, grid, robot)
     return np.concatenate([k, k_corner, k_extra]), np.concatenate([theta, theta_corner, theta_extra])
+
+
+def short_pieces(path: JointPath, grid: np.ndarray, points_per_interval: int) -> np.ndarray:
+    """(P, 2): the pieces [s_from, s_to] between a corner of the path and the next corner or grid node that are
+    narrower than the check's spacing in their interval: no regular check point falls inside them, and a
+    quantity that peaks there would be seen at the piece's ends only (a clamped cubic whose first segment is
+    1.6e-5 of the path long: acceleration 180 % inside it at N = 435, with the check passed)."""
+    corners = path.corners()
+    if corners.size == 0:
+        return np.empty((0, 2))
+    breaks = np.union1d(grid, corners)
+    width = np.diff(breaks)
+    k = np.clip(np.searchsorted(grid, breaks[:-1], side="right") - 1, 0, grid.size - 2)
+    touches = np.isin(breaks[:-1], corners) | np.isin(breaks[1:], corners)
+    short = touches & (width < np.diff(grid)[k] / (points_per_interval + 1))
+    return np.stack([breaks[:-1][short], breaks[1:][short]], axis=1)
+
+
+def _in_grid(s: np.ndarray, grid: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(k, θ) of the parameters ``s`` on ``grid`` (θ within [0, 1] of interval k)."""
+    k = np.clip(np.searchsorted(grid, s, side="right") - 1, 0, grid.size - 2)
+    return k, np.clip((s - grid[k]) / np.diff(grid)[k], 0.0, 1.0)
 
 
 def path_corners(path: JointPath, grid: np.ndarray):
