@@ -402,10 +402,13 @@ def near_rest_points(path: JointPath, grid: np.ndarray) -> tuple[np.ndarray, np.
 
 
 def _joined_points(*points) -> tuple[np.ndarray, np.ndarray]:
-    """The point sets (k, θ) as one, each point once."""
-    keys = np.unique(np.concatenate([k + theta for k, theta in points]))
-    k = np.floor(keys).astype(int)
-    return k, keys - k
+    """The point sets (k, θ) as one, each point once (a point at θ = 1 of interval k stays there)."""
+    k = np.concatenate([k for k, _ in points]).astype(int)
+    theta = np.concatenate([theta for _, theta in points]).astype(float)
+    if k.size == 0:
+        return k, theta
+    pairs = np.unique(np.stack([k.astype(float), theta], axis=1), axis=0)
+    return pairs[:, 0].astype(int), pairs[:, 1]
 
 
 def check_density(grid: np.ndarray, kind: str = "linear") -> int:
