@@ -26,3 +26,18 @@ def test_the_guides_example_kind_plans_and_holds(capsys):
         assert err.limit == "joint-space speed" and "rad/s" in str(err)
     else:
         raise AssertionError("a start speed above the cap plans")
+
+
+def test_the_joint_limits_fields_and_units_are_the_registrys():
+    """What limits.py spells out for the joint kinds (Limits' fields, QUANTITIES, the units) is the registry's, so
+    that the CLI and job files, which read the registry, and Limits agree."""
+    from dataclasses import fields
+
+    from pathpacer.kinds import JOINT_KINDS
+    from pathpacer.limits import QUANTITIES, UNITS, unit
+    assert QUANTITIES == tuple(JOINT_KINDS)
+    names = {f.name for f in fields(pp.Limits)}
+    for name, kind in JOINT_KINDS.items():
+        assert {name, f"min_{name}"} <= names
+        assert UNITS[name] == unit(name, "revolute") == kind.spelling.unit
+        assert kind.spelling.flag == f"--max-{name}"
