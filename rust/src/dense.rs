@@ -118,11 +118,14 @@ fn at_points<E>(path: &Path, profile: &Profile, k: &[i64], theta: &[f64], checke
 }
 
 /// The dense check of ``profile`` on ``path`` at both ends and ``per`` − 2 points inside every interval, at the
-/// ``extra`` points (both sides of corners and friction reversals) and at the peaks between them.
+/// ``extra`` points (both sides of corners and friction reversals), and with the peaks between them at the
+/// ``more`` points (k, θ) the caller asks for (where z changes steeply, near rest points: verify.steep_points),
+/// each once, in the order of (k, θ) (as verify._joined_points).
 #[allow(clippy::too_many_arguments)]
-pub fn check<E>(path: &Path, profile: &Profile, per: usize, extra_k: &[i64], extra_theta: &[f64],
+pub fn check<E>(path: &Path, profile: &Profile, per: usize, extra: (&[i64], &[f64]), more: (&[i64], &[f64]),
                 checked: &Checked, limits: &Thresholds, torque: &mut dyn FnMut(Motion) -> Result<Vec<f64>, E>)
                 -> Result<Outcome, E> {
+    let (extra_k, extra_theta) = extra;
     let n_intervals = profile.grid.len() - 1;
     // θ as numpy's linspace(0, 1, per): i · (1 / (per − 1)), the last exactly 1
     let step = 1.0 / (per - 1) as f64;
@@ -138,9 +141,14 @@ pub fn check<E>(path: &Path, profile: &Profile, per: usize, extra_k: &[i64], ext
     distinct.sort_by(|a, b| a.partial_cmp(b).unwrap());
     distinct.dedup();
     let n_points = distinct.len();
-    if !keys.is_empty() {
-        let peak_k: Vec<i64> = keys.iter().map(|key| key.floor() as i64).collect();
-        let peak_theta: Vec<f64> = keys.iter().zip(&peak_k).map(|(key, &k)| key - k as f64).collect();
+    let mut joined: Vec<(i64, f64)> = keys.iter().map(|key| (key.floor() as i64, key - key.floor()))
+        .chain(more.0.iter().copied().zip(more.1.iter().copied()))
+        .collect();
+    joined.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.partial_cmp(&b.1).unwrap()));
+    joined.dedup();
+    let n_peaks = joined.len();
+    if !joined.is_empty() {
+        let (peak_k, peak_theta): (Vec<i64>, Vec<f64>) = joined.into_iter().unzip();
         let (peak_s, peak_best, peak_violating, _) =
             at_points(path, profile, &peak_k, &peak_theta, checked, limits, 0, 0, torque)?;
         let offset = k.len();
@@ -164,5 +172,5 @@ pub fn check<E>(path: &Path, profile: &Profile, per: usize, extra_k: &[i64], ext
             (b, at_s, at_t)
         })
         .collect();
-    Ok(Outcome { k, theta, s, largest, violating, n_peaks: keys.len(), n_points })
+    Ok(Outcome { k, theta, s, largest, violating, n_peaks, n_points })
 }

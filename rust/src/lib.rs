@@ -358,7 +358,8 @@ type Checks<'py> = Vec<(Bound<'py, PyArray1<usize>>, Bound<'py, PyArray1<f64>>, 
 ///
 /// Path as ``evaluate_path``; ``grid`` (N + 1,), ``z`` (N + 1,) [1/s²] the profile at its nodes and ``node_times``
 /// (N + 1,) [s] there; ``per`` check
-/// points to an interval (both ends included), then the ``extra_k``, ``extra_theta`` points; ``limits``
+/// points to an interval (both ends included), then the ``extra_k``, ``extra_theta`` points; ``more_k``,
+/// ``more_theta``: points checked with the peaks (verify.steep_points, near_rest_points); ``limits``
 /// (velocity, acceleration, torque) (lower, upper) per joint in SI or None; ``thresholds`` (repair, near, above,
 /// rise) as ``check_limits``; ``torque(q, qd, qdd, direction)`` → (M, n) the torque of a motion (with a torque
 /// limit). Returns every point checked (k, θ, s; the peaks last), per checked quantity (index, ratio, value, s,
@@ -379,6 +380,8 @@ fn check_linear_py<'py>(
     per: usize,
     extra_k: PyReadonlyArray1<'py, i64>,
     extra_theta: PyReadonlyArray1<'py, f64>,
+    more_k: PyReadonlyArray1<'py, i64>,
+    more_theta: PyReadonlyArray1<'py, f64>,
     limits: (Bounds<'py>, Bounds<'py>, Bounds<'py>),
     thresholds: (f64, f64, f64, f64),
     torque: Option<Bound<'py, PyAny>>,
@@ -388,10 +391,13 @@ fn check_linear_py<'py>(
     let n = path.pieces.n_joints;
     let (grid, z, node_times) = (grid.as_slice()?, z.as_slice()?, node_times.as_slice()?);
     let (extra_k, extra_theta) = (extra_k.as_slice()?, extra_theta.as_slice()?);
+    let (more_k, more_theta) = (more_k.as_slice()?, more_theta.as_slice()?);
+    let outside = |k: &[i64]| k.iter().any(|&k| k < 0 || k as usize >= grid.len() - 1);
     if grid.len() < 2 || z.len() != grid.len() || node_times.len() != grid.len() || per < 2 || extra_k.len() != extra_theta.len()
-        || extra_k.iter().any(|&k| k < 0 || k as usize >= grid.len() - 1)
+        || more_k.len() != more_theta.len() || outside(extra_k) || outside(more_k)
     {
-        return Err(PyValueError::new_err("z, node_times: one per node; per ≥ 2; extra_k, extra_theta in 0 … N − 1"));
+        return Err(PyValueError::new_err("z, node_times: one per node; per ≥ 2; extra_k, extra_theta, more_k, more_theta \
+                                          one θ per k, k in 0 … N − 1"));
     }
     let checked = dense::Checked { velocity: sides(&limits.0, n)?, acceleration: sides(&limits.1, n)?,
                                    torque: sides(&limits.2, n)? };
@@ -407,7 +413,7 @@ fn check_linear_py<'py>(
                                      matrix(py, motion.direction, n)?))?;
         returned(&values, motion.q.len() / n.max(1), n, "torque")
     };
-    let outcome = dense::check(&path, &profile, per, extra_k, extra_theta, &checked, &thresholds,
+    let outcome = dense::check(&path, &profile, per, (extra_k, extra_theta), (more_k, more_theta), &checked, &thresholds,
                                &mut inverse_dynamics)?;
     let largest = outcome
         .largest

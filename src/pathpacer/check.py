@@ -31,6 +31,9 @@ DEFAULT_CONSISTENCY_TOLERANCE = 1e-2
 #: A sample whose every |qd| is below this fraction of the joint's velocity scale is at rest: a file that starts
 #: (or ends) there is taken to start from (or end in) rest, q̈ = 0 before (after) it
 REST_SPEED = 1e-9
+#: the joint limits checked from the file's own columns, each by a route of its own (the jerk also from the finite
+#: difference of qdd, the torque by inverse dynamics), in this order; every other kind from its values along the
+#: samples' motion
 CHECK_ORDER = ("velocity", "acceleration", "jerk", "torque")
 
 
@@ -171,16 +174,24 @@ def _bounds(limits, n: int, robot: Robot | None) -> dict:
 
 
 def _other_kinds(samples: SampledTrajectory, robot, bounds: dict, t, allowed) -> list[Finding]:
-    """A finding for each limit kind other than the four joint limits, from its value along the samples' motion;
-    a kind that can also be had from the positions alone (``from_positions``: a frame point's speed, from the
-    chords between forward-kinematics positions) reports the worse of both."""
-    others = [limit for name, limit in as_kinds(bounds).items() if not is_joint_limit(name, limit)]
+    """A finding for each limit kind other than the joint limits of CHECK_ORDER, from its value along the samples'
+    motion (not checked where the motion does not give it: a limit of the dynamics without a robot, a jerk without
+    a qddd column); a kind that can also be had from the positions alone (``from_positions``: a frame point's
+    speed, from the chords between forward-kinematics positions) reports the worse of both."""
+    others = [limit for name, limit in as_kinds(bounds).items()
+              if not (name in CHECK_ORDER and is_joint_limit(name, limit))]
     if not others:
         return []
     motion = Motion(samples.q, samples.qd, samples.qdd, samples.qddd, robot, travel_direction(samples.qd), samples.s)
     findings = []
     for limit in others:
-        candidates = [(limit.values(motion), t, samples.s, "kinematics of q, qd, qdd")]
+        values = limit.values(motion)
+        if values is None:
+            needs = "a robot model" if limit.needs_robot and robot is None else "a qddd column in the file"
+            findings.append(Finding(limit.quantity, 0, 0.0, 0.0, 0.0, 0.0, allowed, f"needs {needs}", checked=False,
+                                    label=limit.label(0)))
+            continue
+        candidates = [(values, t, samples.s, "kinematics of q, qd, qdd")]
         chords = limit.from_positions(samples.q, t, samples.s) if hasattr(limit, "from_positions") else None
         if chords is not None and chords[1].size:
             candidates.append((*chords, "forward kinematics of q, between samples"))
@@ -286,23 +297,30 @@ def _consistency(samples: SampledTrajectory, velocity: JointBounds | None, allow
 
 # ------------------------------------------------------------------------------------------- printing
 
-def format_finding(finding: Finding, joint_names=None) -> str:
-    """One line of ``pathpacer check``'s printout."""
+def format_finding(finding: Finding, joint_names=None, width: int = 13) -> str:
+    """One line of ``pathpacer check``'s printout, the finding's name in a column ``width`` wide."""
+    name = f"{finding.name:<{width}}"
     if not finding.checked:
-        return f"  {finding.name:<13} not checked: {finding.detail}"
+        return f"  {name} not checked: {finding.detail}"
     verdict = "ok" if finding.passed else "EXCEEDED"
     where = f"{finding.label or joint_label(finding.joint - 1, joint_names)} at t = {finding.t_s:.4f} s"
     if finding.name == "consistency":
-        return (f"  {finding.name:<13}{100 * finding.ratio:8.3f} %  {where}: qd differs from the derivative of q "
+        return (f"  {name}{100 * finding.ratio:8.3f} %  {where}: qd differs from the derivative of q "
                 f"by {abs(finding.value):.3g} {finding.unit or 'rad/s'}, relative to the {finding.detail} (allowed "
                 f"{100 * finding.allowed:g} %)  {verdict}")
     source = f" [{finding.detail}]" if finding.detail else ""
     if finding.name == "position":     # signed: a range need not be symmetric about 0
-        return (f"  {finding.name:<13}{100 * finding.ratio:8.2f} %  {where}: {finding.value:.6g} {finding.unit} in its "
+        return (f"  {name}{100 * finding.ratio:8.2f} %  {where}: {finding.value:.6g} {finding.unit} in its "
                 f"{finding.detail} {finding.unit}  {verdict}")
-    return (f"  {finding.name:<13}{100 * finding.ratio:8.2f} %  {where}: "
+    return (f"  {name}{100 * finding.ratio:8.2f} %  {where}: "
             f"{against(finding.value, finding.bound, finding.unit or UNITS[finding.name])}{source}  {verdict}")
 
 
+def name_width(names) -> int:
+    """The width of a printout's name column: 13, or one more than its longest name ("linear acceleration norm")."""
+    return max([13] + [len(name) + 1 for name in names])
+
+
 def format_findings(findings, joint_names=None) -> str:
-    return "\n".join(format_finding(f, joint_names) for f in findings)
+    width = name_width(f.name for f in findings)
+    return "\n".join(format_finding(f, joint_names, width) for f in findings)

@@ -84,11 +84,12 @@ def plan(settings, rest, notes: list[str]):
     if not report.passed:
         return None  # the general route repairs it, or raises as asked
     checked = time.perf_counter()
-    return _planner.PlanResult("linear", "safe", Status.OPTIMAL, profile, report,
-                               Trajectory(path, profile, settings.robot, _planner._dwells(rest, profile)), bounds,
+    trajectory = Trajectory(path, profile, settings.robot, _planner._dwells(rest, profile))
+    return _planner.PlanResult("linear", "safe", Status.OPTIMAL, profile,
+                               report.on_path_parameter(rest.path_parameter, trajectory.real_time), trajectory, bounds,
                                solved - started - solve_s, solve_s, checked - solved,
                                time.perf_counter() - settings.started, grid.size - 1, (), tuple(notes),
-                               settings.positions)
+                               settings.positions, dict(rest.asked))
 
 
 def _sides(limit):

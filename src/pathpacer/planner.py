@@ -9,12 +9,12 @@ from typing import Callable
 import numpy as np
 
 from . import compiled_linear
-from .diagnose import check_boundary_speeds, explain_infeasibility, explain_stall
+from .diagnose import check_boundary_speeds, explain_infeasibility, explain_stall, feasible_point
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
 from .families import BSplineFamily, PiecewiseLinearFamily, default_control_points
 from .formulations.points import EvaluationPoints
 from .formulations.rows import PointMaps, velocity_caps
-from .kinds import AtPoints, Motion
+from .kinds import JOINT_KINDS, AtPoints, Motion
 from .limits import JointBounds, Limits, joint_label, units
 from .path import JointPath, take_rows
 from .positions import POSITION_LIMITS, PositionReport, check_positions
@@ -72,6 +72,9 @@ class PlanResult:
     scp_history: tuple[ScpIterate, ...] = ()
     notes: tuple[str, ...] = field(default=())
     positions: PositionReport | None = None   # the joint ranges along the path (with a robot)
+    #: q̈ (n,) [rad/s²] asked at the rest points and given end accelerations, by planned parameter (the dense
+    #: check's steps: RestPlan.asked)
+    steps: dict = field(default_factory=dict, repr=False)
 
     @property
     def duration_s(self) -> float:
@@ -111,6 +114,17 @@ class PlanResult:
     def sample(self, dt_s: float) -> SampledTrajectory:
         """The motion every ``dt_s`` seconds, ending exactly at ``duration_s``."""
         return self.trajectory.sample(dt_s)
+
+    def verify(self, tolerance: float | None = None, points_per_interval: int | None = DEFAULT_POINTS_PER_INTERVAL,
+               repair_above: float | None = None) -> VerificationReport:
+        """The dense check run again on what was planned: this plan's path and profile (along its own parameter),
+        limits, robot and steps at rest points, with ``tolerance`` (default: the plan's) and
+        ``points_per_interval`` check points inside each interval (a denser check than the plan's, e.g. 100).
+        Its positions are the user's s and its times the motion's (dwells included), as in ``report``."""
+        tolerance = self.report.tolerance if tolerance is None else tolerance
+        report = DenseCheck(self.path, self.profile.grid, self.limits, self.trajectory.robot, points_per_interval,
+                            self.profile.kind, self.steps)(self.profile, tolerance, repair_above)
+        return report.on_path_parameter(self.trajectory.path_parameter, self.trajectory.real_time)
 
     def summary(self) -> str:
         robot = self.trajectory.robot
@@ -186,8 +200,8 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     max_repairs = int(max_repairs)
     backend = for_method(method, solver)
     check_boundary_speeds(path, bounds, start_speed, end_speed)
-    rest = resolve(path, grid_s, np.ndim(grid) == 0, method == "bspline", "jerk" in bounds, start_speed, end_speed,
-                   start_acceleration, end_acceleration, stops, dwell_s)
+    rest = resolve(path, grid_s, np.ndim(grid) == 0, method == "bspline", bool(_needing_smooth(bounds)), start_speed,
+                   end_speed, start_acceleration, end_acceleration, stops, dwell_s)
     settings = _Settings(method, row_rule, backend, control_points, degree, robot, bounds, tolerance,
                          points_per_interval, on_violation, max_repairs, max_scp_iterations, scp_tolerance, progress,
                          started, positions)
@@ -298,7 +312,8 @@ def _plan_on(settings: _Settings, rest: RestPlan, notes: list[str]) -> PlanResul
     x, history, dense_check, outcome = None, [], None, []
     # the solvers see the problem in a time unit of its own (z of order one), the check in SI
     unit = time_unit(path.evaluate(grid_s), bounds)
-    evaluations = _Evaluations(path, robot, robot is not None and "torque" in bounds, bounds, unit)
+    evaluations = _Evaluations(path, robot, robot is not None and any(limit.needs_robot for limit in bounds.values()),
+                               bounds, unit)
     state = _Problem(settings.progress)
     repairs: list[str] = []
     build_s = solve_s = verify_s = 0.0
@@ -324,11 +339,11 @@ def _plan_on(settings: _Settings, rest: RestPlan, notes: list[str]) -> PlanResul
         if outcome[-1].status == Status.INACCURATE and not any("inaccurate" in n for n in notes):
             notes.append(f"{outcome[-1].backend} solved to reduced accuracy ({outcome[-1].message}): the plan "
                          f"passed the dense check, but may be slower than the optimum.")
+        trajectory = Trajectory(path, profile, robot, _dwells(rest, profile))
         result = PlanResult(method, family.rows_label(row_rule), outcome[-1].status, profile,
-                            report.with_repairs(repairs).on_path_parameter(rest.path_parameter),
-                            Trajectory(path, profile, robot, _dwells(rest, profile)), bounds, build_s, solve_s, verify_s,
-                            time.perf_counter() - settings.started, iterations, tuple(history), tuple(notes),
-                            settings.positions)
+                            report.with_repairs(repairs).on_path_parameter(rest.path_parameter, trajectory.real_time),
+                            trajectory, bounds, build_s, solve_s, verify_s, time.perf_counter() - settings.started,
+                            iterations, tuple(history), tuple(notes), settings.positions, dict(rest.asked))
         if report.passed:
             return result
         worst = result.report.worst.describe()
@@ -378,16 +393,17 @@ def _validated(path, limits, robot, method, grid, start_speed, end_speed, row_ru
         effective = user.merged_over(own)
     else:
         effective = user
-    if effective.jerk is not None and not smooth:
-        raise InvalidInput(f"plan: jerk limits need a smooth speed profile; method {method!r} uses a "
-                           f"piecewise-linear z, whose jerk is not bounded between grid points. Use "
-                           f"method='bspline' (CLI: --method bspline).")
-    if effective.torque is not None and robot is None:
-        raise InvalidInput("plan: torque limits need a robot model; pass robot=Robot.from_urdf(...) or "
-                           "pathpacer.robots.racer3().")
     kinds = robot.joint_kinds if robot is not None else None
     names = robot.joint_names if robot is not None else path.joint_names
     bounds = effective.bounds(path.n_joints, kinds, names, robot)
+    for limit in bounds.values():
+        if limit.needs_smooth_profile and not smooth:
+            raise InvalidInput(f"plan: {limit.quantity} limits need a smooth speed profile; method {method!r} uses a "
+                               f"piecewise-linear z, whose {limit.quantity} is not bounded between grid points. Use "
+                               f"method='bspline' (CLI: --method bspline).")
+        if limit.needs_robot and robot is None:
+            raise InvalidInput(f"plan: {limit.quantity} limits need a robot model; pass robot=Robot.from_urdf(...) "
+                               f"or pathpacer.robots.racer3().")
     if not bounds:
         raise InvalidInput("plan: no limit is imposed, so the time-optimal motion is infinitely fast; give at "
                            "least a velocity or acceleration limit.")
@@ -437,17 +453,17 @@ def _check_types(limits, robot):
 
 def unset_limit_notes(path: JointPath, bounds: dict[str, JointBounds], smooth: bool, names, kinds) -> list[str]:
     """Notes naming each joint whose limit is unset (and asking for it where the joint moves), and each joint
-    without any acceleration limit."""
+    limit missing altogether whose kind says what that means (``missing``: acceleration)."""
     moving = None  # which joints move along the path: asked only where a limit is unset
     notes = []
-    quantities = ("velocity", "acceleration", "torque") + (("jerk",) if smooth else ())
-    for quantity in quantities:
+    for quantity, kind in JOINT_KINDS.items():
+        if kind.needs_smooth_profile and not smooth:
+            continue
         limit = bounds.get(quantity)
         if limit is None:
-            if quantity == "acceleration":
-                notes.append("no acceleration limit on any joint: the plan accelerates as hard as the other "
-                             "limits allow; give acceleration limits (Limits(acceleration=...), --max-acceleration, "
-                             "or max_acceleration in a joint_limits.yaml).")
+            if kind.missing:
+                notes.append(f"no {quantity} limit on any joint: {kind.missing}; give {quantity} limits "
+                             f"(Limits({quantity}=...), {kind.spelling.flag}, or max_{quantity} in a joint_limits.yaml).")
             continue
         unset = limit.unset
         if not unset.size:
@@ -459,7 +475,7 @@ def unset_limit_notes(path: JointPath, bounds: dict[str, JointBounds], smooth: b
         symbol = units(quantity, [kinds[j] for j in unset] if kinds else None)
         if moved:
             ask = f"; {', '.join(moved)} {'moves' if len(moved) == 1 else 'move'} along the path: give the limit [{symbol}]"
-        elif quantity == "torque":
+        elif limit.needs_robot:   # a torque
             ask = f"; give it [{symbol}] (a joint carries its load even where it does not move)"
         else:
             ask = " (not moving along this path)"
@@ -554,12 +570,13 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
     z_start, z_end = (_in_unit(value, unit) for value in family.end_values())
     engine = state.engine(family, bounds, col_caps, z_start, z_end)
     viscous = dynamics is not None and np.any(dynamics.d)
-    sequential = "jerk" in bounds or viscous
+    sequential = any(limit.moves(at_points) for limit in bounds.values())  # a jerk, viscous friction
     build_s = time.perf_counter() - t0
     history, outcomes = [], []
     x_ref = x_reference if sequential else None
     # the scheme's start only gives the first linearisation point: row generation may solve it on the nodes
     coarse = sequential and x_ref is None and family.coarse_start and coarse_start
+    restarted = False  # from a feasible point, after a step whose linearised rows could not all hold
     for step in range(max_iter + 2 if sequential else 1):  # the start (on the nodes, then maybe on every point)
         t1 = time.perf_counter()
         state.say(f"solving {grid_s.size - 1} intervals" + (f", step {step + 1} of the sequential scheme"
@@ -567,6 +584,13 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
         outcome = engine.solve(batches, x_ref, coarse)
         build_s += time.perf_counter() - t1 - outcome.solve_time_s  # rows built (or generated) on the way
         outcomes.append(outcome)
+        if outcome.status == Status.INFEASIBLE and x_ref is not None and not restarted:
+            # the tangents at x_ref may cut off every profile although some keeps the true limits: go on from one
+            restarted = True
+            start = feasible_point(lambda x: engine.rows(batches, x), x_ref, col_caps, z_start, z_end)
+            if start is not None:
+                x_ref = start
+                continue
         if outcome.status == Status.INFEASIBLE:
             raise explain_infeasibility(engine.rows(batches, x_ref), rest.path_parameter(positions),
                                         at_points.samples.q, col_caps, z_start, z_end, bounds,
@@ -594,14 +618,14 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
                                          rows_at=(lambda x: engine.rows(batches, x)) if sequential else None,
                                          speed_scale=rest.speed_scale)
                 raise _Stalled(profile, explain)
-        if sequential and x_ref is None and not viscous and _jerk_ratio(maps, x, at_points, bounds) <= 1.0 + 1e-9:
+        if sequential and x_ref is None and not viscous and _smooth_ratio(maps, x, at_points, bounds) <= 1.0 + 1e-9:
             if coarse:  # it may: solve the start on every point before accepting it
                 coarse = False
                 continue
             break  # the jerk-free optimum keeps the jerk limit: it is optimal for the jerk-limited LP too
         coarse = False
         if sequential and x_ref is not None:
-            history.append(ScpIterate(outcome.objective, profile.duration_s, _jerk_ratio(maps, x, at_points, bounds)))
+            history.append(ScpIterate(outcome.objective, profile.duration_s, _smooth_ratio(maps, x, at_points, bounds)))
             settled = max(scp_tol, family.backend.precision)
             previous = history[-2].duration_s if len(history) >= 2 else reference_duration
             if previous is not None:
@@ -687,7 +711,7 @@ def _family(method, grid_s, control_points, degree, backend, rest: RestPlan):
         raise InvalidInput(f"plan: control_points must be a whole number from {int(degree) + 1} (degree + 1) to "
                            f"{most} (grid intervals + degree), got {control_points!r}; the knots sit on grid "
                            f"nodes, so a finer z needs a finer grid.")
-    return BSplineFamily(grid_s, int(n_control), int(degree), backend, (rest.start, rest.end))
+    return BSplineFamily(grid_s, int(n_control), int(degree), backend, (rest.start, rest.end), rest.stretch)
 
 
 def _with_one_sided_points(points, path, grid_s, robot, bounds) -> EvaluationPoints:
@@ -695,7 +719,7 @@ def _with_one_sided_points(points, path, grid_s, robot, bounds) -> EvaluationPoi
     with Coulomb friction (where its torque jumps): the dense check looks there, and without rows there a
     repair round would add them."""
     k, theta = path_corners(path, grid_s)
-    if "torque" in bounds:
+    if any(limit.needs_robot for limit in bounds.values()):   # a torque: it jumps where friction reverses
         k_reversal, theta_reversal = friction_reversals(path, grid_s, robot)
         k, theta = np.concatenate([k, k_reversal]), np.concatenate([theta, theta_reversal])
     return points.joined(EvaluationPoints(k, theta, np.ones(k.size, dtype=bool))) if k.size else points
@@ -712,12 +736,19 @@ def _bounded_where_the_path_stops(node_caps, grid_s, evaluations, bounds):
     return np.where(open_nodes, neighbours, node_caps)
 
 
-def _jerk_ratio(maps, x, at, bounds):
-    """Largest |jerk|/limit at the rows' points for the variables x (None without a jerk limit)."""
-    if "jerk" not in bounds:
+def _needing_smooth(bounds) -> list:
+    """The limits that hold only for a smooth profile (a jerk)."""
+    return [limit for limit in bounds.values() if limit.needs_smooth_profile]
+
+
+def _smooth_ratio(maps, x, at, bounds):
+    """Largest value/limit at the rows' points for the variables x of the limits that need a smooth profile (a
+    jerk: the sequential scheme's start leaves them free), None without one."""
+    limits = _needing_smooth(bounds)
+    if not limits:
         return None
     motion = Motion.along(at.samples, maps.value @ x, maps.slope @ x, maps.curvature @ x)
-    return float(bounds["jerk"].ratio(bounds["jerk"].values(motion)).max())
+    return max(float(limit.ratio(limit.values(motion), at.samples.s).max()) for limit in limits)
 
 
 def _stalled_stretch(profile, rest: RestPlan) -> tuple[float, float]:

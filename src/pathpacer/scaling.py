@@ -53,17 +53,14 @@ class TimeUnit:
 
 def time_unit(samples, bounds: dict, caps: np.ndarray | None = None) -> TimeUnit:
     """The power of two nearest to 1/√z_typ, z_typ the median over the path samples (the grid nodes) of the
-    largest z each limit that needs no dynamics allows there on its own: velocity (v/q')², acceleration
-    A/|q''| (at constant speed) and A/|q'| (speeding up from rest over half the path: ½ q' z' ≤ A, the limit
-    of a short motion, whose velocity caps lie far above anything it can reach). Without a finite one, 1 s.
-    ``caps``: the speed-like limits' caps at the samples, if already at hand (``velocity_caps``)."""
-    z = velocity_caps(AtPoints(samples), bounds) if caps is None else caps
-    if "acceleration" in bounds:
-        a = bounds["acceleration"]
-        limit = np.minimum(a.upper, -a.lower)
-        with np.errstate(divide="ignore"):
-            z = np.minimum(np.minimum(z, np.min(limit / np.abs(samples.ddq), axis=1)),
-                           np.min(limit / np.abs(samples.dq), axis=1))
+    largest z each limit that needs no dynamics allows there on its own: the caps of the speeds (velocity
+    (v/q')²) and each kind's ``typical_z`` (acceleration A/|q''| and A/|q'|). Without a finite one, 1 s.
+    ``caps``: the speeds' caps at the samples, if already at hand (``velocity_caps``)."""
+    at = AtPoints(samples)
+    z = velocity_caps(at, bounds) if caps is None else caps
+    for limit in bounds.values():
+        for typical in limit.typical_z(at):
+            z = np.minimum(z, typical)
     z = np.sort(z[np.isfinite(z) & (z > 0)])
     if z.size == 0:
         return TimeUnit()

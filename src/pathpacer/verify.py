@@ -12,6 +12,7 @@ from . import _core
 from .kinds import Motion, as_kinds, is_joint_limit
 from .limits import UNITS, against
 from .path import JointPath
+from .rest_points import along_profile
 from .robot import Robot
 
 DEFAULT_TOLERANCE = 1e-3        # a limit may be exceeded by at most 0.1 %
@@ -29,6 +30,15 @@ PEAK_RISE = 1e-3                # how far a peak between check points may rise a
 #: a step of q̈ at a rest point (or where an end acceleration is given) counts as a jerk of step × this rate: what
 #: a controller sampling at 1 kHz sees across the boundary
 STEP_RATE_HZ = 1000.0
+#: the limits the compiled arithmetic (rust/src/check.rs) computes, in its order: the joint limit kinds of these
+#: names; a plan with any other kind is checked in numpy
+COMPILED_LIMITS = ("velocity", "acceleration", "jerk", "torque")
+#: a z that falls (or rises) by this factor or more across an interval is checked at STEEP_POINTS more points
+#: there: |q'| √z then bends too sharply for the peak search's parabolas (seen: velocity 100.1–100.5 % next to a
+#: node where the LP left z near zero, at N = 88–270, with the check passing)
+STEEP_SHARE = 0.25
+STEEP_POINTS = 24
+REST_QUARTER = 0.25
 PEAK_SLACK = 1e-5               # a parabola's vertex this far below the threshold is looked at too: its estimate
 # of the peak is off by about that much where the quantity is not quite a parabola
 
@@ -97,10 +107,13 @@ class VerificationReport:
     def with_repairs(self, repairs) -> "VerificationReport":
         return replace(self, repairs=tuple(repairs))
 
-    def on_path_parameter(self, path_parameter) -> "VerificationReport":
-        """The report with each check's ``s`` mapped by ``path_parameter`` (from a planned parameter σ to s)."""
+    def on_path_parameter(self, path_parameter, real_time=None) -> "VerificationReport":
+        """The report with each check's ``s`` mapped by ``path_parameter`` (from a planned parameter σ to s), and
+        its ``t_s`` by ``real_time`` if given (from the profile's time to the motion's, dwells at stops added)."""
         s = path_parameter(np.array([c.s for c in self.checks]))
-        return replace(self, checks=tuple(replace(c, s=float(x)) for c, x in zip(self.checks, s)))
+        t = np.array([c.t_s for c in self.checks]) if real_time is None else \
+            real_time(np.array([c.t_s for c in self.checks]))
+        return replace(self, checks=tuple(replace(c, s=float(x), t_s=float(y)) for c, x, y in zip(self.checks, s, t)))
 
     def summary(self) -> str:
         peaks = f", and {self.peak_points} at peaks between them" if self.peak_points else ""
@@ -132,9 +145,16 @@ def verify(path: JointPath, profile, bounds: dict, robot: Robot | None = None,
     (default: the tolerance). ``steps``: {path parameter of a grid node: q̈ (n,) [rad/s²] asked there} (a
     plan's rest points, ``RestPlan.asked``): with a jerk limit, a jump of q̈ from it counts as the jerk a
     controller at STEP_RATE_HZ sees.
+
+    A B-spline plan that comes to rest is planned along a stretched parameter (``pathpacer.rest_points``); its
+    ``result.profile`` knows it, so ``path`` may be the path you planned (in s) or ``result.path``: the check
+    runs on the stretched path either way, and reports positions s of your path. ``result.verify()`` checks a
+    plan with its own rest points' steps.
     """
-    return DenseCheck(path, profile.grid, bounds, robot, points_per_interval, profile.kind, steps)(profile, tolerance,
-                                                                                                   repair_above)
+    path, steps, to_s = along_profile(path, profile, steps)
+    report = DenseCheck(path, profile.grid, bounds, robot, points_per_interval, profile.kind, steps)(
+        profile, tolerance, repair_above)
+    return report if to_s is None else report.on_path_parameter(to_s)
 
 
 class DenseCheck:
@@ -154,13 +174,20 @@ class DenseCheck:
         self.bounds = {name: limit for name, limit in as_kinds(bounds).items()
                        if robot is not None or not getattr(limit, "needs_robot", False)}
         self.need = set(self.bounds)
+        dynamics = any(getattr(limit, "needs_robot", False) for limit in self.bounds.values())
         self.path, self.grid = path, grid
-        self.robot = robot if "torque" in self.need else None
+        self.robot = robot if dynamics else None
         # both sides of the path's corners and of friction reversals, after the regular points
         self._extra = extra_points(path, grid, self.robot)
         self.n_extra = self._extra[0].size
-        # the compiled arithmetic knows the four joint limits; any other kind is checked in numpy
-        self.compiled = all(is_joint_limit(name, limit) for name, limit in self.bounds.items())
+        self.near_rest = near_rest_points(path, grid)
+        pieces = short_pieces(path, grid, self.points_per_interval)
+        # each short piece at its ends, quarters and middle: the peaks between them are found for each profile
+        self._piece_s = (pieces[:, :1] + np.diff(pieces, axis=1) * np.linspace(0.0, 1.0, 5)).ravel() \
+            if pieces.size else np.empty(0)
+        self._piece_samples = path.evaluate(self._piece_s) if pieces.size else None
+        self.compiled = all(name in COMPILED_LIMITS and is_joint_limit(name, limit)
+                            for name, limit in self.bounds.items())
         self._sides = {name: (np.ascontiguousarray(bounds[name].lower, dtype=float),
                               np.ascontiguousarray(bounds[name].upper, dtype=float))
                        for name in self.need} if self.compiled else {}
@@ -207,7 +234,8 @@ class DenseCheck:
         at_s = at.s
         ratios = {name: self.bounds[name].ratio(value, at_s) for name, value in values.items()}
         k, theta = self.k, self.theta
-        peak_k, peak_theta = self._peaks(ratios, repair_above)
+        peak_k, peak_theta = _joined_points(self._peaks(ratios, repair_above), steep_points(profile), self.near_rest,
+                                            self._piece_peaks(profile))
         if peak_k.size:  # the local maxima between check points that may pass the repair threshold
             s = self.grid[peak_k] + np.diff(self.grid)[peak_k] * peak_theta
             peak_at, peak_values = self._values(profile, peak_k, peak_theta, self.path.evaluate(s))
@@ -227,15 +255,16 @@ class DenseCheck:
         return self._report(profile, tolerance, k, theta, at_s, worst, violating, peak_k.size)
 
     def _compiled(self, profile, tolerance, repair_above) -> VerificationReport:
-        if self._pieces is not None and profile.kind == "linear":
-            return self._compiled_linear(profile, tolerance, repair_above)
+        if self._pieces is not None and profile.kind == "linear" and self._piece_samples is None:
+            return self._compiled_linear(profile, tolerance, repair_above)  # (short pieces: their peaks in numpy)
         at = profile.at_points(self.k, self.theta, with_time=False)
         per = self.points_per_interval + 2
         worst, violating, keys = self._limits(at, self.samples, repair_above, self.k.size - self.n_extra, per)
         k, theta, at_s = self.k, self.theta, at.s
-        if keys.size:  # the local maxima between check points that may pass the repair threshold
-            peak_k = np.floor(keys).astype(int)
-            peak_theta = keys - peak_k
+        peak_k = np.floor(keys).astype(int)
+        peak_k, peak_theta = _joined_points((peak_k, keys - peak_k), steep_points(profile), self.near_rest,
+                                            self._piece_peaks(profile))
+        if peak_k.size:  # the local maxima between check points that may pass the repair threshold
             peak_at = profile.at_points(peak_k, peak_theta, with_time=False)
             s = self.grid[peak_k] + np.diff(self.grid)[peak_k] * peak_theta  # as the reference does
             peak_worst, peak_violating, _ = self._limits(peak_at, self.path.evaluate(s), repair_above, 0, 0)
@@ -246,11 +275,12 @@ class DenseCheck:
             k, theta = np.concatenate([k, peak_k]), np.concatenate([theta, peak_theta])
             at_s = np.concatenate([at_s, peak_at.s])
             violating = np.concatenate([violating, peak_violating])
-        return self._report(profile, tolerance, k, theta, at_s, worst, violating, keys.size)
+        return self._report(profile, tolerance, k, theta, at_s, worst, violating, peak_k.size)
 
     def _compiled_linear(self, profile, tolerance, repair_above) -> VerificationReport:
         """The whole check of a piecewise-linear profile in one compiled call (rust/src/dense.rs): the same points,
-        arithmetic and peaks as ``_compiled``; the torque from inverse dynamics on the motion, called back."""
+        arithmetic and peaks as ``_compiled`` (the steep intervals' and near-rest points with the peaks; a path
+        with short pieces goes ``_compiled``'s way); the torque from inverse dynamics on the motion, called back."""
         torque = None
         if self.robot is not None:
             robot = self.robot
@@ -259,10 +289,12 @@ class DenseCheck:
                 return np.ascontiguousarray(robot.inverse_dynamics(q, qd, qdd, motion_direction=direction))
         names = [name for name in UNITS if name in self.need]
         breaks, coef = self._pieces
+        more = (np.ascontiguousarray(x) for x in _joined_points(steep_points(profile), self.near_rest))
         k, theta, s, largest, violating, n_peaks, n_points = _core.check_linear(
             breaks, coef, self.path._x_start, self.path._x_length, self.grid, profile.z, profile.node_times,
             self.points_per_interval + 2,
-            *self._extra, tuple(self._sides.get(name) for name in ("velocity", "acceleration", "torque")),
+            *self._extra, *more,
+            tuple(self._sides.get(name) for name in ("velocity", "acceleration", "torque")),
             (1.0 + repair_above, 1.0 + repair_above - PEAK_RISE, 1.0 + repair_above - PEAK_SLACK, PEAK_RISE), torque)
         self.__dict__["n_points"] = n_points
         return self._report(profile, tolerance, k, theta, s, dict(zip(names, largest)), violating, n_peaks)
@@ -277,7 +309,7 @@ class DenseCheck:
             values = self.robot.inverse_dynamics(samples.q, samples.dq * np.sqrt(z),
                                                  samples.ddq * z + 0.5 * samples.dq * dz, motion_direction=samples.dq)
             torque = (np.ascontiguousarray(values, dtype=float), *self._sides["torque"])
-        names = [name for name in UNITS if name in self.need]
+        names = [name for name in COMPILED_LIMITS if name in self.need]
         largest, violating, keys = _core.check_limits(
             samples.dq, samples.ddq, samples.dddq, np.ascontiguousarray(at.z, dtype=float),
             np.ascontiguousarray(at.dz, dtype=float), np.ascontiguousarray(at.d2z, dtype=float),
@@ -346,6 +378,25 @@ class DenseCheck:
         motion = Motion.along(samples, at.z, at.dz, at.d2z, self.robot)
         return at, {name: limit.values(motion) for name, limit in self.bounds.items()}
 
+    def _piece_peaks(self, profile) -> tuple[np.ndarray, np.ndarray]:
+        """(k, θ): the five points of each short piece of the path (``short_pieces``) and the vertices of the
+        parabolas through each three neighbouring ones, for every checked quantity and component (on a cubic
+        segment with a piecewise-linear z, acceleration and torque without friction are parabolas there)."""
+        if self._piece_samples is None:
+            return np.empty(0, dtype=int), np.empty(0)
+        k, theta = _in_grid(self._piece_s, self.grid)
+        _, values = self._values(profile, k, theta, self._piece_samples)
+        ratio = np.concatenate([self.bounds[name].ratio(value, self._piece_s) for name, value in values.items()],
+                               axis=1).reshape(-1, 5, sum(v.shape[1] for v in values.values()))
+        left, middle, right = ratio[:, :-2], ratio[:, 1:-1], ratio[:, 2:]
+        bend, rising = left - 2.0 * middle + right, left - right
+        with np.errstate(divide="ignore", invalid="ignore"):
+            offset = np.clip(0.5 * rising / bend, -1.0, 1.0)  # in quarters of the piece, from the middle point
+        piece, m, column = np.nonzero((bend < 0) & np.isfinite(offset))
+        s_from, width = self._piece_s[0::5], self._piece_s[4::5] - self._piece_s[0::5]
+        s = np.concatenate([self._piece_s, s_from[piece] + width[piece] * 0.25 * (m + 1 + offset[piece, m, column])])
+        return _in_grid(np.unique(s), self.grid)
+
     def _peaks(self, ratios, repair_above: float):
         """(k, θ) of the local maxima inside intervals whose parabola through three neighbouring check points of
         the interval rises above 1 + ``repair_above`` (less PEAK_SLACK): there the quantity is evaluated again
@@ -404,6 +455,41 @@ def _placed(profile, k, theta, at_s, worst: dict) -> dict:
     return out
 
 
+def steep_points(profile) -> tuple[np.ndarray, np.ndarray]:
+    """(k, θ): STEEP_POINTS evenly spaced points inside each interval across whose ends z changes by a factor of
+    1/STEEP_SHARE or more (a B-spline z next to a rest end, on its stretched parameter, bent its acceleration
+    between the check points too: 100.10 % at N = 144)."""
+    z = profile.z
+    steep = np.flatnonzero(np.minimum(z[:-1], z[1:]) < STEEP_SHARE * np.maximum(z[:-1], z[1:]))
+    theta = np.arange(1, STEEP_POINTS + 1) / (STEEP_POINTS + 1)
+    return np.repeat(steep, theta.size), np.tile(theta, steep.size)
+
+
+def near_rest_points(path: JointPath, grid: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(k, θ): STEEP_POINTS evenly spaced points inside each interval that meets the inner quarter of a rest
+    point's stretch, on a path planned on a stretched parameter (pathpacer.rest_points): the path's derivatives
+    bend sharply there (a B-spline plan's acceleration passed its limit between the check points of its last
+    interval, 5 % of the stretch from the rest point: 100.13 % at N = 59)."""
+    stretch = getattr(path, "stretch", None)
+    if stretch is None or not len(stretch.rest_points):
+        return np.empty(0, dtype=int), np.empty(0)
+    low, high = stretch.sigma - REST_QUARTER * stretch.delta, stretch.sigma + REST_QUARTER * stretch.delta
+    meets = (grid[1:, None] > low[None, :]) & (grid[:-1, None] < high[None, :])
+    intervals = np.flatnonzero(meets.any(axis=1))
+    theta = np.arange(1, STEEP_POINTS + 1) / (STEEP_POINTS + 1)
+    return np.repeat(intervals, theta.size), np.tile(theta, intervals.size)
+
+
+def _joined_points(*points) -> tuple[np.ndarray, np.ndarray]:
+    """The point sets (k, θ) as one, each point once (a point at θ = 1 of interval k stays there)."""
+    k = np.concatenate([k for k, _ in points]).astype(int)
+    theta = np.concatenate([theta for _, theta in points]).astype(float)
+    if k.size == 0:
+        return k, theta
+    pairs = np.unique(np.stack([k.astype(float), theta], axis=1), axis=0)
+    return pairs[:, 0].astype(int), pairs[:, 1]
+
+
 def check_density(grid: np.ndarray, kind: str = "linear") -> int:
     """The default number of check points inside each interval of ``grid`` for profiles of ``kind``: as many as
     keep them CHECK_DENSITY's spacing apart in the widest interval, and at least its fewest."""
@@ -429,6 +515,28 @@ def extra_points(path: JointPath, grid: np.ndarray, robot: Robot | None = None):
     if not k_turn.size:
         return k_corner, theta_corner
     return np.concatenate([k_corner, k_turn]), np.concatenate([theta_corner, theta_turn])
+
+
+def short_pieces(path: JointPath, grid: np.ndarray, points_per_interval: int) -> np.ndarray:
+    """(P, 2): the pieces [s_from, s_to] between a corner of the path and the next corner or grid node that are
+    narrower than the check's spacing in their interval: no regular check point falls inside them, and a
+    quantity that peaks there would be seen at the piece's ends only (a clamped cubic whose first segment is
+    1.6e-5 of the path long: acceleration 180 % inside it at N = 435, with the check passed)."""
+    corners = path.corners()
+    if corners.size == 0:
+        return np.empty((0, 2))
+    breaks = np.union1d(grid, corners)
+    width = np.diff(breaks)
+    k = np.clip(np.searchsorted(grid, breaks[:-1], side="right") - 1, 0, grid.size - 2)
+    touches = np.isin(breaks[:-1], corners) | np.isin(breaks[1:], corners)
+    short = touches & (width < np.diff(grid)[k] / (points_per_interval + 1))
+    return np.stack([breaks[:-1][short], breaks[1:][short]], axis=1)
+
+
+def _in_grid(s: np.ndarray, grid: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(k, θ) of the parameters ``s`` on ``grid`` (θ within [0, 1] of interval k)."""
+    k = np.clip(np.searchsorted(grid, s, side="right") - 1, 0, grid.size - 2)
+    return k, np.clip((s - grid[k]) / np.diff(grid)[k], 0.0, 1.0)
 
 
 def path_corners(path: JointPath, grid: np.ndarray):

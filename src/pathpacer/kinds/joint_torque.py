@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .base import Spelling
 from .joint import JointLimit, floor
 
 
@@ -16,6 +17,8 @@ class JointTorque(JointLimit):
     """Torque [N·m] of every joint (needs a robot model)."""
 
     needs_robot = True
+    colour = "C4"
+    spelling = Spelling("--max-torque", "T", "joint torque limit", "N·m", " (default: the robot's URDF effort limits)")
     time_power = 2
     hint = "raise the torque limit, slow the boundary speeds, or move the path away from this pose"
 
