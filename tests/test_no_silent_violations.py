@@ -270,3 +270,59 @@ def test_the_acceleration_holds_inside_a_spline_segment_shorter_than_the_check_s
     acceleration = samples.ddq * at.z[:, None] + 0.5 * samples.dq * at.dz[:, None]
     # before: 180 % at s = 9.6e-6, between the segment's ends (the only check points on it), the check passed
     assert np.max(np.abs(acceleration)) / 1.33 <= 1 + 1e-3
+
+
+def test_a_bspline_profile_that_stops_on_a_coarse_grid_is_refined_there():
+    from scipy.interpolate import CubicSpline
+    robot = pp.robots.planar2()
+    waypoints = np.array([[1.160958, -1.322982], [-0.057827, -0.099177], [-0.234505, 1.166968],
+                          [0.122731, 0.502200], [-0.058784, 1.042886], [0.209596, 1.100682], [-1.375209, -1.201990]])
+    x = [0.0, 39.762547, 46.036649, 79.526463, 104.232891, 114.577364, 149.589812]
+    path = pp.JointPath(CubicSpline(x, waypoints, bc_type="clamped"))
+    limits = pp.Limits(velocity=[0.305612, 0.407483], acceleration=[13.433152, 20.149728], torque=[18.800579, 7.833574])
+    # before: "the max-∫z profile stops on s in [0.9073, 0.9500] …" (SolverFailed), or earlier an Infeasible
+    # naming no limit; a plan exists (N = 400: 23.2 s)
+    result = pp.plan(path, limits, robot=robot, method="bspline", grid=24)
+    assert result.grid.size - 1 > 24 and result.duration_s < 40.0
+
+
+def test_a_stop_the_limits_do_not_force_names_a_method_that_plans_and_it_does(monkeypatch):
+    import pathpacer.planner as planner
+    from scipy.interpolate import CubicSpline
+    monkeypatch.setattr(planner, "MAX_REFINEMENTS", 0)  # the grid of the test above, left as it is
+    robot = pp.robots.racer3(friction=False)
+    waypoints = np.array([[-0.704328, 0.677016, 0.230255, -0.844053, 0.941095, -0.474267],
+                          [1.211312, -0.391895, 0.173726, 0.109048, 0.542748, -0.319188],
+                          [-0.945461, 0.193384, -0.142850, -0.478886, -0.010104, 0.810458],
+                          [-0.295314, 0.073746, 0.095291, -0.617526, 0.915488, -1.294921],
+                          [-1.187723, 0.737607, -0.214523, -0.913422, -0.271444, -0.269850],
+                          [-0.379100, -0.505041, -1.440891, -0.537356, 0.659541, -0.573663],
+                          [-0.161728, -0.105296, -0.078832, 1.354788, -0.858323, 0.395767]])
+    x = [0.0, 2.430345, 5.080223, 7.489015, 9.458842, 11.650299, 14.631266]
+    path = pp.JointPath(CubicSpline(x, waypoints, bc_type="not-a-knot"))
+    limits = pp.Limits(velocity=[3.5566, 3.6376, 4.0420, 4.8502, 4.8502, 7.2753],
+                       acceleration=[104.75, 104.75, 94.277, 125.70, 125.70, 188.55],
+                       torque=[195.46, 230.41, 95.787, 44.010, 29.772, 23.299])
+    with pytest.raises(pp.SolverFailed, match=r"although the limits let the path move there.*Method 'socp' plans it"):
+        pp.plan(path, limits, robot=robot, grid=21, solver="highs")
+    assert pp.plan(path, limits, robot=robot, grid=21, method="socp").duration_s > 0   # the advice works
+
+
+def test_socp_plans_a_path_that_nearly_stops_between_near_duplicate_waypoints():
+    from scipy.interpolate import CubicSpline
+    robot = pp.robots.racer3(friction=False)
+    waypoints = np.array([[1.13267, -0.382954, 1.029855, -0.682913, 0.782209, -0.529449],
+                          [0.845091, -1.073749, 0.139376, 0.718264, 0.347373, 0.319108],
+                          [-0.100759, 1.122225, -0.103286, -1.210660, 0.718645, -1.378791],
+                          [0.931646, -0.320744, 0.790924, -0.209020, -0.894710, -1.391203],
+                          [-0.674863, -0.322785, -0.855065, 0.300370, -1.244135, 0.905920],
+                          [-0.956806, 0.514034, -0.491333, -1.140610, -0.336939, -1.156041],
+                          [0.175805, 1.289879, 1.344248, 0.573045, -0.133124, 0.170133]])
+    waypoints = np.vstack([waypoints, waypoints[-1] + 1e-9])  # the last knot span barely moves: q' ≈ 0 there
+    path = pp.JointPath(CubicSpline(np.linspace(0.0, 48.16, 8), waypoints, bc_type="clamped"))
+    limits = pp.Limits(velocity=3.7, acceleration=3.38)
+    linear = pp.plan(path, limits, robot=robot, grid=21)
+    # before: Infeasible "the limits force the path speed to zero on s in [0.0000, 0.8988]": velocity caps of
+    # 1e13 in the time unit where the path stops, and Clarabel's answer z = 0 on most of the path
+    socp = pp.plan(path, limits, robot=robot, method="socp", grid=21)
+    assert socp.duration_s == pytest.approx(linear.duration_s, rel=0.05)

@@ -63,3 +63,31 @@ def test_the_excess_of_an_infeasible_jerk_limited_plan_works_when_applied():
     # jerk-free optimum) cut off every profile the raised limit allows; it now goes on from one that keeps them
     result = sweep.pp.plan(path, raised, robot=a.robot, **kwargs)
     assert not sweep.check_plan(a, path, raised, result)
+
+
+def test_a_coarse_grid_that_falls_short_by_little_is_planned_on_a_finer_one():
+    # seed 1555 of benchmarks/sweep.py: a Z1 path, B-spline z on 26 intervals, no profile keeps joint 3's torque
+    # limit there (short by 0.38 %); on 400 intervals one does
+    case = sweep.Case(
+        seed=1555, robot="z1", friction=True, path_kind="quintic", spline="quintic", knots="chord",
+        waypoints=[[-0.7131786280313014, 1.5480671811583868, -1.4352587143348008, -0.1000366261981776,
+                    0.4339712526491811, 0.4842488588906631],
+                   [-1.040175874190423, 1.2857619612917661, -2.0651096401276297, -0.6511382840593545,
+                    -0.13194814784990105, -0.7270734537585644],
+                   [0.6477380101037907, 1.7644822431130778, -1.2120007629545573, 0.0021913470527224594,
+                    0.11992544755951504, -0.3476747105273099],
+                   [1.0041554999726152, 2.1315885608628844, -1.1536882515268603, 0.229815498123391,
+                    0.5689348417191389, 0.36165385414990436],
+                   [-0.29073937978046666, 0.9066205735309506, -1.2872074773702764, -0.6131028083144733,
+                    -0.20706642984223905, 0.7451017758373825]],
+        x=None, method="bspline", grid=26,
+        limits={"velocity": [0.268912978109369] * 6, "acceleration": [19.19469952027453] * 6,
+                "torque": [8.700850114972011, 17.401700229944023] + [8.700850114972011] * 4},
+        start_speed=0.35040982591848796, end_speed=0.058408630331218465)
+    if "z1" not in sweep.available_robots():
+        pytest.skip("example-robot-data is not installed")
+    a, path, limits, kwargs = sweep.build(case)
+    # before: Infeasible, "the limit must rise by 0.03313 N·m (0.381 %)"
+    result = sweep.pp.plan(path, limits, robot=a.robot, **kwargs)
+    assert result.grid.size - 1 >= 400 and any("no profile on the grid of 26 intervals" in n for n in result.notes)
+    assert not sweep.check_plan(a, path, limits, result)

@@ -178,9 +178,8 @@ def explain_stall(rows: LinearRows, positions: np.ndarray, q_at_points: np.ndarr
     moving = solve_lp(LinearProgram(np.zeros(n_var), rows.A, rows.lower, rows.upper, np.maximum(col_lower, z_floor),
                                     col_upper, maximize=False))
     if moving.x is not None:
-        return SolverFailed(f"the max-∫z profile stops on {where}{grids}, although the limits let the path move "
-                            f"there: the max-∫z objective trades speed there for speed next to it on this grid; "
-                            f"plan it with method='socp' (the min-time SOCP), or on a finer grid.")
+        return SolverFailed(f"the planned profile stops on {where}{grids}, although the limits let the path move "
+                            f"there: on this grid the solver's optimum does not keep moving.")
     inner = explain_infeasibility(rows, positions, q_at_points, col_caps, z_start, z_end, bounds, static_torque,
                                   time_unit, rows_at, speed_scale, z_floor=z_floor)
     speed = np.sqrt(time_unit.z_per_s2(floor)) * speed_scale

@@ -36,8 +36,11 @@ ON_VIOLATION = ("repair", "raise")
 REPAIR_AIM = 0.5
 MIN_TOLERANCE = 1e-6  # below the solvers' own accuracy no plan could pass
 MAX_GRID = 20000      # intervals; a linear plan on 4000 takes over a second, and it grows faster than N
-MAX_REFINEMENTS = 4   # grids refined where a piecewise-linear profile stalls or crawls, before the plan gives up
+MAX_REFINEMENTS = 4   # grids refined where a profile stalls (or a piecewise-linear one crawls), before giving up
 CRAWL_SHARE = 1e-6    # an interval crawls if z stays below this share of the profile's largest z at both its ends
+Z_CEILING = 1e8       # the largest z at a node, in the time unit (z of order one): a path speed 1e4 times the usual
+COARSE_SHARE = 0.05   # an infeasible plan on a coarse grid whose limit falls short by at most this is tried finer
+FINE_GRID = 400       # … on at least this many intervals
 STALL_FLOOR = 1e-3    # a stall's diagnosis asks what keeps z below this there (in the time unit: z of order one)
 
 
@@ -204,7 +207,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     settings = _Settings(method, row_rule, backend, control_points, degree, robot, bounds, tolerance,
                          points_per_interval, on_violation, max_repairs, max_scp_iterations, scp_tolerance, progress,
                          started, positions)
-    return _on_refined_grids(settings, rest, notes)
+    return _on_finer_grid_if_short(settings, rest, notes)
 
 
 @dataclass(frozen=True)
@@ -239,8 +242,8 @@ class _Stalled(Exception):
 
 
 def _on_refined_grids(settings: _Settings, rest: RestPlan, notes: list[str]) -> PlanResult:
-    """The plan on ``rest``'s grid or, where its piecewise-linear profile stalls or crawls there, on grids
-    refined where it does (up to MAX_REFINEMENTS times).
+    """The plan on ``rest``'s grid or, where its profile stalls (or a piecewise-linear one crawls) there, on
+    grids refined where it does (up to MAX_REFINEMENTS times).
 
     On a coarse grid the max-∫z LP can trade the z of one node for its neighbour's, through rows whose
     coefficients on both share a sign (an acceleration row where |q''| Δ outweighs |q'|/2); its optimum then
@@ -253,7 +256,7 @@ def _on_refined_grids(settings: _Settings, rest: RestPlan, notes: list[str]) -> 
         try:
             result = _plan_on(settings, rest, list(notes))
         except _Stalled as stall:
-            where, last = stall.profile.stalled_intervals, stall
+            where, last = _stalled_grid_intervals(stall.profile), stall
         except PathpacerError:
             if best is None:
                 raise
@@ -262,7 +265,7 @@ def _on_refined_grids(settings: _Settings, rest: RestPlan, notes: list[str]) -> 
             if best is None or result.duration_s < best.duration_s:
                 best = result
             where = _crawling(result.profile)
-        if not where.size or settings.method == "bspline" or attempt == MAX_REFINEMENTS:
+        if not where.size or attempt == MAX_REFINEMENTS:
             break
         stretch = rest.path_parameter(rest.grid[[where[0], where[0] + 1]])
         refined.append(f"[{stretch[0]:.4f}, {stretch[1]:.4f}]")
@@ -270,13 +273,81 @@ def _on_refined_grids(settings: _Settings, rest: RestPlan, notes: list[str]) -> 
         if settings.progress is not None:
             settings.progress(f"refining the grid on s in {refined[-1]} ({rest.grid.size - 1} intervals)")
     if best is None:
-        raise last.explain(len(refined))
+        error = last.explain(len(refined))
+        raise _with_a_method_that_plans(error, settings, rest, notes) if isinstance(error, SolverFailed) else error
     if refined:
         where = ", ".join(dict.fromkeys(refined))
         best.notes = best.notes + (f"the grid was refined on s in {where}, to {best.grid.size - 1} intervals: on "
                                    f"the coarser grid the max-∫z profile stopped or crawled there (z near zero at "
                                    f"both ends of an interval).",)
     return best
+
+
+def _on_finer_grid_if_short(settings: _Settings, rest: RestPlan, notes: list[str]) -> PlanResult:
+    """The plan on ``rest``'s grid; if no profile there keeps the limits but one limit falls short by little
+    (COARSE_SHARE at most) and the grid is coarse, the plan on a finer one (each interval cut into as many as
+    make FINE_GRID or more), whose profiles can follow the path where the coarse ones cannot (measured: a Z1
+    path short by 0.38 % of a torque limit with a B-spline z at N = 26, which plans at N = 104 and 400).
+    If that is infeasible too, its error (and its raise) is the one raised."""
+    try:
+        return _on_refined_grids(settings, rest, notes)
+    except Infeasible as err:
+        intervals = rest.grid.size - 1
+        share = _shortfall(err, settings.bounds)
+        if share is None or share > COARSE_SHARE or intervals >= FINE_GRID:
+            raise
+        parts = int(np.ceil(FINE_GRID / intervals))
+        if settings.progress is not None:
+            settings.progress(f"no profile on {intervals} intervals, short by {100 * share:.3g} %: trying "
+                              f"{intervals * parts}")
+        finer = _subdivided(rest, parts)
+        short = (f"no profile on the grid of {intervals} intervals keeps the limits (the {err.limit} limit of "
+                 f"joint {err.joint} would have to rise by {100 * share:.3g} %)")
+        try:
+            result = _on_refined_grids(settings, finer, notes)
+        except Infeasible as again:
+            raise Infeasible(f"{again} (on a grid of {finer.grid.size - 1} intervals: {short})", limit=again.limit,
+                             joint=again.joint, frame=again.frame, s_interval=again.s_interval,
+                             s_worst=again.s_worst, pose=again.pose, excess=again.excess) from None
+        result.notes = result.notes + (f"{short}; one on {result.grid.size - 1} intervals does: planned there.",)
+        return result
+
+
+def _shortfall(err: Infeasible, bounds: dict) -> float | None:
+    """The raise an Infeasible names as a share of its joint limit, None where it names none."""
+    limit = bounds.get(err.limit)
+    if err.joint is None or err.excess is None or not hasattr(limit, "upper"):
+        return None
+    size = max(abs(float(limit.upper[err.joint - 1])), abs(float(limit.lower[err.joint - 1])))
+    return err.excess / size if np.isfinite(size) and size > 0 else None
+
+
+def _subdivided(rest: RestPlan, parts: int) -> RestPlan:
+    """``rest`` on its grid with every interval cut into ``parts`` equal ones."""
+    grid = rest.grid
+    finer = np.append((grid[:-1, None] + np.diff(grid)[:, None] * np.arange(parts) / parts).ravel(), grid[-1])
+    return replace(rest, grid=finer, stop_nodes=np.searchsorted(finer, grid[rest.stop_nodes]))
+
+
+def _with_a_method_that_plans(error: SolverFailed, settings: _Settings, rest: RestPlan, notes) -> SolverFailed:
+    """``error`` with the other method of the same profile family named if it plans on the same grid (the
+    min-time SOCP for the max-∫z LP, and the other way round), tried here so that the advice is one that works."""
+    other = {"linear": "socp", "socp": "linear"}.get(settings.method)
+    if other is None:
+        return SolverFailed(f"{error} A finer grid may keep it moving.")
+    try:
+        result = _plan_on(replace(settings, method=other, backend=for_method(other)), rest, list(notes))
+    except (PathpacerError, _Stalled):
+        return SolverFailed(f"{error} Nor does method {other!r}; a finer grid may keep it moving.")
+    return SolverFailed(f"{error} Method {other!r} plans it on this grid ({result.duration_s:.6g} s).")
+
+
+def _stalled_grid_intervals(profile) -> np.ndarray:
+    """The grid intervals where ``profile`` stops (a B-spline's: the one holding its first stalled span)."""
+    if profile.kind != "bspline":
+        return profile.stalled_intervals
+    return np.clip(np.searchsorted(profile.grid, [profile.stalled_position()], side="right") - 1, 0,
+                   profile.grid.size - 2)
 
 
 def _crawling(profile) -> np.ndarray:
@@ -557,6 +628,10 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
     dynamics = at_points.dynamics
     node_caps = _bounded_where_the_path_stops(velocity_caps(evaluations.at(grid_s), bounds), grid_s, evaluations,
                                               bounds)
+    # where the path nearly stops (q' ≈ 0 between near-duplicate waypoints) the velocity caps reach 1e13 in the
+    # time unit: no solver keeps its accuracy over such a range (Clarabel returned z = 0 on a third of a path
+    # then), and the time the motion spends there is nil either way
+    node_caps = np.minimum(node_caps, Z_CEILING)
     batches = [state.batch(points, b, family, node_caps, at_points, bounds) for b in np.unique(points.batch)]
     maps = PointMaps.joined([b.maps for b in batches])
     col_caps = family.column_caps(node_caps)
@@ -601,8 +676,8 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
         if not coarse:  # a coarse start is only a linearisation point: its profile is never used
             profile = family.profile(unit.z_per_s2(x))
             if profile.stalled_intervals.size:
-                def explain(refinements, profile=profile, x=x, x_ref=x_ref):
-                    floor = STALL_FLOOR * max(float(np.max(x)), 1.0)  # z of order one in the time unit
+                def explain(refinements, profile=profile, x_ref=x_ref):
+                    floor = STALL_FLOOR  # in the time unit, where z is of order one
                     return explain_stall(engine.rows(batches, x_ref), rest.path_parameter(positions),
                                          at_points.samples.q, col_caps, z_start, z_end, bounds,
                                          _stalled_columns(family, profile), floor,
