@@ -97,6 +97,22 @@ def test_a_profile_that_vanishes_with_its_slope_at_a_rest_end_never_arrives():
     assert stalled.duration_s == np.inf and stalled.stalled_intervals[0] == 0
 
 
+def test_a_coarse_grid_is_refined_where_the_profile_stalls_in_a_rest_stretch():
+    # sweep case (seed 994330, random limits) at N = 20: a rest stretch spans ~4 intervals there, and the max-∫w
+    # profile bought w at the end with three zero control points inside the end's stretch (a stall); it failed
+    # with a SolverFailed advising socp (no jerk limits there), and planned from N = 24 on
+    robot = pp.robots.racer3()
+    share = (0.14482849977441684, 0.2909974901098082, 0.45184333556438544, 0.8479614649660754)
+    limits = pp.Limits(velocity=share[0] * robot.velocity_limit, acceleration=share[1] * ACCELERATION,
+                       torque=share[2] * robot.effort_limit, jerk=share[3] * JERK)
+    path = pp.paths.random_joint_path(robot, 994330, 6)
+    result = pp.plan(path, limits, robot=robot, method="bspline", grid=20)
+    assert result.grid.size - 1 > 20 and any("the grid was refined on s in [0.9" in note for note in result.notes)
+    samples = result.sample(DT)
+    assert result.report.passed and passed(check_samples(samples, robot, result.limits))
+    assert np.all(np.abs(samples.qdd[[0, -1]]) <= 1e-6 * ACCELERATION)
+
+
 @pytest.mark.parametrize("p0, p1", [(0.0, 1e-9), (1e-10, 0.3), (1e-6, 1e-6)])
 def test_the_time_law_is_exact_where_z_nearly_vanishes_at_an_end(p0, p1):
     # z ≈ ε + ε' s + c s²: no closed form for the whole spline, so the reference is scipy's adaptive quad

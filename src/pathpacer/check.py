@@ -10,7 +10,7 @@ consistency of the file's columns (qd against the finite-difference derivative o
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -22,12 +22,18 @@ from .trajectory import SampledTrajectory
 
 DEFAULT_TOLERANCE = 1e-3
 #: Largest allowed mismatch between qd and the finite-difference derivative of q, as a fraction of each
-#: joint's velocity limit. The check compares (q[k+1] - q[k]) / Δt with the trapezoid mean
-#: (qd[k] + qd[k+1]) / 2; for a consistent file the two differ by at most about J·Δt/8 (J the largest
-#: jump of qdd inside a step), i.e. ≈ 0.1 % of the velocity limit for a Racer3 at 1 kHz. 1 % leaves a
-#: margin of ~5× and still catches a qd column off by more than 1 % of the limit anywhere (scaled by 2 %
-#: where a joint runs at 50 % of its limit, or taken from another motion).
+#: joint's velocity limit. The check compares (q[k+1] - q[k]) / Δt with the Hermite rule
+#: (qd[k] + qd[k+1]) / 2 + Δt (qdd[k] - qdd[k+1]) / 12, exact for a cubic q (below 1e-6 of the limit for a
+#: smooth motion at 1 kHz); where qdd jumps inside a step (a piecewise-linear z at its grid nodes) the rule is
+#: off by up to |jump| Δt / 12, which JUMP_ALLOWANCE takes off first. 1 % catches a qd column off by more
+#: than 1 % of the limit anywhere (scaled by 2 % where a joint runs at 50 % of its limit, or taken from
+#: another motion), and positions that jump ahead of their velocities (issue 9, class 1: 7× the limit).
 DEFAULT_CONSISTENCY_TOLERANCE = 1e-2
+#: Δt |qdd[k+1] − qdd[k]| times this is the mismatch a jump of qdd inside step k may cause (at most 1/12 of
+#: the jump's Δt, at a sample; the change of qdd across the step stands for the jump, with a margin of 1.5 for
+#: the smooth change beside it): without it a pathpacer linear plan's 50 Hz samples failed at 1.1–1.7 %
+#: (docs/verification.md, "The sampled trajectory")
+JUMP_ALLOWANCE = 1 / 8
 #: A sample whose every |qd| is below this fraction of the joint's velocity scale is at rest: a file that starts
 #: (or ends) there is taken to start from (or end in) rest, q̈ = 0 before (after) it
 REST_SPEED = 1e-9
@@ -59,7 +65,8 @@ class Finding:
 
 def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limits | dict | None,
                   tolerance: float = DEFAULT_TOLERANCE,
-                  consistency_tolerance: float = DEFAULT_CONSISTENCY_TOLERANCE, rest_ends: bool = True) -> list[Finding]:
+                  consistency_tolerance: float = DEFAULT_CONSISTENCY_TOLERANCE,
+                  rest_ends: bool | tuple[bool, bool] = True) -> list[Finding]:
     """Check ``samples`` against ``limits`` (Limits, or a dict of JointBounds) and the ``robot`` model.
 
     Returns one Finding per imposed limit (its most utilised joint), one for the positions (with a robot whose
@@ -74,7 +81,9 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
     ``rest_ends``, a rest sample is padded before the first and after the last, one step of the file's own
     rate away, so that a step of qdd from rest counts as the jerk it is (|qdd| / step). The consistency
     compares the finite differences of q with qd and qdd (q[k+1] − q[k] against the Hermite rule
-    Δt (qd[k] + qd[k+1]) / 2 + Δt² (qdd[k] − qdd[k+1]) / 12).
+    Δt (qd[k] + qd[k+1]) / 2 + Δt² (qdd[k] − qdd[k+1]) / 12, less what a jump of qdd inside the step may cause:
+    JUMP_ALLOWANCE). ``rest_ends``: True, False, or (start, end), where to pad a rest sample when the file is at
+    rest there.
     """
     _validate(samples, robot)
     n = samples.n_joints
@@ -85,8 +94,9 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
     values = {"velocity": (samples.qd, "derived from q: the file has no velocities" if "qd" in derived else ""),
               "acceleration": (samples.qdd, "derived: the file has no accelerations" if "qdd" in derived else "")}
     if "jerk" in bounds:
-        values["jerk"] = _jerk(samples, bounds["jerk"], _rest_ends(samples, bounds.get("velocity")) if rest_ends
-                               else (False, False))
+        asked = tuple(rest_ends) if isinstance(rest_ends, (tuple, list)) else (bool(rest_ends),) * 2
+        at_rest = _rest_ends(samples, bounds.get("velocity"))
+        values["jerk"] = _jerk(samples, bounds["jerk"], (asked[0] and at_rest[0], asked[1] and at_rest[1]))
     if "torque" in bounds:
         if robot is None:
             findings.append(Finding("torque", 0, 0.0, 0.0, 0.0, 0.0, 1 + tolerance,
@@ -113,6 +123,36 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
     else:
         findings.append(_consistency(samples, bounds.get("velocity"), consistency_tolerance))
     return findings
+
+
+#: the step [s] at which ``check_plan_samples`` judges the positions again where the samples are too far apart
+FINE_STEP_S = 1e-3
+
+
+def check_plan_samples(result, samples: SampledTrajectory, tolerance: float | None = None,
+                       consistency_tolerance: float = DEFAULT_CONSISTENCY_TOLERANCE) -> list[Finding]:
+    """``check_samples`` of the samples of a plan (``result``: a PlanResult) with its robot and limits, as
+    ``pathpacer check FILE`` checks them: a rest sample padded where the plan asked zero acceleration at a rest
+    end (not where it asked "free" or a given acceleration), ``tolerance`` by default the plan's.
+
+    Where samples coarser than FINE_STEP_S fail only the consistency (the finite differences of q, after what
+    a jump of qdd inside a step may cause, also hold the higher terms of a step 0.1 s long), the positions are
+    judged on the motion sampled every FINE_STEP_S instead, and the finding says so."""
+    tolerance = result.report.tolerance if tolerance is None else tolerance
+    robot = result.trajectory.robot
+    rest = tuple(x in result.steps and not np.any(result.steps[x]) for x in (0.0, 1.0))
+    findings = check_samples(samples, robot, result.limits, tolerance, consistency_tolerance, rest)
+    step = float(np.median(np.diff(samples.t)))
+    consistency = next((f for f in findings if f.name == "consistency" and f.checked), None)
+    if consistency is None or consistency.passed or step <= FINE_STEP_S * (1 + 1e-9):
+        return findings
+    fine = result.sample(FINE_STEP_S)
+    judged = next(f for f in check_samples(fine, robot, result.limits, tolerance, consistency_tolerance, rest)
+                  if f.name == "consistency")
+    judged = replace(judged, detail=f"{judged.detail}, on the motion sampled every {FINE_STEP_S:g} s (the file's "
+                                    f"{step:g} s steps are too far apart for finite differences: "
+                                    f"{100 * consistency.ratio:.3g} % there)")
+    return [judged if f is consistency else f for f in findings]
 
 
 def travel_direction(qd: np.ndarray) -> np.ndarray:
@@ -271,6 +311,8 @@ def _consistency(samples: SampledTrajectory, velocity: JointBounds | None, allow
     if "qdd" not in getattr(samples, "derived", ()):  # Hermite: exact to O(Δt⁴) where the motion is smooth
         qdd = np.asarray(samples.qdd, dtype=float)
         mismatch = mismatch - step * (qdd[:-1] - qdd[1:]) / 12.0
+        jumps = JUMP_ALLOWANCE * step * np.abs(np.diff(qdd, axis=0))
+        mismatch = np.sign(mismatch) * np.maximum(np.abs(mismatch) - jumps, 0.0)  # beyond what a jump explains
     if velocity is not None:
         scale = np.minimum(velocity.upper, -velocity.lower)
         label = "velocity limit"

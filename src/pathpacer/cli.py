@@ -21,7 +21,8 @@ import numpy as np
 
 from . import __version__, robots
 from .batch_cli import add_batch_parser
-from .check import DEFAULT_CONSISTENCY_TOLERANCE, DEFAULT_TOLERANCE, check_samples, format_findings, name_width
+from .check import DEFAULT_CONSISTENCY_TOLERANCE, DEFAULT_TOLERANCE, check_plan_samples, check_samples, \
+    format_findings, name_width
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
 from .export import GOAL_SUFFIX, ROS_FORMATS, TRAJECTORY_FORMATS  # noqa: F401  (cli.TRAJECTORY_FORMATS, as before)
 from .inputs import (EXAMPLE_ROBOT_DATA, Naming, Validator, limits_over_robot, load_robot, load_trajectory,
@@ -305,6 +306,8 @@ def _run_job(job: Job, args, echo, warn) -> int:
     if samples is not None and job.output.trajectory and job.output.dt_s >= result.duration_s:
         warn(f"note: the sampling step {job.output.dt_s:g} s is not shorter than the motion "
              f"({result.duration_s:.4g} s): the trajectory files hold its start and end only.")
+    if job.output.trajectory and not _samples_pass(result, samples, names, args, echo):
+        return EXIT_CHECK_FAILED
     for file in job.write_outputs(result, samples):
         echo(f"wrote {file}" + (f": {_describe_file(file, samples, job)}" if file in job.output.trajectory else ""))
         if file.suffix.lower() in ROS_FORMATS and file.stat().st_size > ARGUMENT_LIMIT_BYTES:
@@ -316,6 +319,29 @@ def _run_job(job: Job, args, echo, warn) -> int:
     if args.verbose:
         echo(f"job done in {time.perf_counter() - started:.3f} s")
     return EXIT_OK
+
+
+def _samples_pass(result, samples, names, args, echo) -> bool:
+    """Whether the samples about to be written pass the check `pathpacer check FILE` makes of them (their limits,
+    torque by inverse dynamics, jerk with rest padded where asked, positions, q against qd and qdd); if not,
+    nothing is written: the plan's dense check passed, so that is a defect of pathpacer's to report."""
+    findings = check_plan_samples(result, samples)
+    consistency = next((f for f in findings if f.name == "consistency" and f.checked), None)
+    limits = [f for f in findings if f.checked and f.name not in ("consistency", "position")]
+    if all(f.passed for f in findings):
+        worst = max(limits, key=lambda f: f.ratio, default=None)
+        echo("check of the samples (as `pathpacer check FILE` makes it): passed"
+             + (f", largest use {100 * worst.ratio:.2f} % ({worst.name} of "
+                f"{worst.label or joint_label(worst.joint - 1, names)})" if worst is not None else "")
+             + (f", q follows qd and qdd to {100 * consistency.ratio:.2g} % of the velocity limit"
+                if consistency is not None else ""))
+        if args.verbose:
+            echo(format_findings(findings, names))
+        return True
+    _stderr("error: the samples fail the check `pathpacer check FILE` would make of them, although the plan's "
+            "dense check passed; nothing written. This is a defect of pathpacer: please report it with the job "
+            "(its flags or job file).\n" + format_findings(findings, names))
+    return False
 
 
 def _describe_file(file: Path, samples, job: Job) -> str:

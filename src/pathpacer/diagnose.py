@@ -163,12 +163,13 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
 def explain_stall(rows: LinearRows, positions: np.ndarray, q_at_points: np.ndarray, col_caps: np.ndarray,
                   z_start, z_end, bounds: dict, columns: np.ndarray, floor: float, stretch: tuple[float, float],
                   refinements: int, intervals: int, static_torque: np.ndarray | None = None,
-                  time_unit: TimeUnit = TimeUnit(), rows_at=None, speed_scale: float = 1.0) -> PathpacerError:
+                  time_unit: TimeUnit = TimeUnit(), rows_at=None, speed_scale: float = 1.0,
+                  remedy: str = "plan it with method='socp' (the min-time SOCP), or on a finer grid") -> PathpacerError:
     """Why the planned profile stops on s in ``stretch`` (z = 0 at both ends of an interval there, on a grid of
     ``intervals`` intervals, after ``refinements`` refinements there): the Infeasible that names the limit and
     joint that keep the variables ``columns`` below ``floor`` (in the time unit), or, if no limit does, a
-    SolverFailed: the stall is then the max-∫z objective's choice on that grid, not the limits'. Arguments as
-    for ``explain_infeasibility``."""
+    SolverFailed (saying ``remedy``): the stall is then the max-∫z objective's choice on that grid, not the
+    limits'. Arguments as for ``explain_infeasibility``."""
     n_var = rows.A.shape[1]
     col_lower, col_upper = node_bounds(col_caps, z_start, z_end)
     z_floor = np.zeros(n_var)
@@ -180,7 +181,7 @@ def explain_stall(rows: LinearRows, positions: np.ndarray, q_at_points: np.ndarr
     if moving.x is not None:
         return SolverFailed(f"the max-∫z profile stops on {where}{grids}, although the limits let the path move "
                             f"there: the max-∫z objective trades speed there for speed next to it on this grid; "
-                            f"plan it with method='socp' (the min-time SOCP), or on a finer grid.")
+                            f"{remedy}.")
     inner = explain_infeasibility(rows, positions, q_at_points, col_caps, z_start, z_end, bounds, static_torque,
                                   time_unit, rows_at, speed_scale, z_floor=z_floor)
     speed = np.sqrt(time_unit.z_per_s2(floor)) * speed_scale

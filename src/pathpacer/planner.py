@@ -239,7 +239,7 @@ class _Stalled(Exception):
 
 
 def _on_refined_grids(settings: _Settings, rest: RestPlan, notes: list[str]) -> PlanResult:
-    """The plan on ``rest``'s grid or, where its piecewise-linear profile stalls or crawls there, on grids
+    """The plan on ``rest``'s grid or, where its profile stalls (or a piecewise-linear one crawls) there, on grids
     refined where it does (up to MAX_REFINEMENTS times).
 
     On a coarse grid the max-∫z LP can trade the z of one node for its neighbour's, through rows whose
@@ -247,13 +247,16 @@ def _on_refined_grids(settings: _Settings, rest: RestPlan, notes: list[str]) -> 
     has z = 0 at a node next to a rest end (a stall: no motion) or z ≈ 1e-11 there (a motion of days), although
     a profile that keeps moving keeps every row: the SOCP finds one. Halving the intervals there makes those
     rows monotone (measured on a Z1 path that stalled at N = 20 and 21 and crawled for 1.6e5 s at N = 40: one
-    refinement each, 14–16 s)."""
+    refinement each, 14–16 s). A B-spline profile planned to rest stalls likewise on a coarse grid, inside a
+    rest point's stretch (where w costs the motion little time, so the objective buys w there with a zero just
+    outside it); its knots sit on grid nodes, so a refined grid gives it finer knots there too (Racer3 sweep seed
+    994330 at N = 20: one refinement, to 24 intervals)."""
     best, refined = None, []
     for attempt in range(MAX_REFINEMENTS + 1):
         try:
             result = _plan_on(settings, rest, list(notes))
         except _Stalled as stall:
-            where, last = stall.profile.stalled_intervals, stall
+            where, last = stall.profile.stalled_grid_intervals, stall
         except PathpacerError:
             if best is None:
                 raise
@@ -262,7 +265,7 @@ def _on_refined_grids(settings: _Settings, rest: RestPlan, notes: list[str]) -> 
             if best is None or result.duration_s < best.duration_s:
                 best = result
             where = _crawling(result.profile)
-        if not where.size or settings.method == "bspline" or attempt == MAX_REFINEMENTS:
+        if not where.size or attempt == MAX_REFINEMENTS:
             break
         stretch = rest.path_parameter(rest.grid[[where[0], where[0] + 1]])
         refined.append(f"[{stretch[0]:.4f}, {stretch[1]:.4f}]")
@@ -607,7 +610,7 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
                                          _stalled_stretch(profile, rest), refinements, grid_s.size - 1,
                                          None if dynamics is None else dynamics.c, time_unit=unit,
                                          rows_at=(lambda x: engine.rows(batches, x)) if sequential else None,
-                                         speed_scale=rest.speed_scale)
+                                         speed_scale=rest.speed_scale, remedy=_stall_remedy(family, bounds))
                 raise _Stalled(profile, explain)
         if sequential and x_ref is None and not viscous and _jerk_ratio(maps, x, at_points, bounds) <= 1.0 + 1e-9:
             if coarse:  # it may: solve the start on every point before accepting it
@@ -733,6 +736,14 @@ def _jerk_ratio(maps, x, at, bounds):
         return None
     motion = Motion.along(at.samples, maps.value @ x, maps.slope @ x, maps.curvature @ x)
     return float(bounds["jerk"].ratio(bounds["jerk"].values(motion)).max())
+
+
+def _stall_remedy(family, bounds) -> str:
+    """What to try where the max-∫z profile stalls although the limits let the path move."""
+    if family.method != "bspline":
+        return "plan it with method='socp' (the min-time SOCP), or on a finer grid"
+    finer = f"plan it on a finer grid (more than {family.grid.size - 1} intervals: the B-spline's knots sit on grid nodes)"
+    return finer + ("" if "jerk" in bounds else ", or with method='socp' (the min-time SOCP)")
 
 
 def _stalled_stretch(profile, rest: RestPlan) -> tuple[float, float]:

@@ -60,6 +60,11 @@ class PiecewiseLinearProfile:
         """Intervals where z is zero at both ends: the motion would never get across them."""
         return np.flatnonzero(~np.isfinite(self.interval_durations))
 
+    @property
+    def stalled_grid_intervals(self) -> np.ndarray:
+        """The grid intervals the motion never gets across."""
+        return self.stalled_intervals
+
     def stalled_position(self) -> float:
         return float(self.grid[self.stalled_intervals[0]])
 
@@ -306,6 +311,12 @@ class BSplineProfile:
         """Spans of the time law (``spans_per_interval`` per grid interval) the motion never gets across."""
         return np.flatnonzero(~np.isfinite(self._span_times))
 
+    @property
+    def stalled_grid_intervals(self) -> np.ndarray:
+        """The grid intervals that hold a stalled span."""
+        k = np.searchsorted(self.grid, self._breaks[self.stalled_intervals], side="right") - 1
+        return np.unique(np.clip(k, 0, self.grid.size - 2))
+
     def stalled_position(self) -> float:
         return float(self._breaks[self.stalled_intervals[0]])
 
@@ -355,9 +366,8 @@ class BSplineProfile:
         # integrate from the span end with the smaller z: if z vanishes there, the substitution's end
         # point sits on the singularity and cancels it, instead of leaving it just outside the range
         from_end = self.z_at(b) < self.z_at(a)
-        forward = self._break_times[j] + self._span_time(a, np.where(from_end, a, s))
-        backward = self._break_times[j + 1] - self._span_time(np.where(from_end, s, b), b)
-        return np.where(from_end, backward, forward)
+        part = self._span_time(np.where(from_end, s, a), np.where(from_end, b, s))
+        return np.where(from_end, self._break_times[j + 1] - part, self._break_times[j] + part)
 
     def dense(self, points_per_interval: int) -> DensePoints:
         """Both ends of every interval plus ``points_per_interval`` evenly spaced inside it: arrays (N, P)."""
@@ -374,19 +384,22 @@ class BSplineProfile:
         j = np.clip(np.searchsorted(self._break_times, t, side="right") - 1, 0, self._breaks.size - 2)
         low, high = self._breaks[j].copy(), self._breaks[j + 1].copy()
         s = 0.5 * (low + high)
-        last_step = step_before = high - low
+        last_step, step_before = high - low, high - low
+        active = np.arange(t.size)  # the times still being solved for: each converges on its own
         for _ in range(200):
-            error = self.time_at(s) - t
-            low = np.where(error < 0, s, low)
-            high = np.where(error >= 0, s, high)
-            newton = s - error * np.sqrt(self.z_at(s))
+            x, lo, hi = s[active], low[active], high[active]
+            error = self.time_at(x) - t[active]
+            lo, hi = np.where(error < 0, x, lo), np.where(error >= 0, x, hi)
+            newton = x - error * np.sqrt(self.z_at(x))
             # Newton where it stays in the bracket and converges fast; near z = 0 it crawls: bisect there
             # (as rtsafe: against the step before the last, or one bisection would make every later step bisect)
-            fast = (newton >= low) & (newton <= high) & (np.abs(newton - s) < 0.5 * step_before)
-            s_new = np.where(error == 0, s, np.where(fast, newton, 0.5 * (low + high)))  # a root found stays
-            step_before, last_step = last_step, np.abs(s_new - s)
-            s = s_new
-            if np.all((last_step <= 4e-16 * (1.0 + np.abs(s))) | (high - low <= 4e-16 * (1.0 + np.abs(s)))):
+            fast = (newton >= lo) & (newton <= hi) & (np.abs(newton - x) < 0.5 * step_before[active])
+            x_new = np.where(error == 0, x, np.where(fast, newton, 0.5 * (lo + hi)))  # a root found stays
+            step_before[active], last_step[active] = last_step[active], np.abs(x_new - x)
+            s[active], low[active], high[active] = x_new, lo, hi
+            scale = 4e-16 * (1.0 + np.abs(x_new))
+            active = active[(last_step[active] > scale) & (hi - lo > scale)]
+            if not active.size:
                 break
         s = np.where(t >= self.duration_s, self._breaks[-1], np.where(t <= 0.0, self._breaks[0], s))  # the ends exactly
         z = self.z_at(s)
