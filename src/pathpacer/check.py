@@ -135,9 +135,9 @@ def check_plan_samples(result, samples: SampledTrajectory, tolerance: float | No
     ``pathpacer check FILE`` checks them: a rest sample padded where the plan asked zero acceleration at a rest
     end (not where it asked "free" or a given acceleration), ``tolerance`` by default the plan's.
 
-    Where samples coarser than FINE_STEP_S fail only the consistency (the finite differences of q, after what
-    a jump of qdd inside a step may cause, also hold the higher terms of a step 0.1 s long), the positions are
-    judged on the motion sampled every FINE_STEP_S instead, and the finding says so."""
+    Where samples coarser than FINE_STEP_S fail the consistency (their finite differences of q hold the motion's
+    higher terms too, over a step of 0.1 s), the positions are judged on the motion sampled every FINE_STEP_S
+    instead, and the finding says so."""
     tolerance = result.report.tolerance if tolerance is None else tolerance
     robot = result.trajectory.robot
     rest = tuple(x in result.steps and not np.any(result.steps[x]) for x in (0.0, 1.0))

@@ -515,10 +515,12 @@ def build_parser() -> argparse.ArgumentParser:
     p = commands.add_parser(
         "plan", help="plan the time-optimal motion of job files or of CSV waypoints, and export it",
         description="Plan the time-optimal motion along a path, check it densely and export it sampled every "
-                    "--dt seconds. The job is a job file (YAML or JSON, docs/job-file.md) and/or these flags; "
+                    "--dt seconds; the samples are checked as `pathpacer check` checks a file before they are "
+                    "written. The job is a job file (YAML or JSON, docs/job-file.md) and/or these flags; "
                     "each flag sets one key of the job and overrides the file (the key is given in brackets).",
-        epilog="exit codes: 0 success, 2 invalid input, 3 infeasible, 4 solver or verification failure; with "
-               "several job files, the code of the first job that failed")
+        epilog="exit codes: 0 success, 1 the samples failed their check (nothing written), 2 invalid input, "
+               "3 infeasible, 4 solver or verification failure; with several job files, the code of the first "
+               "job that failed")
     p.add_argument("jobs", nargs="*", metavar="JOB", help="job files (.yaml, .yml, .json); several run one by one "
                                                           "with a progress bar on a terminal")
     p.add_argument("--robot", metavar="NAME_OR_URDF", help=f"{robot_help} [robot.model]")

@@ -248,9 +248,9 @@ def _on_refined_grids(settings: _Settings, rest: RestPlan, notes: list[str]) -> 
     a profile that keeps moving keeps every row: the SOCP finds one. Halving the intervals there makes those
     rows monotone (measured on a Z1 path that stalled at N = 20 and 21 and crawled for 1.6e5 s at N = 40: one
     refinement each, 14–16 s). A B-spline profile planned to rest stalls likewise on a coarse grid, inside a
-    rest point's stretch (where w costs the motion little time, so the objective buys w there with a zero just
-    outside it); its knots sit on grid nodes, so a refined grid gives it finer knots there too (Racer3 sweep seed
-    994330 at N = 20: one refinement, to 24 intervals)."""
+    rest point's stretch: φ′ is small there and the rows let w rise far towards the rest point, and the max-∫w
+    objective buys that with a zero of w beside it; its knots sit on grid nodes, so a refined grid gives it finer
+    knots there too (Racer3 sweep seed 994330 at N = 20: one refinement, to 24 intervals)."""
     best, refined = None, []
     for attempt in range(MAX_REFINEMENTS + 1):
         try:
@@ -742,7 +742,8 @@ def _stall_remedy(family, bounds) -> str:
     """What to try where the max-∫z profile stalls although the limits let the path move."""
     if family.method != "bspline":
         return "plan it with method='socp' (the min-time SOCP), or on a finer grid"
-    finer = f"plan it on a finer grid (more than {family.grid.size - 1} intervals: the B-spline's knots sit on grid nodes)"
+    finer = (f"plan it on a finer grid (more than {family.grid.size - 1} intervals: the B-spline's knots sit on "
+             f"grid nodes)")
     return finer + ("" if "jerk" in bounds else ", or with method='socp' (the min-time SOCP)")
 
 
