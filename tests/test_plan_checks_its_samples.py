@@ -54,8 +54,14 @@ def test_plan_writes_nothing_when_its_samples_fail_the_check(waypoints, tmp_path
     monkeypatch.setattr(pp.Trajectory, "sample", positions_ahead)
     out_file = tmp_path / "t.csv"
     code, out, err = run(capsys, "plan", "--robot", "racer3", "--waypoints", waypoints, "--out", out_file)
-    assert code == 1 and not out_file.exists() and not list(tmp_path.glob("*partial*"))
+    assert code == 4 and not out_file.exists() and not list(tmp_path.glob("*partial*"))
     assert "nothing written" in err and "consistency" in err and "EXCEEDED" in err
+    # the job layer refuses them for every caller (the Python API, `pathpacer batch`)
+    job = pp.Job.from_dict({"robot": "racer3", "path": {"waypoints_file": str(waypoints)},
+                            "output": {"trajectory": [str(out_file)]}})
+    with pytest.raises(pp.VerificationFailed, match="nothing written"):
+        job.run()
+    assert not out_file.exists()
 
 
 def test_a_linear_plans_50_hz_samples_pass_the_consistency_check():

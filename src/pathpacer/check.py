@@ -129,7 +129,9 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
 
 
 #: the step [s] at which ``check_plan_samples`` judges the positions again where the samples are too far apart
+#: (or the motion's duration over FINE_SAMPLES, for a motion longer than FINE_SAMPLES steps)
 FINE_STEP_S = 1e-3
+FINE_SAMPLES = 20_000
 
 
 def check_plan_samples(result, samples: SampledTrajectory, tolerance: float | None = None,
@@ -140,19 +142,20 @@ def check_plan_samples(result, samples: SampledTrajectory, tolerance: float | No
 
     Where samples coarser than FINE_STEP_S fail the consistency (their finite differences of q hold the motion's
     higher terms too, over a step of 0.1 s), the positions are judged on the motion sampled every FINE_STEP_S
-    instead, and the finding says so."""
+    (at most FINE_SAMPLES steps) instead, and the finding says so."""
     tolerance = result.report.tolerance if tolerance is None else tolerance
     robot = result.trajectory.robot
     rest = tuple(x in result.steps and not np.any(result.steps[x]) for x in (0.0, 1.0))
     findings = check_samples(samples, robot, result.limits, tolerance, consistency_tolerance, rest)
     step = float(np.median(np.diff(samples.t)))
+    fine_step = max(FINE_STEP_S, result.duration_s / FINE_SAMPLES)
     consistency = next((f for f in findings if f.name == "consistency" and f.checked), None)
-    if consistency is None or consistency.passed or step <= FINE_STEP_S * (1 + 1e-9):
+    if consistency is None or consistency.passed or step <= fine_step * (1 + 1e-9):
         return findings
-    fine = result.sample(FINE_STEP_S)
+    fine = result.sample(fine_step)
     judged = next(f for f in check_samples(fine, robot, result.limits, tolerance, consistency_tolerance, rest)
                   if f.name == "consistency")
-    judged = replace(judged, detail=f"{judged.detail}, on the motion sampled every {FINE_STEP_S:g} s (the file's "
+    judged = replace(judged, detail=f"{judged.detail}, on the motion sampled every {fine_step:g} s (the file's "
                                     f"{step:g} s steps are too far apart for finite differences: "
                                     f"{100 * consistency.ratio:.3g} % there)")
     return [judged if f is consistency else f for f in findings]

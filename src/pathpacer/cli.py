@@ -22,7 +22,7 @@ import numpy as np
 from . import __version__, robots
 from .batch_cli import add_batch_parser
 from .check import DEFAULT_CONSISTENCY_TOLERANCE, DEFAULT_TOLERANCE, check_plan_samples, check_samples, \
-    format_findings, name_width
+    format_findings, name_width, passed
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
 from .export import GOAL_SUFFIX, ROS_FORMATS, TRAJECTORY_FORMATS  # noqa: F401  (cli.TRAJECTORY_FORMATS, as before)
 from .inputs import (EXAMPLE_ROBOT_DATA, Naming, Validator, limits_over_robot, load_robot, load_trajectory,
@@ -306,9 +306,8 @@ def _run_job(job: Job, args, echo, warn) -> int:
     if samples is not None and job.output.trajectory and job.output.dt_s >= result.duration_s:
         warn(f"note: the sampling step {job.output.dt_s:g} s is not shorter than the motion "
              f"({result.duration_s:.4g} s): the trajectory files hold its start and end only.")
-    if job.output.trajectory and not _samples_pass(result, samples, names, args, echo):
-        return EXIT_CHECK_FAILED
-    for file in job.write_outputs(result, samples):
+    findings = _checked(result, samples, names, args, echo) if job.output.trajectory else None
+    for file in job.write_outputs(result, samples, findings):
         echo(f"wrote {file}" + (f": {_describe_file(file, samples, job)}" if file in job.output.trajectory else ""))
         if file.suffix.lower() in ROS_FORMATS and file.stat().st_size > ARGUMENT_LIMIT_BYTES:
             echo(f"note: {file.name} is {file.stat().st_size / 1024:.0f} KiB, more than one shell argument may hold "
@@ -321,27 +320,24 @@ def _run_job(job: Job, args, echo, warn) -> int:
     return EXIT_OK
 
 
-def _samples_pass(result, samples, names, args, echo) -> bool:
-    """Whether the samples about to be written pass the check `pathpacer check FILE` makes of them (their limits,
-    torque by inverse dynamics, jerk with rest padded where asked, positions, q against qd and qdd); if not,
-    nothing is written: the plan's dense check passed, so that is a defect of pathpacer's to report."""
+def _checked(result, samples, names, args, echo):
+    """The findings of the check `pathpacer check FILE` makes of the samples about to be written (their limits,
+    torque by inverse dynamics, jerk with rest padded where asked, positions, q against qd and qdd), said in one
+    line when they pass (every finding with --verbose); ``Job.write_outputs`` refuses samples that fail it."""
     findings = check_plan_samples(result, samples)
+    if not passed(findings):
+        return findings
     consistency = next((f for f in findings if f.name == "consistency" and f.checked), None)
-    limits = [f for f in findings if f.checked and f.name not in ("consistency", "position")]
-    if all(f.passed for f in findings):
-        worst = max(limits, key=lambda f: f.ratio, default=None)
-        echo("check of the samples (as `pathpacer check FILE` makes it): passed"
-             + (f", largest use {100 * worst.ratio:.2f} % ({worst.name} of "
-                f"{worst.label or joint_label(worst.joint - 1, names)})" if worst is not None else "")
-             + (f", q follows qd and qdd to {100 * consistency.ratio:.2g} % of the velocity limit"
-                if consistency is not None else ""))
-        if args.verbose:
-            echo(format_findings(findings, names))
-        return True
-    _stderr("error: the samples fail the check `pathpacer check FILE` would make of them, although the plan's "
-            "dense check passed; nothing written. This is a defect of pathpacer: please report it with the job "
-            "(its flags or job file).\n" + format_findings(findings, names))
-    return False
+    worst = max((f for f in findings if f.checked and f.name not in ("consistency", "position")),
+                key=lambda f: f.ratio, default=None)
+    echo("check of the samples (as `pathpacer check FILE` makes it): passed"
+         + (f", largest use {100 * worst.ratio:.2f} % ({worst.name} of "
+            f"{worst.label or joint_label(worst.joint - 1, names)})" if worst is not None else "")
+         + (f", q follows qd and qdd to {100 * consistency.ratio:.2g} % of the velocity limit"
+            if consistency is not None else ""))
+    if args.verbose:
+        echo(format_findings(findings, names))
+    return findings
 
 
 def _describe_file(file: Path, samples, job: Job) -> str:
@@ -518,8 +514,8 @@ def build_parser() -> argparse.ArgumentParser:
                     "--dt seconds; the samples are checked as `pathpacer check` checks a file before they are "
                     "written. The job is a job file (YAML or JSON, docs/job-file.md) and/or these flags; "
                     "each flag sets one key of the job and overrides the file (the key is given in brackets).",
-        epilog="exit codes: 0 success, 1 the samples failed their check (nothing written), 2 invalid input, "
-               "3 infeasible, 4 solver or verification failure; with several job files, the code of the first "
+        epilog="exit codes: 0 success, 2 invalid input, 3 infeasible, 4 solver or verification failure (also: "
+               "the samples failed their check, nothing written); with several job files, the code of the first "
                "job that failed")
     p.add_argument("jobs", nargs="*", metavar="JOB", help="job files (.yaml, .yml, .json); several run one by one "
                                                           "with a progress bar on a terminal")

@@ -22,7 +22,7 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
-from .errors import InvalidInput
+from .errors import InvalidInput, VerificationFailed
 from .export import TRAJECTORY_FORMATS
 from .inputs import (MAX_GRID_INTERVALS, InvalidJob, LimitSpec, Naming, PayloadSpec, RobotSpec, Validator,
                      check_joint_count, load_robot, match_columns, paper_path, parse_frame_spec, parse_limit,
@@ -54,6 +54,20 @@ _OUTPUT_KEYS = ("dt_s", "rate_hz", "trajectory", "plot", "frame_id", "with_effor
 #: the plan() arguments with a key of their own; ``options`` passes any other keyword of plan() through
 _OWN_PLAN_ARGUMENTS = ("path", "limits", "robot", "method", "grid", "start_speed", "end_speed", "row_rule",
                        "tolerance", "progress", "start_acceleration", "end_acceleration", "stops", "dwell_s")
+
+
+def _raise_unless_passed(result, samples, findings=None):
+    """VerificationFailed, naming the failing findings, unless ``samples`` of ``result`` pass their check."""
+    from .check import check_plan_samples, format_findings, passed
+    findings = check_plan_samples(result, samples) if findings is None else findings
+    if passed(findings):
+        return
+    robot = result.trajectory.robot
+    names = robot.joint_names if robot is not None else result.trajectory.path.joint_names
+    raise VerificationFailed("the samples fail the check `pathpacer check FILE` makes of a trajectory file, "
+                             "although the plan's dense check passed; nothing written. This is a defect of "
+                             "pathpacer: please report it with the job (its flags or job file).\n"
+                             + format_findings(findings, names), report=result.report, result=result)
 
 
 # ------------------------------------------------------------------------------------------- the job
@@ -306,19 +320,25 @@ class Job:
                              value=self.output.dt_s)
         return result.sample(self.output.dt_s)
 
-    def write_outputs(self, result, samples=None) -> list[Path]:
+    def write_outputs(self, result, samples=None, findings=None) -> list[Path]:
         """Write the trajectory files and the plot of ``result``; returns the files written. All or none: each
         is written beside its final name first and renamed when all are done, so a failing one leaves no
-        other behind (and files there before stay as they were)."""
+        other behind (and files there before stay as they were).
+
+        The samples are checked first as `pathpacer check` checks a file (``check.check_plan_samples``, or the
+        ``findings`` it gave for them); samples that fail it (the plan's dense check passed: a defect of
+        pathpacer's) raise VerificationFailed, and nothing is written."""
         parts: list[tuple[Path, Path]] = []
 
         def partial(file: Path) -> Path:
             parts.append((file.with_name(f".pathpacer-partial-{file.name}"), file))
             return parts[-1][0]
 
+        if self.output.trajectory:
+            samples = samples if samples is not None else self.sample(result)
+            _raise_unless_passed(result, samples, findings)
         try:
             if self.output.trajectory:
-                samples = samples if samples is not None else self.sample(result)
                 for file in self.output.trajectory:
                     samples.save(partial(file), frame_id=self.output.frame_id, with_effort=self.output.with_effort)
             if self.output.plot is not None:
