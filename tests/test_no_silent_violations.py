@@ -303,7 +303,7 @@ def test_a_stop_the_limits_do_not_force_names_a_method_that_plans_and_it_does(mo
     limits = pp.Limits(velocity=[3.5566, 3.6376, 4.0420, 4.8502, 4.8502, 7.2753],
                        acceleration=[104.75, 104.75, 94.277, 125.70, 125.70, 188.55],
                        torque=[195.46, 230.41, 95.787, 44.010, 29.772, 23.299])
-    with pytest.raises(pp.SolverFailed, match=r"although the limits let the path move there.*Method 'socp' plans it"):
+    with pytest.raises(pp.SolverFailed, match=r"although the limits let the path move there.*method 'socp' plans it"):
         pp.plan(path, limits, robot=robot, grid=21, solver="highs")
     assert pp.plan(path, limits, robot=robot, grid=21, method="socp").duration_s > 0   # the advice works
 

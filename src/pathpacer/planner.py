@@ -234,29 +234,33 @@ class _Settings:
 
 class _Stalled(Exception):
     """The profile stops on some intervals (z = 0 at both their ends): it never gets across, so it is no plan.
-    ``explain(refinements)``: the error that names what keeps it from moving there."""
+    ``explain(refinements, remedy)``: the error that names what keeps it from moving there (``remedy()``: what
+    to try where nothing does)."""
 
-    def __init__(self, profile, explain: Callable[[int], Exception]):
+    def __init__(self, profile, explain: Callable[[int, Callable[[], str]], Exception]):
         super().__init__("stalled")
         self.profile, self.explain = profile, explain
 
 
 def _on_refined_grids(settings: _Settings, rest: RestPlan, notes: list[str]) -> PlanResult:
-    """The plan on ``rest``'s grid or, where its profile stalls (or a piecewise-linear one crawls) there, on
-    grids refined where it does (up to MAX_REFINEMENTS times).
+    """The plan on ``rest``'s grid or, where its profile stalls (or a piecewise-linear one crawls) there, on grids
+    refined where it does (up to MAX_REFINEMENTS times).
 
     On a coarse grid the max-∫z LP can trade the z of one node for its neighbour's, through rows whose
     coefficients on both share a sign (an acceleration row where |q''| Δ outweighs |q'|/2); its optimum then
     has z = 0 at a node next to a rest end (a stall: no motion) or z ≈ 1e-11 there (a motion of days), although
     a profile that keeps moving keeps every row: the SOCP finds one. Halving the intervals there makes those
     rows monotone (measured on a Z1 path that stalled at N = 20 and 21 and crawled for 1.6e5 s at N = 40: one
-    refinement each, 14–16 s)."""
+    refinement each, 14–16 s). A B-spline profile planned to rest stalls likewise on a coarse grid, inside a
+    rest point's stretch: φ′ is small there and the rows let w rise far towards the rest point, and the max-∫w
+    objective buys that with a zero of w beside it; its knots sit on grid nodes, so a refined grid gives it finer
+    knots there too (Racer3 sweep seed 994330 at N = 20: one refinement, to 24 intervals)."""
     best, refined = None, []
     for attempt in range(MAX_REFINEMENTS + 1):
         try:
             result = _plan_on(settings, rest, list(notes))
         except _Stalled as stall:
-            where, last = _stalled_grid_intervals(stall.profile), stall
+            where, last = stall.profile.stalled_grid_intervals, stall
         except PathpacerError:
             if best is None:
                 raise
@@ -273,8 +277,7 @@ def _on_refined_grids(settings: _Settings, rest: RestPlan, notes: list[str]) -> 
         if settings.progress is not None:
             settings.progress(f"refining the grid on s in {refined[-1]} ({rest.grid.size - 1} intervals)")
     if best is None:
-        error = last.explain(len(refined))
-        raise _with_a_method_that_plans(error, settings, rest, notes) if isinstance(error, SolverFailed) else error
+        raise last.explain(len(refined), lambda: _stall_remedy(settings, rest))
     if refined:
         where = ", ".join(dict.fromkeys(refined))
         best.notes = best.notes + (f"the grid was refined on s in {where}, to {best.grid.size - 1} intervals: on "
@@ -327,27 +330,6 @@ def _subdivided(rest: RestPlan, parts: int) -> RestPlan:
     grid = rest.grid
     finer = np.append((grid[:-1, None] + np.diff(grid)[:, None] * np.arange(parts) / parts).ravel(), grid[-1])
     return replace(rest, grid=finer, stop_nodes=np.searchsorted(finer, grid[rest.stop_nodes]))
-
-
-def _with_a_method_that_plans(error: SolverFailed, settings: _Settings, rest: RestPlan, notes) -> SolverFailed:
-    """``error`` with the other method of the same profile family named if it plans on the same grid (the
-    min-time SOCP for the max-∫z LP, and the other way round), tried here so that the advice is one that works."""
-    other = {"linear": "socp", "socp": "linear"}.get(settings.method)
-    if other is None:
-        return SolverFailed(f"{error} A finer grid may keep it moving.")
-    try:
-        result = _plan_on(replace(settings, method=other, backend=for_method(other)), rest, list(notes))
-    except (PathpacerError, _Stalled):
-        return SolverFailed(f"{error} Nor does method {other!r}; a finer grid may keep it moving.")
-    return SolverFailed(f"{error} Method {other!r} plans it on this grid ({result.duration_s:.6g} s).")
-
-
-def _stalled_grid_intervals(profile) -> np.ndarray:
-    """The grid intervals where ``profile`` stops (a B-spline's: the one holding its first stalled span)."""
-    if profile.kind != "bspline":
-        return profile.stalled_intervals
-    return np.clip(np.searchsorted(profile.grid, [profile.stalled_position()], side="right") - 1, 0,
-                   profile.grid.size - 2)
 
 
 def _crawling(profile) -> np.ndarray:
@@ -676,7 +658,7 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
         if not coarse:  # a coarse start is only a linearisation point: its profile is never used
             profile = family.profile(unit.z_per_s2(x))
             if profile.stalled_intervals.size:
-                def explain(refinements, profile=profile, x_ref=x_ref):
+                def explain(refinements, remedy, profile=profile, x_ref=x_ref):
                     floor = STALL_FLOOR  # in the time unit, where z is of order one
                     return explain_stall(engine.rows(batches, x_ref), rest.path_parameter(positions),
                                          at_points.samples.q, col_caps, z_start, z_end, bounds,
@@ -684,7 +666,7 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
                                          _stalled_stretch(profile, rest), refinements, grid_s.size - 1,
                                          None if dynamics is None else dynamics.c, time_unit=unit,
                                          rows_at=(lambda x: engine.rows(batches, x)) if sequential else None,
-                                         speed_scale=rest.speed_scale)
+                                         speed_scale=rest.speed_scale, remedy=remedy)
                 raise _Stalled(profile, explain)
         if sequential and x_ref is None and not viscous and _smooth_ratio(maps, x, at_points, bounds) <= 1.0 + 1e-9:
             if coarse:  # it may: solve the start on every point before accepting it
@@ -817,6 +799,23 @@ def _smooth_ratio(maps, x, at, bounds):
         return None
     motion = Motion.along(at.samples, maps.value @ x, maps.slope @ x, maps.curvature @ x)
     return max(float(limit.ratio(limit.values(motion), at.samples.s).max()) for limit in limits)
+
+
+def _stall_remedy(settings: _Settings, rest: RestPlan) -> str:
+    """What to try where the max-∫z profile stalls on ``rest``'s grid although the limits let the path move: for a
+    piecewise-linear z the other method (the min-time SOCP for the max-∫z LP, and the other way round), tried
+    here on the same grid so that the advice is one that works; for a B-spline z a finer grid (its knots sit
+    on grid nodes), or the SOCP where no limit needs a smooth profile."""
+    if settings.method == "bspline":
+        finer = (f"plan it on a finer grid (more than {rest.grid.size - 1} intervals: the B-spline's knots sit on "
+                 f"grid nodes)")
+        return finer + ("" if _needing_smooth(settings.bounds) else ", or with method='socp' (the min-time SOCP)")
+    other = "socp" if settings.method == "linear" else "linear"
+    try:
+        result = _plan_on(replace(settings, method=other, backend=for_method(other)), rest, [])
+    except (PathpacerError, _Stalled):
+        return f"nor does method {other!r} plan it on this grid; a finer grid may keep it moving"
+    return f"method {other!r} plans it on this grid ({result.duration_s:.6g} s)"
 
 
 def _stalled_stretch(profile, rest: RestPlan) -> tuple[float, float]:
