@@ -7,6 +7,8 @@ model also equals the whole model's inverse dynamics with the locked joints held
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pinocchio
 import pytest
@@ -122,3 +124,48 @@ def test_every_arm_variant_plans_smoothly_on_finer_grids(case, urdf, joints, tmp
     robot, result = _plan_and_check(case, urdf, joints, tmp_path, grid=150, dt=0.001)
     smooth = pp.plan(result.trajectory.path, robot=robot, method="bspline", grid=100)
     assert smooth.report.passed
+
+
+def test_an_arm_that_cannot_hold_itself_up_is_told_the_raise_that_plans():
+    # PR2's URDF lacks the arm's counterbalance springs: stretched out, gravity needs more than the effort
+    # limits. The diagnosis names the torque of the shoulder lift joint and a raise that is not 0 (it once said
+    # "must rise by 0 N·m (0 %)"), and that raise is the one that plans: a little less does not.
+    case, urdf_relative, joints = next(case for case in ALL if case[0] == "pr2_left")
+    robot = pp.Robot.from_urdf(pp.robots.example_robot_data(urdf_relative), joints=joints)
+    rng = np.random.default_rng(0)
+    lower, upper = (np.where(np.isfinite(b), b, s * np.pi) for b, s in
+                    ((robot.position_lower, -1), (robot.position_upper, 1)))
+    path = pp.JointPath.from_waypoints(lower + (upper - lower) * rng.uniform(0.25, 0.75, size=(4, robot.n_joints)))
+    limits = robot.limits()
+    with pytest.raises(pp.Infeasible) as caught:
+        pp.plan(path, limits, robot=robot, grid=50)
+    err = caught.value
+    assert err.limit == "torque" and err.joint == 2 and err.excess > 0.05 * robot.effort_limit[1]
+    assert "l_shoulder_lift_joint" in str(err) and f"must rise by {err.excess:.4g} N·m" in str(err)
+    assert "gravity and friction alone need more than the limit" in str(err)
+
+    def torque(raise_by):
+        return np.where(np.arange(robot.n_joints) == 1, robot.effort_limit + raise_by, robot.effort_limit)
+
+    assert pp.plan(path, replace(limits, torque=torque(err.excess * (1 + 1e-6) + 1e-9)), robot=robot,
+                   grid=50).report.passed
+    with pytest.raises(pp.Infeasible):
+        pp.plan(path, replace(limits, torque=torque(0.99 * err.excess)), robot=robot, grid=50)
+
+
+def test_a_pose_the_arm_cannot_hold_at_rest_is_named_as_the_cause():
+    # only the shoulder pan turns (about the vertical): gravity on the shoulder lift joint is the same all along,
+    # and at the path's rest ends no speed profile can lower it, so the raise is exactly gravity's excess
+    _, urdf_relative, joints = next(case for case in ALL if case[0] == "pr2_left")
+    robot = pp.Robot.from_urdf(pp.robots.example_robot_data(urdf_relative), joints=joints)
+    pose = np.array([0.5, 0.2, 0.0, -0.3, 0.0, -0.3, 0.0])
+    zero = np.zeros((1, robot.n_joints))
+    gravity = abs(robot.rnea(pose[None], zero, zero)[0, 1])
+    limits = replace(robot.limits(), torque=np.where(np.arange(7) == 1, 0.9 * gravity, robot.effort_limit))
+    path = pp.JointPath.from_waypoints([pose, pose + [0.5, 0, 0, 0, 0, 0, 0]])
+    with pytest.raises(pp.Infeasible) as caught:
+        pp.plan(path, limits, robot=robot, grid=50)
+    err = caught.value
+    assert err.limit == "torque" and err.joint == 2
+    assert err.excess == pytest.approx(0.1 * gravity, rel=1e-6)
+    assert "is exactly what gravity and friction need to hold that pose (111.1 % of the limit)" in str(err)

@@ -144,6 +144,10 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
             at_rest = (f"; at rest, gravity and friction alone need more than the limit for s in "
                        f"[{interval[0]:.4f}, {interval[1]:.4f}] (up to {100 * ratio.max():.1f} %), and moving "
                        f"through that stretch cannot make up all of it")
+            held = ratio[rows.point[worst]]
+            if abs(held - (1.0 + sigma)) <= 1e-6 * held:  # the raise is the torque that holds the arm still there
+                at_rest += (f"; at s = {s_worst:.4f} the raise is exactly what gravity and friction need to hold "
+                            f"that pose ({100 * held:.1f} % of the limit), so no speed profile can lower it there")
     pose_text = np.array2string(pose, precision=3, separator=", ")
     boundary = _largest_boundary_speeds(rows, col_lower, col_upper, n_var, z_start, z_end, time_unit, speed_scale)
     amount = (f"the limit must rise by {excess:.4g} {unit} ({100 * sigma:.3g} %)" if excess is not None
