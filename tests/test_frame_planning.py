@@ -127,3 +127,24 @@ def test_frame_limits_need_a_robot_and_a_frame_it_has(racer3):
         pp.plan(path, pp.Limits(velocity=1.0, frames=[pp.FrameLimits("ee_link", linear_speed=0.1)]))
     with pytest.raises(pp.InvalidInput, match="no frame 'tool0'.*ee_link"):
         pp.plan(path, pp.Limits(frames=[pp.FrameLimits("tool0", linear_speed=0.1)]), robot=racer3)
+
+
+def test_frame_limits_on_a_robot_with_continuous_joints_hold_by_pinocchios_own_kinematics():
+    """A Kinova arm whose joints 1, 4 and 6 are continuous ((cos, sin) pairs in the model's q): the end effector's
+    speed limit binds and holds, recomputed from Pinocchio's forward kinematics of the sampled angles' model
+    configurations (once a crash: the planned angles were handed to the model as its configuration)."""
+    import pinocchio
+    robot = pp.Robot.from_urdf(pp.robots.example_robot_data("kinova_description/robots/kinova.urdf"),
+                               joints=[f"j2s6s200_joint_{i}" for i in range(1, 7)])
+    assert robot.joint_kinds.count("continuous") == 3 and robot.model.nq == 9
+    path = pp.JointPath.from_waypoints(np.array([[0.0, 2.9, 1.3, -2.0, 1.4, 0.0], [0.8, 3.2, 1.0, -1.5, 1.2, 0.5]]))
+    limits = pp.Limits(acceleration=50.0, frames=[pp.FrameLimits("j2s6s200_end_effector", linear_speed=0.05)])
+    samples = pp.plan(path, limits, robot=robot).sample(1e-3)
+    model, data = robot.model, robot.model.createData()
+    frame = model.getFrameId("j2s6s200_end_effector")
+    positions = []
+    for q in robot.configuration(samples.q):
+        pinocchio.framesForwardKinematics(model, data, q)
+        positions.append(data.oMf[frame].translation.copy())
+    speed = np.linalg.norm(np.diff(positions, axis=0), axis=1) / np.diff(samples.t)
+    assert 0.05 * (1 - 1e-3) <= speed.max() <= 0.05 * (1 + 1e-3)

@@ -93,6 +93,9 @@ class FrameKinematics:
                                                       pinocchio.FrameType.OP_FRAME))
         self.model, self.frame_id = model, frame_id
         self.data = model.createData()
+        # the planned joints' coordinates in the model's: a continuous joint is a (cos, sin) pair, locked and
+        # mimic joints have none of their own
+        self._configuration, self._tangent = robot.configuration, robot.model_velocity
 
     def along_path(self, samples) -> FramePath:
         """The point's path derivatives at the M samples of a joint path (``PathSamples``: q, q', q'')."""
@@ -110,7 +113,7 @@ class FrameKinematics:
 
     def positions(self, q) -> np.ndarray:
         """The point's positions (M, 3) [m] at joint positions ``q`` (M, n) [rad]."""
-        q = np.asarray(q, dtype=float)
+        q = self._configuration(np.asarray(q, dtype=float))
         out = np.empty((q.shape[0], 3))
         for i, row in enumerate(q):
             pinocchio.forwardKinematics(self.model, self.data, row)
@@ -120,7 +123,8 @@ class FrameKinematics:
     def _states(self, q, v, a):
         """Position (M, 3), spatial velocity (M, 6) and classical acceleration (M, 6) (linear, then angular) of
         the point for joint states (q, v, a), one Pinocchio pass each."""
-        q, v, a = (np.asarray(x, dtype=float) for x in (q, v, a))
+        q = self._configuration(np.asarray(q, dtype=float))
+        v, a = (self._tangent(np.asarray(x, dtype=float)) for x in (v, a))
         M = q.shape[0]
         position, velocity, acceleration = np.empty((M, 3)), np.empty((M, 6)), np.empty((M, 6))
         model, data, frame_id = self.model, self.data, self.frame_id

@@ -308,8 +308,11 @@ class Robot:
         return out[0] if q.ndim == 1 else out
 
     def model_velocity(self, v) -> np.ndarray:
-        """The model's velocity vector (nv,) for planned joint velocities ``v`` (n,) (their order in the model)."""
-        return self._coordinates.tangent(np.atleast_2d(np.asarray(v, dtype=float)))[:, 0]
+        """The model's velocity vector(s) for planned joint velocities (or accelerations) ``v`` (n,) or (M, n):
+        (nv,) or (M, nv), in the model's order."""
+        v = np.asarray(v, dtype=float)
+        out = self._coordinates.tangent(np.atleast_2d(v))
+        return out[:, 0] if v.ndim == 1 else out.T
 
     @property
     def velocity_index(self) -> np.ndarray:
