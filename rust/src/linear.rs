@@ -148,6 +148,10 @@ impl Problem {
     }
 }
 
+/// The largest z at a node in the time unit, as planner.Z_CEILING (where the path nearly stops the velocity caps
+/// reach 1e13 there: no solver keeps its accuracy over such a range).
+pub const Z_CEILING: f64 = 1e8;
+
 /// The problem for the limits in SI and, with a torque limit, the projected dynamics (a, b, c) (S, n) in SI at
 /// the samples.
 pub fn problem(points: &RowPoints, grid: &[f64], limits: &Limits, torque: Option<[&[f64]; 3]>, ends: &Ends,
@@ -190,9 +194,9 @@ pub fn problem(points: &RowPoints, grid: &[f64], limits: &Limits, torque: Option
         velocity_row: &points.velocity_row,
     };
     let rows = rows::linear_rows(grid, &row_points, &samples, &in_unit, n);
-    // the columns: 0 ≤ z_k ≤ cap_k (T² cap_k in the unit), 0 at a stop, the ends fixed (node_bounds)
+    // the columns: 0 ≤ z_k ≤ cap_k (T² cap_k in the unit, at most Z_CEILING), 0 at a stop, the ends fixed
     let mut col_lower = vec![0.0; n_nodes];
-    let mut col_upper: Vec<f64> = caps_si.iter().map(|c| c * square).collect();
+    let mut col_upper: Vec<f64> = caps_si.iter().map(|c| (c * square).min(Z_CEILING)).collect();
     for &k in ends.stop_nodes {
         col_upper[k as usize] = 0.0;
     }

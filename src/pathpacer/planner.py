@@ -37,8 +37,11 @@ ON_VIOLATION = ("repair", "raise")
 REPAIR_AIM = 0.5
 MIN_TOLERANCE = 1e-6  # below the solvers' own accuracy no plan could pass
 MAX_GRID = 20000      # intervals; a linear plan on 4000 takes over a second, and it grows faster than N
-MAX_REFINEMENTS = 4   # grids refined where a piecewise-linear profile stalls or crawls, before the plan gives up
+MAX_REFINEMENTS = 4   # grids refined where a profile stalls (or a piecewise-linear one crawls), before giving up
 CRAWL_SHARE = 1e-6    # an interval crawls if z stays below this share of the profile's largest z at both its ends
+Z_CEILING = 1e8       # the largest z at a node, in the time unit (z of order one): a path speed 1e4 times the usual
+COARSE_SHARE = 0.05   # an infeasible plan on a coarse grid whose limit falls short by at most this is tried finer
+FINE_GRID = 400       # … on at least this many intervals
 STALL_FLOOR = 1e-3    # a stall's diagnosis asks what keeps z below this there (in the time unit: z of order one)
 
 
@@ -209,7 +212,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         result = compiled_linear.plan(settings, rest, list(notes))
         if result is not None:
             return result
-    return _on_refined_grids(settings, rest, notes)
+    return _on_finer_grid_if_short(settings, rest, notes)
 
 
 @dataclass(frozen=True)
@@ -236,15 +239,16 @@ class _Settings:
 
 class _Stalled(Exception):
     """The profile stops on some intervals (z = 0 at both their ends): it never gets across, so it is no plan.
-    ``explain(refinements)``: the error that names what keeps it from moving there."""
+    ``explain(refinements, remedy)``: the error that names what keeps it from moving there (``remedy()``: what
+    to try where nothing does)."""
 
-    def __init__(self, profile, explain: Callable[[int], Exception]):
+    def __init__(self, profile, explain: Callable[[int, Callable[[], str]], Exception]):
         super().__init__("stalled")
         self.profile, self.explain = profile, explain
 
 
 def _on_refined_grids(settings: _Settings, rest: RestPlan, notes: list[str]) -> PlanResult:
-    """The plan on ``rest``'s grid or, where its piecewise-linear profile stalls or crawls there, on grids
+    """The plan on ``rest``'s grid or, where its profile stalls (or a piecewise-linear one crawls) there, on grids
     refined where it does (up to MAX_REFINEMENTS times).
 
     On a coarse grid the max-∫z LP can trade the z of one node for its neighbour's, through rows whose
@@ -252,13 +256,16 @@ def _on_refined_grids(settings: _Settings, rest: RestPlan, notes: list[str]) -> 
     has z = 0 at a node next to a rest end (a stall: no motion) or z ≈ 1e-11 there (a motion of days), although
     a profile that keeps moving keeps every row: the SOCP finds one. Halving the intervals there makes those
     rows monotone (measured on a Z1 path that stalled at N = 20 and 21 and crawled for 1.6e5 s at N = 40: one
-    refinement each, 14–16 s)."""
+    refinement each, 14–16 s). A B-spline profile planned to rest stalls likewise on a coarse grid, inside a
+    rest point's stretch: φ′ is small there and the rows let w rise far towards the rest point, and the max-∫w
+    objective buys that with a zero of w beside it; its knots sit on grid nodes, so a refined grid gives it finer
+    knots there too (Racer3 sweep seed 994330 at N = 20: one refinement, to 24 intervals)."""
     best, refined = None, []
     for attempt in range(MAX_REFINEMENTS + 1):
         try:
             result = _plan_on(settings, rest, list(notes))
         except _Stalled as stall:
-            where, last = stall.profile.stalled_intervals, stall
+            where, last = stall.profile.stalled_grid_intervals, stall
         except PathpacerError:
             if best is None:
                 raise
@@ -267,7 +274,7 @@ def _on_refined_grids(settings: _Settings, rest: RestPlan, notes: list[str]) -> 
             if best is None or result.duration_s < best.duration_s:
                 best = result
             where = _crawling(result.profile)
-        if not where.size or settings.method == "bspline" or attempt == MAX_REFINEMENTS:
+        if not where.size or attempt == MAX_REFINEMENTS:
             break
         stretch = rest.path_parameter(rest.grid[[where[0], where[0] + 1]])
         refined.append(f"[{stretch[0]:.4f}, {stretch[1]:.4f}]")
@@ -275,13 +282,59 @@ def _on_refined_grids(settings: _Settings, rest: RestPlan, notes: list[str]) -> 
         if settings.progress is not None:
             settings.progress(f"refining the grid on s in {refined[-1]} ({rest.grid.size - 1} intervals)")
     if best is None:
-        raise last.explain(len(refined))
+        raise last.explain(len(refined), lambda: _stall_remedy(settings, rest))
     if refined:
         where = ", ".join(dict.fromkeys(refined))
         best.notes = best.notes + (f"the grid was refined on s in {where}, to {best.grid.size - 1} intervals: on "
                                    f"the coarser grid the max-∫z profile stopped or crawled there (z near zero at "
                                    f"both ends of an interval).",)
     return best
+
+
+def _on_finer_grid_if_short(settings: _Settings, rest: RestPlan, notes: list[str]) -> PlanResult:
+    """The plan on ``rest``'s grid; if no profile there keeps the limits but one limit falls short by little
+    (COARSE_SHARE at most) and the grid is coarse, the plan on a finer one (each interval cut into as many as
+    make FINE_GRID or more), whose profiles can follow the path where the coarse ones cannot (measured: a Z1
+    path short by 0.38 % of a torque limit with a B-spline z at N = 26, which plans at N = 104 and 400).
+    If that is infeasible too, its error (and its raise) is the one raised."""
+    try:
+        return _on_refined_grids(settings, rest, notes)
+    except Infeasible as err:
+        intervals = rest.grid.size - 1
+        share = _shortfall(err, settings.bounds)
+        if share is None or share > COARSE_SHARE or intervals >= FINE_GRID:
+            raise
+        parts = int(np.ceil(FINE_GRID / intervals))
+        if settings.progress is not None:
+            settings.progress(f"no profile on {intervals} intervals, short by {100 * share:.3g} %: trying "
+                              f"{intervals * parts}")
+        finer = _subdivided(rest, parts)
+        short = (f"no profile on the grid of {intervals} intervals keeps the limits (the {err.limit} limit of "
+                 f"joint {err.joint} would have to rise by {100 * share:.3g} %)")
+        try:
+            result = _on_refined_grids(settings, finer, notes)
+        except Infeasible as again:
+            raise Infeasible(f"{again} (on a grid of {finer.grid.size - 1} intervals: {short})", limit=again.limit,
+                             joint=again.joint, frame=again.frame, s_interval=again.s_interval,
+                             s_worst=again.s_worst, pose=again.pose, excess=again.excess) from None
+        result.notes = result.notes + (f"{short}; one on {result.grid.size - 1} intervals does: planned there.",)
+        return result
+
+
+def _shortfall(err: Infeasible, bounds: dict) -> float | None:
+    """The raise an Infeasible names as a share of its joint limit, None where it names none."""
+    limit = bounds.get(err.limit)
+    if err.joint is None or err.excess is None or not hasattr(limit, "upper"):
+        return None
+    size = max(abs(float(limit.upper[err.joint - 1])), abs(float(limit.lower[err.joint - 1])))
+    return err.excess / size if np.isfinite(size) and size > 0 else None
+
+
+def _subdivided(rest: RestPlan, parts: int) -> RestPlan:
+    """``rest`` on its grid with every interval cut into ``parts`` equal ones."""
+    grid = rest.grid
+    finer = np.append((grid[:-1, None] + np.diff(grid)[:, None] * np.arange(parts) / parts).ravel(), grid[-1])
+    return replace(rest, grid=finer, stop_nodes=np.searchsorted(finer, grid[rest.stop_nodes]))
 
 
 def _crawling(profile) -> np.ndarray:
@@ -564,6 +617,10 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
     dynamics = at_points.dynamics
     node_caps = _bounded_where_the_path_stops(velocity_caps(evaluations.at(grid_s), bounds), grid_s, evaluations,
                                               bounds)
+    # where the path nearly stops (q' ≈ 0 between near-duplicate waypoints) the velocity caps reach 1e13 in the
+    # time unit: no solver keeps its accuracy over such a range (Clarabel returned z = 0 on a third of a path
+    # then), and the time the motion spends there is nil either way
+    node_caps = np.minimum(node_caps, Z_CEILING)
     batches = [state.batch(points, b, family, node_caps, at_points, bounds) for b in np.unique(points.batch)]
     maps = PointMaps.joined([b.maps for b in batches])
     col_caps = family.column_caps(node_caps)
@@ -608,15 +665,15 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
         if not coarse:  # a coarse start is only a linearisation point: its profile is never used
             profile = family.profile(unit.z_per_s2(x))
             if profile.stalled_intervals.size:
-                def explain(refinements, profile=profile, x=x, x_ref=x_ref):
-                    floor = STALL_FLOOR * max(float(np.max(x)), 1.0)  # z of order one in the time unit
+                def explain(refinements, remedy, profile=profile, x_ref=x_ref):
+                    floor = STALL_FLOOR  # in the time unit, where z is of order one
                     return explain_stall(engine.rows(batches, x_ref), rest.path_parameter(positions),
                                          at_points.samples.q, col_caps, z_start, z_end, bounds,
                                          _stalled_columns(family, profile), floor,
                                          _stalled_stretch(profile, rest), refinements, grid_s.size - 1,
                                          None if dynamics is None else dynamics.c, time_unit=unit,
                                          rows_at=(lambda x: engine.rows(batches, x)) if sequential else None,
-                                         speed_scale=rest.speed_scale)
+                                         speed_scale=rest.speed_scale, remedy=remedy)
                 raise _Stalled(profile, explain)
         if sequential and x_ref is None and not viscous and _smooth_ratio(maps, x, at_points, bounds) <= 1.0 + 1e-9:
             if coarse:  # it may: solve the start on every point before accepting it
@@ -749,6 +806,23 @@ def _smooth_ratio(maps, x, at, bounds):
         return None
     motion = Motion.along(at.samples, maps.value @ x, maps.slope @ x, maps.curvature @ x)
     return max(float(limit.ratio(limit.values(motion), at.samples.s).max()) for limit in limits)
+
+
+def _stall_remedy(settings: _Settings, rest: RestPlan) -> str:
+    """What to try where the max-∫z profile stalls on ``rest``'s grid although the limits let the path move: for a
+    piecewise-linear z the other method (the min-time SOCP for the max-∫z LP, and the other way round), tried
+    here on the same grid so that the advice is one that works; for a B-spline z a finer grid (its knots sit
+    on grid nodes), or the SOCP where no limit needs a smooth profile."""
+    if settings.method == "bspline":
+        finer = (f"plan it on a finer grid (more than {rest.grid.size - 1} intervals: the B-spline's knots sit on "
+                 f"grid nodes)")
+        return finer + ("" if _needing_smooth(settings.bounds) else ", or with method='socp' (the min-time SOCP)")
+    other = "socp" if settings.method == "linear" else "linear"
+    try:
+        result = _plan_on(replace(settings, method=other, backend=for_method(other)), rest, [])
+    except (PathpacerError, _Stalled):
+        return f"nor does method {other!r} plan it on this grid; a finer grid may keep it moving"
+    return f"method {other!r} plans it on this grid ({result.duration_s:.6g} s)"
 
 
 def _stalled_stretch(profile, rest: RestPlan) -> tuple[float, float]:
