@@ -52,6 +52,31 @@ def test_check_recomputes_the_tool_speed_and_fails_a_lower_limit_naming_the_fram
     code, out, _ = run(capsys, "check", ur5_plan / "T.csv", "--robot", UR5, "--max-tool-speed", 0.2,
                        "--tool-frame", "tool0")
     assert code == 1 and "EXCEEDED" in out and "frame 'tool0'" in out and "125.0" in out
+    assert "check FAILED: linear speed (frame 'tool0', 125 %)" in out     # not "joint 1": a frame has no joint
+
+
+def test_a_speed_limit_along_the_path_is_checked_at_each_samples_s_and_needs_a_file_that_has_it(ur5_plan):
+    """pathpacer's CSV holds s: the limit 0.24 + 0.02 s m/s is met where the speed of 0.25 m/s runs at s > 0.5
+    and exceeded before; a ROS JointTrajectory holds no s, and the check says so instead of judging at s = NaN."""
+    from pathpacer.check import check_samples
+    robot = pp.Robot.from_urdf(UR5)
+    samples = pp.SampledTrajectory.load(ur5_plan / "T.csv")
+    limits = pp.Limits(frames=[pp.FrameLimits("tool0", linear_speed=lambda s: 0.24 + 0.02 * s)])
+    speed = next(f for f in check_samples(samples, robot, limits) if f.name == "linear speed")
+    i = int(np.argmin(np.abs(samples.t - speed.t_s)))
+    assert not speed.passed and speed.bound == pytest.approx(0.24 + 0.02 * samples.s[i])
+    assert speed.ratio == pytest.approx(speed.value / speed.bound) and speed.value == pytest.approx(0.25, rel=1e-3)
+    assert samples.s[i] < 0.5
+    ros = pp.SampledTrajectory.load(samples.save(ur5_plan / "T.yaml"))
+    assert np.isnan(ros.s).all()
+    with pytest.raises(pp.InvalidInput, match="linear speed of frame 'tool0' varies along the path.*no path "
+                                              "parameter s.*csv"):
+        check_samples(ros, robot, limits)
+    with pytest.raises(pp.InvalidInput, match="plot: .*no path parameter s"):
+        from pathpacer.plot import plot_samples
+        plot_samples(ros, limits, ur5_plan / "varying.png", robot=robot)
+    constant = pp.Limits(frames=[pp.FrameLimits("tool0", linear_speed=0.25)])
+    assert next(f for f in check_samples(ros, robot, constant) if f.name == "linear speed").passed
 
 
 def test_checks_printout_keeps_its_columns_for_long_frame_limit_names(ur5_plan, capsys):

@@ -15,7 +15,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .errors import InvalidInput
-from .kinds import Motion, as_kinds, is_joint_limit
+from .kinds import Motion, as_kinds, is_joint_limit, require_path_parameter
 from .limits import UNITS, JointBounds, Limits, against, joint_label, unit
 from .robot import Robot
 from .trajectory import SampledTrajectory
@@ -64,6 +64,9 @@ class Finding:
     def passed(self) -> bool:
         return (not self.checked) or self.ratio <= self.allowed
 
+    def of(self, joint_names=None) -> str:
+        """What the value is of: its label ("frame 'tool0'"), or its joint ("joint 2 (shoulder_lift_joint)")."""
+        return self.label or joint_label(self.joint - 1, joint_names)
 
 
 def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limits | dict | None,
@@ -225,6 +228,7 @@ def _other_kinds(samples: SampledTrajectory, robot, bounds: dict, t, allowed) ->
               if not (name in CHECK_ORDER and is_joint_limit(name, limit))]
     if not others:
         return []
+    require_path_parameter(others, samples.s, "check")
     motion = Motion(samples.q, samples.qd, samples.qdd, samples.qddd, robot, travel_direction(samples.qd), samples.s)
     findings = []
     for limit in others:
@@ -348,7 +352,7 @@ def format_finding(finding: Finding, joint_names=None, width: int = 13) -> str:
     if not finding.checked:
         return f"  {name} not checked: {finding.detail}"
     verdict = "ok" if finding.passed else "EXCEEDED"
-    where = f"{finding.label or joint_label(finding.joint - 1, joint_names)} at t = {finding.t_s:.4f} s"
+    where = f"{finding.of(joint_names)} at t = {finding.t_s:.4f} s"
     if finding.name == "consistency":
         return (f"  {name}{100 * finding.ratio:8.3f} %  {where}: qd differs from the derivative of q "
                 f"by {abs(finding.value):.3g} {finding.unit or 'rad/s'}, relative to the {finding.detail} (allowed "

@@ -332,7 +332,7 @@ def _checked(result, samples, names, args, echo):
                 key=lambda f: f.ratio, default=None)
     echo("check of the samples (as `pathpacer check FILE` makes it): passed"
          + (f", largest use {100 * worst.ratio:.2f} % ({worst.name} of "
-            f"{worst.label or joint_label(worst.joint - 1, names)})" if worst is not None else "")
+            f"{worst.of(names)})" if worst is not None else "")
          + (f", q follows qd and qdd to {100 * consistency.ratio:.2g} % of the velocity limit"
             if consistency is not None else ""))
     if args.verbose:
@@ -399,7 +399,7 @@ def cmd_check(args) -> int:
     print(format_findings(findings, names))
     failed = [f for f in findings if not f.passed]
     if failed:
-        print(f"check FAILED: {', '.join(f'{f.name} (joint {f.joint}, {100 * f.ratio:.3g} %)' for f in failed)}")
+        print(f"check FAILED: {', '.join(f'{f.name} ({f.of(names)}, {100 * f.ratio:.3g} %)' for f in failed)}")
         return EXIT_CHECK_FAILED
     print("check passed")
     return EXIT_OK

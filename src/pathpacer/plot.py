@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InvalidInput
-from .kinds import JOINT_KINDS, AtPoints, Motion, as_kinds, combined_caps
+from .kinds import JOINT_KINDS, AtPoints, Motion, as_kinds, combined_caps, require_path_parameter
 from .kinds.base import axis_caps
 from .limits import JointBounds, Limits
 
@@ -234,6 +234,7 @@ def samples_figure(samples, limits, title: str | None = None, robot=None):
         bounds = limits.bounds(samples.n_joints, robot=robot)
     else:
         bounds = dict(limits)
+    require_path_parameter(as_kinds(bounds).values(), samples.s, "plot")
     view = PanelView.of(samples)
     drawn = drawn_limits(samples, bounds, view)
     fig, axes = plt.subplots(len(drawn), 1, figsize=(FIGURE_WIDTH_IN, 3.0 * len(drawn)), squeeze=False)

@@ -8,7 +8,8 @@ over. Adding a kind: docs/adding-a-limit.md.
 
 from __future__ import annotations
 
-from .base import AtPoints, LimitKind, Motion, Spelling, axis_caps, combined_caps, norm_caps, ratio
+from .base import (AtPoints, LimitKind, Motion, Spelling, axis_caps, combined_caps, norm_caps, ratio,
+                   require_path_parameter)
 from .frame import AXES, PathBound
 from .frame_acceleration import FrameAcceleration
 from .frame_acceleration_axes import FrameAccelerationAxes

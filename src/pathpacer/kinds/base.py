@@ -70,6 +70,7 @@ class LimitKind:
     missing = ""            # what a plan without this limit does, for a note (acceleration: "accelerates as hard …")
     colour = None           # its bar's colour in a plan's plot (None: the next spare one)
     shares_legend = False   # its components are the joints: their legend stands once beside all such panels
+    varies_along_path = False  # its bounds change with s: checking it needs the path parameter of each sample
 
     def label(self, j: int) -> str:
         """What component j (0-based) is: "joint 3", "frame 'tool0' along x" ("" for a single value)."""
@@ -157,6 +158,18 @@ class LimitKind:
 def ratio(values: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
     """|value| / limit on the side of the value's sign (0 where that side is free); > 1 means exceeded."""
     return np.where(values >= 0, values / upper, values / lower)
+
+
+def require_path_parameter(limits, s, what: str) -> None:
+    """InvalidInput if a limit of ``limits`` (its kinds) varies along the path and the samples ``what`` are of
+    have no path parameter ``s`` (M,) (NaN: a file without an s column, such as a ROS JointTrajectory)."""
+    from ..errors import InvalidInput
+    varying = [limit.name for limit in limits if limit.varies_along_path]
+    if varying and (s is None or not np.all(np.isfinite(s))):
+        raise InvalidInput(f"{what}: the limit of the {', '.join(varying)} varies along the path (a function of "
+                           f"s), but the samples have no path parameter s (a ROS JointTrajectory file has none); "
+                           f"give a pathpacer .csv, .json or .npz export of the plan, which has its s column, or a "
+                           f"limit that is constant along the path.")
 
 
 def norm_caps(rate: np.ndarray, limit: np.ndarray) -> np.ndarray:

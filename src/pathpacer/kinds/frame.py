@@ -26,6 +26,11 @@ class PathBound:
     upper: object
     lower: object = None
 
+    @property
+    def varies(self) -> bool:
+        """A function of s on either side (a constant bound does not need s)."""
+        return callable(self.upper) or callable(self.lower)
+
     def at(self, s) -> tuple[np.ndarray, np.ndarray]:
         """(lower, upper) (M, c) at ``s`` (M,): upper > 0 > lower (inf where an axis is free; a norm's lower
         bound is −inf: a norm is never negative)."""
@@ -84,6 +89,10 @@ class FrameLimit(LimitKind):
 
     def __init__(self, kinematics, bound):
         self.kinematics, self.bound = kinematics, bound
+
+    @property
+    def varies_along_path(self) -> bool:
+        return self.bound.varies
 
     @property
     def frame(self) -> str:
