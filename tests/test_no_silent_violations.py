@@ -326,3 +326,23 @@ def test_socp_plans_a_path_that_nearly_stops_between_near_duplicate_waypoints():
     # 1e13 in the time unit where the path stops, and Clarabel's answer z = 0 on most of the path
     socp = pp.plan(path, limits, robot=robot, method="socp", grid=21)
     assert socp.duration_s == pytest.approx(linear.duration_s, rel=0.05)
+
+
+def test_a_time_budget_stops_the_plan_after_the_step_that_spends_it(monkeypatch):
+    # class 9: a jerk-limited plan's sequential scheme and repair rounds are many solves; time_limit_s bounds the
+    # wall-clock time. The clock here advances 1 s per reading, so that the budget is spent after a few steps
+    import pathpacer.planner as planner
+    robot = pp.robots.racer3()
+    path = pp.paths.paper("A")
+    limits = pp.Limits(jerk=0.5 * robot.limits().jerk)
+    ample = pp.plan(path, limits, robot=robot, method="bspline", grid=40, time_limit_s=1e6)
+    assert ample.duration_s == pp.plan(path, limits, robot=robot, method="bspline", grid=40).duration_s
+    clock, steps = iter(range(10**6)), []
+    monkeypatch.setattr(planner.time, "perf_counter", lambda: float(next(clock)))
+    with pytest.raises(pp.TimeBudgetExceeded) as caught:
+        pp.plan(path, limits, robot=robot, method="bspline", grid=40, time_limit_s=5.0, progress=steps.append)
+    err = caught.value
+    assert isinstance(err, pp.SolverFailed) and err.time_limit_s == 5.0 and err.elapsed_s > 5.0
+    assert steps and err.step not in steps and "time_limit_s = 5 s" in str(err)
+    with pytest.raises(pp.InvalidInput, match="time_limit_s"):
+        pp.plan(path, limits, robot=robot, method="bspline", grid=40, time_limit_s=0)

@@ -3,7 +3,8 @@
 from . import paths, profiles, robots
 from . import solvers
 from .batch import JobRecord, plan_many
-from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, SolverNotFound, VerificationFailed
+from .errors import (Infeasible, InvalidInput, PathpacerError, SolverFailed, SolverNotFound, TimeBudgetExceeded,
+                     VerificationFailed)
 from .frame_limits import FrameLimits
 from .job import Job
 from .limits import Limits
@@ -18,4 +19,4 @@ __version__ = "0.1.0"
 __all__ = ["plan", "plan_many", "JobRecord", "Job", "PlanResult", "JointPath", "Limits", "FrameLimits", "Robot", "robots",
            "paths", "profiles", "Trajectory",
            "SampledTrajectory", "VerificationReport", "verify", "PathpacerError", "InvalidInput", "Infeasible",
-           "SolverFailed", "SolverNotFound", "VerificationFailed", "solvers"]
+           "SolverFailed", "SolverNotFound", "TimeBudgetExceeded", "VerificationFailed", "solvers"]

@@ -40,6 +40,20 @@ class SolverFailed(PathpacerError):
     """The numerical backend returned no usable answer (error, iteration or time limit)."""
 
 
+class TimeBudgetExceeded(SolverFailed):
+    """Planning stopped because it ran past the wall-clock budget it was given (``plan(time_limit_s=...)``).
+
+    ``time_limit_s`` the budget [s], ``elapsed_s`` the time spent when it stopped [s], ``step`` what it was about
+    to do then."""
+
+    def __init__(self, message: str, *, time_limit_s: float | None = None, elapsed_s: float | None = None,
+                 step: str | None = None):
+        super().__init__(message)
+        self.time_limit_s = time_limit_s
+        self.elapsed_s = elapsed_s
+        self.step = step
+
+
 class VerificationFailed(PathpacerError):
     """The dense check found a limit exceeded beyond tolerance and no repair was allowed or possible.
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from . import compiled_linear
 from .diagnose import check_boundary_speeds, explain_infeasibility, explain_stall, feasible_point
-from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
+from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, TimeBudgetExceeded, VerificationFailed
 from .families import BSplineFamily, PiecewiseLinearFamily, default_control_points
 from .formulations.points import EvaluationPoints
 from .formulations.rows import PointMaps, velocity_caps
@@ -146,7 +146,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
          scp_tolerance: float = 1e-7, control_points: int | None = None, degree: int = 3,
          solver: str | None = None, position_limits: str = "raise",
          progress: Callable[[str], None] | None = None, start_acceleration=None, end_acceleration=None,
-         stops=(), dwell_s=0.0) -> PlanResult:
+         stops=(), dwell_s=0.0, time_limit_s: float | None = None) -> PlanResult:
     """Time-optimal motion along ``path`` within ``limits``.
 
     path: a JointPath. limits: Limits; with a robot, any limit left unset comes from ``robot.limits()``.
@@ -186,11 +186,18 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     excess) or "warn" (a note). Waypoints that look like degrees are refused either way.
     progress: called with a short text at every step (each solve of the sequential scheme, each dense check
     and repair round), for a caller that shows a long plan's progress.
+    time_limit_s: a wall-clock budget [s] for the whole plan (None: none). Before each step (a solve, a dense
+    check) the plan stops with TimeBudgetExceeded (a SolverFailed) once the budget is spent, so it is exceeded
+    by one step at most; a plan refined where its profile crawled keeps the verified plan it had. Without it,
+    max_repairs and max_scp_iterations bound the number of solves.
     """
     started = time.perf_counter()
     grid_s, bounds, notes = _validated(path, limits, robot, method, grid, start_speed, end_speed, row_rule,
                                        tolerance, points_per_interval, on_violation, max_repairs,
                                        max_scp_iterations)
+    if time_limit_s is not None and not (_is_number(time_limit_s) and 0 < time_limit_s < np.inf):
+        raise InvalidInput(f"plan: time_limit_s is a wall-clock budget in seconds and must be a number > 0 (or None "
+                           f"for none), got {time_limit_s!r}.")
     if position_limits not in POSITION_LIMITS:
         raise InvalidInput(f"plan: position_limits must be one of {', '.join(map(repr, POSITION_LIMITS))}, got "
                            f"{position_limits!r}.")
@@ -207,7 +214,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
                    end_speed, start_acceleration, end_acceleration, stops, dwell_s)
     settings = _Settings(method, row_rule, backend, control_points, degree, robot, bounds, tolerance,
                          points_per_interval, on_violation, max_repairs, max_scp_iterations, scp_tolerance, progress,
-                         started, positions)
+                         started, positions, time_limit_s)
     if compiled_linear.serves(settings, rest):  # the joint limits of a linear plan: rows, solve in one compiled call
         result = compiled_linear.plan(settings, rest, list(notes))
         if result is not None:
@@ -235,6 +242,7 @@ class _Settings:
     progress: Callable[[str], None] | None
     started: float
     positions: PositionReport | None
+    time_limit_s: float | None = None
 
 
 class _Stalled(Exception):
@@ -367,7 +375,7 @@ def _plan_on(settings: _Settings, rest: RestPlan, notes: list[str]) -> PlanResul
     unit = time_unit(path.evaluate(grid_s), bounds)
     evaluations = _Evaluations(path, robot, robot is not None and any(limit.needs_robot for limit in bounds.values()),
                                bounds, unit)
-    state = _Problem(settings.progress)
+    state = _Problem(settings.progress, settings.started, settings.time_limit_s)
     repairs: list[str] = []
     build_s = solve_s = verify_s = 0.0
     iterations = 0
@@ -715,12 +723,21 @@ class _Problem:
     """What a plan keeps across its steps and repair rounds: its batches of points by number (a batch's rows
     change only with the reference profile), and the engine that solves over them."""
 
-    def __init__(self, progress: Callable[[str], None] | None = None):
+    def __init__(self, progress: Callable[[str], None] | None = None, started: float = 0.0,
+                 time_limit_s: float | None = None):
         self._batches: dict[int, _Batch] = {}
         self._engine = None
         self._progress = progress
+        self._started, self._time_limit_s = started, time_limit_s
 
     def say(self, step: str):
+        """Announce the next step, after making sure the plan's time budget allows it."""
+        elapsed = time.perf_counter() - self._started
+        if self._time_limit_s is not None and elapsed > self._time_limit_s:
+            raise TimeBudgetExceeded(f"planning stopped after {elapsed:.3g} s, past its time budget "
+                                     f"(time_limit_s = {self._time_limit_s:g} s), before {step}: give it more "
+                                     f"time, or plan on fewer intervals.", time_limit_s=self._time_limit_s,
+                                     elapsed_s=elapsed, step=step)
         if self._progress is not None:
             self._progress(step)
 
@@ -820,6 +837,8 @@ def _stall_remedy(settings: _Settings, rest: RestPlan) -> str:
     other = "socp" if settings.method == "linear" else "linear"
     try:
         result = _plan_on(replace(settings, method=other, backend=for_method(other)), rest, [])
+    except TimeBudgetExceeded:
+        raise
     except (PathpacerError, _Stalled):
         return f"nor does method {other!r} plan it on this grid; a finer grid may keep it moving"
     return f"method {other!r} plans it on this grid ({result.duration_s:.6g} s)"
