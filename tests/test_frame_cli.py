@@ -3,6 +3,9 @@ the exported joint positions by forward kinematics at 1 kHz."""
 
 from __future__ import annotations
 
+import shutil
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -12,9 +15,15 @@ from pathpacer.frame_kinematics import FrameKinematics
 from pathpacer.inputs import InvalidJob
 
 UR5 = str(pp.robots.example_robot_data("ur_description/urdf/ur5_robot.urdf"))
-UR5_WAYPOINTS = "\n".join(["shoulder_pan_joint,shoulder_lift_joint,elbow_joint,wrist_1_joint,wrist_2_joint,wrist_3_joint",
-                           "-0.8,-1.9,1.9,-1.6,-1.57,0.0", "-0.2,-1.5,1.5,-1.6,-1.57,0.4",
-                           "0.4,-1.2,1.2,-1.5,-1.40,0.8", "0.8,-1.6,1.7,-1.7,-1.57,1.2"]) + "\n"
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "ur5"      # job.yaml, waypoints.csv
+
+
+def every_20th(samples):
+    """Every 20th sample (a ROS file of 1 kHz samples is slow to write and read)."""
+    from dataclasses import replace
+    from pathpacer.trajectory import FIELDS
+    return replace(samples, **{f: getattr(samples, f)[::20] for f in ("t", "s", *FIELDS)
+                               if getattr(samples, f) is not None})
 
 
 def run(capsys, *argv):
@@ -27,7 +36,7 @@ def run(capsys, *argv):
 @pytest.fixture(scope="module")
 def ur5_plan(tmp_path_factory):
     folder = tmp_path_factory.mktemp("ur5")
-    (folder / "W.csv").write_text(UR5_WAYPOINTS)
+    shutil.copy(EXAMPLE / "waypoints.csv", folder / "W.csv")
     code = main(["plan", "--robot", UR5, "--waypoints", str(folder / "W.csv"), "--max-tool-speed", "0.25",
                  "--out", str(folder / "T.csv")])
     assert code == 0
@@ -67,7 +76,7 @@ def test_a_speed_limit_along_the_path_is_checked_at_each_samples_s_and_needs_a_f
     assert not speed.passed and speed.bound == pytest.approx(0.24 + 0.02 * samples.s[i])
     assert speed.ratio == pytest.approx(speed.value / speed.bound) and speed.value == pytest.approx(0.25, rel=1e-3)
     assert samples.s[i] < 0.5
-    ros = pp.SampledTrajectory.load(samples.save(ur5_plan / "T.yaml"))
+    ros = pp.SampledTrajectory.load(every_20th(samples).save(ur5_plan / "T.yaml"))
     assert np.isnan(ros.s).all()
     with pytest.raises(pp.InvalidInput, match="linear speed of frame 'tool0' varies along the path.*no path "
                                               "parameter s.*csv"):
@@ -122,6 +131,62 @@ def test_a_job_file_takes_frame_limits_along_the_path_and_gives_them_back():
     assert ratio.max() <= 1 + 1e-3 and ratio.max() > 0.999
     elbow = FrameKinematics(robot, "link_3", (0, 0, 0.05)).of_motion(samples.q, samples.qd, samples.qdd)
     assert np.abs(elbow.velocity[:, 2]).max() <= 0.3 * (1 + 1e-3)
+
+
+@pytest.fixture(scope="module")
+def ur5_job(tmp_path_factory):
+    """examples/ur5/job.yaml (tool0 and the forearm, its speed along the path) planned to a CSV, and a ROS file of
+    it (which holds no s)."""
+    folder = tmp_path_factory.mktemp("ur5_job")
+    for name in ("job.yaml", "waypoints.csv"):
+        shutil.copy(EXAMPLE / name, folder / name)
+    assert main(["plan", str(folder / "job.yaml"), "--quiet"]) == 0
+    every_20th(pp.SampledTrajectory.load(folder / "ur5.csv")).save(folder / "T.yaml")
+    return folder
+
+
+def test_the_docs_show_the_shipped_ur5_job():
+    import yaml
+    text = (EXAMPLE.parents[1] / "docs" / "frame-limits.md").read_text(encoding="utf-8")
+    shown = text.split("[examples/ur5/job.yaml](../examples/ur5/job.yaml)", 1)[1].split("```yaml\n", 1)[1]
+    assert yaml.safe_load(shown.split("```", 1)[0]) == yaml.safe_load((EXAMPLE / "job.yaml").read_text())
+
+
+def test_check_takes_the_robot_and_every_frames_limits_from_the_job_that_planned_the_file(ur5_job, capsys):
+    """`pathpacer check T.csv --job job.yaml` checks the forearm's limit along the path as well as tool0's, each
+    at the limit; the job's frame limit tightened fails naming that frame, a flag overrides the job's tool."""
+    job = ur5_job / "job.yaml"
+    code, out, _ = run(capsys, "check", ur5_job / "ur5.csv", "--job", job)
+    rows = {row.split("frame ")[1].split(" at ")[0]: row for row in out.splitlines() if "linear speed" in row}
+    assert code == 0 and set(rows) == {"'tool0'", "'forearm_link'"} and "limits of" in out
+    assert all("100.0" in row and row.endswith("ok") for row in rows.values()), rows
+    tight = ur5_job / "tight.yaml"
+    tight.write_text(job.read_text().replace("value: [0.3, 0.15]", "value: [0.15, 0.15]"))
+    code, out, _ = run(capsys, "check", ur5_job / "ur5.csv", "--job", tight)
+    assert code == 1 and "check FAILED: linear speed (frame 'forearm_link'" in out
+    code, out, _ = run(capsys, "check", ur5_job / "ur5.csv", "--job", job, "--max-tool-speed", 0.2)
+    assert code == 1 and "check FAILED: linear speed (frame 'tool0', 125 %)" in out
+    code, _, err = run(capsys, "check", ur5_job / "T.yaml", "--job", job)
+    assert code == 2 and "forearm_link' varies along the path" in err
+    code, _, err = run(capsys, "check", ur5_job / "ur5.csv", "--job", ur5_job / "waypoints.csv")
+    assert code == 2 and "not a job file" in err
+
+
+def test_plot_takes_the_jobs_frame_limits(ur5_job, capsys, monkeypatch):
+    import pathpacer.plot
+    drawn = {}
+    monkeypatch.setattr(pathpacer.plot, "plot_samples", lambda samples, limits, out, **_: drawn.update(
+        limits=limits, out=out))
+    code, _, _ = run(capsys, "plot", ur5_job / "ur5.csv", "--job", ur5_job / "job.yaml", "--out", ur5_job / "p.png")
+    assert code == 0 and [f.frame for f in drawn["limits"].frames] == ["tool0", "forearm_link"]
+    assert drawn["limits"].frames[1].linear_speed(np.array([0.5])) == pytest.approx(0.225)
+
+
+def test_checks_rest_padding_follows_the_jobs_end_accelerations():
+    from pathpacer.cli import _rest_padded
+    job = pp.Job.from_dict({"path": {"paper": "A"}, "start_acceleration": "free", "end_acceleration": 0})
+    assert _rest_padded(job, False) == (False, True) and _rest_padded(job, True) == (False, False)
+    assert _rest_padded(pp.Job.from_dict({"path": {"paper": "A"}}), False) == (True, True)
 
 
 @pytest.mark.parametrize("limits, message", [

@@ -72,6 +72,9 @@ METHOD_HELP = {"linear": "the paper's max-speed LP, piecewise-linear z (HiGHS)",
                "bspline": "B-spline z, smooth: the method for jerk limits"}
 #: Linux's limit on one command-line argument (MAX_ARG_STRLEN): `ros2 topic pub ... "$(cat file.yaml)"` fails beyond
 ARGUMENT_LIMIT_BYTES = 128 * 1024
+JOB_OF_FILE_HELP = ("the job file (.yaml, .yml, .json) that planned FILE: its robot and its limits apply, the "
+                     "Cartesian limits of every frame in limits.tool and limits.frames too (docs/job-file.md); the "
+                     "flags override its keys")
 TRAJECTORY_FILE_HELP = ("trajectory file: .csv (pathpacer's, or another tool's with a time column and positions, "
                         "optionally velocities and accelerations), .json, .npz, .yaml (ROS 2 JointTrajectory), "
                         ".goal.yaml (FollowJointTrajectory goal); docs/file-formats.md")
@@ -381,21 +384,67 @@ def _limits_of_files(args, robot, n_joints: int) -> Limits | None:
     return limits_over_robot(flag_limits(args, n_joints, robot), robot)
 
 
+#: the flags of `check` and `plot` that set a key of the job file given with --job (as in `plan`)
+JOB_FLAGS_OF_FILES = ("--robot", *ROBOT_FLAGS, *LIMIT_FLAGS.values(), *TOOL_FLAGS.values())
+
+
+def _job_of_files(args) -> Job | None:
+    """The job file of `check` or `plot` (--job: its robot and limits, frame limits too), their robot and limit
+    flags over its keys; None without --job."""
+    if args.job is None:
+        return None
+    _check_job_file_name(args.job)
+    overrides, given = {}, set()
+    for flag in JOB_FLAGS_OF_FILES:
+        value = getattr(args, _dest(flag), None)
+        if value is None:
+            continue
+        if flag == "--robot":
+            value = _absolute_unless_builtin(value)
+        elif flag in FILE_FLAGS:
+            value = os.path.abspath(value)
+        overrides[FLAG_KEYS[flag]] = value
+        given.add(flag)
+    tool_flags(args)  # --tool-frame alone is refused
+    return Job.load(args.job, overrides, flag_naming(given))
+
+
+def _samples_robot_limits(args, file):
+    """The samples of ``file``, the robot and the limits of `check` and `plot`: of the job (--job) with the flags
+    over it, or of the flags; in both, the robot's own limits (without its jerk) where neither gives one."""
+    job = _job_of_files(args)
+    if job is None:
+        robot = _robot_of_flags(args, file)
+        samples = load_trajectory(file, robot, _stderr)
+        return samples, robot, _limits_of_files(args, robot, samples.n_joints), None
+    robot = job.load_robot()
+    samples = load_trajectory(file, robot, _stderr)
+    return samples, robot, limits_over_robot(job.resolve_limits(robot, samples.n_joints), robot), job
+
+
+def _rest_padded(job: Job | None, free_ends: bool) -> tuple[bool, bool]:
+    """Where `check` pads a rest sample at an end at rest (the jerk of a step of acceleration from rest): not with
+    --free-ends, and with a job only where it plans zero acceleration there (not "free", not a given one)."""
+    if job is None:
+        return (not free_ends,) * 2
+    return tuple(not free_ends and (value is None or (not isinstance(value, str) and float(value) == 0.0))
+                 for value in (job.start_acceleration, job.end_acceleration))
+
+
 def cmd_check(args) -> int:
-    robot = _robot_of_flags(args, args.file)
-    samples = load_trajectory(args.file, robot, _stderr)
-    limits = _limits_of_files(args, robot, samples.n_joints)
+    samples, robot, limits, job = _samples_robot_limits(args, args.file)
     if limits is None:
         raise InvalidInput(f"{args.file}: nothing to check it against; give --robot NAME_OR_URDF (its own limits "
-                           f"apply) or limits (--max-velocity V, --max-acceleration A, ...).")
+                           f"apply), limits (--max-velocity V, --max-acceleration A, ...) or the job that planned "
+                           f"it (--job JOB.yaml).")
     findings = check_samples(samples, robot, limits, args.tolerance, args.consistency_tolerance,
-                             rest_ends=not args.free_ends)
+                             rest_ends=_rest_padded(job, args.free_ends))
     steps = np.diff(samples.t)
     names = samples.joint_names or (robot.joint_names if robot is not None else None)
     print(f"checking {args.file}: {samples.t.size} samples over {samples.duration_s:.6f} s (dt "
           f"{np.median(steps):.6g} s), {samples.n_joints} joints, "
-          f"{f'robot {robot.name!r}' if robot is not None else 'no robot (kinematic limits only)'}, tolerance "
-          f"{100 * args.tolerance:g} %")
+          f"{f'robot {robot.name!r}' if robot is not None else 'no robot (kinematic limits only)'}, "
+          f"{f'limits of {args.job}, ' if job is not None else ''}tolerance {100 * args.tolerance:g} %")
     print(format_findings(findings, names))
     failed = [f for f in findings if not f.passed]
     if failed:
@@ -411,12 +460,10 @@ def cmd_plot(args) -> int:
     from .plot import check_plot_file, plot_samples
     file = Path(args.file)
     out = check_plot_file(args.out if args.out is not None else file.with_suffix(".png"))
-    robot = _robot_of_flags(args, file)
-    samples = load_trajectory(file, robot, _stderr)
+    samples, robot, limits, _ = _samples_robot_limits(args, file)
     if robot is not None:
         samples = replace(samples, tau=robot.inverse_dynamics(samples.q, samples.qd, samples.qdd),
                           joint_names=samples.joint_names or robot.joint_names, joint_kinds=robot.joint_kinds)
-    limits = _limits_of_files(args, robot, samples.n_joints)
     plot_samples(samples, limits, out, robot=robot,
                  title=f"{file.name}{f' on {robot.name}' if robot else ''}: duration {samples.duration_s:.4f} s, "
                        f"{samples.t.size} samples")
@@ -595,9 +642,11 @@ def build_parser() -> argparse.ArgumentParser:
                     "qdd, and the speed again from forward kinematics of q alone), and the file's consistency: the "
                     "finite differences of q against qd and qdd (Hermite rule), relative to the velocity limit. "
                     "Limits default to the robot's own (without its jerk); without --robot, the flags' limits are "
-                    "checked (no torque). Exit 0 if every limit is within 1 + tolerance and the file is "
-                    "consistent, 1 otherwise.")
+                    "checked (no torque); with --job, the job file's robot and limits (every frame's), the flags "
+                    "over them. Exit 0 if every limit is within 1 + tolerance and the file is consistent, 1 "
+                    "otherwise.")
     c.add_argument("file", metavar="FILE", help=TRAJECTORY_FILE_HELP)
+    c.add_argument("--job", metavar="JOB.yaml", help=JOB_OF_FILE_HELP)
     c.add_argument("--robot", metavar="NAME_OR_URDF",
                    help=f"{robot_help}: its own limits apply where no flag gives one, and its model recomputes the "
                         f"torque (without it: kinematic limits only)")
@@ -622,8 +671,10 @@ def build_parser() -> argparse.ArgumentParser:
         "plot", help="plot an exported trajectory (velocity, acceleration, torque over time)",
         description="Plot a trajectory file: joint velocity, acceleration (jerk with --max-jerk) and, with a robot, "
                     "the torque recomputed by inverse dynamics, each over time and divided by its limit (the "
-                    "robot's own, or the flags'), shaded where a joint is above 99 % of its limit.")
+                    "robot's own, the job file's with --job, or the flags'), and a panel per Cartesian limit of a "
+                    "frame; shaded where a joint is above 99 % of its limit.")
     g.add_argument("file", metavar="FILE", help=TRAJECTORY_FILE_HELP)
+    g.add_argument("--job", metavar="JOB.yaml", help=JOB_OF_FILE_HELP)
     g.add_argument("--robot", metavar="NAME_OR_URDF",
                    help=f"{robot_help}: its limits normalise the plot and its model gives the torque")
     _add_robot_flags(g)
