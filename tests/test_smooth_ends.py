@@ -1,6 +1,9 @@
 """Smooth starts and stops: zero acceleration at rest under a jerk limit, given end accelerations, stops along
 the path with dwell, and the checks that see a step of acceleration (issue 14; issue 9, class 1)."""
 
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 from paths import RACER3_WAYPOINTS, random_racer3_path
@@ -123,6 +126,48 @@ def test_the_time_law_is_exact_where_z_nearly_vanishes_at_an_end(p0, p1):
     reference = quad(lambda s: 1 / np.sqrt(z(s)), 0, 1, points=[1e-12, 1e-9, 1e-6, 1e-3], limit=500,
                      epsabs=0, epsrel=1e-13)[0]
     assert profile.duration_s == pytest.approx(reference, rel=1e-10)
+
+
+@pytest.mark.parametrize("epsilon", [1e-2, 1e-3, 1e-4, 1e-6, 1e-9])
+def test_the_time_law_is_exact_inside_a_span_whose_end_z_is_tiny_but_positive(epsilon):
+    # issue 9, class 1 (sweep seed 18, a near-rest moving end): z = ε + (1 − s), linear, so t(s) is known in
+    # closed form; the last span [0.95, 1] falls from 0.05 + ε to ε. Before the fix, the part of that span from s
+    # to the end was integrated without grading once its own end ratio rose above 1e-3: t(s) was off by up to
+    # 1.7e-4 s (ε = 1e-4) and jumped where the grading switched on, which the exported positions inherited
+    basis = BSplineBasis(0.0, 1.0, 12, 3)
+    profile = BSplineProfile(basis, epsilon + 1.0 - basis.greville(), np.linspace(0, 1, 11))
+    s = np.linspace(0.9, 1.0, 2001)
+    exact = 2.0 * (np.sqrt(epsilon + 1.0) - np.sqrt(epsilon + 1.0 - s))
+    np.testing.assert_allclose(profile.time_at(s), exact, rtol=0, atol=1e-11)
+    assert profile.duration_s == pytest.approx(exact[-1], abs=1e-11)
+
+
+def test_issue9_class1_positions_near_a_slow_moving_end_follow_the_profile():
+    # sweep seed 18 (benchmarks/sweep.py): Z1, quintic path, no jerk limit, bspline N = 142, end speed 0.0021 1/s:
+    # the time law's step of 3.5e-5 s in the last span made the exported positions jump (finite-difference
+    # acceleration 330 %, jerk 482 % of the limits at t = 8.231 s) while the dense check (profile only) passed
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    import sweep
+    if "z1" not in sweep.available_robots():
+        pytest.skip("example-robot-data is not installed")
+    case = sweep.Case(
+        seed=18, robot="z1", friction=False, path_kind="quintic", spline="quintic", knots="chord",
+        waypoints=[[-0.9831812491073973, 2.1107576675571744, -1.3570535180287782, 0.19722798838721448,
+                    0.09297704762903974, -0.06192463719040765],
+                   [-0.8896943510280725, 1.2346477153247235, -1.1337922843131352, 0.5567349211192943,
+                    0.4700191712126848, 1.1267532711468056],
+                   [-1.1182406655310262, 1.8013534791714785, -1.2162229907157254, 0.1710805286810397,
+                    0.16645826801602012, -0.9392836972769188],
+                   [0.2972718956259382, 1.866848211622004, -2.0782590592551933, 0.5753954645709644,
+                    -0.4467564561091315, -0.31238471105576315]],
+        x=None, method="bspline", grid=142,
+        limits={"velocity": [0.5872409587110927] * 6, "acceleration": [3.853538244396253] * 6,
+                "torque": [12.599545131663774, 25.199090263327548] + [12.599545131663774] * 4},
+        start_speed=0.0, end_speed=0.018733747546055748)
+    a, path, limits, kwargs = sweep.build(case)
+    result = pp.plan(path, limits, robot=a.robot, **kwargs)
+    assert result.report.passed
+    assert sweep.check_plan(a, path, limits, result) == []
 
 
 def test_stops_along_the_path_rest_with_zero_acceleration_for_their_dwell():

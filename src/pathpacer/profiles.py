@@ -203,7 +203,7 @@ class BSplineBasis:
         if self._last_quadrature is None or self._last_quadrature[0] != key:
             fine = np.linspace(0.0, 1.0, spans_per_interval + 1)[:-1]
             breaks = np.concatenate([(grid[:-1, None] + np.diff(grid)[:, None] * fine).ravel(), grid[-1:]])
-            self._last_quadrature = (key, (breaks, *_span_nodes(breaks[:-1], breaks[1:])))
+            self._last_quadrature = (key, (breaks, *_gauss_nodes(breaks[:-1], breaks[1:])))
         return self._last_quadrature[1]
 
     def spline(self, p: np.ndarray) -> BSpline:
@@ -211,21 +211,36 @@ class BSplineBasis:
 
 
 _GAUSS = np.polynomial.legendre.leggauss(12)
-# a span whose smaller end z is below this fraction of its larger one is integrated on graded pieces (the
-# substitution alone resolves z ≈ c s, not z ≈ ε s + c s² with a small ε)
-GRADED_BELOW = 1e-3
-GRADE_LEVELS = 52       # pieces half the last: the innermost is 2^-52 ≈ 2e-16 of its span
+# a span whose smaller end z is below this fraction of its largest z is integrated on pieces halving towards
+# that end: 12 Gauss points integrate 1/√z to rounding error where z changes by less than a factor 2 on a
+# piece, but to only 1e-6…1e-4 where z ≈ ε + c·s falls to 1e-1…1e-3 of its largest (issue 9, class 1: at a
+# near-rest end the time of a part span then jumped by 3.5e-5 s where the partial span stopped being graded)
+GRADED_BELOW = 0.5
+GRADE_LEVELS = 52       # at most this many halvings
+INNERMOST_ULPS = 2.0**20  # the shortest piece, in float spacings of s there: Gauss points on it stay distinct
 STALL_SLOPE = 1e-12     # z = 0 at a span end with a slope into the span below this (relative to the span's
 # largest z, per span width): z ≈ c s² there, and the time to cross is infinite
 
 
-def _span_nodes(a, b):
-    """Quadrature points s and weights (with the substitution's Jacobian) on spans [a, b]: arrays (..., 12)."""
+def _gauss_nodes(a, b):
+    """Gauss–Legendre points s and weights on spans [a, b]: arrays (..., 12)."""
     nodes, weights = _GAUSS
-    xi = 0.5 * (nodes + 1.0)
     a, b = np.asarray(a, dtype=float)[..., None], np.asarray(b, dtype=float)[..., None]
-    s = a + (b - a) * xi**2 * (3.0 - 2.0 * xi)
-    return s, 0.5 * weights * (b - a) * 6.0 * xi * (1.0 - xi)
+    return a + (b - a) * 0.5 * (nodes + 1.0), 0.5 * weights * (b - a)
+
+
+def _near_end_time(z0, slope, curvature, h):
+    """∫₀ʰ dx/√(z₀ + z₀′x + c x²) (arrays): the time across the innermost piece at a span end where z (nearly)
+    vanishes, z₀′ the slope into the span, c = z″/2 (the linear law where c ≤ 0), written so that nothing
+    cancels when c·h ≪ z₀′ (log1p of the difference of the two ends)."""
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        root0, root_h = np.sqrt(z0), np.sqrt(np.maximum(z0 + slope * h + curvature * h * h, 0.0))
+        linear = 2.0 * h / (root_h + root0)
+        c = np.maximum(curvature, 0.0)
+        rc = np.sqrt(c)
+        rise = 2.0 * rc * (slope * h + c * h * h) / (root_h + root0) + 2.0 * c * h
+        quadratic = np.log1p(rise / (2.0 * rc * root0 + slope)) / rc
+    return np.where(curvature > 0.0, quadratic, linear)
 
 
 def _integrate(weights, z):
@@ -249,12 +264,13 @@ class BSplineProfile:
     """z(s) a B-spline: z, z', z'' continuous for degree ≥ 3, so q⃛ is continuous on a C³ path.
 
     The time law t(s) = ∫ ds/√z is integrated with 12-point Gauss–Legendre on each of ``spans_per_interval``
-    spans of a grid interval (how 1, 2, 4 and 8 spans compare: docs/methods.md), after the substitution s = a + (b − a)(3ξ² − 2ξ³) on each span, whose vanishing derivative at both ends
-    cancels the 1/√ singularity where the motion starts or stops (z ≈ c·s): the time there is finite and
-    exact to quadrature accuracy. Where z nearly vanishes at one end of a span (z ≈ ε s + c s², which the
-    substitution alone does not resolve), the span is integrated on pieces shrinking geometrically towards
-    that end; where z and z' both vanish there (z ≈ c s²), the time is infinite: the motion never gets across
-    (``stalled_intervals``), instead of a finite number that the quadrature would make of it.
+    spans of a grid interval (how 1, 2, 4 and 8 spans compare: docs/methods.md). Where z at one end of a span
+    (or of the part of a span up to s) is below half its largest there, the span is integrated on pieces
+    halving towards that end, as many as make z change by less than a factor 1.25 on the innermost one, so
+    that t(s) is exact to rounding wherever z is positive, however small. Where z vanishes at that end, the
+    innermost piece takes the exact time of z's degree-2 Taylor polynomial there: finite where z ≈ c·s (the
+    motion starts or stops), infinite where z and z' both vanish (z ≈ c s²): the motion never gets across
+    (``stalled_intervals``), instead of a finite number that a quadrature would make of it.
     """
 
     kind = "bspline"
@@ -271,12 +287,8 @@ class BSplineProfile:
         self._z = basis.spline(self.p)
         self._derivatives: dict[int, BSpline] = {}  # made when first asked for: an SCP iterate needs none
         self._breaks, s, weights = basis.quadrature(self.grid, spans_per_interval)
-        times = _integrate(weights, self.z_at(s))
-        near = self._nearly_vanishing(self._breaks[:-1], self._breaks[1:])
-        if near.any():
-            times[near] = self._graded_time(self._breaks[:-1][near], self._breaks[1:][near])
-        self._span_times = times
-        self._break_times = np.concatenate([[0.0], np.cumsum(times)])
+        self._span_times = self._span_time(self._breaks[:-1], self._breaks[1:], (s, weights))
+        self._break_times = np.concatenate([[0.0], np.cumsum(self._span_times)])
 
     @cached_property
     def z(self) -> np.ndarray:
@@ -325,46 +337,60 @@ class BSplineProfile:
         """s̈ = z'/2 at the grid points [1/s²]."""
         return 0.5 * self.dz_at(self.grid)
 
-    def _nearly_vanishing(self, a, b) -> np.ndarray:
-        """Spans [a, b] where the substitution alone is not exact: the smaller end z is below GRADED_BELOW of
-        the larger, but not zero with a slope into the span that dominates (z ≈ c s, what it cancels)."""
+    def _span_time(self, a, b, nodes=None) -> np.ndarray:
+        """∫ ds/√z over spans [a, b] (a ≤ b, any shape; ``nodes``: their Gauss points and weights if known)."""
+        a, b = np.broadcast_arrays(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+        s, weights = _gauss_nodes(a, b) if nodes is None else nodes
+        z = self.z_at(s)
         za, zb = self.z_at(a), self.z_at(b)
-        small, large = np.minimum(za, zb), np.maximum(za, zb)
-        slope = np.abs(self.dz_at(np.where(za <= zb, a, b))) * np.abs(b - a)
-        simple_zero = (small <= 0.0) & (slope >= GRADED_BELOW ** 0.5 * large)
-        return (small <= GRADED_BELOW * large) & ~simple_zero
+        large = np.maximum(np.maximum(za, zb), z.max(axis=-1))
+        graded = (np.minimum(za, zb) < GRADED_BELOW * large) & (b > a)
+        time = np.array(_integrate(weights, z), dtype=float)
+        if graded.any():
+            time[graded] = self._graded_time(a[graded], b[graded], large[graded])
+        return time
 
-    def _graded_time(self, a, b) -> np.ndarray:
-        """∫ ds/√z over spans [a, b] (M,), on pieces halving towards the end with the smaller z, each with the
-        substitution; infinite where z and its slope into the span both vanish at that end."""
-        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    def _graded_time(self, a, b, large) -> np.ndarray:
+        """∫ ds/√z over spans [a, b] (M,) whose largest z is ``large``, on pieces halving towards the end with
+        the smaller z, enough that z rises by less than a quarter of its value there on the innermost piece;
+        where z vanishes there, or would need pieces too short for the s they sit at (INNERMOST_ULPS), the
+        innermost piece takes the time of z's Taylor polynomial of degree 2 there (``_near_end_time``), finite
+        where z ≈ c·x; infinite where z and its slope into the span both vanish at that end."""
         toward_b = self.z_at(b) < self.z_at(a)
         near, far = np.where(toward_b, b, a), np.where(toward_b, a, b)
-        fractions = np.append(0.5 ** np.arange(GRADE_LEVELS + 1), 0.0)  # 1, 1/2, … , 0: from far to near
-        edges = near[:, None] + (far - near)[:, None] * fractions
-        s, weights = _span_nodes(np.minimum(edges[:, 1:], edges[:, :-1]), np.maximum(edges[:, 1:], edges[:, :-1]))
-        time = _integrate(weights, self.z_at(s)).sum(axis=-1)
-        slope = np.abs(self.dz_at(near)) * np.abs(far - near)
-        stalled = (self.z_at(near) <= 0.0) & (slope <= STALL_SLOPE * np.max(self.z_at(s), axis=(-2, -1)))
+        small, width = self.z_at(near), np.abs(far - near)
+        into = np.maximum(self.dz_at(near) * np.sign(far - near), 0.0)  # z′ into the span, per unit of s
+        rise = np.maximum(large - small, into * width)  # z − small ≲ rise · x/width near that end, x from there
+        shortest = INNERMOST_ULPS * np.spacing(np.abs(near))
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            most = np.clip(np.floor(np.log2(width / shortest)), 1, GRADE_LEVELS)
+            needed = np.where(small > 0.0, np.ceil(np.log2(rise / small)) + 2.0, np.inf)
+        levels = np.clip(np.nan_to_num(needed, nan=np.inf, posinf=np.inf), 1, most).astype(int)
+        linear = needed > most  # the innermost piece too short for Gauss points: z ≈ small + into · x there
+        # piece k of a span covers x/width in [2^-(k+1), 2^-k] for k < L, the innermost [0, 2^-L]
+        counts = levels + 1
+        span = np.repeat(np.arange(a.size), counts)
+        k = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+        innermost = k == levels[span]
+        outer, inner = 0.5 ** k, np.where(innermost, 0.0, 0.5 ** (k + 1))
+        x0, x1 = near[span] + (far - near)[span] * inner, near[span] + (far - near)[span] * outer
+        s, weights = _gauss_nodes(np.minimum(x0, x1), np.maximum(x0, x1))
+        pieces = _integrate(weights, self.z_at(s))
+        closed = innermost & linear[span]
+        if closed.any():
+            m = span[closed]
+            pieces[closed] = _near_end_time(small[m], into[m], 0.5 * self.d2z_at(near[m]), width[m] * 0.5 ** k[closed])
+        time = np.bincount(span, weights=pieces, minlength=a.size)
+        stalled = (small <= 0.0) & (into * width <= STALL_SLOPE * large)
         return np.where(stalled, np.inf, time)
-
-    def _span_time(self, a, b):
-        a, b = np.broadcast_arrays(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
-        s, weights = _span_nodes(a, b)
-        time = _integrate(weights, self.z_at(s))
-        near = self._nearly_vanishing(a, b) & (b > a)
-        if near.any():
-            time = np.array(time, dtype=float)
-            time[near] = self._graded_time(a[near], b[near])
-        return time
 
     def time_at(self, s) -> np.ndarray:
         """t(s) [s] for path parameters ``s``."""
         s = np.clip(np.asarray(s, dtype=float), self._breaks[0], self._breaks[-1])
         j = np.clip(np.searchsorted(self._breaks, s, side="right") - 1, 0, self._breaks.size - 2)
         a, b = self._breaks[j], self._breaks[j + 1]
-        # integrate from the span end with the smaller z: if z vanishes there, the substitution's end
-        # point sits on the singularity and cancels it, instead of leaving it just outside the range
+        # integrate from the span end with the smaller z: the part from there to s is graded towards it as the
+        # whole span is, so that t(s) is continuous at the span's other end
         from_end = self.z_at(b) < self.z_at(a)
         part = self._span_time(np.where(from_end, s, a), np.where(from_end, b, s))
         return np.where(from_end, self._break_times[j + 1] - part, self._break_times[j] + part)
