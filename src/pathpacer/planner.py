@@ -8,6 +8,7 @@ from typing import Callable
 
 import numpy as np
 
+from . import compiled_linear
 from .diagnose import check_boundary_speeds, explain_infeasibility, explain_stall, feasible_point
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
 from .families import BSplineFamily, PiecewiseLinearFamily, default_control_points
@@ -36,8 +37,11 @@ ON_VIOLATION = ("repair", "raise")
 REPAIR_AIM = 0.5
 MIN_TOLERANCE = 1e-6  # below the solvers' own accuracy no plan could pass
 MAX_GRID = 20000      # intervals; a linear plan on 4000 takes over a second, and it grows faster than N
-MAX_REFINEMENTS = 4   # grids refined where a piecewise-linear profile stalls or crawls, before the plan gives up
+MAX_REFINEMENTS = 4   # grids refined where a profile stalls (or a piecewise-linear one crawls), before giving up
 CRAWL_SHARE = 1e-6    # an interval crawls if z stays below this share of the profile's largest z at both its ends
+Z_CEILING = 1e8       # the largest z at a node, in the time unit (z of order one): a path speed 1e4 times the usual
+COARSE_SHARE = 0.05   # an infeasible plan on a coarse grid whose limit falls short by at most this is tried finer
+FINE_GRID = 400       # … on at least this many intervals
 STALL_FLOOR = 1e-3    # a stall's diagnosis asks what keeps z below this there (in the time unit: z of order one)
 
 
@@ -204,7 +208,11 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
     settings = _Settings(method, row_rule, backend, control_points, degree, robot, bounds, tolerance,
                          points_per_interval, on_violation, max_repairs, max_scp_iterations, scp_tolerance, progress,
                          started, positions)
-    return _on_refined_grids(settings, rest, notes)
+    if compiled_linear.serves(settings, rest):  # the joint limits of a linear plan: rows, solve in one compiled call
+        result = compiled_linear.plan(settings, rest, list(notes))
+        if result is not None:
+            return result
+    return _on_finer_grid_if_short(settings, rest, notes)
 
 
 @dataclass(frozen=True)
@@ -231,9 +239,10 @@ class _Settings:
 
 class _Stalled(Exception):
     """The profile stops on some intervals (z = 0 at both their ends): it never gets across, so it is no plan.
-    ``explain(refinements)``: the error that names what keeps it from moving there."""
+    ``explain(refinements, remedy)``: the error that names what keeps it from moving there (``remedy()``: what
+    to try where nothing does)."""
 
-    def __init__(self, profile, explain: Callable[[int], Exception]):
+    def __init__(self, profile, explain: Callable[[int, Callable[[], str]], Exception]):
         super().__init__("stalled")
         self.profile, self.explain = profile, explain
 
@@ -273,13 +282,59 @@ def _on_refined_grids(settings: _Settings, rest: RestPlan, notes: list[str]) -> 
         if settings.progress is not None:
             settings.progress(f"refining the grid on s in {refined[-1]} ({rest.grid.size - 1} intervals)")
     if best is None:
-        raise last.explain(len(refined))
+        raise last.explain(len(refined), lambda: _stall_remedy(settings, rest))
     if refined:
         where = ", ".join(dict.fromkeys(refined))
         best.notes = best.notes + (f"the grid was refined on s in {where}, to {best.grid.size - 1} intervals: on "
                                    f"the coarser grid the max-∫z profile stopped or crawled there (z near zero at "
                                    f"both ends of an interval).",)
     return best
+
+
+def _on_finer_grid_if_short(settings: _Settings, rest: RestPlan, notes: list[str]) -> PlanResult:
+    """The plan on ``rest``'s grid; if no profile there keeps the limits but one limit falls short by little
+    (COARSE_SHARE at most) and the grid is coarse, the plan on a finer one (each interval cut into as many as
+    make FINE_GRID or more), whose profiles can follow the path where the coarse ones cannot (measured: a Z1
+    path short by 0.38 % of a torque limit with a B-spline z at N = 26, which plans at N = 104 and 400).
+    If that is infeasible too, its error (and its raise) is the one raised."""
+    try:
+        return _on_refined_grids(settings, rest, notes)
+    except Infeasible as err:
+        intervals = rest.grid.size - 1
+        share = _shortfall(err, settings.bounds)
+        if share is None or share > COARSE_SHARE or intervals >= FINE_GRID:
+            raise
+        parts = int(np.ceil(FINE_GRID / intervals))
+        if settings.progress is not None:
+            settings.progress(f"no profile on {intervals} intervals, short by {100 * share:.3g} %: trying "
+                              f"{intervals * parts}")
+        finer = _subdivided(rest, parts)
+        short = (f"no profile on the grid of {intervals} intervals keeps the limits (the {err.limit} limit of "
+                 f"joint {err.joint} would have to rise by {100 * share:.3g} %)")
+        try:
+            result = _on_refined_grids(settings, finer, notes)
+        except Infeasible as again:
+            raise Infeasible(f"{again} (on a grid of {finer.grid.size - 1} intervals: {short})", limit=again.limit,
+                             joint=again.joint, frame=again.frame, s_interval=again.s_interval,
+                             s_worst=again.s_worst, pose=again.pose, excess=again.excess) from None
+        result.notes = result.notes + (f"{short}; one on {result.grid.size - 1} intervals does: planned there.",)
+        return result
+
+
+def _shortfall(err: Infeasible, bounds: dict) -> float | None:
+    """The raise an Infeasible names as a share of its joint limit, None where it names none."""
+    limit = bounds.get(err.limit)
+    if err.joint is None or err.excess is None or not hasattr(limit, "upper"):
+        return None
+    size = max(abs(float(limit.upper[err.joint - 1])), abs(float(limit.lower[err.joint - 1])))
+    return err.excess / size if np.isfinite(size) and size > 0 else None
+
+
+def _subdivided(rest: RestPlan, parts: int) -> RestPlan:
+    """``rest`` on its grid with every interval cut into ``parts`` equal ones."""
+    grid = rest.grid
+    finer = np.append((grid[:-1, None] + np.diff(grid)[:, None] * np.arange(parts) / parts).ravel(), grid[-1])
+    return replace(rest, grid=finer, stop_nodes=np.searchsorted(finer, grid[rest.stop_nodes]))
 
 
 def _crawling(profile) -> np.ndarray:
@@ -452,7 +507,7 @@ def _check_types(limits, robot):
 def unset_limit_notes(path: JointPath, bounds: dict[str, JointBounds], smooth: bool, names, kinds) -> list[str]:
     """Notes naming each joint whose limit is unset (and asking for it where the joint moves), and each joint
     limit missing altogether whose kind says what that means (``missing``: acceleration)."""
-    moving = np.abs(path.evaluate(np.linspace(path.s_start, path.s_end, 201)).dq).max(axis=0) > 0
+    moving = None  # which joints move along the path: asked only where a limit is unset
     notes = []
     for quantity, kind in JOINT_KINDS.items():
         if kind.needs_smooth_profile and not smooth:
@@ -467,6 +522,8 @@ def unset_limit_notes(path: JointPath, bounds: dict[str, JointBounds], smooth: b
         if not unset.size:
             continue
         labels = ", ".join(joint_label(j, names) for j in unset)
+        if moving is None:
+            moving = np.abs(path.evaluate(np.linspace(path.s_start, path.s_end, 201)).dq).max(axis=0) > 0
         moved = [joint_label(j, names) for j in unset if moving[j]]
         symbol = units(quantity, [kinds[j] for j in unset] if kinds else None)
         if moved:
@@ -560,6 +617,10 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
     dynamics = at_points.dynamics
     node_caps = _bounded_where_the_path_stops(velocity_caps(evaluations.at(grid_s), bounds), grid_s, evaluations,
                                               bounds)
+    # where the path nearly stops (q' ≈ 0 between near-duplicate waypoints) the velocity caps reach 1e13 in the
+    # time unit: no solver keeps its accuracy over such a range (Clarabel returned z = 0 on a third of a path
+    # then), and the time the motion spends there is nil either way
+    node_caps = np.minimum(node_caps, Z_CEILING)
     batches = [state.batch(points, b, family, node_caps, at_points, bounds) for b in np.unique(points.batch)]
     maps = PointMaps.joined([b.maps for b in batches])
     col_caps = family.column_caps(node_caps)
@@ -604,15 +665,15 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
         if not coarse:  # a coarse start is only a linearisation point: its profile is never used
             profile = family.profile(unit.z_per_s2(x))
             if profile.stalled_intervals.size:
-                def explain(refinements, profile=profile, x=x, x_ref=x_ref):
-                    floor = STALL_FLOOR * max(float(np.max(x)), 1.0)  # z of order one in the time unit
+                def explain(refinements, remedy, profile=profile, x_ref=x_ref):
+                    floor = STALL_FLOOR  # in the time unit, where z is of order one
                     return explain_stall(engine.rows(batches, x_ref), rest.path_parameter(positions),
                                          at_points.samples.q, col_caps, z_start, z_end, bounds,
                                          _stalled_columns(family, profile), floor,
                                          _stalled_stretch(profile, rest), refinements, grid_s.size - 1,
                                          None if dynamics is None else dynamics.c, time_unit=unit,
                                          rows_at=(lambda x: engine.rows(batches, x)) if sequential else None,
-                                         speed_scale=rest.speed_scale, remedy=_stall_remedy(family, bounds))
+                                         speed_scale=rest.speed_scale, remedy=remedy)
                 raise _Stalled(profile, explain)
         if sequential and x_ref is None and not viscous and _smooth_ratio(maps, x, at_points, bounds) <= 1.0 + 1e-9:
             if coarse:  # it may: solve the start on every point before accepting it
@@ -747,13 +808,21 @@ def _smooth_ratio(maps, x, at, bounds):
     return max(float(limit.ratio(limit.values(motion), at.samples.s).max()) for limit in limits)
 
 
-def _stall_remedy(family, bounds) -> str:
-    """What to try where the max-∫z profile stalls although the limits let the path move."""
-    if family.method != "bspline":
-        return "plan it with method='socp' (the min-time SOCP), or on a finer grid"
-    finer = (f"plan it on a finer grid (more than {family.grid.size - 1} intervals: the B-spline's knots sit on "
-             f"grid nodes)")
-    return finer + ("" if "jerk" in bounds else ", or with method='socp' (the min-time SOCP)")
+def _stall_remedy(settings: _Settings, rest: RestPlan) -> str:
+    """What to try where the max-∫z profile stalls on ``rest``'s grid although the limits let the path move: for a
+    piecewise-linear z the other method (the min-time SOCP for the max-∫z LP, and the other way round), tried
+    here on the same grid so that the advice is one that works; for a B-spline z a finer grid (its knots sit
+    on grid nodes), or the SOCP where no limit needs a smooth profile."""
+    if settings.method == "bspline":
+        finer = (f"plan it on a finer grid (more than {rest.grid.size - 1} intervals: the B-spline's knots sit on "
+                 f"grid nodes)")
+        return finer + ("" if _needing_smooth(settings.bounds) else ", or with method='socp' (the min-time SOCP)")
+    other = "socp" if settings.method == "linear" else "linear"
+    try:
+        result = _plan_on(replace(settings, method=other, backend=for_method(other)), rest, [])
+    except (PathpacerError, _Stalled):
+        return f"nor does method {other!r} plan it on this grid; a finer grid may keep it moving"
+    return f"method {other!r} plans it on this grid ({result.duration_s:.6g} s)"
 
 
 def _stalled_stretch(profile, rest: RestPlan) -> tuple[float, float]:

@@ -284,10 +284,14 @@ class Robot:
         """The robot's own limits: URDF velocity and effort, acceleration and jerk from a joint_limits.yaml
         or the documented defaults; a joint whose limit is unset has inf there, a quantity unset for every
         joint is None."""
-        def usable(values):
-            return None if values is None or np.all(np.isinf(values)) else values
-        return Limits(velocity=usable(self.velocity_limit), torque=usable(self.effort_limit),
-                      acceleration=usable(self.acceleration_limit), jerk=usable(self.jerk_limit))
+        own = self.__dict__.get("_own_limits")
+        if own is None:  # the robot never changes (a changed copy is another Robot): made once
+            def usable(values):
+                return None if values is None or np.all(np.isinf(values)) else values
+            own = Limits(velocity=usable(self.velocity_limit), torque=usable(self.effort_limit),
+                         acceleration=usable(self.acceleration_limit), jerk=usable(self.jerk_limit))
+            object.__setattr__(self, "_own_limits", own)
+        return own
 
     def unset_limits(self) -> dict[str, tuple[str, ...]]:
         """Per quantity, the planned joints whose own limit is unset (inf, or no such limit at all)."""
@@ -308,8 +312,11 @@ class Robot:
         return out[0] if q.ndim == 1 else out
 
     def model_velocity(self, v) -> np.ndarray:
-        """The model's velocity vector (nv,) for planned joint velocities ``v`` (n,) (their order in the model)."""
-        return self._coordinates.tangent(np.atleast_2d(np.asarray(v, dtype=float)))[:, 0]
+        """The model's velocity vector(s) for planned joint velocities (or accelerations) ``v`` (n,) or (M, n):
+        (nv,) or (M, nv), in the model's order."""
+        v = np.asarray(v, dtype=float)
+        out = self._coordinates.tangent(np.atleast_2d(v))
+        return out[:, 0] if v.ndim == 1 else out.T
 
     @property
     def velocity_index(self) -> np.ndarray:
