@@ -63,3 +63,26 @@ def test_the_compiled_dense_check_gives_the_reference_checks_report(seed, method
         assert [c.ratio for c in compiled.checks] == [c.ratio for c in reference.checks]
         for a, b in zip(compiled.violating_points, reference.violating_points):
             np.testing.assert_array_equal(a, b)
+
+
+def test_the_compiled_check_of_a_linear_plan_looks_where_the_reference_looks_beyond_the_peaks():
+    """Where z changes fourfold across an interval (next to a rest end: always) and on a spline segment narrower
+    than the check spacing, the reference looks at more points than the peak search finds (verify.steep_points,
+    short_pieces); the compiled check looks at the same ones and reports the same."""
+    from scipy.interpolate import CubicSpline
+
+    from pathpacer.verify import DenseCheck, steep_points
+    robot = pp.robots.racer3(friction=False)
+    waypoints = np.array([[1.290149, 0.894888, 1.173629, 0.455122, 1.066940, -0.134294],
+                          [1.290163, 0.894873, 1.173680, 0.455155, 1.066933, -0.134264],
+                          [-0.545883, 1.001317, -0.128507, -0.371300, -0.772414, -0.421977],
+                          [-1.324994, 0.257082, 0.569444, -0.453587, 0.012648, -0.045670]])
+    short = pp.JointPath(CubicSpline([0.0, 7.535e-05, 3.102469, 4.692124], waypoints, bc_type="clamped"))
+    for path, grid in ((pp.paths.random_joint_path(robot, 3), 80), (short, 435)):
+        result = pp.plan(path, pp.Limits(velocity=0.35, acceleration=1.33), robot=robot, grid=grid)
+        assert steep_points(result.profile)[0].size >= 2 * 24  # both rest ends
+        check = DenseCheck(result.path, result.profile.grid, result.limits, robot)
+        assert (check._piece_samples is not None) == (path is short)
+        compiled, reference = check(result.profile), check(result.profile, compiled=False)
+        assert compiled.summary() == reference.summary() and compiled.peak_points == reference.peak_points
+        assert [c.ratio for c in compiled.checks] == [c.ratio for c in reference.checks]

@@ -51,14 +51,19 @@ class TimeUnit:
         return None if value is None else value / self.seconds ** limit.time_power
 
 
-def time_unit(samples, bounds: dict) -> TimeUnit:
+def time_unit(samples, bounds: dict, caps: np.ndarray | None = None) -> TimeUnit:
     """The power of two nearest to 1/√z_typ, z_typ the median over the path samples (the grid nodes) of the
     largest z each limit that needs no dynamics allows there on its own: the caps of the speeds (velocity
-    (v/q')²) and each kind's ``typical_z`` (acceleration A/|q''| and A/|q'|). Without a finite one, 1 s."""
+    (v/q')²) and each kind's ``typical_z`` (acceleration A/|q''| and A/|q'|). Without a finite one, 1 s.
+    ``caps``: the speeds' caps at the samples, if already at hand (``velocity_caps``)."""
     at = AtPoints(samples)
-    candidates = [velocity_caps(at, bounds)] + [z for limit in bounds.values() for z in limit.typical_z(at)]
-    z = np.min(candidates, axis=0)
-    z = z[np.isfinite(z) & (z > 0)]
+    z = velocity_caps(at, bounds) if caps is None else caps
+    for limit in bounds.values():
+        for typical in limit.typical_z(at):
+            z = np.minimum(z, typical)
+    z = np.sort(z[np.isfinite(z) & (z > 0)])
     if z.size == 0:
         return TimeUnit()
-    return TimeUnit(float(2.0 ** np.round(-0.5 * np.log2(np.median(z)))))
+    middle = z.size // 2  # the median, as numpy's (the mean of the two middle values for an even count)
+    median = z[middle] if z.size % 2 else 0.5 * (z[middle - 1] + z[middle])
+    return TimeUnit(float(2.0 ** np.round(-0.5 * np.log2(median))))
