@@ -16,7 +16,8 @@ direction of the motion that follows or precedes it); positions against the join
 q̇, q̈ against the finite differences of q.
 
 An ``Infeasible`` is checked too: raising the named limit of the named joint by 1.02 × ``excess`` must
-make the job plan or fail on another limit or joint; and a re-plan on a finer grid that passes the
+make the job plan or fail on another limit or joint; a largest boundary speed it names, planned with, must
+make it plan; and a re-plan on a finer grid that passes the
 independent check proves a profile exists, so the ``Infeasible`` was wrong. ``SolverFailed`` and
 ``VerificationFailed`` are wrong types unless nothing plans (checked the same way); any other exception
 is a crash.
@@ -29,6 +30,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 import sys
 import time
 import traceback
@@ -445,10 +447,31 @@ def _judge_infeasible(out: Outcome, err, a, path, limits, kwargs, cross_check: b
             out.problems.append(f"crash when re-planned with the raise: {type(crash).__name__}: {crash}")
     elif err.limit is None:
         out.problems.append("Infeasible names no limit")
+    _judge_speed_advice(out, str(err), a, path, limits, kwargs)
     if cross_check:
         proof = _feasible_elsewhere(a, path, limits, kwargs)
         if proof:
             out.problems.append(f"Infeasible, yet a verified plan exists ({proof})")
+
+
+def _judge_speed_advice(out: Outcome, message: str, a, path, limits, kwargs):
+    """"the largest end_speed the limits allow is v 1/s": planned with the speeds named (where they are below
+    the ones asked), the job must plan and pass the independent check."""
+    advised = {label: float(value) for label, value in
+               re.findall(r"the largest (start_speed|end_speed) the limits allow is ([0-9.e+-]+) 1/s", message)
+               if float(value) < kwargs[label]}
+    if not advised:
+        return
+    told = ", ".join(f"{label} = {value:g} 1/s" for label, value in advised.items())
+    try:
+        result = pp.plan(path, limits, robot=a.robot, **dict(kwargs, **advised))
+    except pp.PathpacerError as again:
+        out.problems.append(f"speed advice does not work: {told} gives {type(again).__name__}: {str(again)[:160]}")
+    except Exception as crash:  # noqa: BLE001
+        out.problems.append(f"crash when re-planned with the advised {told}: {type(crash).__name__}: {crash}")
+    else:
+        if check_plan(a, path, limits, result):
+            out.problems.append(f"speed advice does not work: {told} plans, but breaks a limit")
 
 
 def _raised(limits: pp.Limits, robot, n, quantity, joint, amount) -> pp.Limits:

@@ -117,7 +117,7 @@ def test_an_infeasible_frame_limit_is_named_with_its_frame(racer3):
     assert err.frame == "ee_link" and err.limit == "linear acceleration norm"
     assert "frame 'ee_link'" in str(err) and "m/s²" in str(err)
     with pytest.raises(pp.Infeasible, match=r"start_speed = 1 1/s makes frame 'ee_link' move at .* m/s .* linear "
-                                            r"speed limit 0.01 m/s; the largest start_speed"):
+                                            r"speed limit 0.01 m/s; these limits allow start_speed up to"):
         pp.plan(path, pp.Limits(frames=[pp.FrameLimits("ee_link", linear_speed=0.01)]), robot=racer3, start_speed=1.0)
 
 

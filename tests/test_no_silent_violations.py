@@ -346,3 +346,22 @@ def test_a_time_budget_stops_the_plan_after_the_step_that_spends_it(monkeypatch)
     assert steps and err.step not in steps and "time_limit_s = 5 s" in str(err)
     with pytest.raises(pp.InvalidInput, match="time_limit_s"):
         pp.plan(path, limits, robot=robot, method="bspline", grid=40, time_limit_s=0)
+
+
+def test_both_boundary_speeds_over_their_limits_are_named_with_speeds_that_plan():
+    # class 9, advice that works: a path through a cubic whose end speeds both drive a joint over its velocity
+    # limit. Before, only the first end was named, and its advised speed was rounded to the nearest (up, too):
+    # planned with it, the job failed again on the other end, or on the same one by 1e-7
+    from scipy.interpolate import CubicSpline
+    path = pp.JointPath(CubicSpline([0.0, 0.4, 1.0], [[0.0, 0.0], [0.3, -0.2], [0.5, 0.2]], bc_type="natural"))
+    limits = pp.Limits(velocity=[0.7, 0.9], acceleration=[5.0, 5.0])
+    speeds = dict(start_speed=1.234567, end_speed=2.345678)
+    with pytest.raises(pp.Infeasible) as caught:
+        pp.plan(path, limits, grid=40, **speeds)
+    import re
+    found = dict(re.findall(r"(start_speed|end_speed) up to ([0-9.e+-]+) 1/s", str(caught.value)))
+    assert set(found) == {"start_speed", "end_speed"} and "too" in str(caught.value)
+    advised = {label: float(value) for label, value in found.items()}
+    assert all(advised[label] < speeds[label] for label in advised)
+    result = pp.plan(path, limits, grid=40, **advised)
+    assert result.report.passed

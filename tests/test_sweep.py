@@ -91,3 +91,87 @@ def test_a_coarse_grid_that_falls_short_by_little_is_planned_on_a_finer_one():
     result = sweep.pp.plan(path, limits, robot=a.robot, **kwargs)
     assert result.grid.size - 1 >= 400 and any("no profile on the grid of 26 intervals" in n for n in result.notes)
     assert not sweep.check_plan(a, path, limits, result)
+
+
+def _largest_speeds(message: str) -> dict:
+    import re
+    return {k: float(v) for k, v in re.findall(r"the largest (\w+) the limits allow is ([0-9.e+-]+) 1/s", message)}
+
+
+def test_the_largest_boundary_speed_an_infeasible_plan_names_is_one_that_plans():
+    # seed 11 of benchmarks/sweep.py: Racer3 with viscous friction, B-spline z, both ends moving, the end too
+    # fast for joint 1's torque. Before, the diagnosis took the largest end speed from rows without the viscous
+    # term (3.171 1/s); planned with it, the job was infeasible again (58 % short); on the rows linearised at
+    # the diagnosis's own answer it is 2.428 1/s, which plans
+    case = sweep.Case(
+        seed=11, robot="racer3", friction=True, path_kind="cubic", spline="natural", knots="uniform",
+        waypoints=[[-1.2581175610519313, -0.2866342469038612, 0.2565782604596787, -1.2146072058785802,
+                    -0.726716714724118, 1.2676188377310438],
+                   [0.3253560626106643, 0.11248018558176454, -0.5450935710657849, 0.4604276009840833,
+                    -0.4410463255424793, -1.0236211583815156]],
+        x=[0.0, 3.4446645882568823], method="bspline", grid=277,
+        limits={"velocity": [11.626293312272322, 10.793544964403337, 10.016783311686055, 16.70648964686087,
+                             10.211951946846453, 33.52284684044589],
+                "acceleration": [91.27897460637578, 70.21239124934864, 48.332530845011526, 198.09552262957894,
+                                 104.0584349971135, 105.68518544034175],
+                "torque": [15.01912197400392, 17.70466034021654, 7.3603644111012585, 3.381789053749227,
+                           2.2876808304774183, 1.7903589108084141]},
+        start_speed=0.3803226611312035, end_speed=0.9967477727851167)
+    a, path, limits, kwargs = sweep.build(case)
+    with pytest.raises(sweep.pp.Infeasible) as error:
+        sweep.pp.plan(path, limits, robot=a.robot, **kwargs)
+    largest = _largest_speeds(str(error.value))
+    assert largest["end_speed"] < kwargs["end_speed"]
+    result = sweep.pp.plan(path, limits, robot=a.robot, **dict(kwargs, end_speed=largest["end_speed"]))
+    assert not sweep.check_plan(a, path, limits, result)
+
+
+def test_an_lp_the_interior_point_method_leaves_unanswered_gets_an_answer():
+    # seed 33 of benchmarks/sweep.py at the end speed its diagnosis names (83.97 1/s): a 1e-5 rad Z1 motion,
+    # jerk-limited B-spline z; a step of the sequential scheme is infeasible, and the dual simplex and then the
+    # interior point (without crossover) ended in "Unknown": SolverFailed. HiGHS presolved answers it
+    case = sweep.Case(
+        seed=33, robot="z1", friction=True, path_kind="tiny", spline="natural", knots="random",
+        waypoints=[[-0.3909441352319935, 1.2588164972503253, -1.1765340614761224, 0.2999795537412443,
+                    0.24866218418708666, -0.3915383070898534],
+                   [-0.3909417434122872, 1.2588173066195218, -1.1765419940371293, 0.2999816457375437,
+                    0.24865868913443845, -0.39153644043784847],
+                   [-0.39094207440326195, 1.2588164384351879, -1.1765436176372663, 0.29996773179365616,
+                    0.24865500165434995, -0.39154419977891636],
+                   [-0.39094090647655655, 1.2588128064266837, -1.176542157863213, 0.29997277586898996,
+                    0.24865341942234592, -0.3915347023188232]],
+        x=[0.0, 26.086598328163632, 43.77959804150449, 65.23268036511186], method="bspline", grid=203,
+        limits={"velocity": [0.6018847271519729] * 6, "acceleration": [8.508399547207842] * 6,
+                "jerk": [211.87506325701617] * 6},
+        start_speed=0.0, end_speed=0.08212074148931077)
+    if "z1" not in sweep.available_robots():
+        pytest.skip("example-robot-data is not installed")
+    a, path, limits, kwargs = sweep.build(case)
+    result = sweep.pp.plan(path, limits, robot=a.robot, **dict(kwargs, end_speed=83.97))
+    assert not sweep.check_plan(a, path, limits, result)
+
+
+def test_a_bspline_start_lp_next_to_a_rest_point_is_bounded():
+    # seed 1509 of benchmarks/sweep.py: Racer3, jerk-limited B-spline z planned to rest; next to the rest point
+    # (φ′ ≈ φ″ ≈ 0) only jerk rows bound the first control points, and the sequential scheme's start leaves
+    # them out: the start stalled, the grid was refined there twice, and then HiGHS said "Unbounded"
+    # (SolverFailed); the control points are now capped (at a z 1e8 times the usual)
+    case = sweep.Case(
+        seed=1509, robot="racer3", friction=True, path_kind="cubic", spline="clamped", knots="chord",
+        waypoints=[[-0.8372020484519526, -0.27747950630992846, 0.2507295407926763, 1.04275590416171,
+                    -0.70269608364867, -1.0352341380432954],
+                   [0.33345139394979917, 1.163925925425592, -1.188100368950793, -1.3113399792032263,
+                    0.19787496394306633, -0.500174402990637],
+                   [-0.6056627351520026, 1.2507925221414373, 0.03769910267227805, -0.6705110142985052,
+                    0.3137693952704619, 0.35281600087541304]],
+        x=[0.0, 3.486745641701868, 5.369231075455913], method="bspline", grid=329,
+        limits={"velocity": [0.9942865477533158, 1.5351759385755221, 2.8518679200754278, 1.7737530043522398,
+                             2.712613031087772, 1.9100991108066203],
+                "acceleration": [150.36758722805124, 136.34675764318325, 51.93220988785716, 63.87765941081325,
+                                 100.79015055538825, 283.18805346886614],
+                "jerk": [8473.169054552318, 8473.169054552318, 7625.852149097087, 10167.802865462781,
+                         10167.802865462781, 15251.704298194174]},
+        start_speed=0.0, end_speed=0.0)
+    a, path, limits, kwargs = sweep.build(case)
+    result = sweep.pp.plan(path, limits, robot=a.robot, **kwargs)
+    assert not sweep.check_plan(a, path, limits, result)

@@ -28,33 +28,49 @@ from .solvers.highs import solve_lp
 def check_boundary_speeds(path: JointPath, bounds: dict, start_speed: float, end_speed: float, robot=None):
     """Raise Infeasible if a boundary path speed alone drives a joint (or a frame point) over a speed limit, or,
     for a joint that rests at that end of the path (q' = 0: a clamped spline), over its acceleration limit
-    (q̈ = q'' ṡ² there, whatever s̈)."""
+    (q̈ = q'' ṡ² there, whatever s̈). The error names the worst excess and, for each end that is too fast, the
+    largest speed those limits allow at that end (rounded down), so that both ends are told at once."""
     if start_speed == 0 and end_speed == 0:
         return  # at rest no speed limit is met and a resting joint does not accelerate (q̈ = q'' · 0)
     ends = path.evaluate(np.array([path.s_start, path.s_end]))
     scale = float(np.abs(path.evaluate(np.linspace(path.s_start, path.s_end, 17)).dq).max())
-    _check_resting_joints(ends, bounds.get("acceleration"), start_speed, end_speed, scale)
+    speeds = (start_speed, end_speed)
+    # per end: (the speed over the allowed one, the Infeasible's text and fields) of its worst excess
+    worst: list[tuple[float, str, dict] | None] = [None, None]
+    for index, excess in _resting_excesses(ends, bounds.get("acceleration"), speeds, scale):
+        if worst[index] is None or excess[0] > worst[index][0]:
+            worst[index] = excess
     caps = [limit for limit in bounds.values() if limit.caps_z]
-    if not caps or (start_speed == 0 and end_speed == 0):
-        return
-    z = np.array([start_speed, end_speed], dtype=float) ** 2
-    motion = Motion.along(ends, z, np.zeros(2), np.zeros(2), robot)
-    for limit in caps:
-        values = limit.values(motion)
-        ratio = limit.ratio(values, ends.s)
-        for label, index, speed in (("start_speed", 0, start_speed), ("end_speed", 1, end_speed)):
-            j = int(np.argmax(ratio[index]))
-            if ratio[index, j] > 1.0:
+    if caps:
+        z = np.array(speeds, dtype=float) ** 2
+        motion = Motion.along(ends, z, np.zeros(2), np.zeros(2), robot)
+        for limit in caps:
+            values = limit.values(motion)
+            ratio = limit.ratio(values, ends.s)
+            for label, index, speed in (("start_speed", 0, start_speed), ("end_speed", 1, end_speed)):
+                j = int(np.argmax(ratio[index]))
+                if ratio[index, j] <= 1.0 or (worst[index] is not None and ratio[index, j] <= worst[index][0]):
+                    continue
                 value = values[index, j]
                 lower, upper = limit.bounds_at(ends.s[index:index + 1])
                 bound = float(upper[0, j] if value >= 0 else lower[0, j])
                 unit = limit.unit_of(j)
-                raise Infeasible(f"{label} = {speed:g} 1/s makes {limit.label(j) or 'the path'} move at {value:.4g} "
-                                 f"{unit} at s = {ends.s[index]:g}, beyond its {limit.quantity} limit {bound:g} "
-                                 f"{unit}; the largest {label} the limits allow is {speed / ratio[index, j]:.6g} 1/s.",
-                                 limit=limit.quantity, **_whose(limit, j), s_interval=(float(ends.s[index]),) * 2,
-                                 s_worst=float(ends.s[index]), pose=ends.q[index].copy(),
-                                 excess=float(abs(value) - abs(bound)))
+                worst[index] = (float(ratio[index, j]),
+                                f"{label} = {speed:g} 1/s makes {limit.label(j) or 'the path'} move at {value:.4g} "
+                                f"{unit} at s = {ends.s[index]:g}, beyond its {limit.quantity} limit {bound:g} {unit}",
+                                dict(limit=limit.quantity, **_whose(limit, j), s_interval=(float(ends.s[index]),) * 2,
+                                     s_worst=float(ends.s[index]), pose=ends.q[index].copy(),
+                                     excess=float(abs(value) - abs(bound))))
+    over = [index for index in (0, 1) if worst[index] is not None]
+    if not over:
+        return
+    first = max(over, key=lambda index: worst[index][0])
+    # only what these limits allow at that end: the job may still be infeasible elsewhere, for other reasons
+    largest = " and ".join(f"{('start_speed', 'end_speed')[index]} up to "
+                           f"{_rounded_down(speeds[index] / worst[index][0], 6)} 1/s" for index in over)
+    largest = f"these limits allow {largest} at {'those ends' if len(over) == 2 else 'that end'}"
+    also = "" if len(over) == 1 else f"; {worst[1 - first][1]}, too"
+    raise Infeasible(f"{worst[first][1]}{also}; {largest}.", **worst[first][2])
 
 
 def _whose(limit, j: int) -> dict:
@@ -63,11 +79,12 @@ def _whose(limit, j: int) -> dict:
     return {"frame": frame} if frame is not None else {"joint": j + 1}
 
 
-def _check_resting_joints(ends, acceleration, start_speed: float, end_speed: float,
-                          scale: float):
+def _resting_excesses(ends, acceleration, speeds, scale: float):
+    """(end index, (speed over the allowed one, text, Infeasible fields)) for each end where a joint that rests
+    there (q' = 0) would accelerate beyond its limit: q̈ = q'' ṡ², so the allowed speed is ṡ / √ratio."""
     if acceleration is None:
         return
-    for label, index, speed in (("start_speed", 0, start_speed), ("end_speed", 1, end_speed)):
+    for label, index, speed in (("start_speed", 0, speeds[0]), ("end_speed", 1, speeds[1])):
         dq, ddq = ends.dq[index], ends.ddq[index]
         resting = np.abs(dq) <= 1e-12 * scale  # against the path's largest q' [rad]
         qdd = ddq * speed**2
@@ -75,12 +92,13 @@ def _check_resting_joints(ends, acceleration, start_speed: float, end_speed: flo
         j = int(np.argmax(ratio))
         if ratio[j] > 1.0:
             bound = acceleration.upper[j] if qdd[j] >= 0 else acceleration.lower[j]
-            raise Infeasible(f"{label} = {speed:g} 1/s makes joint {j + 1}, which rests at s = {ends.s[index]:g} "
-                             f"(q' = 0 there), accelerate at {qdd[j]:.4g} rad/s² (q'' ṡ²), beyond its acceleration "
-                             f"limit {bound:g} rad/s²; the largest {label} it allows is {speed / np.sqrt(ratio[j]):.6g} 1/s.",
-                             limit="acceleration", joint=j + 1, s_interval=(float(ends.s[index]),) * 2,
-                             s_worst=float(ends.s[index]), pose=ends.q[index].copy(),
-                             excess=float(abs(qdd[j]) - abs(bound)))
+            yield index, (float(np.sqrt(ratio[j])),
+                          f"{label} = {speed:g} 1/s makes joint {j + 1}, which rests at s = {ends.s[index]:g} (q' = 0 "
+                          f"there), accelerate at {qdd[j]:.4g} rad/s² (q'' ṡ²), beyond its acceleration limit "
+                          f"{bound:g} rad/s²",
+                          dict(limit="acceleration", joint=j + 1, s_interval=(float(ends.s[index]),) * 2,
+                               s_worst=float(ends.s[index]), pose=ends.q[index].copy(),
+                               excess=float(abs(qdd[j]) - abs(bound))))
 
 
 def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: np.ndarray,
@@ -152,7 +170,8 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
                 at_rest += (f"; at s = {s_worst:.4f} the raise is exactly what gravity and friction need to hold "
                             f"that pose ({100 * held:.1f} % of the limit), so no speed profile can lower it there")
     pose_text = np.array2string(pose, precision=3, separator=", ")
-    boundary = _largest_boundary_speeds(rows, col_lower, col_upper, n_var, z_start, z_end, time_unit, speed_scale)
+    boundary = _largest_boundary_speeds(rows, col_lower, col_upper, n_var, z_start, z_end, time_unit, speed_scale,
+                                        rows_at)
     amount = (f"the limit must rise by {excess:.4g} {unit} ({100 * sigma:.3g} %)" if excess is not None
               else f"the rows must stretch by {100 * sigma:.3g} %")
     also = ""
@@ -283,8 +302,13 @@ def _elastic(rows: LinearRows, labels: np.ndarray, col_lower, col_upper, n_var):
 
 
 def _largest_boundary_speeds(rows: LinearRows, col_lower, col_upper, n_var, z_start, z_end,
-                             unit: TimeUnit, speed_scale: float = 1.0) -> str:
-    """", the largest start_speed the limits allow is …" for each moving end, from an LP that maximises it."""
+                             unit: TimeUnit, speed_scale: float = 1.0, rows_at=None) -> str:
+    """", the largest start_speed the limits allow is …" for each moving end, from an LP that maximises it.
+
+    With ``rows_at`` (jerk limits, viscous friction: ``rows`` leave them out) the speed is the one found on rows
+    linearised at the LP's own answer, again until it stops growing: those tangents are conservative, so the
+    speed is one with which the job plans (on ``rows`` alone it was up to 30 % too high, measured on a Racer3 path
+    with viscous friction). The figure is rounded down."""
     parts = []
     for label, index, value in (("start_speed", 0, z_start), ("end_speed", n_var - 1, z_end)):
         if value is None or np.ndim(value) or value <= 0:  # free, or held with its slope: no one speed to raise
@@ -293,8 +317,29 @@ def _largest_boundary_speeds(rows: LinearRows, col_lower, col_upper, n_var, z_st
         lower[index], upper[index] = 0.0, np.inf
         c = np.zeros(n_var)
         c[index] = 1.0
-        outcome = solve_lp(LinearProgram(c, rows.A, rows.lower, rows.upper, lower, upper))
-        if outcome.x is not None:
-            largest = speed_scale * np.sqrt(unit.z_per_s2(max(outcome.x[index], 0.0)))
-            parts.append(f"the largest {label} the limits allow is {largest:.4g} 1/s")
+
+        def largest(on: LinearRows):
+            x = solve_lp(LinearProgram(c, on.A, on.lower, on.upper, lower, upper)).x
+            return None if x is None else x[:n_var]
+
+        x = largest(rows)
+        if rows_at is not None and x is not None:
+            best = None
+            for _ in range(MAX_RELINEARISATIONS):
+                x = largest(rows_at(x))
+                if x is None or (best is not None and x[index] <= best[index] * (1 + 1e-9)):
+                    break
+                best = x
+            x = best
+        if x is not None:
+            speed = speed_scale * np.sqrt(unit.z_per_s2(max(x[index], 0.0)))
+            parts.append(f"the largest {label} the limits allow is {_rounded_down(speed)} 1/s")
     return ("; " + " and ".join(parts)) if parts else ""
+
+
+def _rounded_down(value: float, digits: int = 4) -> str:
+    """``value`` to ``digits`` significant digits, never above it (a largest allowed value, as printed)."""
+    if value <= 0 or not np.isfinite(value):
+        return f"{value:.{digits}g}"
+    step = 10.0 ** (np.floor(np.log10(value)) - digits + 1)
+    return f"{np.floor(value / step * (1 + 1e-12)) * step:.{digits}g}"

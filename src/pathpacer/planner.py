@@ -631,7 +631,10 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
     node_caps = np.minimum(node_caps, Z_CEILING)
     batches = [state.batch(points, b, family, node_caps, at_points, bounds) for b in np.unique(points.batch)]
     maps = PointMaps.joined([b.maps for b in batches])
-    col_caps = family.column_caps(node_caps)
+    # a B-spline's control points have no caps of their own: next to a rest point of a stretched parameter
+    # (φ′ ≈ φ″ ≈ 0) only the jerk rows bound them, which the sequential scheme's start leaves out (an unbounded
+    # start LP on a Racer3 path refined there, sweep seed 1509)
+    col_caps = np.minimum(family.column_caps(node_caps), Z_CEILING)
     z_start, z_end = (_in_unit(value, unit) for value in family.end_values())
     engine = state.engine(family, bounds, col_caps, z_start, z_end)
     viscous = dynamics is not None and np.any(dynamics.d)

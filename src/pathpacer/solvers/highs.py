@@ -74,7 +74,17 @@ def _answered(highs, time_limit_s, stuck: bool = False):
     fresh.setOptionValue("run_crossover", "off")
     fresh.passModel(highs.getLp())
     fresh.run()
-    return fresh
+    if fresh.getModelStatus() not in _NO_ANSWER:
+        return fresh
+    # the interior point can end in "Unknown" too, without crossover (measured: an infeasible B-spline LP of a
+    # 1e-5 rad Z1 motion, rows with coefficients from 1e-13 to 6e4): HiGHS's own choice, presolved, answers it
+    # (in 0.1 s there; on others it ran into the time limit, so it gets a few seconds)
+    last = _new_highs(min(time_limit_s, 3 * FIRST_TRY_S))
+    last.setOptionValue("presolve", "on")
+    last.setOptionValue("simplex_dual_edge_weight_strategy", -1)
+    last.passModel(highs.getLp())
+    last.run()
+    return last
 
 
 def _outcome(highs, start: float) -> SolverOutcome:
