@@ -212,10 +212,6 @@ def test_a_missing_output_folder_fails_before_planning(tmp_path):
 
 # ------------------------------------------------------------------------------------------- path kinds
 
-def test_task_space_paths_are_reserved_with_a_clear_message():
-    err = invalid(job_dict(path={"task_space": {"frame": "tool0"}}))
-    assert err.key == "path.task_space" and "not supported by job files yet" in str(err)
-
 
 def test_a_named_path_comes_from_pathpacer_paths_and_an_unknown_name_lists_the_known_ones():
     job = pp.Job.from_dict({"robot": "racer3", "path": {"paper": "a"}, "grid": 20})
@@ -233,4 +229,4 @@ def test_every_example_in_the_job_file_docs_is_a_valid_job():
     blocks = [yaml.safe_load(b) for b in re.findall(r"```yaml\n(.*?)```", text, re.S)]
     jobs = [b for b in blocks if isinstance(b, dict) and "path" in b]
     kinds = {pp.Job.from_dict(b).path.kind for b in jobs}
-    assert kinds == {"waypoints_file", "waypoints", "paper"}
+    assert kinds == {"waypoints_file", "waypoints", "paper", "task_space"}

@@ -8,6 +8,8 @@
   reason when the file is malformed);
 - **limits**: ``LimitSpec`` (a number, a per-joint list, ``{max, min}``, or a share such as ``"80%"`` of the
   robot's own limit, for every limit the robot has), ``parse_limit`` and ``resolve_limits``;
+- **frame limits and tool paths**: ``FrameSpec`` (a job's ``limits.frames``), ``ToolPathSpec`` (its
+  ``path.task_space``: lines through points, blended corners, followed through the inverse kinematics);
 - **files**: ``read_waypoints`` (waypoint CSV files), ``paper_path`` (the paper's named paths) and
   ``load_trajectory`` (any trajectory file ``pathpacer check`` and ``plot`` read).
 
@@ -700,6 +702,125 @@ def match_columns(waypoints, names, robot, file, warn: Callable[[str], None]):
     warn(f"warning: the header names of {file} ({', '.join(names)}) are not the joint names of "
          f"{robot.name!r} ({', '.join(robot.joint_names)}); columns are taken in order.")
     return waypoints
+
+
+# ------------------------------------------------------------------------------------------- tool paths
+
+#: a job's tool path (``path.task_space``): straight lines through points with blended corners, followed by one
+#: frame of the robot at the orientation it has in a seed configuration, turned into a joint path by ``pathpacer.ik``
+#: on the seed's branch; the tool's arc length is the path parameter (s = ℓ / L), so a tool-speed limit gives the
+#: constant-speed stretches a weld or a bead needs (docs/job-file.md)
+TOOL_PATH_KEYS = ("frame", "seed", "points", "blend_m")
+
+
+@dataclass(frozen=True)
+class ToolPathSpec:
+    """``points`` (m, 3) [m] in the robot base's axes, joined by straight lines; each interior corner blended by a
+    turn that leaves the line ``blend_m`` [m] before the corner and rejoins it as far after (a number, or one per
+    interior point; C⁴, ``taskspace.ToolPath.polyline``); ``seed`` (n,) [rad] where the IK starts (and whose
+    branch it keeps) and whose orientation of ``frame`` is held along the path; ``frame`` None: the last link of
+    the planned chain, as for ``limits.tool``."""
+
+    points: tuple[tuple[float, float, float], ...]
+    seed: tuple[float, ...]
+    blend_m: float | tuple[float, ...] = 0.0
+    frame: str | None = None
+
+    def describe(self) -> str:
+        return f"a tool path through {len(self.points)} points" + (f" of frame {self.frame!r}" if self.frame else "")
+
+    def plain(self) -> dict:
+        out = {"points": plain(self.points), "seed": plain(self.seed), "blend_m": plain(self.blend_m)}
+        return out if self.frame is None else {"frame": self.frame, **out}
+
+    def build(self, robot, naming: Naming | None = None, key: str = "path.task_space"):
+        """The joint path of ``robot`` that moves the frame along the tool path (``ik.solve_path``); every failure
+        (no robot, a seed of another length, no such frame, a corner without a blend, a point out of reach, a
+        singularity on the way) an InvalidJob naming ``key``."""
+        from .ik import IKOptions, frame_pose, solve_path
+        from .taskspace import ToolOrientation, ToolPath
+
+        naming = naming or Naming()
+        if robot is None:
+            raise InvalidJob(f"{naming(key)}: a tool path needs a robot model (its inverse kinematics); give "
+                             f"{naming.ask('robot.model', 'NAME_OR_URDF')}.", key=key, expected="a robot")
+        if len(self.seed) != robot.n_joints:
+            raise InvalidJob(f"{naming(key + '.seed')}: {len(self.seed)} joint angles, but the robot {robot.name!r} "
+                             f"has {robot.n_joints} joints ({', '.join(robot.joint_names)}); give one angle [rad] "
+                             f"per joint.", key=key + ".seed", expected=f"{robot.n_joints} values",
+                             value=list(self.seed))
+        frame = self.frame if self.frame is not None else default_frame(robot.model)
+        if not robot.model.existFrame(frame):
+            raise InvalidJob(f"{naming(key + '.frame')}: the robot {robot.name!r} has no frame {frame!r}; its frames "
+                             f"are: {', '.join(frame_names(robot.model))}.", key=key + ".frame",
+                             expected="a frame of the robot", value=frame)
+        corner = _first_unblended_corner(np.array(self.points), self.blend_m)
+        if corner is not None:
+            raise InvalidJob(f"{naming(key + '.blend_m')}: the path turns at points[{corner}] and needs a blend there "
+                             f"(a sharp corner stops the tool: its speed must fall to zero); give blend_m [m] > 0, "
+                             f"the distance before and after the corner where the blend leaves and rejoins the "
+                             f"lines.", key=key + ".blend_m", expected="a corner blend [m] > 0",
+                             value=plain(self.blend_m))
+        try:
+            rotation = frame_pose(robot, self.seed, frame)[1][0]
+            tool_path = ToolPath.polyline(np.array(self.points), self.blend_m, ToolOrientation(start=rotation))
+            return solve_path(robot, tool_path, self.seed, IKOptions(frame=frame)).joint_path
+        except InvalidInput as err:
+            message = str(err).removeprefix("ToolPath.polyline: ")
+            raise InvalidJob(f"{naming(key)}: {message}", key=key, expected="a tool path the robot can follow") \
+                from err
+
+
+def _first_unblended_corner(points: np.ndarray, blend_m) -> int | None:
+    """The index of the first interior point where the lines turn with no blend given (None: there is none)."""
+    edges = np.diff(points, axis=0)
+    lengths = np.linalg.norm(edges, axis=1)
+    if points.shape[0] < 3 or np.any(lengths == 0):
+        return None          # ToolPath.polyline says what is wrong with it
+    directions = edges / lengths[:, None]
+    turns = np.einsum("ij,ij->i", directions[:-1], directions[1:]) <= 1 - 1e-14
+    blends = np.broadcast_to(np.asarray(blend_m, dtype=float), turns.shape)
+    unblended = np.flatnonzero(turns & (blends <= 0))
+    return int(unblended[0]) + 1 if unblended.size else None
+
+
+def parse_tool_path(value, key: str, validator: Validator) -> ToolPathSpec:
+    """A ToolPathSpec from job-file data, every failure naming its key (``path.task_space.points[2]``)."""
+    if not isinstance(value, Mapping):
+        validator.fail(key, f"a mapping of a tool path ({', '.join(TOOL_PATH_KEYS)})", value)
+    validator.keys(value, TOOL_PATH_KEYS, f"{key}.")
+    for required in ("points", "seed"):
+        if value.get(required) is None:
+            validator.fail(f"{key}.{required}", {"points": "a list of at least 2 points [x, y, z] [m]",
+                                                 "seed": "the joint angles [rad] where the IK starts"}[required],
+                           None)
+    points = value["points"]
+    if not isinstance(points, (list, tuple)) or len(points) < 2:
+        validator.fail(f"{key}.points", "a list of at least 2 points [x, y, z] [m] in the robot base's axes", points)
+    rows = []
+    for i, point in enumerate(points):
+        if not isinstance(point, (list, tuple)) or len(point) != 3:
+            validator.fail(f"{key}.points[{i}]", "a point [x, y, z] [m]: three numbers", point)
+        rows.append(tuple(validator.number(x, f"{key}.points[{i}][{j}]", "a coordinate [m] (a number)")
+                          for j, x in enumerate(point)))
+    seed = value["seed"]
+    if not isinstance(seed, (list, tuple)) or not seed:
+        validator.fail(f"{key}.seed", "a list of joint angles [rad], one per planned joint", seed)
+    seed = tuple(validator.number(x, f"{key}.seed[{i}]", "a joint angle [rad] (a number)") for i, x in enumerate(seed))
+    blend = 0.0
+    given = value.get("blend_m")
+    expected = "a corner blend [m] > 0: one number, or a list with one per interior point"
+    if isinstance(given, (list, tuple)):
+        if len(given) != len(rows) - 2:
+            validator.fail(f"{key}.blend_m", f"{expected} ({len(rows) - 2} here)", given)
+        blend = tuple(validator.number(b, f"{key}.blend_m[{i}]", expected, low=0.0, low_open=True)
+                      for i, b in enumerate(given))
+    elif given is not None:
+        blend = validator.number(given, f"{key}.blend_m", expected, low=0.0, low_open=True)
+    frame = None
+    if value.get("frame") is not None:
+        frame = validator.text(value["frame"], f"{key}.frame", "the name of a frame of the robot model")
+    return ToolPathSpec(tuple(rows), seed, blend, frame)
 
 
 def paper_path(name: str, robot, naming: Naming | None = None, key: str = "path.paper") -> JointPath:

@@ -24,9 +24,9 @@ import numpy as np
 
 from .errors import InvalidInput, VerificationFailed
 from .export import TRAJECTORY_FORMATS
-from .inputs import (MAX_GRID_INTERVALS, InvalidJob, LimitSpec, Naming, PayloadSpec, RobotSpec, Validator,
-                     check_joint_count, load_robot, match_columns, paper_path, parse_frame_spec, parse_limit,
-                     plain, read_waypoints, resolve_limits, robot_model)
+from .inputs import (MAX_GRID_INTERVALS, InvalidJob, LimitSpec, Naming, PayloadSpec, RobotSpec, ToolPathSpec,
+                     Validator, check_joint_count, load_robot, match_columns, paper_path, parse_frame_spec,
+                     parse_limit, parse_tool_path, plain, read_waypoints, resolve_limits, robot_model)
 from .kinds import JOINT_KINDS
 from .limits import Limits
 from .path import WAYPOINT_SHAPES, JointPath
@@ -75,7 +75,8 @@ def _raise_unless_passed(result, samples, findings=None):
 @dataclass(frozen=True)
 class PathSpec:
     """One of: ``waypoints_file`` (CSV, one row per waypoint), ``waypoints`` (m, n) [rad] inline, ``paper``
-    (a named path of ``pathpacer.paths.paper``). ``s``: the waypoints' path parameters (default: chord length)."""
+    (a named path of ``pathpacer.paths.paper``), ``task_space`` (a tool path, ``inputs.ToolPathSpec``).
+    ``s``: the waypoints' path parameters (default: chord length)."""
 
     kind: str
     waypoints_file: Path | None = None
@@ -83,12 +84,15 @@ class PathSpec:
     paper: str | None = None
     s: tuple[float, ...] | None = None
     shape: str = "quintic"      # of the interpolant through waypoints: quintic or monotone (JointPath.from_waypoints)
+    task_space: ToolPathSpec | None = None   # a tool path: lines through points, blended corners
 
     def describe(self) -> str:
         if self.kind == "waypoints_file":
             return f"waypoints from {self.waypoints_file}"
         if self.kind == "waypoints":
             return f"{len(self.waypoints)} inline waypoints"
+        if self.kind == "task_space":
+            return self.task_space.describe()
         return f"paper path {self.paper!r}"
 
 
@@ -206,6 +210,8 @@ class Job:
         names = list(robot.joint_names) if robot is not None else None
         if spec.kind == "paper":
             return paper_path(spec.paper, robot, naming)
+        if spec.kind == "task_space":
+            return spec.task_space.build(robot, naming)
         if spec.kind == "waypoints_file":
             waypoints, header = read_waypoints(spec.waypoints_file, naming)
             if robot is not None:
@@ -378,6 +384,8 @@ class Job:
             path["waypoints_file"] = str(self.path.waypoints_file)
         elif self.path.kind == "waypoints":
             path["waypoints"] = [list(row) for row in self.path.waypoints]
+        elif self.path.kind == "task_space":
+            path["task_space"] = self.path.task_space.plain()
         else:
             path["paper"] = self.path.paper
         if self.path.s is not None:
@@ -515,8 +523,8 @@ class _Reader(Validator):
 
         robot = self.robot(data["robot"], base) if data.get("robot") is not None else None
         if data.get("path") is None:
-            self.fail("path", "a path: a mapping with one of waypoints_file, waypoints, paper (or the flag "
-                      "--waypoints FILE.csv)", data.get("path"))
+            self.fail("path", "a path: a mapping with one of waypoints_file, waypoints, paper, task_space (or the "
+                      "flag --waypoints FILE.csv)", data.get("path"))
         path = self.path(data["path"], base)
         limits = self.limits(data.get("limits"))
         changes: dict[str, Any] = {"frames": self.frames(data.get("limits"))}
@@ -638,17 +646,19 @@ class _Reader(Validator):
 
     def path(self, value, base: Path) -> PathSpec:
         if not isinstance(value, Mapping):
-            self.fail("path", "a mapping with one of waypoints_file, waypoints, paper", value)
+            self.fail("path", "a mapping with one of waypoints_file, waypoints, paper, task_space", value)
         self.keys(value, _PATH_KEYS, "path.")
         kinds = [kind for kind in PATH_KINDS if value.get(kind) is not None]
         if len(kinds) != 1:
-            self.fail("path", "exactly one of path.waypoints_file, path.waypoints, path.paper", dict(value))
+            self.fail("path", "exactly one of path.waypoints_file, path.waypoints, path.paper, path.task_space",
+                      dict(value))
         kind = kinds[0]
         if kind == "task_space":
-            raise InvalidJob(f"{self.naming('path.task_space')}: task-space paths are not supported by job files yet; "
-                             f"give joint waypoints (path.waypoints or path.waypoints_file) or a named path "
-                             f"(path.paper).", key="path.task_space", expected="not supported yet",
-                             value=value["task_space"])
+            for other in ("s", "shape"):
+                if value.get(other) is not None:
+                    self.fail(f"path.{other}", f"no {other} with a tool path (its s is the tool's arc length)",
+                              value[other])
+            return PathSpec(kind, task_space=parse_tool_path(value[kind], "path.task_space", self))
         s = self.parameters(value["s"]) if value.get("s") is not None else None
         shape = self.choice(value["shape"], "path.shape", WAYPOINT_SHAPES) if value.get("shape") is not None \
             else "quintic"

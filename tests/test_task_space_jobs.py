@@ -1,0 +1,91 @@
+"""Tool paths in job files (path.task_space): lines through points with blended corners, followed by a frame of
+the robot through its inverse kinematics; with a tool-speed limit the tool runs its lines at that speed.
+Checked against the geometry itself: forward kinematics of the exported joint positions."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import pathpacer as pp
+from pathpacer.cli import main
+from pathpacer.frame_kinematics import FrameKinematics
+from pathpacer.ik import frame_pose
+from pathpacer.inputs import InvalidJob
+from pathpacer.taskspace import ToolOrientation, ToolPath
+
+SEAM = Path(__file__).resolve().parents[1] / "examples" / "ur5" / "seam.yaml"
+
+
+@pytest.fixture(scope="module")
+def seam(tmp_path_factory):
+    """examples/ur5/seam.yaml planned from the command line: its job, samples and robot."""
+    folder = tmp_path_factory.mktemp("seam")
+    shutil.copy(SEAM, folder / "seam.yaml")
+    assert main(["plan", str(folder / "seam.yaml"), "--quiet"]) == 0
+    job = pp.Job.load(folder / "seam.yaml")
+    return job, pp.SampledTrajectory.load(folder / "seam.csv"), job.load_robot(), folder
+
+
+def test_the_exported_joint_positions_put_the_tool_on_its_lines_and_blends_at_the_seeds_orientation(seam):
+    job, samples, robot, _ = seam
+    spec = job.path.task_space
+    _, rotation = frame_pose(robot, spec.seed, "tool0")
+    geometry = ToolPath.polyline(np.array(spec.points), spec.blend_m, ToolOrientation(start=rotation[0]))
+    positions, rotations = frame_pose(robot, samples.q, "tool0")
+    assert np.abs(positions - geometry(samples.s)).max() < 1e-6                       # [m]
+    assert np.abs(rotations - rotation[0]).max() < 1e-6
+    assert np.allclose(positions[[0, -1]], np.array(spec.points)[[0, -1]], atol=1e-9)
+
+
+def test_the_tool_runs_its_lines_at_the_speed_limit_and_never_above_it(seam, capsys):
+    _, samples, robot, folder = seam
+    p = FrameKinematics(robot, "tool0").positions(samples.q)
+    speed = np.linalg.norm(np.diff(p, axis=0), axis=1) / np.diff(samples.t)
+    assert speed.max() <= 0.25 * (1 + 1e-3)
+    assert np.mean(speed >= 0.25 * (1 - 1e-3)) > 0.7     # 74 %: slower only to start, stop and turn at 2 m/s²
+    assert main(["check", str(folder / "seam.csv"), "--job", str(folder / "seam.yaml")]) == 0
+    assert "linear acceleration norm" in capsys.readouterr().out
+
+
+def test_a_tool_path_job_gives_itself_back():
+    job = pp.Job.load(SEAM)
+    again = pp.Job.from_dict(job.to_dict())
+    assert again.path == job.path and again.to_dict() == job.to_dict() and again.path.task_space.blend_m == 0.03 and "tool path through 4 points" in \
+        job.path.describe()
+
+
+@pytest.mark.parametrize("change, key, message", [
+    (lambda d: d.pop("robot"), "path.task_space", "needs a robot model"),
+    (lambda d: d["path"]["task_space"].update(seed=[0.0, 1.0]), "path.task_space.seed", "2 joint angles, but the "
+                                                                                      "robot 'ur5_robot' has 6"),
+    (lambda d: d["path"]["task_space"].update(frame="tool"), "path.task_space.frame", "no frame 'tool'.*tool0"),
+    (lambda d: d["path"]["task_space"].pop("blend_m"), "path.task_space.blend_m", r"turns at points\[1\] and needs "
+                                                                                  r"a blend"),
+    (lambda d: d["path"]["task_space"].update(blend_m=[0.03]), "path.task_space.blend_m", "one per interior point "
+                                                                                          r"\(2 here\)"),
+    (lambda d: d["path"]["task_space"].update(points=[[0.474, 0.109, 0.432], [1.5, 0.109, 0.432]]),
+     "path.task_space", "leaves the reachable workspace at s = "),
+    (lambda d: d["path"]["task_space"].update(points=[[0.474, 0.109, 0.432], [0.474, 0.109]]),
+     r"path.task_space.points[1]", "three numbers"),
+    (lambda d: d["path"]["task_space"].update(point=[0, 0, 0]), "path.task_space.point", "did you mean"),
+    (lambda d: d["path"].update(shape="monotone"), "path.shape", "no shape with a tool path"),
+])
+def test_a_bad_tool_path_names_its_key(change, key, message):
+    import yaml
+    data = yaml.safe_load(SEAM.read_text())
+    data.pop("output")
+    change(data)
+    with pytest.raises(InvalidJob, match=message) as caught:
+        pp.Job.from_dict(data).plan()
+    assert caught.value.key == key and str(caught.value).startswith(key)
+
+
+def test_the_docs_show_the_shipped_seam():
+    import yaml
+    text = (SEAM.parents[2] / "docs" / "job-file.md").read_text(encoding="utf-8")
+    shown = text.split("[examples/ur5/seam.yaml](../examples/ur5/seam.yaml)", 1)[1].split("```yaml\n", 1)[1]
+    assert yaml.safe_load(shown.split("```", 1)[0]) == yaml.safe_load(SEAM.read_text())
