@@ -69,3 +69,19 @@ def test_verify_refuses_a_path_stretched_otherwise_than_the_profile(resting):
         pp.verify(result.path, linear.profile, linear.limits, ROBOT)
     # a plan on the user's own parameter (piecewise linear) is checked on the user's path as before
     assert ratios(pp.verify(path, linear.profile, linear.limits, ROBOT)) == pytest.approx(ratios(linear.report))
+
+
+@pytest.mark.parametrize("ends", [dict(start_acceleration="free", end_acceleration="free"),
+                                  dict(end_speed=0.5, end_acceleration=-0.3), dict(start_acceleration=0.5),
+                                  dict(start_speed=0.3, end_speed=0.4)],
+                         ids=["free ends", "given end state", "given acceleration from rest", "moving ends"])
+def test_the_users_path_checks_every_kind_of_end_as_the_plan_did(ends):
+    # each kind of end stretches the parameter (or not) in its own way; the user's path in s with the plan's
+    # profile must be read on the same q(φ(σ)) the plan checked, and result.verify() agree with both
+    path = random_racer3_path(5)
+    result = pp.plan(path, LIMITS, robot=ROBOT, method="bspline", grid=60, **ends)
+    mine, again = pp.verify(path, result.profile, result.limits, ROBOT), result.verify()
+    assert mine.passed and again.passed
+    assert ratios(mine) == pytest.approx(ratios(result.report), rel=1e-9, abs=1e-12)
+    assert ratios(again) == pytest.approx(ratios(result.report), rel=1e-9, abs=1e-12)
+    assert [c.s for c in mine.checks] == pytest.approx([c.s for c in result.report.checks], abs=1e-12)
