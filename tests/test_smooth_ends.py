@@ -142,6 +142,19 @@ def test_the_time_law_is_exact_inside_a_span_whose_end_z_is_tiny_but_positive(ep
     assert profile.duration_s == pytest.approx(exact[-1], abs=1e-11)
 
 
+def test_the_time_law_is_exact_where_z_dips_inside_a_span():
+    # z falls to a quarter of both ends' values inside the one span [0.4, 0.6] (a knot span, as in a plan):
+    # 12 Gauss points over it were off by 2.4e-7 of the duration; split at the lowest point, each side graded
+    from scipy.integrate import quad
+    basis = BSplineBasis(0.0, 1.0, 8, 3)
+    profile = BSplineProfile(basis, np.array([1, 1, 1, 0, 0, 1, 1, 1.0]), np.linspace(0, 1, 6), spans_per_interval=1)
+    z = basis.spline(profile.p)
+    assert z(0.5) <= 0.25 * min(z(0.4), z(0.6)) + 1e-15
+    pieces = [(0, 0.2), (0.2, 0.4), (0.4, 0.5), (0.5, 0.6), (0.6, 0.8), (0.8, 1)]
+    reference = sum(quad(lambda s: 1 / np.sqrt(z(s)), lo, hi, epsabs=0, epsrel=1e-13)[0] for lo, hi in pieces)
+    assert profile.duration_s == pytest.approx(reference, rel=1e-13)
+
+
 def test_issue9_class1_positions_near_a_slow_moving_end_follow_the_profile():
     # sweep seed 18 (benchmarks/sweep.py): Z1, quintic path, no jerk limit, bspline N = 142, end speed 0.0021 1/s:
     # the time law's step of 3.5e-5 s in the last span made the exported positions jump (finite-difference

@@ -267,7 +267,8 @@ class BSplineProfile:
     spans of a grid interval (how 1, 2, 4 and 8 spans compare: docs/methods.md). Where z at one end of a span
     (or of the part of a span up to s) is below half its largest there, the span is integrated on pieces
     halving towards that end, as many as make z change by less than a factor 1.25 on the innermost one, so
-    that t(s) is exact to rounding wherever z is positive, however small. Where z vanishes at that end, the
+    that t(s) is exact to rounding wherever z is positive, however small (a span where z dips below half of
+    both ends is split at its lowest point first). Where z vanishes at that end, the
     innermost piece takes the exact time of z's degree-2 Taylor polynomial there: finite where z ≈ c·s (the
     motion starts or stops), infinite where z and z' both vanish (z ≈ c s²): the motion never gets across
     (``stalled_intervals``), instead of a finite number that a quadrature would make of it.
@@ -344,11 +345,25 @@ class BSplineProfile:
         z = self.z_at(s)
         za, zb = self.z_at(a), self.z_at(b)
         large = np.maximum(np.maximum(za, zb), z.max(axis=-1))
-        graded = (np.minimum(za, zb) < GRADED_BELOW * large) & (b > a)
+        # z dipping inside a span well below both ends: split at its lowest point, each part graded towards it
+        dip = (z.min(axis=-1) < GRADED_BELOW * np.minimum(za, zb)) & (b > a)
+        graded = (np.minimum(za, zb) < GRADED_BELOW * large) & (b > a) & ~dip
         time = np.array(_integrate(weights, z), dtype=float)
         if graded.any():
             time[graded] = self._graded_time(a[graded], b[graded], large[graded])
+        if dip.any():
+            low = self._lowest(a[dip], b[dip], np.take_along_axis(s[dip], z[dip].argmin(axis=-1)[:, None], -1)[:, 0])
+            time[dip] = self._span_time(a[dip], low) + self._span_time(low, b[dip])
         return time
+
+    def _lowest(self, a, b, s):
+        """The lowest point of z in each span [a, b] from a point ``s`` near it (Newton steps on z′ = 0, kept in
+        the span and only where they lower z)."""
+        for _ in range(8):
+            with np.errstate(divide="ignore", invalid="ignore"):
+                step = np.clip(s - self.dz_at(s) / self.d2z_at(s), a, b)
+            s = np.where(np.isfinite(step) & (self.z_at(step) <= self.z_at(s)), step, s)
+        return s
 
     def _graded_time(self, a, b, large) -> np.ndarray:
         """∫ ds/√z over spans [a, b] (M,) whose largest z is ``large``, on pieces halving towards the end with
