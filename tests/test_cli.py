@@ -386,3 +386,16 @@ def test_an_internal_error_exits_4_with_a_message_and_no_traceback(monkeypatch, 
     err = capsys.readouterr().err
     assert code == 4
     assert err.startswith("error: internal error (RuntimeError: simulated bug)") and "Traceback" not in err
+
+
+def test_the_solver_flag_sets_the_job_key_and_a_wrong_one_exits_2_naming_the_flag(tmp_path, capsys, monkeypatch):
+    from pathpacer import planner
+    asked = []
+    plan = planner.plan
+    monkeypatch.setattr(planner, "plan", lambda *args, **kwargs: asked.append(kwargs["solver"]) or plan(*args, **kwargs))
+    monkeypatch.chdir(tmp_path)
+    code, out, err = run(capsys, "plan", write_job(tmp_path), "--solver", "highs")
+    assert code == 0, err
+    assert asked == ["highs"]
+    code, _, err = run(capsys, "plan", write_job(tmp_path), "--method", "socp", "--solver", "highs")
+    assert code == 2 and "--solver" in err and "'clarabel'" in err, err

@@ -234,3 +234,31 @@ def test_every_example_in_the_job_file_docs_is_a_valid_job():
     jobs = [b for b in blocks if isinstance(b, dict) and "path" in b]
     kinds = {pp.Job.from_dict(b).path.kind for b in jobs}
     assert kinds == {"waypoints_file", "waypoints", "paper"}
+
+
+def test_the_solver_key_picks_the_backend_and_round_trips(monkeypatch):
+    from pathpacer import planner
+    asked = []
+    plan = planner.plan
+    monkeypatch.setattr(planner, "plan", lambda *args, **kwargs: asked.append(kwargs["solver"]) or plan(*args, **kwargs))
+    exact = pp.Job.from_dict(job_dict(solver="highs"))
+    greedy = pp.Job.from_dict(job_dict())
+    assert exact.to_dict()["solver"] == "highs" and "solver" not in greedy.to_dict()
+    assert pp.Job.from_dict(exact.to_dict()) == exact
+    exact_plan, greedy_plan = exact.plan(), greedy.plan()
+    assert asked == ["highs", None]
+    # the exact LP's optimum is never slower than the greedy one (docs/methods.md: within 0.14 % at N = 100)
+    assert exact_plan.duration_s <= greedy_plan.duration_s * (1 + 1e-9)
+    assert exact_plan.duration_s == pytest.approx(greedy_plan.duration_s, rel=2e-3)
+
+
+@pytest.mark.parametrize("changes, named", [
+    ({"solver": "gurobi"}, ["solver", "'reachability'", "'highs'", "'clarabel'"]),
+    ({"solver": "clarabel"}, ["solver", "method 'linear'", "'reachability' or 'highs'"]),
+    ({"method": "socp", "solver": "highs"}, ["solver", "method 'socp'", "'clarabel'"]),
+    ({"options": {"solver": "highs"}}, ["options.solver", "top level"]),
+])
+def test_a_solver_that_does_not_serve_the_method_is_refused_with_those_that_do(changes, named):
+    message = str(invalid(job_dict(**changes)))
+    for text in named:
+        assert text in message, message

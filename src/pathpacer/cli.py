@@ -32,6 +32,7 @@ from .kinds import FRAME_KINDS, JOINT_KINDS
 from .limits import UNITS, Limits, against, joint_label
 from .path import WAYPOINT_SHAPES
 from .planner import METHODS, ROW_RULES
+from .solvers import BACKENDS
 from .progress import Progress
 
 __all__ = ["main", "check_samples", "read_waypoints", "load_robot", "load_trajectory", "format_findings",
@@ -49,7 +50,7 @@ TOOL_FLAGS = {name: kind.spelling.flag for name, kind in FRAME_KINDS.items() if 
 #: as the text given (the job validates it).
 FLAG_KEYS = {"--robot": "robot.model", "--waypoints": "path.waypoints_file", "--path": "path.paper",
              "--paper-path": "path.paper",
-             "--method": "method", "--grid": "grid", "--row-rule": "row_rule", "--tolerance": "tolerance",
+             "--method": "method", "--solver": "solver", "--grid": "grid", "--row-rule": "row_rule", "--tolerance": "tolerance",
              "--start-speed": "start_speed", "--end-speed": "end_speed",
              "--start-acceleration": "start_acceleration", "--end-acceleration": "end_acceleration",
              "--stop-at": "stops", "--stop-at-waypoint": "stops", "--dwell": "dwell_s",
@@ -67,7 +68,10 @@ ROBOT_FLAGS = ("--joints", "--lock", "--joint-limits", "--payload", "--gravity",
 #: flags whose value is a file name: made absolute from the working directory (a job file's folder must
 #: not change their meaning)
 FILE_FLAGS = ("--waypoints", "--out", "--plot", "--joint-limits")
-METHOD_HELP = {"linear": "the paper's max-speed LP, piecewise-linear z (HiGHS)",
+SOLVER_HELP = {"reachability": "linear's default, compiled, O(N), within 0.14 %% of the LP's optimum at N = 100",
+               "highs": "bspline's default; for linear the LP's exact optimum",
+               "clarabel": "socp's default"}
+METHOD_HELP = {"linear": "the paper's max-speed LP, piecewise-linear z (reachability; --solver highs: HiGHS)",
                "socp": "the min-time SOCP baseline (Clarabel)",
                "bspline": "B-spline z, smooth: the method for jerk limits"}
 #: Linux's limit on one command-line argument (MAX_ARG_STRLEN): `ros2 topic pub ... "$(cat file.yaml)"` fails beyond
@@ -533,6 +537,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--method", choices=METHODS,
                    help="; ".join(f"{m}: {METHOD_HELP.get(m, 'see docs/methods.md')}" for m in METHODS)
                         + " (default: linear) [method]")
+    p.add_argument("--solver", choices=tuple(BACKENDS),
+                   help="the solver backend (pathpacer.solvers): " + "; ".join(
+                       f"{name}: {SOLVER_HELP[name]}" for name in BACKENDS) + " [solver]")
     p.add_argument("--grid", metavar="N",
                    help="number of grid intervals along the path (default: 100) [grid]")
     _add_limit_flags(p, "plan")

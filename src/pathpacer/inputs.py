@@ -29,7 +29,7 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
-from .errors import InvalidInput
+from .errors import InvalidInput, SolverNotFound
 from .export import is_number
 from .frame_kinematics import default_frame, frame_names
 from .frame_limits import FrameLimits, PathTable
@@ -37,6 +37,7 @@ from .kinds import FRAME_KINDS, JOINT_KINDS
 from .limits import Limits, units
 from .path import JointPath
 from .planner import MAX_GRID
+from .solvers import BACKENDS, load
 
 #: Largest number of grid intervals a job may ask for: far beyond any useful grid (N = 1000 is already fine),
 #: small enough that the problem fits in memory.
@@ -161,6 +162,20 @@ class Validator:
     def choice(self, value, key: str, allowed) -> str:
         if not isinstance(value, str) or value not in allowed:
             self.fail(key, f"one of {', '.join(map(repr, allowed))}", value)
+        return value
+
+    def solver(self, value, key: str, method: str) -> str:
+        """The name of a solver backend (pathpacer.solvers.BACKENDS) that serves ``method`` and is installed."""
+        serving = tuple(name for name, backend in BACKENDS.items() if method in backend.methods)
+        if not isinstance(value, str) or value not in BACKENDS:
+            self.fail(key, f"a solver: one of {', '.join(map(repr, BACKENDS))}", value)
+        if value not in serving:
+            self.fail(key, f"a solver of method {method!r}: {' or '.join(map(repr, serving))}", value)
+        try:
+            load(value)
+        except SolverNotFound as err:
+            raise InvalidJob(f"{self.naming(key)}: {err}", key=key, expected="an installed solver", value=value) \
+                from err
         return value
 
     def file(self, value, key: str, base: Path, formats=None) -> Path:

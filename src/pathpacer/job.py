@@ -43,7 +43,7 @@ DEFAULT_DT_S = 1e-3
 #: counted in ns, and a step near 1 ns would be rounded away).
 MIN_DT_S = 1e-6
 
-_TOP_KEYS = ("robot", "path", "limits", "method", "grid", "row_rule", "tolerance", "start_speed", "end_speed",
+_TOP_KEYS = ("robot", "path", "limits", "method", "solver", "grid", "row_rule", "tolerance", "start_speed", "end_speed",
              "start_acceleration", "end_acceleration", "stops", "dwell_s", "options", "output")
 _STOP_KEYS = ("s", "waypoint", "dwell_s")
 _ROBOT_KEYS = ("model", "coulomb_friction", "viscous_friction", "joints", "locked", "joint_limits", "payload",
@@ -52,7 +52,7 @@ _PAYLOAD_KEYS = ("mass_kg", "com_m", "inertia", "frame")
 _PATH_KEYS = PATH_KINDS + ("s", "shape")
 _OUTPUT_KEYS = ("dt_s", "rate_hz", "trajectory", "plot", "frame_id", "with_effort")
 #: the plan() arguments with a key of their own; ``options`` passes any other keyword of plan() through
-_OWN_PLAN_ARGUMENTS = ("path", "limits", "robot", "method", "grid", "start_speed", "end_speed", "row_rule",
+_OWN_PLAN_ARGUMENTS = ("path", "limits", "robot", "method", "solver", "grid", "start_speed", "end_speed", "row_rule",
                        "tolerance", "progress", "start_acceleration", "end_acceleration", "stops", "dwell_s")
 
 
@@ -135,6 +135,7 @@ class Job:
     limits: Mapping[str, LimitSpec] = field(default_factory=dict)
     frames: tuple = ()    # FrameSpec of each frame point's Cartesian limits (limits.tool, then limits.frames)
     method: str = "linear"
+    solver: str | None = None   # the backend by name (pathpacer.solvers.BACKENDS); None: the method's default
     grid: int | tuple[float, ...] = 100
     row_rule: str = "safe"
     tolerance: float = 1e-3
@@ -252,7 +253,7 @@ class Job:
         limits = self.resolve_limits(robot, path.n_joints)
         self._check_limits_fit(limits, robot)
         stops, dwell = self._stops(path)
-        return plan(path, limits, robot=robot, method=self.method, grid=_grid_argument(self.grid),
+        return plan(path, limits, robot=robot, method=self.method, solver=self.solver, grid=_grid_argument(self.grid),
                     start_speed=self.start_speed, end_speed=self.end_speed, row_rule=self.row_rule,
                     tolerance=self.tolerance, start_acceleration=self.start_acceleration,
                     end_acceleration=self.end_acceleration, stops=stops, dwell_s=dwell, **dict(self.options),
@@ -391,6 +392,8 @@ class Job:
                 out["limits"]["frames"] = [spec.plain() for spec in self.frames]
         out.update(method=self.method, grid=plain(self.grid), row_rule=self.row_rule, tolerance=self.tolerance,
                    start_speed=self.start_speed, end_speed=self.end_speed)
+        if self.solver is not None:
+            out["solver"] = self.solver
         for key in ("start_acceleration", "end_acceleration"):
             if getattr(self, key) is not None:
                 out[key] = getattr(self, key)
@@ -522,6 +525,8 @@ class _Reader(Validator):
         changes: dict[str, Any] = {"frames": self.frames(data.get("limits"))}
         if "method" in data:
             changes["method"] = self.choice(data["method"], "method", METHODS)
+        if data.get("solver") is not None:
+            changes["solver"] = self.solver(data["solver"], "solver", changes.get("method", "linear"))
         if "grid" in data:
             changes["grid"] = self.grid(data["grid"])
         if "row_rule" in data:
