@@ -129,22 +129,40 @@ def test_frame_limits_need_a_robot_and_a_frame_it_has(racer3):
         pp.plan(path, pp.Limits(frames=[pp.FrameLimits("tool0", linear_speed=0.1)]), robot=racer3)
 
 
+def model_speed(robot, samples, frame: str) -> np.ndarray:
+    """The frame's chord speeds [m/s] between samples by Pinocchio's own forward kinematics of the model
+    configurations of the sampled angles (robot.configuration), not through pathpacer's frame kinematics."""
+    import pinocchio
+    model, data = robot.model, robot.model.createData()
+    frame_id = model.getFrameId(frame)
+    positions = []
+    for q in robot.configuration(samples.q):
+        pinocchio.framesForwardKinematics(model, data, q)
+        positions.append(data.oMf[frame_id].translation.copy())
+    return np.linalg.norm(np.diff(positions, axis=0), axis=1) / np.diff(samples.t)
+
+
 def test_frame_limits_on_a_robot_with_continuous_joints_hold_by_pinocchios_own_kinematics():
     """A Kinova arm whose joints 1, 4 and 6 are continuous ((cos, sin) pairs in the model's q): the end effector's
-    speed limit binds and holds, recomputed from Pinocchio's forward kinematics of the sampled angles' model
-    configurations (once a crash: the planned angles were handed to the model as its configuration)."""
-    import pinocchio
+    speed limit binds and holds (once a crash: the planned angles were handed to the model as its configuration)."""
     robot = pp.Robot.from_urdf(pp.robots.example_robot_data("kinova_description/robots/kinova.urdf"),
                                joints=[f"j2s6s200_joint_{i}" for i in range(1, 7)])
     assert robot.joint_kinds.count("continuous") == 3 and robot.model.nq == 9
     path = pp.JointPath.from_waypoints(np.array([[0.0, 2.9, 1.3, -2.0, 1.4, 0.0], [0.8, 3.2, 1.0, -1.5, 1.2, 0.5]]))
     limits = pp.Limits(acceleration=50.0, frames=[pp.FrameLimits("j2s6s200_end_effector", linear_speed=0.05)])
-    samples = pp.plan(path, limits, robot=robot).sample(1e-3)
-    model, data = robot.model, robot.model.createData()
-    frame = model.getFrameId("j2s6s200_end_effector")
-    positions = []
-    for q in robot.configuration(samples.q):
-        pinocchio.framesForwardKinematics(model, data, q)
-        positions.append(data.oMf[frame].translation.copy())
-    speed = np.linalg.norm(np.diff(positions, axis=0), axis=1) / np.diff(samples.t)
+    speed = model_speed(robot, pp.plan(path, limits, robot=robot).sample(1e-3), "j2s6s200_end_effector")
     assert 0.05 * (1 - 1e-3) <= speed.max() <= 0.05 * (1 + 1e-3)
+
+
+def test_frame_limits_hold_when_the_joints_are_planned_in_another_order_than_the_models():
+    """A Panda planned with its joints in the user's order (3, 1, 2, 4, …): the hand's speed limit holds by the
+    model's own kinematics (it was 22 % over, unseen by the dense check, which used the same wrong kinematics:
+    the planned angles were read in the model's order)."""
+    urdf = pp.robots.example_robot_data("panda_description/urdf/panda.urdf")
+    robot = pp.Robot.from_urdf(urdf, joints=["panda_joint3", "panda_joint1", "panda_joint2"] +
+                               [f"panda_joint{i}" for i in range(4, 8)])
+    path = pp.JointPath.from_waypoints(np.array([[0.0, 0.0, -0.6, -2.2, 0.0, 1.6, 0.8],
+                                                 [0.4, 0.9, -0.2, -1.6, 0.3, 1.9, 1.2]]))
+    limits = pp.Limits(acceleration=10.0, frames=[pp.FrameLimits("panda_hand", linear_speed=0.2)])
+    speed = model_speed(robot, pp.plan(path, limits, robot=robot).sample(1e-3), "panda_hand")
+    assert 0.2 * (1 - 1e-3) <= speed.max() <= 0.2 * (1 + 1e-3)
