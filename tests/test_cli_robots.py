@@ -46,13 +46,16 @@ def test_plan_and_check_a_panda_from_its_unmodified_urdf(tmp_path, waypoints, ca
     code, out, err = run(["check", out_file, "--robot", URDF, "--joint-limits", LIMITS, "--payload", "1.5,0,0,0.1",
                           "--max-acceleration", "80%"], capsys)
     assert code == 0, out + err
-    assert "check passed" in out and "position" in out and "names the joints panda_joint1" in err
-    # without the payload the recomputed torque is lower: the check used it
+    assert "check passed" in out and "position" in out and "records the robot it was planned for" in err
+    assert "robot        ok: the one planned for: 'panda', 7 joints planned" in out
+    # without --payload the file's own payload is taken: the same torque; with another one the check fails
     torque_with = float(out.split("torque")[1].split("%")[0])
     _, out, _ = run(["check", out_file, "--robot", URDF, "--joint-limits", LIMITS], capsys)
-    assert float(out.split("torque")[1].split("%")[0]) < torque_with - 1.0
+    assert float(out.split("torque")[1].split("%")[0]) == torque_with
     # the datasheet acceleration (not 80 % of it) checked: 80 % used
     assert "acceleration    80.0" in out
+    code, out, _ = run(["check", out_file, "--robot", URDF, "--payload", "0.5,0,0,0.1"], capsys)
+    assert code == 1 and "DIFFERENT" in out and "payload 1.5 kg at (0, 0, 0.1) m in panda_link7 in the plan" in out
 
 
 def test_check_finds_positions_outside_the_range(tmp_path, capsys):
@@ -81,8 +84,12 @@ def test_a_share_needs_the_limit_and_says_where_to_give_it(waypoints, capsys):
     (["--lock", "panda_finger_joint1"], ["--lock", "NAME=POSITION"]),
     (["--joints", ARM, "--lock", "panda_finger_joint1=0.5"], ["--lock", "outside its range [0, 0.04] m"]),
     (["--joint-limits", "nowhere.yaml"], ["--joint-limits", "nowhere.yaml"]),
-    (["--payload", "0,1"], ["--payload", "mass,x,y,z"]),
-    (["--joints", ARM, "--payload", "2,0,0,0.1,5"], ["--payload"]),
+    (["--payload", "0,1"], ["--payload", "MASS[,X,Y,Z[,IXX,", "2 numbers given: 1, 4 or 10"]),
+    (["--joints", ARM, "--payload", "2,0,0,0.1,5"], ["--payload", "5 numbers given", "got 2,0,0,0.1,5"]),
+    (["--joints", ARM, "--payload", "2,0,0,0.1,1,2,0,1,0,1"], ["--payload", "(1, 2, 0, 1, 0, 1) kg·m²",
+                                                               "positive semi-definite"]),
+    (["--joints", ARM, "--payload", "2,0,0,0.1@gripper"], ["--payload", "no frame 'gripper'", "panda_hand"]),
+    (["--joints", ARM, "--payload", "2,0,0,0.1@"], ["--payload", "a link name after @"]),
     (["--gravity", "0,9.81"], ["--gravity", "three numbers"]),
 ])
 def test_bad_robot_flags_name_the_flag(waypoints, capsys, flags, words):
@@ -155,3 +162,4 @@ def test_the_panda_job_example_plans_and_its_trajectory_passes_the_check(tmp_pat
     assert command[0] == "pathpacer"
     code, out, err = run(command[1:], capsys)
     assert code == 0 and "check passed" in out, out + err
+    assert "the one planned for: 'panda', 7 joints planned, 1 locked, payload 1 kg at (0, 0, 0.05) m in panda_hand" in out

@@ -2,7 +2,7 @@
 # joints planned, the fingers locked; Franka's accelerations and jerks from joint_limits.yaml; a 1 kg payload in
 # the hand. Run: pathpacer plan examples/panda/job.yaml, then
 # pathpacer check examples/panda/panda.csv --robot example-robot-data:panda_description/urdf/panda.urdf \
-#     --joint-limits examples/panda/joint_limits.yaml --payload 1.0,0,0,0.05   (docs/robots.md)
+#     --joint-limits examples/panda/joint_limits.yaml   (docs/robots.md: panda.csv records the locks and payload)
 robot:
   model: example-robot-data:panda_description/urdf/panda.urdf
   joints: [panda_joint1, panda_joint2, panda_joint3, panda_joint4, panda_joint5, panda_joint6, panda_joint7]

@@ -5,7 +5,9 @@ model: velocity and acceleration against their limits, torque recomputed by inve
 included) against the torque limits, jerk (when asked) from the samples, positions against the robot's
 joint ranges, any other limit kind (a frame point's speed and acceleration: Pinocchio's kinematics on the
 samples' q, qd, qdd, and its speed again from forward kinematics of q alone, between samples), and the
-consistency of the file's columns (qd against the finite-difference derivative of q).
+consistency of the file's columns (qd against the finite-difference derivative of q). Where the samples record
+the robot they were planned for (``SampledTrajectory.robot``), a ``robot`` finding says whether the robot
+checked against is that one (links, planned and locked joints, payloads, gravity, friction).
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ import numpy as np
 from .errors import InvalidInput
 from .kinds import Motion, as_kinds, is_joint_limit
 from .limits import UNITS, JointBounds, Limits, against, joint_label, unit
-from .robot import Robot
+from .robot import Robot, setup_differences
 from .trajectory import SampledTrajectory
 
 DEFAULT_TOLERANCE = 1e-3
@@ -92,7 +94,7 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
     n = samples.n_joints
     bounds = _bounds(limits, n, robot)
     t = np.asarray(samples.t, dtype=float)
-    findings = []
+    findings = [] if robot is None or not getattr(samples, "robot", None) else [robot_finding(samples.robot, robot)]
     derived = getattr(samples, "derived", ())
     values = {"velocity": (samples.qd, "derived from q: the file has no velocities" if "qd" in derived else ""),
               "acceleration": (samples.qdd, "derived: the file has no accelerations" if "qdd" in derived else "")}
@@ -176,6 +178,20 @@ def travel_direction(qd: np.ndarray) -> np.ndarray:
     source = np.where(following < M, following, preceding)
     columns = np.broadcast_to(np.arange(direction.shape[1]), direction.shape)
     return np.where(moving | (source < 0), direction, direction[np.maximum(source, 0), columns])
+
+
+def robot_finding(planned: dict, robot: Robot) -> Finding:
+    """Whether ``robot`` is the robot of the ``planned`` record (``Robot.setup()``): passed if it is, failed
+    with what differs if not."""
+    differences = setup_differences(planned, robot)
+    if differences:
+        return Finding("robot", 0, 1.0, 0.0, 0.0, 0.0, 0.0, "not the robot the trajectory was planned for: "
+                       + "; ".join(differences))
+    setup = robot.setup()
+    parts = [f"{robot.name!r}, {robot.n_joints} joints planned", f"{len(setup['locked'])} locked"]
+    parts += [payload.describe() for payload in robot.payloads]
+    parts.append(f"gravity ({', '.join(f'{g:.6g}' for g in setup['gravity_m_s2'])}) m/s²")
+    return Finding("robot", 0, 0.0, 0.0, 0.0, 0.0, 0.0, "the one planned for: " + ", ".join(parts))
 
 
 def passed(findings: list[Finding]) -> bool:
@@ -348,6 +364,8 @@ def format_finding(finding: Finding, joint_names=None, width: int = 13) -> str:
     if not finding.checked:
         return f"  {name} not checked: {finding.detail}"
     verdict = "ok" if finding.passed else "EXCEEDED"
+    if finding.name == "robot":
+        return f"  {name}{'ok' if finding.passed else 'DIFFERENT'}: {finding.detail}"
     where = f"{finding.label or joint_label(finding.joint - 1, joint_names)} at t = {finding.t_s:.4f} s"
     if finding.name == "consistency":
         return (f"  {name}{100 * finding.ratio:8.3f} %  {where}: qd differs from the derivative of q "

@@ -25,7 +25,7 @@ from .check import DEFAULT_CONSISTENCY_TOLERANCE, DEFAULT_TOLERANCE, check_plan_
     format_findings, name_width, passed
 from .errors import Infeasible, InvalidInput, PathpacerError, SolverFailed, VerificationFailed
 from .export import GOAL_SUFFIX, ROS_FORMATS, TRAJECTORY_FORMATS  # noqa: F401  (cli.TRAJECTORY_FORMATS, as before)
-from .inputs import (EXAMPLE_ROBOT_DATA, Naming, Validator, limits_over_robot, load_robot, load_trajectory,
+from .inputs import (EXAMPLE_ROBOT_DATA, Naming, RobotSpec, Validator, limits_over_robot, load_robot, load_trajectory,
                      parse_frame_spec, parse_limit, read_waypoints, resolve_limits)
 from .job import JOB_FORMATS, Job, robot_spec
 from .kinds import FRAME_KINDS, JOINT_KINDS
@@ -328,7 +328,7 @@ def _checked(result, samples, names, args, echo):
     if not passed(findings):
         return findings
     consistency = next((f for f in findings if f.name == "consistency" and f.checked), None)
-    worst = max((f for f in findings if f.checked and f.name not in ("consistency", "position")),
+    worst = max((f for f in findings if f.checked and f.name not in ("consistency", "position", "robot")),
                 key=lambda f: f.ratio, default=None)
     echo("check of the samples (as `pathpacer check FILE` makes it): passed"
          + (f", largest use {100 * worst.ratio:.2f} % ({worst.name} of "
@@ -354,8 +354,10 @@ def _describe_file(file: Path, samples, job: Job) -> str:
 
 
 def _robot_of_flags(args, file=None):
-    """The robot of `check` or `plot`: --robot with the robot flags; without --joints, a URDF's joints named by the
-    trajectory file (when it names fewer than the URDF has) are the planned ones, the rest locked."""
+    """The robot of `check` or `plot`: --robot with the robot flags. Where the trajectory file records the robot it
+    was planned for (``SampledTrajectory.robot``), what no flag gives is taken from it: the planned joints, the
+    locked joints' positions, payloads, gravity and friction; without a record, a URDF's joints named by the file
+    (when it names fewer than the URDF has) are the planned ones, the rest locked at their defaults."""
     given = {flag: getattr(args, _dest(flag)) for flag in ROBOT_FLAGS}
     given = {flag: value for flag, value in given.items() if value is not None}
     if args.robot is None:
@@ -365,14 +367,72 @@ def _robot_of_flags(args, file=None):
     value = {"model": args.robot, **{FLAG_KEYS[flag].split(".", 1)[1]: v for flag, v in given.items()}}
     naming = Naming(flags={FLAG_KEYS[flag]: flag for flag in ROBOT_FLAGS} | {"robot.model": "--robot"})
     spec = robot_spec(value, naming)
-    robot = load_robot(spec, naming)
-    if file is not None and spec.joints is None and Path(spec.model).is_file():
-        names = load_trajectory(file).joint_names
-        if names and tuple(names) != robot.joint_names and set(names) <= set(robot.joint_names) | {
-                j.name for j in robot.locked}:
-            robot = load_robot(replace(spec, joints=tuple(names)), naming)
-            _stderr(f"note: {file} names the joints {', '.join(names)}: those are planned, the other joints of "
-                    f"{robot.name!r} locked (give --joints to choose others).")
+    if file is None or not Path(spec.model).is_file():
+        robot = load_robot(spec, naming)
+        if file is None:
+            return robot
+        samples = load_trajectory(file)
+    else:
+        whole = load_robot(RobotSpec(spec.model), naming)   # every joint planned: the URDF's joint names
+        samples = load_trajectory(file)
+        changes = _joints_of_the_file(spec, whole, samples)
+        robot = load_robot(replace(spec, **changes), naming)
+        if "joints" in changes and not samples.robot:
+            _stderr(f"note: {file} names the joints {', '.join(changes['joints'])}: those are planned, the other "
+                    f"joints of {robot.name!r} locked (give --joints to choose others).")
+    planned = samples.robot
+    if not planned:
+        _stderr(f"note: {file} does not record the robot it was planned for (another tool's file, or an older "
+                f"pathpacer's): it is checked against {robot.name!r} as given (locked joints at their defaults, "
+                f"no payload, gravity ({', '.join(f'{g:g}' for g in robot.model.gravity.linear)}) m/s²); give "
+                f"--lock, --payload and --gravity or --base-rpy if the plan used others.")
+        return robot
+    return _as_planned(robot, planned, given, file)
+
+
+def _joints_of_the_file(spec, whole, samples) -> dict:
+    """The planned and locked joints a trajectory file gives where ``spec`` (of the URDF whose every joint
+    ``whole`` plans) does not: the file's joint names (if they are the URDF's) and its record's locked positions."""
+    known = set(whole.joint_names) | {j.name for j in whole.locked}
+    names, planned = samples.joint_names, samples.robot
+    changes = {}
+    if spec.joints is None and names and tuple(names) != whole.joint_names and set(names) <= known:
+        changes["joints"] = tuple(names)
+    if spec.locked is None and planned and planned.get("locked"):
+        planning = changes.get("joints", spec.joints or whole.joint_names)
+        locked = tuple((name, position) for name, position in planned["locked"].items()
+                       if name in known and name not in planning)
+        if locked:
+            changes["locked"] = locked
+    return changes
+
+
+def _as_planned(robot, planned: dict, given: dict, file):
+    """``robot`` with what the file's record gives and no flag did: payloads, gravity, friction (the locked
+    positions were applied when loading)."""
+    taken = []
+    if "--payload" not in given and planned.get("payloads") and not robot.payloads \
+            and all(robot.model.existFrame(str(payload.get("frame"))) for payload in planned["payloads"]):
+        for payload in planned["payloads"]:   # (where a frame is missing, the robot finding says so)
+            robot = robot.with_payload(payload["mass_kg"], payload["com_m"], payload.get("inertia"),
+                                       payload.get("frame"))
+        taken.append("payload")
+    gravity = planned.get("gravity_m_s2")
+    if not ({"--gravity", "--base-rpy"} & set(given)) and gravity is not None \
+            and not np.allclose(gravity, robot.model.gravity.linear, rtol=0, atol=1e-12):
+        robot = robot.with_gravity(gravity)
+        taken.append("gravity")
+    friction = {name: planned[name] for name in ("coulomb_friction", "viscous_friction")
+                if planned.get(name) is not None and len(planned[name]) == robot.n_joints}
+    if friction:
+        robot = robot.with_friction(coulomb=friction.get("coulomb_friction"), viscous=friction.get("viscous_friction"))
+        taken.append("friction")
+    if planned.get("locked") and "--lock" not in given:
+        taken.insert(0, "locked joints")
+    own = [flag for flag in given if flag != "--joint-limits"]
+    _stderr(f"note: {file} records the robot it was planned for ({planned.get('name', '?')!r}, "
+            f"{len(planned.get('joints') or ())} joints planned): checked with its "
+            f"{', '.join(taken) if taken else 'joints'}" + (f" and the flags' {', '.join(own)}" if own else "") + ".")
     return robot
 
 
@@ -399,10 +459,19 @@ def cmd_check(args) -> int:
     print(format_findings(findings, names))
     failed = [f for f in findings if not f.passed]
     if failed:
-        print(f"check FAILED: {', '.join(f'{f.name} (joint {f.joint}, {100 * f.ratio:.3g} %)' for f in failed)}")
+        print(f"check FAILED: {', '.join(_failure(f) for f in failed)}")
+        if any(f.name == "robot" for f in failed):
+            print(f"the robot checked against is not the one {args.file} was planned for: give the URDF it was "
+                  f"planned for, and leave out --lock, --payload, --gravity and --base-rpy to take the file's own.")
         return EXIT_CHECK_FAILED
     print("check passed")
     return EXIT_OK
+
+
+def _failure(finding) -> str:
+    if finding.name == "robot":
+        return "robot (another robot than planned for)"
+    return f"{finding.name} (joint {finding.joint}, {100 * finding.ratio:.3g} %)"
 
 
 def cmd_plot(args) -> int:
@@ -488,9 +557,9 @@ def _add_robot_flags(parser, keys=False):
     group.add_argument("--joint-limits", metavar="FILE.yaml",
                        help=f"a MoveIt joint_limits.yaml: acceleration and jerk limits (and velocity, effort, "
                             f"positions) over the URDF's{key('joint_limits')}")
-    group.add_argument("--payload", metavar="KG[,X,Y,Z]",
-                       help=f"a payload's mass [kg] and centre of mass [m] in the link of the last planned "
-                            f"joint{key('payload')}")
+    group.add_argument("--payload", metavar="KG[,X,Y,Z[,IXX,IXY,IXZ,IYY,IYZ,IZZ]][@LINK]",
+                       help=f"a payload's mass [kg], centre of mass [m] and inertia about it [kg·m²] (default: a "
+                            f"point mass) in LINK (default: the link of the last planned joint){key('payload')}")
     mounting = group.add_mutually_exclusive_group()
     mounting.add_argument("--gravity", metavar="GX,GY,GZ",
                           help=f"gravity in the robot's base frame [m/s²] (default 0,0,-9.81){key('gravity')}")

@@ -18,6 +18,11 @@ The CSV reader also takes other tools' exports: a time column (``t``, ``time``, 
 ``time_from_start``, ``timestamp``) and position columns, optionally velocities and accelerations
 (docs/file-formats.md lists the column names it knows).
 
+Each format records the robot the plan was for (``SampledTrajectory.robot``: locked joints, payloads, gravity
+…, ``Robot.setup()``): a ``# pathpacer robot: {JSON}`` comment line, the last line of a CSV file (the header
+stays the first; ``numpy.loadtxt`` skips it, pandas with ``comment="#"``) and below the title comment of a ROS
+YAML file, a ``robot`` entry in JSON and NPZ files; readers return it as ``robot`` (None without it).
+
 ROS messages: ``time_from_start`` is t rounded to the nearest nanosecond; the last point is the end of the
 motion; a zero header stamp means "start on receipt" to ros2_control's joint trajectory controller.
 ``effort`` is written only when asked for (``with_effort``): the joint trajectory controller refuses
@@ -44,6 +49,8 @@ TRAJECTORY_FORMATS = (".csv", ".json", ".npz") + ROS_FORMATS
 FIELDS = ("q", "qd", "qdd", "qddd", "tau")
 UNITS = {"t": "s", "q": "rad", "qd": "rad/s", "qdd": "rad/s^2", "qddd": "rad/s^3", "tau": "N*m"}
 NANOSECONDS = 1_000_000_000
+#: the comment line that records the plan's robot in CSV and ROS YAML files
+ROBOT_COMMENT = "# pathpacer robot:"
 
 
 @dataclass(frozen=True)
@@ -84,6 +91,32 @@ def read_trajectory(file) -> dict:
     return file_format(file).read(Path(file))
 
 
+def robot_comment(samples) -> str:
+    """The comment line recording the samples' robot (``ROBOT_COMMENT`` {JSON}), or "" without one."""
+    robot = getattr(samples, "robot", None)
+    return f"{ROBOT_COMMENT} {json.dumps(robot)}\n" if robot else ""
+
+
+def robot_of_comments(lines, file) -> dict | None:
+    """The robot a ``ROBOT_COMMENT`` line among ``lines`` records, or None."""
+    for line in lines:
+        if line.lstrip().startswith(ROBOT_COMMENT):
+            return _robot_record(line.lstrip()[len(ROBOT_COMMENT):], file)
+    return None
+
+
+def _robot_record(text, file) -> dict | None:
+    try:
+        record = json.loads(text) if isinstance(text, str) else text
+    except json.JSONDecodeError as err:
+        raise InvalidInput(f"{file}: its robot record ({ROBOT_COMMENT} ...) is not valid JSON: {err}; remove that "
+                           f"line to check the file against the robot you give.") from None
+    if record is not None and not isinstance(record, dict):
+        raise InvalidInput(f"{file}: its robot record is not a mapping; remove it to check the file against the "
+                           f"robot you give.")
+    return record or None
+
+
 def joint_names_of(samples) -> list[str]:
     n = samples.q.shape[1]
     names = list(samples.joint_names or [f"joint_{j + 1}" for j in range(n)])
@@ -107,6 +140,7 @@ def write_csv(samples, file):
     with open(file, "w", newline="") as handle:
         csv.writer(handle).writerow(columns(samples))
         np.savetxt(handle, table, delimiter=",", fmt="%.17g")
+        handle.write(robot_comment(samples))  # last: the header stays the first line, as other readers expect
 
 
 #: column names of other tools' exports, lower case: time; the prefix (``q_...``, ``position_...``) or
@@ -145,10 +179,11 @@ def _field_of(column: str) -> tuple[str | None, str]:
 
 
 def read_csv(file: Path) -> dict:
-    """The fields of a CSV trajectory: a header line naming the columns (lines starting with '#' before it and
-    blank lines are skipped), then one row of numbers per sample."""
+    """The fields of a CSV trajectory: a header line naming the columns, then one row of numbers per sample
+    (blank lines and lines starting with '#' are skipped; a ``ROBOT_COMMENT`` line among them gives ``robot``)."""
     with open(file, newline="", encoding="utf-8-sig") as handle:
-        lines = [line for line in handle if line.strip() and not line.lstrip().startswith("#")]
+        everything = list(handle)
+    lines = [line for line in everything if line.strip() and not line.lstrip().startswith("#")]
     header = [cell.strip() for cell in next(csv.reader(lines[:1]), [])]
     if not header or all(is_number(cell) for cell in header):
         raise InvalidInput(f"{file}: a trajectory CSV needs a header line naming its columns: a time column "
@@ -181,6 +216,7 @@ def read_csv(file: Path) -> dict:
         fields[field] = table[:, [index for index, _ in members]]
     names = [joint for _, joint in groups["q"]]
     fields["joint_names"] = tuple(names) if names != [str(j + 1) for j in range(n)] else None
+    fields["robot"] = robot_of_comments(everything, file)
     return _complete(fields, file)
 
 
@@ -248,6 +284,8 @@ def write_json(samples, file):
     document = {"joint_names": list(samples.joint_names) if samples.joint_names else None,
                 "units": field_units(kinds), "joint_kinds": list(kinds) if kinds else None,
                 "t": np.asarray(samples.t).tolist(), "s": np.asarray(samples.s).tolist()}
+    if getattr(samples, "robot", None):
+        document["robot"] = samples.robot
     for f in FIELDS:
         value = getattr(samples, f)
         document[f] = None if value is None else np.asarray(value).tolist()
@@ -260,6 +298,7 @@ def read_json(file: Path) -> dict:
         raise InvalidInput(f"{file}: not a pathpacer trajectory (a JSON object with t, q, qd, qdd).")
     fields = {k: None if data.get(k) is None else np.asarray(data[k], dtype=float) for k in ("t", "s") + FIELDS}
     fields["joint_names"] = tuple(data["joint_names"]) if data.get("joint_names") else None
+    fields["robot"] = _robot_record(data.get("robot"), file)
     return _with_s(fields, file)
 
 
@@ -267,6 +306,8 @@ def write_npz(samples, file):
     arrays = {f: getattr(samples, f) for f in ("t", "s") + FIELDS if getattr(samples, f) is not None}
     if samples.joint_names:
         arrays["joint_names"] = np.array(samples.joint_names)
+    if getattr(samples, "robot", None):
+        arrays["robot"] = np.array(json.dumps(samples.robot))
     np.savez(file, **arrays)
 
 
@@ -274,6 +315,7 @@ def read_npz(file: Path) -> dict:
     with np.load(file) as data:
         fields = {k: (data[k] if k in data else None) for k in ("t", "s") + FIELDS}
         fields["joint_names"] = tuple(str(x) for x in data["joint_names"]) if "joint_names" in data else None
+        fields["robot"] = _robot_record(str(data["robot"]), file) if "robot" in data else None
     return _with_s(fields, file)
 
 
@@ -337,7 +379,7 @@ def follow_joint_trajectory_goal(samples, frame_id: str = "", with_effort: bool 
             "component_goal_tolerance": [], "goal_time_tolerance": {"sec": 0, "nanosec": 0}}
 
 
-def _dump_ros(document: dict, file, title: str, kinds=None):
+def _dump_ros(document: dict, file, title: str, kinds=None, robot=""):
     yaml, dumper, _ = _yaml()
     names = {"position": "positions", "velocity": "velocities", "acceleration": "accelerations", "torque": "effort"}
     text = ", ".join(f"{field} [{units(quantity, kinds).replace('²', '^2').replace('·', '*')}]"
@@ -345,20 +387,22 @@ def _dump_ros(document: dict, file, title: str, kinds=None):
     with open(file, "w") as handle:
         handle.write(f"# {title} written by pathpacer: {text}"
                      + (" (m, m/s, m/s^2, N for prismatic joints)" if kinds and "prismatic" in kinds else "") + "\n")
+        handle.write(robot)
         yaml.dump(document, handle, Dumper=dumper, sort_keys=False, default_flow_style=None, width=1 << 16)
 
 
 def write_joint_trajectory(samples, file, frame_id: str = "", with_effort: bool = False) -> Path:
     """Write the JointTrajectory document of ``samples`` as YAML (floats at full precision)."""
     _dump_ros(joint_trajectory_message(samples, frame_id, with_effort=with_effort), file,
-              "trajectory_msgs/msg/JointTrajectory", getattr(samples, "joint_kinds", None))
+              "trajectory_msgs/msg/JointTrajectory", getattr(samples, "joint_kinds", None), robot_comment(samples))
     return Path(file)
 
 
 def write_goal(samples, file, frame_id: str = "", with_effort: bool = False) -> Path:
     """Write the FollowJointTrajectory goal of ``samples`` as YAML (``examples/send_trajectory.py`` sends it)."""
     _dump_ros(follow_joint_trajectory_goal(samples, frame_id, with_effort), file,
-              "control_msgs/action/FollowJointTrajectory goal", getattr(samples, "joint_kinds", None))
+              "control_msgs/action/FollowJointTrajectory goal", getattr(samples, "joint_kinds", None),
+              robot_comment(samples))
     return Path(file)
 
 
@@ -368,7 +412,8 @@ def read_joint_trajectory(file: Path) -> dict:
     yaml, _, loader = _yaml()
     try:
         with open(file, encoding="utf-8-sig") as handle:
-            message = yaml.load(handle, Loader=loader)
+            text = handle.read()
+        message = yaml.load(text, Loader=loader)
     except yaml.YAMLError as err:
         raise InvalidInput(f"{file}: not valid YAML: {getattr(err, 'problem', None) or err}.") from None
     for holder in ("trajectory", "joint_trajectory"):          # a goal, a moveit_msgs/RobotTrajectory
@@ -390,6 +435,7 @@ def read_joint_trajectory(file: Path) -> dict:
         raise InvalidInput(f"{file}: every point needs the positions of all joints.")
     names = message.get("joint_names")
     fields["joint_names"] = tuple(names) if names else None
+    fields["robot"] = robot_of_comments(text.splitlines(), file)
     return _complete(fields, file)
 
 

@@ -49,6 +49,8 @@ _STOP_KEYS = ("s", "waypoint", "dwell_s")
 _ROBOT_KEYS = ("model", "coulomb_friction", "viscous_friction", "joints", "locked", "joint_limits", "payload",
                "gravity", "base_rpy")
 _PAYLOAD_KEYS = ("mass_kg", "com_m", "inertia", "frame")
+#: the text form of a payload (flag --payload, key robot.payload)
+PAYLOAD_FORM = "MASS[,X,Y,Z[,IXX,IXY,IXZ,IYY,IYZ,IZZ]][@LINK]: mass [kg], centre of mass [m], inertia [kg·m²], link"
 _PATH_KEYS = PATH_KINDS + ("s", "shape")
 _OUTPUT_KEYS = ("dt_s", "rate_hz", "trajectory", "plot", "frame_id", "with_effort")
 #: the plan() arguments with a key of their own; ``options`` passes any other keyword of plan() through
@@ -606,13 +608,23 @@ class _Reader(Validator):
         return numbers
 
     def payload(self, value) -> PayloadSpec:
-        """A payload: its mass [kg] alone, "MASS,X,Y,Z" (mass and centre of mass), or a mapping."""
+        """A payload: its mass [kg] alone, text "MASS,X,Y,Z" (and the centre of mass [m]), "MASS,X,Y,Z,IXX,IXY,IXZ,
+        IYY,IYZ,IZZ" (and the inertia about it [kg·m²]), each optionally followed by "@LINK" (its frame), or a
+        mapping."""
         if isinstance(value, str) or isinstance(value, (int, float)) and not isinstance(value, bool):
-            numbers = self.per_joint(value, "robot.payload", "a mass > 0 [kg], or mass,x,y,z (centre of mass [m])")
+            text, frame = (value.rsplit("@", 1) if isinstance(value, str) and "@" in value else (value, None))
+            if frame is not None and not frame.strip():
+                self.fail("robot.payload", f"{PAYLOAD_FORM} with a link name after @", value)
+            numbers = self.per_joint(text, "robot.payload", f"numbers: {PAYLOAD_FORM}")
             numbers = numbers if isinstance(numbers, tuple) else (numbers,)
-            if len(numbers) not in (1, 4):
-                self.fail("robot.payload", "a mass [kg], or mass,x,y,z with the centre of mass [m]", value)
-            value = {"mass_kg": numbers[0], "com_m": list(numbers[1:]) or [0.0, 0.0, 0.0]}
+            if len(numbers) not in (1, 4, 10):
+                self.fail("robot.payload", f"{PAYLOAD_FORM} ({len(numbers)} numbers given: 1, 4 or 10 are "
+                          f"needed)", value)
+            value = {"mass_kg": numbers[0], "com_m": list(numbers[1:4]) or [0.0, 0.0, 0.0]}
+            if len(numbers) == 10:
+                value["inertia"] = list(numbers[4:])
+            if frame is not None:
+                value["frame"] = frame.strip()
         if not isinstance(value, Mapping):
             self.fail("robot.payload", "a mapping with mass_kg, com_m, inertia, frame (or the mass alone)", value)
         self.keys(value, _PAYLOAD_KEYS, "robot.payload.")

@@ -41,10 +41,20 @@ def inertia_matrix(inertia, name: str = "with_payload: inertia") -> np.ndarray:
                            f"[kg·m²], got {inertia!r}.")
     if not np.allclose(array, array.T, atol=1e-12 * max(1.0, np.abs(array).max())):
         raise InvalidInput(f"{name} must be symmetric, got {array.tolist()}.")
+    if np.any(np.diag(array) < 0):
+        axis = "xyz"[int(np.argmin(np.diag(array)))]
+        raise InvalidInput(f"{name}: i{axis}{axis} of {_six(array)} kg·m² is {np.diag(array).min():g}; a moment of "
+                           f"inertia is ≥ 0.")
     if np.linalg.eigvalsh(array).min() < -1e-12 * max(1.0, np.abs(array).max()):
-        raise InvalidInput(f"{name} must be positive semi-definite (an inertia about the centre of mass), got "
-                           f"eigenvalues {np.linalg.eigvalsh(array).round(9).tolist()} kg·m².")
+        raise InvalidInput(f"{name} must be positive semi-definite (an inertia about the centre of mass), but "
+                           f"{_six(array)} kg·m² has the eigenvalues {np.linalg.eigvalsh(array).round(9).tolist()}; "
+                           f"ixx, iyy, izz are ≥ 0 and large against ixy, ixz, iyz (a body's principal moments).")
     return array
+
+
+def _six(matrix) -> str:
+    """A symmetric 3 × 3 inertia as (ixx, ixy, ixz, iyy, iyz, izz), the URDF's order."""
+    return "(" + ", ".join(f"{matrix[i, j]:g}" for i, j in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))) + ")"
 
 
 def with_payload(model: pinocchio.Model, frame: str, mass_kg: float, com_m=(0.0, 0.0, 0.0), inertia=None):

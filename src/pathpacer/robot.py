@@ -100,6 +100,32 @@ class JointCoordinates:
         return model_values.T if self.identity else model_values[self.v_index].T
 
 
+@dataclass(frozen=True)
+class Payload:
+    """A rigid payload (``Robot.with_payload``): ``mass_kg`` [kg], centre of mass ``com_m`` (x, y, z) [m] and
+    rotational ``inertia`` about it (ixx, ixy, ixz, iyy, iyz, izz [kg·m²]; zeros: a point mass) in ``frame``."""
+
+    mass_kg: float
+    com_m: tuple[float, float, float]
+    inertia: tuple[float, ...]
+    frame: str
+
+    @classmethod
+    def of(cls, mass_kg, com_m, inertia, frame: str) -> "Payload":
+        from .mounting import inertia_matrix
+        matrix = inertia_matrix(inertia)
+        return cls(float(mass_kg), tuple(float(c) for c in np.asarray(com_m, dtype=float)),
+                   tuple(float(matrix[i, j]) for i, j in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))), frame)
+
+    def plain(self) -> dict:
+        return {"mass_kg": self.mass_kg, "com_m": list(self.com_m), "inertia": list(self.inertia), "frame": self.frame}
+
+    def describe(self) -> str:
+        com = ", ".join(f"{c:g}" for c in self.com_m)
+        inertia = "" if not any(self.inertia) else f", inertia ({', '.join(f'{i:g}' for i in self.inertia)}) kg·m²"
+        return f"payload {self.mass_kg:g} kg at ({com}) m in {self.frame}{inertia}"
+
+
 @dataclass(frozen=True, eq=False)
 class Robot:
     """A rigid-body model with its joint limits and friction; never mutated after construction.
@@ -111,7 +137,7 @@ class Robot:
     Friction per joint: ``coulomb_friction`` [N·m] and ``viscous_friction`` [N·m·s/rad], so that the
     joint torque is τ = M q̈ + C q̇ + g + F_c sign(q̇) + F_v q̇. ``locked`` lists the model's joints held
     still (their bodies are part of ``model``), ``mimic`` the URDF's mimic joints, ``notes`` what loading
-    decided for the user.
+    decided for the user, ``payloads`` the payloads ``with_payload`` added (``Payload``, in ``model`` too).
     """
 
     model: pinocchio.Model
@@ -128,6 +154,7 @@ class Robot:
     locked: tuple = ()
     mimic: tuple = ()
     notes: tuple[str, ...] = ()
+    payloads: tuple = ()
     _pool: object = field(default=None, repr=False, compare=False)
     _coordinates: JointCoordinates = field(default=None, repr=False, compare=False)
 
@@ -244,8 +271,8 @@ class Robot:
         from .mounting import with_payload
         frame = self.tool_link() if frame is None else frame
         model = with_payload(self.model, frame, mass_kg, com_m, inertia)
-        com = ", ".join(f"{c:g}" for c in np.asarray(com_m, dtype=float))
-        return self._copy(model=model, notes=self.notes + (f"payload {mass_kg:g} kg at ({com}) m in {frame}",))
+        payload = Payload.of(mass_kg, com_m, inertia, frame)
+        return self._copy(model=model, notes=self.notes + (payload.describe(),), payloads=self.payloads + (payload,))
 
     def with_gravity(self, gravity_m_s2) -> "Robot":
         """A copy with gravity ``gravity_m_s2`` (x, y, z) [m/s²] in the robot's base frame (default (0, 0, −9.81))."""
@@ -265,6 +292,23 @@ class Robot:
         last = max(self.model.getJointId(name) for name in self.joint_names)
         return next(f.name for f in self.model.frames
                     if f.parentJoint == last and f.type == pinocchio.FrameType.BODY)
+
+    def setup(self) -> dict:
+        """What makes this robot the one a plan was for, as plain data (trajectory files record it, and
+        ``pathpacer check`` compares it and loads it back): its ``name``, the mass of its links [kg] without
+        payloads (``links_mass_kg``, to tell another robot with the same joint names), the planned ``joints``,
+        the ``locked`` joints' positions [rad or m] (mimic followers left out: they follow from their leaders),
+        ``payloads``, ``gravity_m_s2`` in the base frame and friction where it is not zero."""
+        links = sum(inertia.mass for inertia in self.model.inertias) - sum(p.mass_kg for p in self.payloads)
+        out = {"name": self.name, "links_mass_kg": round(float(links), 9), "joints": list(self.joint_names),
+               "locked": {j.name: j.position for j in self.locked
+                          if j.kind != "other" and not j.reason.startswith("mimics")},
+               "payloads": [p.plain() for p in self.payloads],
+               "gravity_m_s2": [float(g) for g in self.model.gravity.linear]}
+        for name in ("coulomb_friction", "viscous_friction"):
+            if np.any(getattr(self, name)):
+                out[name] = [float(v) for v in getattr(self, name)]
+        return out
 
     def describe(self) -> str:
         """Which joints are planned (in the path's column order) and which are locked, and where."""
@@ -347,3 +391,50 @@ class Robot:
         g, g_plus_mdq, b_plus_g = np.split(stacked, 3)
         return ProjectedDynamics(a=0.5 * (g_plus_mdq - g), b=b_plus_g - g,
                                  c=g + self.coulomb_friction * np.sign(dq), d=self.viscous_friction * dq)
+
+
+def setup_differences(planned: dict, robot: Robot) -> list[str]:
+    """How ``robot`` differs from the robot a plan was for (``planned``: a ``Robot.setup()`` record, as a
+    trajectory file keeps it), one phrase per difference; [] if it is that robot."""
+    here = robot.setup()
+    out = []
+    mass = planned.get("links_mass_kg")
+    if mass is not None and not np.isclose(mass, here["links_mass_kg"], rtol=1e-6, atol=1e-9):
+        out.append(f"its links weigh {here['links_mass_kg']:.6g} kg, those of the robot "
+                   f"{planned.get('name', '?')!r} it was planned for {mass:.6g} kg: another robot or URDF")
+    joints = planned.get("joints")
+    if joints is not None and sorted(joints) != sorted(here["joints"]):
+        out.append(f"planned joints {', '.join(joints)}; here {', '.join(here['joints'])}")
+    locked = planned.get("locked") or {}
+    for name in sorted(set(locked) | set(here["locked"])):
+        if name in (joints or ()) or name in here["joints"]:
+            continue  # a joint planned on one side: said above
+        was, now = locked.get(name), here["locked"].get(name)
+        if was is None or now is None or not np.isclose(was, now, rtol=0, atol=1e-9):
+            out.append(f"{name} locked at {'?' if was is None else f'{was:.6g}'} in the plan, at "
+                       f"{'?' if now is None else f'{now:.6g}'} here")
+    payloads, mine = planned.get("payloads") or [], here["payloads"]
+    if len(payloads) != len(mine) or not all(_same_payload(a, b) for a, b in zip(payloads, mine)):
+        out.append(f"payload {_payloads_text(payloads)} in the plan, {_payloads_text(mine)} here")
+    gravity = planned.get("gravity_m_s2")
+    if gravity is not None and not np.allclose(gravity, here["gravity_m_s2"], rtol=0, atol=1e-9):
+        out.append(f"gravity ({', '.join(f'{g:.6g}' for g in gravity)}) m/s² in the plan, "
+                   f"({', '.join(f'{g:.6g}' for g in here['gravity_m_s2'])}) here")
+    for name in ("coulomb_friction", "viscous_friction"):
+        was, now = planned.get(name, [0.0] * robot.n_joints), here.get(name, [0.0] * robot.n_joints)
+        if len(was) != len(now) or not np.allclose(was, now, rtol=1e-9, atol=0):
+            out.append(f"{name.replace('_', ' ')} {was} in the plan, {now} here")
+    return out
+
+
+def _same_payload(a: dict, b: dict) -> bool:
+    numbers = ("mass_kg", "com_m", "inertia")
+    return a.get("frame") == b.get("frame") and all(
+        np.allclose(a.get(key, 0.0), b.get(key, 0.0), rtol=1e-9, atol=1e-12) for key in numbers)
+
+
+def _payloads_text(payloads) -> str:
+    if not payloads:
+        return "none"
+    return " and ".join(Payload(p["mass_kg"], tuple(p["com_m"]), tuple(p.get("inertia") or (0.0,) * 6),
+                                p.get("frame")).describe().removeprefix("payload ") for p in payloads)

@@ -23,7 +23,9 @@ class SampledTrajectory:
     ``joint_kinds``, in m, m/s, m/s², m/s³, N). At a single
     time (``Trajectory.at_time(0.5)``) ``t`` and ``s`` are numbers and the others (n_joints,) arrays.
 
-    ``derived``: the fields a loaded file had no column for, computed from its positions (finite differences)."""
+    ``derived``: the fields a loaded file had no column for, computed from its positions (finite differences).
+    ``robot``: the robot the motion was planned for (``Robot.setup()``: locked joints, payloads, gravity, …), which
+    files record and ``pathpacer check`` loads back; None where unknown."""
 
     t: np.ndarray
     s: np.ndarray
@@ -35,6 +37,7 @@ class SampledTrajectory:
     joint_names: tuple[str, ...] | None = None
     derived: tuple[str, ...] = ()
     joint_kinds: tuple[str, ...] | None = None   # revolute, continuous, prismatic (m, m/s, …, N); None: revolute
+    robot: dict | None = None
 
     @property
     def n_joints(self) -> int:
@@ -184,7 +187,8 @@ class Trajectory:
         if scalar:
             return SampledTrajectory(float(t[0]), float(s[0]), p.q[0], qd[0], qdd[0], qddd[0],
                                      None if tau is None else tau[0], names, joint_kinds=kinds)
-        return SampledTrajectory(t, s, p.q, qd, qdd, qddd, tau, names, joint_kinds=kinds)
+        return SampledTrajectory(t, s, p.q, qd, qdd, qddd, tau, names, joint_kinds=kinds,
+                                 robot=self.robot.setup() if self.robot is not None else None)
 
     def sample(self, dt_s: float) -> SampledTrajectory:
         """Samples every ``dt_s`` [s] from 0; the last sample lands exactly on the end of the motion."""
