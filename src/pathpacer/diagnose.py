@@ -9,6 +9,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
 
 import numpy as np
@@ -28,6 +29,8 @@ def check_boundary_speeds(path: JointPath, bounds: dict, start_speed: float, end
     """Raise Infeasible if a boundary path speed alone drives a joint (or a frame point) over a speed limit, or,
     for a joint that rests at that end of the path (q' = 0: a clamped spline), over its acceleration limit
     (q̈ = q'' ṡ² there, whatever s̈)."""
+    if start_speed == 0 and end_speed == 0:
+        return  # at rest no speed limit is met and a resting joint does not accelerate (q̈ = q'' · 0)
     ends = path.evaluate(np.array([path.s_start, path.s_end]))
     scale = float(np.abs(path.evaluate(np.linspace(path.s_start, path.s_end, 17)).dq).max())
     _check_resting_joints(ends, bounds.get("acceleration"), start_speed, end_speed, scale)
@@ -168,12 +171,13 @@ def explain_stall(rows: LinearRows, positions: np.ndarray, q_at_points: np.ndarr
                   z_start, z_end, bounds: dict, columns: np.ndarray, floor: float, stretch: tuple[float, float],
                   refinements: int, intervals: int, static_torque: np.ndarray | None = None,
                   time_unit: TimeUnit = TimeUnit(), rows_at=None, speed_scale: float = 1.0,
-                  remedy: str = "plan it with method='socp' (the min-time SOCP), or on a finer grid") -> PathpacerError:
+                  remedy: str | Callable[[], str] = "plan it with method='socp' (the min-time SOCP), or on a finer "
+                                                    "grid") -> PathpacerError:
     """Why the planned profile stops on s in ``stretch`` (z = 0 at both ends of an interval there, on a grid of
     ``intervals`` intervals, after ``refinements`` refinements there): the Infeasible that names the limit and
     joint that keep the variables ``columns`` below ``floor`` (in the time unit), or, if no limit does, a
-    SolverFailed (saying ``remedy``): the stall is then the max-∫z objective's choice on that grid, not the
-    limits'. Arguments as for ``explain_infeasibility``."""
+    SolverFailed (saying ``remedy``, or what it returns: a caller may try its advice first): the stall is then
+    the max-∫z objective's choice on that grid, not the limits'. Arguments as for ``explain_infeasibility``."""
     n_var = rows.A.shape[1]
     col_lower, col_upper = node_bounds(col_caps, z_start, z_end)
     z_floor = np.zeros(n_var)
@@ -185,7 +189,7 @@ def explain_stall(rows: LinearRows, positions: np.ndarray, q_at_points: np.ndarr
     if moving.x is not None:
         return SolverFailed(f"the max-∫z profile stops on {where}{grids}, although the limits let the path move "
                             f"there: the max-∫z objective trades speed there for speed next to it on this grid; "
-                            f"{remedy}.")
+                            f"{remedy() if callable(remedy) else remedy}.")
     inner = explain_infeasibility(rows, positions, q_at_points, col_caps, z_start, z_end, bounds, static_torque,
                                   time_unit, rows_at, speed_scale, z_floor=z_floor)
     speed = np.sqrt(time_unit.z_per_s2(floor)) * speed_scale
