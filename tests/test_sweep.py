@@ -175,3 +175,31 @@ def test_a_bspline_start_lp_next_to_a_rest_point_is_bounded():
     a, path, limits, kwargs = sweep.build(case)
     result = sweep.pp.plan(path, limits, robot=a.robot, **kwargs)
     assert not sweep.check_plan(a, path, limits, result)
+
+
+def test_a_live_lp_the_simplex_cycles_on_is_solved_by_the_interior_point(monkeypatch):
+    # seed 776 of benchmarks/sweep.py at the end speed its diagnosis names (12930 1/s): a 3e-5 rad xArm7 motion,
+    # jerk-limited B-spline z on 488 intervals. The second step's LP (70 000 rows, coefficients up to 1.7e6) kept
+    # the dual simplex busy until HiGHS's 60 s time limit: SolverFailed after a minute. After a first try the
+    # interior point now takes over (0.17 s there); the first try is shortened here to keep the test quick
+    import pathpacer.solvers.highs as highs
+    monkeypatch.setattr(highs, "LIVE_FIRST_TRY_S", 1.0)
+    case = sweep.Case(
+        seed=776, robot="xarm7", friction=True, path_kind="tiny", spline="natural", knots="random",
+        waypoints=[[-0.9417400521065087, 0.08714232920639038, -0.8976123554212636, 1.2274598166432906,
+                    0.033212851745748055, 0.47616348941573816, -0.7177254129778917],
+                   [-0.9417133041263, 0.08711822719654762, -0.897577112427232, 1.227462965840766,
+                    0.03324500522748131, 0.4761621196462091, -0.7177501233063106]],
+        x=[0.0, 2.725998351418188], method="bspline", grid=488,
+        limits={"velocity": [1.8356900204314008, 3.020747940626976, 1.380079240855222, 3.698564882969449,
+                             2.674673393689679, 2.212005521535223, 2.722263310120618],
+                "acceleration": [1.2231450754404354] * 7,
+                "torque": [44.37058996327804, 90.94529586958308, 52.56109910258814, 23.76737812293081,
+                           21.967809290925814, 26.81051582347656, 14.236446152416665],
+                "jerk": [5303.394306827654] * 7},
+        start_speed=0.3301801345222272, end_speed=0.8172735291547386)
+    if "xarm7" not in sweep.available_robots():
+        pytest.skip("example-robot-data is not installed")
+    a, path, limits, kwargs = sweep.build(case)
+    result = sweep.pp.plan(path, limits, robot=a.robot, **dict(kwargs, end_speed=12930.0))
+    assert not sweep.check_plan(a, path, limits, result)

@@ -49,6 +49,11 @@ _NO_ANSWER = (highspy.HighsModelStatus.kUnknown, highspy.HighsModelStatus.kNotse
 # a diagnosis LP that the dual simplex has not solved by then is one it struggles with: it answers those it
 # can in 0.02-0.3 s (measured on the elastic LPs of infeasible B-spline plans, 10 000-25 000 rows)
 FIRST_TRY_S = 3.0
+# a solve of the live model that the simplex has not finished by then is one it cycles on: the interior point
+# solves it (measured: a B-spline step of a 3e-5 rad xArm7 motion at ṡ ≈ 1e4 1/s, 70 000 rows, coefficients up
+# to 1.7e6: dual and primal simplex past 60 s, the interior point without crossover 0.17 s); a whole linear
+# plan on 4000 intervals takes about a second
+LIVE_FIRST_TRY_S = 10.0
 
 
 def solve_lp(lp: LinearProgram, time_limit_s: float = 60.0) -> SolverOutcome:
@@ -218,10 +223,15 @@ class LiveLp:
         self.changed = False
         if primal:
             self._highs.setOptionValue("simplex_strategy", 4)
+        first_try = min(self._time_limit_s, LIVE_FIRST_TRY_S)
+        self._highs.setOptionValue("time_limit", first_try)
         self._highs.run()
+        self._highs.setOptionValue("time_limit", float(self._time_limit_s))
         if primal:
             self._highs.setOptionValue("simplex_strategy", 1)
-        solved = _answered(self._highs, self._time_limit_s)
+        stuck = (self._highs.getModelStatus() == highspy.HighsModelStatus.kTimeLimit
+                 and self._time_limit_s > first_try)
+        solved = _answered(self._highs, self._time_limit_s, stuck)
         if solved is not self._highs:
             self._highs.clearSolver()  # the live model goes on from the slack basis
             self._highs.setBasis()
