@@ -111,3 +111,14 @@ def test_the_monotone_shape_never_passes_its_waypoints_and_is_c3():
 def test_from_waypoints_refuses_an_unknown_shape():
     with pytest.raises(pp.InvalidInput, match="shape must be one of 'quintic', 'monotone'"):
         pp.JointPath.from_waypoints([[0.0], [1.0]], shape="linear")
+
+
+def test_the_closest_joint_is_the_one_nearest_its_range_for_the_range_s_width():
+    # a lift 0.05 m inside its 0.35 m range (14 %) is further from its end than an arm joint 0.2 rad inside its
+    # 2.75 rad range (7 %): metres and radians are not compared, as `pathpacer check` ranks them
+    path = pp.JointPath.from_waypoints([[0.1, 0.2], [0.3, 1.5]], shape="monotone")
+    report = check_positions(path, [0.0, 0.0], [0.35, 2.75], ["torso_lift_joint", "arm_1_joint"],
+                             ["prismatic", "revolute"])
+    joint, margin = report.closest()
+    assert joint == 1 and margin == pytest.approx(0.2)
+    assert "closest joint 2 (arm_1_joint), 0.2 rad inside [0, 2.75] rad" in report.summary()

@@ -169,3 +169,21 @@ def test_a_pose_the_arm_cannot_hold_at_rest_is_named_as_the_cause():
     assert err.limit == "torque" and err.joint == 2
     assert err.excess == pytest.approx(0.1 * gravity, rel=1e-6)
     assert "is exactly what gravity and friction need to hold that pose (111.1 % of the limit)" in str(err)
+
+
+def test_the_worst_place_of_an_infeasible_arm_lies_in_the_stretch_it_names(tmp_path):
+    # Baxter's shoulder holds the arm at rest up to s = 0.715 on this path; the worst place, s = 0.72, is just past
+    # it, where the motion adds to gravity: the message named [0.54, 0.715] and "worst at s = 0.72"
+    _, urdf_relative, joints = next(case for case in ALL if case[0] == "baxter_left")
+    urdf = pp.robots.example_robot_data(urdf_relative)
+    plain = pp.Robot.from_urdf(urdf, joints=joints)
+    write_joint_limits(tmp_path / "limits.yaml", plain, plain.velocity_limit)
+    robot = pp.Robot.from_urdf(urdf, joints=joints, joint_limits=tmp_path / "limits.yaml")
+    lower, upper = robot.position_lower, robot.position_upper
+    waypoints = lower + (upper - lower) * np.random.default_rng(1).uniform(0.25, 0.75, size=(4, robot.n_joints))
+    with pytest.raises(pp.Infeasible) as caught:
+        pp.plan(pp.JointPath.from_waypoints(np.round(waypoints, 6)), robot=robot)
+    err = caught.value
+    assert err.limit == "torque" and err.joint == 2 and err.excess > 0
+    assert err.s_interval[0] <= err.s_worst <= err.s_interval[1]
+    assert f"for s in [{err.s_interval[0]:.4f}, {err.s_interval[1]:.4f}]" in str(err)

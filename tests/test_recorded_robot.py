@@ -120,3 +120,10 @@ def test_a_file_without_a_record_is_checked_as_given_and_says_so(planned, tmp_pa
     assert "planned for" not in out                              # no robot finding: nothing to compare with
     _, recorded, _ = run(["check", planned[0], "--robot", URDF, "--joint-limits", LIMITS], capsys)
     assert torque_line(out) != torque_line(recorded)              # checked without the payload and the wall
+
+
+def test_a_check_without_the_plans_joint_limits_says_that_acceleration_goes_unchecked(planned, capsys):
+    code, out, err = run(["check", planned[1], "--robot", URDF], capsys)
+    assert code == 0 and "acceleration" not in out
+    assert "the plan's robot had acceleration limits that 'panda' as given has not" in err
+    assert "give the plan's --joint-limits FILE.yaml" in err

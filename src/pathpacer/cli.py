@@ -437,9 +437,15 @@ def _as_planned(robot, planned: dict, given: dict, file):
     if planned.get("locked") and "--lock" not in given:
         taken.insert(0, "locked joints")
     own = [flag for flag in given if flag != "--joint-limits"]
+    what = ", ".join(taken[:-1]) + " and " + taken[-1] if len(taken) > 1 else taken[0] if taken else "planned joints"
     _stderr(f"note: {file} records the robot it was planned for ({planned.get('name', '?')!r}, "
-            f"{len(planned.get('joints') or ())} joints planned): checked with its "
-            f"{', '.join(taken) if taken else 'joints'}" + (f" and the flags' {', '.join(own)}" if own else "") + ".")
+            f"{len(planned.get('joints') or ())} joints planned): checked with its {what}"
+            + (f" and the flags' {', '.join(own)}" if own else "") + ".")
+    for quantity in ("acceleration", "jerk"):
+        if planned.get(f"{quantity}_limit") and getattr(robot, f"{quantity}_limit") is None:
+            _stderr(f"note: the plan's robot had {quantity} limits that {robot.name!r} as given has not (a URDF "
+                    f"has none): its {quantity} is checked only against --max-{quantity}; give the plan's "
+                    f"--joint-limits FILE.yaml to check it.")
     return robot
 
 

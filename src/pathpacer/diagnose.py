@@ -143,10 +143,12 @@ def explain_infeasibility(rows: LinearRows, positions: np.ndarray, q_at_points: 
         ratio = limit.static_ratio(static_torque[:, joint], joint)
         over = np.flatnonzero(ratio > 1.0)
         if over.size:
-            interval = (float(positions[over].min()), float(positions[over].max()))
+            static = (float(positions[over].min()), float(positions[over].max()))
             at_rest = (f"; at rest, gravity and friction alone need more than the limit for s in "
-                       f"[{interval[0]:.4f}, {interval[1]:.4f}] (up to {100 * ratio.max():.1f} %), and moving "
+                       f"[{static[0]:.4f}, {static[1]:.4f}] (up to {100 * ratio.max():.1f} %), and moving "
                        f"through that stretch cannot make up all of it")
+            # the stretch that binds is the static one, with the worst place (where motion adds to gravity) in it
+            interval = (min(static[0], s_worst), max(static[1], s_worst))
             held = ratio[rows.point[worst]]
             if abs(held - (1.0 + sigma)) <= 1e-6 * held:  # the raise is the torque that holds the arm still there
                 at_rest += (f"; at s = {s_worst:.4f} the raise is exactly what gravity and friction need to hold "

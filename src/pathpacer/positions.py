@@ -65,12 +65,14 @@ class PositionReport:
         return not self.excesses
 
     def closest(self) -> tuple[int, float] | None:
-        """(joint, margin): the joint closest to an end of its range and its distance to it [rad or m]."""
+        """(joint, margin): the joint closest to an end of its range, relative to the range's width (as
+        ``pathpacer check`` ranks them: rad and m are not compared), and its distance to it [rad or m]."""
         margin = np.minimum(self.upper - self.highest, self.lowest - self.lower)
         ranged = np.isfinite(margin)
         if not ranged.any():
             return None
-        j = int(np.flatnonzero(ranged)[np.argmin(margin[ranged])])
+        relative = margin[ranged] / (self.upper - self.lower)[ranged]
+        j = int(np.flatnonzero(ranged)[np.argmin(relative)])
         return j, float(margin[j])
 
     def summary(self) -> str:

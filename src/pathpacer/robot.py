@@ -298,7 +298,9 @@ class Robot:
         ``pathpacer check`` compares it and loads it back): its ``name``, the mass of its links [kg] without
         payloads (``links_mass_kg``, to tell another robot with the same joint names), the planned ``joints``,
         the ``locked`` joints' positions [rad or m] (mimic followers left out: they follow from their leaders),
-        ``payloads``, ``gravity_m_s2`` in the base frame and friction where it is not zero."""
+        ``payloads``, ``gravity_m_s2`` in the base frame and friction where it is not zero; and, to say so where a
+        check lacks them, its acceleration and jerk limits (``acceleration_limit``, ``jerk_limit`` [rad/s², rad/s³]
+        per joint, None where unset: a URDF has none), which do not make it another robot."""
         links = sum(inertia.mass for inertia in self.model.inertias) - sum(p.mass_kg for p in self.payloads)
         out = {"name": self.name, "links_mass_kg": round(float(links), 9), "joints": list(self.joint_names),
                "locked": {j.name: j.position for j in self.locked
@@ -308,6 +310,9 @@ class Robot:
         for name in ("coulomb_friction", "viscous_friction"):
             if np.any(getattr(self, name)):
                 out[name] = [float(v) for v in getattr(self, name)]
+        for name in ("acceleration_limit", "jerk_limit"):
+            if getattr(self, name) is not None:
+                out[name] = [float(v) if np.isfinite(v) else None for v in getattr(self, name)]
         return out
 
     def describe(self) -> str:
