@@ -27,8 +27,10 @@ use check::joint_quantities;
 /// The greedy (reachability) solution z (N + 1,) of the piecewise-linear max-speed LP, and where it failed.
 ///
 /// Rows ``lower[r] ≤ alpha[r] z[k] + beta[r] z[k + 1] ≤ upper[r]`` with k = ``interval[r]``; column bounds
-/// ``col_lower ≤ z ≤ col_upper`` (inf: no cap). Returns ``(z, failed)``: ``failed`` is -1 on success, the
-/// interval k whose rows (with the later ones) leave no feasible z_k, or N when the start value cannot be kept.
+/// ``col_lower ≤ z ≤ col_upper`` (inf: no cap). Returns ``(z, failed, top)``: ``failed`` is -1 on success, the
+/// interval k whose rows (with the later ones) leave no feasible z_k, or N when the start value cannot be kept;
+/// ``top`` (N + 1,) bounds the z of every profile that keeps the rows at each node (the LP's optimum has at most
+/// w · top of ∫z, w the objective weights).
 #[pyfunction]
 #[pyo3(name = "reachability")]
 fn reachability_py<'py>(
@@ -40,7 +42,7 @@ fn reachability_py<'py>(
     upper: PyReadonlyArray1<'py, f64>,
     col_lower: PyReadonlyArray1<'py, f64>,
     col_upper: PyReadonlyArray1<'py, f64>,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, i64)> {
+) -> PyResult<Greedy<'py>> {
     let (interval, alpha, beta) = (interval.as_slice()?, alpha.as_slice()?, beta.as_slice()?);
     let (lower, upper) = (lower.as_slice()?, upper.as_slice()?);
     let (col_lower, col_upper) = (col_lower.as_slice()?, col_upper.as_slice()?);
@@ -108,13 +110,16 @@ fn sides<'a>(bounds: &'a Bounds, n: usize) -> PyResult<Option<rows::Sides<'a>>> 
 }
 
 /// (z, failed) of a solve: failed −1 on success, else the interval whose set is empty (N: the start).
-fn solved(py: Python<'_>, outcome: Result<Vec<f64>, reachability::Failure>, n_nodes: usize) -> (Bound<'_, PyArray1<f64>>, i64) {
-    let (z, failed) = match outcome {
-        Ok(z) => (z, -1),
-        Err(reachability::Failure::EmptySet(k)) => (vec![f64::NAN; n_nodes], k as i64),
-        Err(reachability::Failure::StartOutside) => (vec![f64::NAN; n_nodes], (n_nodes - 1) as i64),
+type Greedy<'py> = (Bound<'py, PyArray1<f64>>, i64, Bound<'py, PyArray1<f64>>);
+
+fn solved(py: Python<'_>, outcome: Result<reachability::Solution, reachability::Failure>, n_nodes: usize) -> Greedy<'_> {
+    let nothing = || vec![f64::NAN; n_nodes];
+    let (z, failed, top) = match outcome {
+        Ok(solution) => (solution.z, -1, solution.top),
+        Err(reachability::Failure::EmptySet(k)) => (nothing(), k as i64, nothing()),
+        Err(reachability::Failure::StartOutside) => (nothing(), (n_nodes - 1) as i64, nothing()),
     };
-    (PyArray1::from_vec(py, z), failed)
+    (PyArray1::from_vec(py, z), failed, PyArray1::from_vec(py, top))
 }
 
 /// The dense check's arithmetic at M points (rust/src/check.rs): returns ``(largest, violating, peaks)``.

@@ -188,8 +188,19 @@ fn to_front(planes: &mut [HalfPlane], slots: [u32; 2]) {
     }
 }
 
-/// The greedy profile z (N + 1) of the LP, or where it fails.
-pub fn solve(rows: &Rows, col_lower: &[f64], col_upper: &[f64]) -> Result<Vec<f64>, Failure> {
+/// The greedy profile of the LP and a bound on how far it may fall short of the LP's optimum.
+pub struct Solution {
+    /// z (N + 1,): the greedy profile.
+    pub z: Vec<f64>,
+    /// (N + 1,): at each node, at least the largest z_k of any profile that keeps every row (the top of the
+    /// set reachable from z_0, within K_k). The greedy profile reaches it wherever the rows are monotone; where
+    /// it does not, the LP's optimum may lie above the greedy one by as much as these tops allow: w · top bounds
+    /// the LP's ∫z (solvers/reachability.py's ``shortfall``).
+    pub top: Vec<f64>,
+}
+
+/// The greedy profile z (N + 1) of the LP with the tops of its reachable sets, or where it fails.
+pub fn solve(rows: &Rows, col_lower: &[f64], col_upper: &[f64]) -> Result<Solution, Failure> {
     let n_nodes = col_lower.len();
     let n_intervals = n_nodes - 1;
     let (order, start) = group(rows.interval, n_intervals);
@@ -220,6 +231,9 @@ pub fn solve(rows: &Rows, col_lower: &[f64], col_upper: &[f64]) -> Result<Vec<f6
         // one value, z at a rest end, gave x = 2.8e-17 for x ≤ 0): clamp, and a crossing of the ends is rounding
         let hi = top[0].clamp(bbox[0], bbox[1]);
         let lo = bottom[0].clamp(bbox[0], bbox[1]).min(hi);
+        // a lower end within rounding of the column's own (z_0 = 0 at a rest start gave x = 1e-17 > 0, and z_0 = 0
+        // fell outside K_0 once shrunk: a feasible problem called infeasible)
+        let lo = if lo - bbox[0] <= slack(hi) { bbox[0] } else { lo };
         // shrink by a hair, so that the forward pass never meets an empty range from rounding
         let shrink = SET_MARGIN * hi.abs().max(1e-300);
         let (lo_m, hi_m) = (lo + shrink, hi - shrink);
@@ -254,7 +268,28 @@ pub fn solve(rows: &Rows, col_lower: &[f64], col_upper: &[f64]) -> Result<Vec<f6
         // an empty range can only come from rounding here: stay inside K_{k+1}
         z[k + 1] = hi.max(lo).clamp(low[k + 1], high[k + 1]);
     }
-    Ok(z)
+    // the tops of the reachable sets: the largest z_{k+1} in K_{k+1} that interval k's rows allow from some
+    // z_k in K_k up to the top before (below it, K_k's own lower end: a larger box, so still an upper bound)
+    let mut top = vec![0.0; n_nodes];
+    top[0] = z[0];
+    let mut hint = [NO_SLOT; 2];
+    for k in 0..n_intervals {
+        let indices = &order[start[k]..start[k + 1]];
+        let from = if k == 0 { z[0] } else { low[k].min(z[k]) };
+        let bbox = [from, top[k].max(z[k]), low[k + 1], high[k + 1]];
+        let found = half_planes(rows, indices, &mut planes).ok().and_then(|_| {
+            to_front(&mut planes, hint);
+            lp2d([0.0, 1.0], [1.0, 0.0], bbox, &planes)
+        });
+        top[k + 1] = match found {
+            Some((p, defining)) => {
+                hint = defining;
+                p[1].max(z[k + 1])
+            }
+            None => high[k + 1].max(z[k + 1]), // rounding: K_{k+1}'s top bounds it anyway
+        };
+    }
+    Ok(Solution { z, top })
 }
 
 #[cfg(test)]
@@ -262,7 +297,7 @@ mod tests {
     use super::*;
 
     fn run(interval: &[i64], alpha: &[f64], beta: &[f64], lower: &[f64], upper: &[f64], lo: &[f64], up: &[f64]) -> Result<Vec<f64>, Failure> {
-        solve(&Rows { interval, alpha, beta, lower, upper }, lo, up)
+        solve(&Rows { interval, alpha, beta, lower, upper }, lo, up).map(|solution| solution.z)
     }
 
     #[test]

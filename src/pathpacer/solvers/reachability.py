@@ -6,7 +6,8 @@ sequential step): lower ≤ α z_k + β z_{k+1} ≤ upper. Backward controllable
 solve that in O(N): the greedy profile is pointwise the largest one reachable, which is the LP's optimum
 wherever the binding rows are monotone (opposite signs of α and β); near a joint reversal, where the LP's
 optimum makes z alternate from node to node, the greedy one is smoother and slightly slower
-(docs/methods.md, "Reachability and the exact LP").
+(docs/methods.md, "Reachability and the exact LP"). The forward pass also finds, at every node, the top of the
+set reachable from the start: no profile has more z there, so w · top bounds the LP's optimum (``shortfall``).
 """
 
 from __future__ import annotations
@@ -34,7 +35,7 @@ class Reachability:
         self.family, self.bounds = family, bounds
         self.col_caps, self.z_start, self.z_end = col_caps, z_start, z_end
         self.col_lower, self.col_upper = node_bounds(col_caps, z_start, z_end)
-        self._exact = None  # HiGHS, only to confirm an infeasible problem
+        self._exact = None  # HiGHS, only to confirm an infeasible problem or where the greedy one may be short
         self.weights = family.objective_weights()
         self._fixed: dict[int, tuple] = {}  # id of a batch → its reference-free rows, converted
 
@@ -60,10 +61,10 @@ class Reachability:
         interval, alpha, beta, lower, upper = (np.concatenate(column) for column in zip(*parts))
         interval = interval.astype(np.int64, copy=False)
         start = time.perf_counter()
-        z, failed = _core.reachability(interval, alpha, beta, lower, upper, self.col_lower, self.col_upper)
+        z, failed, top = _core.reachability(interval, alpha, beta, lower, upper, self.col_lower, self.col_upper)
         elapsed = time.perf_counter() - start
         if failed >= 0:
-            return self._confirmed_infeasible(batches, x_reference, elapsed)
+            return self._exactly(batches, x_reference, elapsed)
         if np.any(z >= 0.1 * _core.NO_CAP):
             k = int(np.argmax(z))
             return SolverOutcome(Status.SOLVER_ERROR, None, np.nan, elapsed, BACKEND,
@@ -73,14 +74,23 @@ class Reachability:
                              z.size - 1)
 
 
-    def _confirmed_infeasible(self, batches, x_reference, elapsed) -> SolverOutcome:
-        """The exact LP's word on a problem the greedy pass found infeasible: a problem infeasible by less than
-        HiGHS's tolerance (1e-7) is feasible to it, and its optimum is returned for the dense check to judge, as
-        with solver="highs"; otherwise INFEASIBLE, which the planner's diagnosis (HiGHS too) explains."""
+    def _exactly(self, batches, x_reference, elapsed) -> SolverOutcome:
+        """The exact LP's outcome (HiGHS), its solve time with ``elapsed`` added. On a problem the greedy pass
+        found infeasible it has the last word: a problem infeasible by less than HiGHS's tolerance (1e-7) is
+        feasible to it, and its optimum is returned for the dense check to judge, as with solver="highs";
+        otherwise INFEASIBLE, which the planner's diagnosis (HiGHS too) explains."""
         if self._exact is None:
             self._exact = highs.engine(self.family, self.bounds, self.col_caps, self.z_start, self.z_end)
         outcome = self._exact.solve(batches, x_reference)
         return replace(outcome, solve_time_s=outcome.solve_time_s + elapsed)
+
+
+def shortfall(z, top, weights) -> float:
+    """w · (top − z) / w · z: at least how much more ∫z the LP's optimum may have than the greedy profile z,
+    relative to it, by the reachable sets' tops ``top`` (``_core.reachability``'s third result)."""
+    total = float(weights @ z)
+    gap = float(weights @ np.maximum(top - z, 0.0))
+    return gap / total if total > 0 else (np.inf if gap > 0 else 0.0)
 
 
 def _pair_rows(batch, blocks):
