@@ -130,7 +130,7 @@ def test_the_reachable_sets_tops_bound_the_exact_lps_optimum_at_every_node(seed,
     engine = Reachability(family, bounds, node_caps, 0.0, 0.0)
     reference = engine.solve([batch]).x if viscous else None
     seen, solve = [], _core.reachability
-    monkeypatch.setattr(_core, "reachability", lambda *args: seen.append(solve(*args)) or seen[-1])
+    monkeypatch.setattr(_core, "reachability", lambda *args: seen.append(solve(*args, tops=True)) or seen[-1])
     greedy = engine.solve([batch], reference)
     z, failed, top = seen[-1]
     exact = solve_lp(family.problem(engine.rows([batch], reference), node_caps, 0.0, 0.0))
@@ -177,7 +177,7 @@ def test_on_a_coarse_grid_far_from_monotone_rows_the_tops_show_how_far_the_greed
     profile has (the LP's optimum has 11.5 % more), where on the arms' paths at N = 100 they allow < 0.6 %."""
     robot, path, limits = z1_near_duplicate_path()
     seen, solve = [], _core.reachability
-    monkeypatch.setattr(_core, "reachability", lambda *args: seen.append(solve(*args)) or seen[-1])
+    monkeypatch.setattr(_core, "reachability", lambda *args: seen.append(solve(*args, tops=True)) or seen[-1])
     monkeypatch.setattr(compiled_linear, "serves", lambda settings, rest: False)
     greedy = pp.plan(path, limits, robot=robot, grid=21)
     z, failed, top = seen[0]

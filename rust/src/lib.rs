@@ -29,10 +29,11 @@ use check::joint_quantities;
 /// Rows ``lower[r] ≤ alpha[r] z[k] + beta[r] z[k + 1] ≤ upper[r]`` with k = ``interval[r]``; column bounds
 /// ``col_lower ≤ z ≤ col_upper`` (inf: no cap). Returns ``(z, failed, top)``: ``failed`` is -1 on success, the
 /// interval k whose rows (with the later ones) leave no feasible z_k, or N when the start value cannot be kept;
-/// ``top`` (N + 1,) bounds the z of every profile that keeps the rows at each node (the LP's optimum has at most
-/// w · top of ∫z, w the objective weights).
+/// with ``tops``, ``top`` (N + 1,) bounds the z of every profile that keeps the rows at each node (the LP's
+/// optimum has at most w · top of ∫z, w the objective weights; they cost half the solve again), else it is empty.
 #[pyfunction]
-#[pyo3(name = "reachability")]
+#[pyo3(name = "reachability", signature = (interval, alpha, beta, lower, upper, col_lower, col_upper, tops = false))]
+#[allow(clippy::too_many_arguments)]
 fn reachability_py<'py>(
     py: Python<'py>,
     interval: PyReadonlyArray1<'py, i64>,
@@ -42,6 +43,7 @@ fn reachability_py<'py>(
     upper: PyReadonlyArray1<'py, f64>,
     col_lower: PyReadonlyArray1<'py, f64>,
     col_upper: PyReadonlyArray1<'py, f64>,
+    tops: bool,
 ) -> PyResult<Greedy<'py>> {
     let (interval, alpha, beta) = (interval.as_slice()?, alpha.as_slice()?, beta.as_slice()?);
     let (lower, upper) = (lower.as_slice()?, upper.as_slice()?);
@@ -58,7 +60,7 @@ fn reachability_py<'py>(
         return Err(PyValueError::new_err("interval: each row's interval must lie in 0 … N − 1"));
     }
     let rows = reachability::Rows { interval, alpha, beta, lower, upper };
-    let outcome = py.detach(|| reachability::solve(&rows, col_lower, col_upper));
+    let outcome = py.detach(|| reachability::solve(&rows, col_lower, col_upper, tops));
     Ok(solved(py, outcome, n_nodes))
 }
 

@@ -140,7 +140,7 @@ pub struct Problem {
 impl Problem {
     /// The greedy profile z (n_nodes,) in the time unit.
     pub fn solve(&self) -> Result<Vec<f64>, Unsolved> {
-        match reachability::solve(&self.rows.view(), &self.col_lower, &self.col_upper) {
+        match reachability::solve(&self.rows.view(), &self.col_lower, &self.col_upper, false) {
             Ok(solution) if solution.z.iter().all(|v| *v < 0.1 * NO_CAP) => Ok(solution.z),
             Ok(_) => Err(Unsolved::Unbounded),
             Err(Failure::EmptySet(_)) | Err(Failure::StartOutside) => Err(Unsolved::Infeasible),

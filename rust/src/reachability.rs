@@ -192,15 +192,16 @@ fn to_front(planes: &mut [HalfPlane], slots: [u32; 2]) {
 pub struct Solution {
     /// z (N + 1,): the greedy profile.
     pub z: Vec<f64>,
-    /// (N + 1,): at each node, at least the largest z_k of any profile that keeps every row (the top of the
+    /// (N + 1,), if asked for: at each node, at least the largest z_k of any profile that keeps every row (the top of the
     /// set reachable from z_0, within K_k). The greedy profile reaches it wherever the rows are monotone; where
     /// it does not, the LP's optimum may lie above the greedy one by as much as these tops allow: w · top bounds
     /// the LP's ∫z (solvers/reachability.py's ``shortfall``).
     pub top: Vec<f64>,
 }
 
-/// The greedy profile z (N + 1) of the LP with the tops of its reachable sets, or where it fails.
-pub fn solve(rows: &Rows, col_lower: &[f64], col_upper: &[f64]) -> Result<Solution, Failure> {
+/// The greedy profile z (N + 1) of the LP (with the tops of its reachable sets if ``tops``: they cost half as
+/// much again; else ``top`` is empty), or where it fails.
+pub fn solve(rows: &Rows, col_lower: &[f64], col_upper: &[f64], tops: bool) -> Result<Solution, Failure> {
     let n_nodes = col_lower.len();
     let n_intervals = n_nodes - 1;
     let (order, start) = group(rows.interval, n_intervals);
@@ -270,6 +271,9 @@ pub fn solve(rows: &Rows, col_lower: &[f64], col_upper: &[f64]) -> Result<Soluti
     }
     // the tops of the reachable sets: the largest z_{k+1} in K_{k+1} that interval k's rows allow from some
     // z_k in K_k up to the top before (below it, K_k's own lower end: a larger box, so still an upper bound)
+    if !tops {
+        return Ok(Solution { z, top: Vec::new() });
+    }
     let mut top = vec![0.0; n_nodes];
     top[0] = z[0];
     let mut hint = [NO_SLOT; 2];
@@ -297,7 +301,7 @@ mod tests {
     use super::*;
 
     fn run(interval: &[i64], alpha: &[f64], beta: &[f64], lower: &[f64], upper: &[f64], lo: &[f64], up: &[f64]) -> Result<Vec<f64>, Failure> {
-        solve(&Rows { interval, alpha, beta, lower, upper }, lo, up).map(|solution| solution.z)
+        solve(&Rows { interval, alpha, beta, lower, upper }, lo, up, true).map(|solution| solution.z)
     }
 
     #[test]

@@ -87,7 +87,7 @@ class Reachability:
 
 def shortfall(z, top, weights) -> float:
     """w · (top − z) / w · z: at least how much more ∫z the LP's optimum may have than the greedy profile z,
-    relative to it, by the reachable sets' tops ``top`` (``_core.reachability``'s third result)."""
+    relative to it, by the reachable sets' tops ``top`` (``_core.reachability(..., tops=True)``'s third result)."""
     total = float(weights @ z)
     gap = float(weights @ np.maximum(top - z, 0.0))
     return gap / total if total > 0 else (np.inf if gap > 0 else 0.0)
