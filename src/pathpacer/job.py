@@ -24,9 +24,9 @@ import numpy as np
 
 from .errors import InvalidInput, VerificationFailed
 from .export import TRAJECTORY_FORMATS
-from .inputs import (MAX_GRID_INTERVALS, InvalidJob, LimitSpec, Naming, PayloadSpec, RobotSpec, Validator,
-                     check_joint_count, load_robot, match_columns, paper_path, parse_frame_spec, parse_limit,
-                     plain, read_waypoints, resolve_limits, robot_model)
+from .inputs import (MAX_GRID_INTERVALS, InvalidJob, LimitSpec, Naming, PayloadSpec, RobotSpec, ToolPathSpec,
+                     Validator, check_joint_count, load_robot, match_columns, paper_path, parse_frame_spec,
+                     parse_limit, parse_tool_path, plain, read_waypoints, resolve_limits, robot_model)
 from .kinds import JOINT_KINDS
 from .limits import Limits
 from .path import WAYPOINT_SHAPES, JointPath
@@ -49,6 +49,8 @@ _STOP_KEYS = ("s", "waypoint", "dwell_s")
 _ROBOT_KEYS = ("model", "coulomb_friction", "viscous_friction", "joints", "locked", "joint_limits", "payload",
                "gravity", "base_rpy")
 _PAYLOAD_KEYS = ("mass_kg", "com_m", "inertia", "frame")
+#: the text form of a payload (flag --payload, key robot.payload)
+PAYLOAD_FORM = "MASS[,X,Y,Z[,IXX,IXY,IXZ,IYY,IYZ,IZZ]][@LINK]: mass [kg], centre of mass [m], inertia [kg·m²], link"
 _PATH_KEYS = PATH_KINDS + ("s", "shape")
 _OUTPUT_KEYS = ("dt_s", "rate_hz", "trajectory", "plot", "frame_id", "with_effort")
 #: the plan() arguments with a key of their own; ``options`` passes any other keyword of plan() through
@@ -75,7 +77,8 @@ def _raise_unless_passed(result, samples, findings=None):
 @dataclass(frozen=True)
 class PathSpec:
     """One of: ``waypoints_file`` (CSV, one row per waypoint), ``waypoints`` (m, n) [rad] inline, ``paper``
-    (a named path of ``pathpacer.paths.paper``). ``s``: the waypoints' path parameters (default: chord length)."""
+    (a named path of ``pathpacer.paths.paper``), ``task_space`` (a tool path, ``inputs.ToolPathSpec``).
+    ``s``: the waypoints' path parameters (default: chord length)."""
 
     kind: str
     waypoints_file: Path | None = None
@@ -83,12 +86,15 @@ class PathSpec:
     paper: str | None = None
     s: tuple[float, ...] | None = None
     shape: str = "quintic"      # of the interpolant through waypoints: quintic or monotone (JointPath.from_waypoints)
+    task_space: ToolPathSpec | None = None   # a tool path: lines through points, blended corners
 
     def describe(self) -> str:
         if self.kind == "waypoints_file":
             return f"waypoints from {self.waypoints_file}"
         if self.kind == "waypoints":
             return f"{len(self.waypoints)} inline waypoints"
+        if self.kind == "task_space":
+            return self.task_space.describe()
         return f"paper path {self.paper!r}"
 
 
@@ -207,6 +213,8 @@ class Job:
         names = list(robot.joint_names) if robot is not None else None
         if spec.kind == "paper":
             return paper_path(spec.paper, robot, naming)
+        if spec.kind == "task_space":
+            return spec.task_space.build(robot, naming)
         if spec.kind == "waypoints_file":
             waypoints, header = read_waypoints(spec.waypoints_file, naming)
             if robot is not None:
@@ -379,6 +387,8 @@ class Job:
             path["waypoints_file"] = str(self.path.waypoints_file)
         elif self.path.kind == "waypoints":
             path["waypoints"] = [list(row) for row in self.path.waypoints]
+        elif self.path.kind == "task_space":
+            path["task_space"] = self.path.task_space.plain()
         else:
             path["paper"] = self.path.paper
         if self.path.s is not None:
@@ -518,8 +528,8 @@ class _Reader(Validator):
 
         robot = self.robot(data["robot"], base) if data.get("robot") is not None else None
         if data.get("path") is None:
-            self.fail("path", "a path: a mapping with one of waypoints_file, waypoints, paper (or the flag "
-                      "--waypoints FILE.csv)", data.get("path"))
+            self.fail("path", "a path: a mapping with one of waypoints_file, waypoints, paper, task_space (or the "
+                      "flag --waypoints FILE.csv)", data.get("path"))
         path = self.path(data["path"], base)
         limits = self.limits(data.get("limits"))
         changes: dict[str, Any] = {"frames": self.frames(data.get("limits"))}
@@ -611,13 +621,23 @@ class _Reader(Validator):
         return numbers
 
     def payload(self, value) -> PayloadSpec:
-        """A payload: its mass [kg] alone, "MASS,X,Y,Z" (mass and centre of mass), or a mapping."""
+        """A payload: its mass [kg] alone, text "MASS,X,Y,Z" (and the centre of mass [m]), "MASS,X,Y,Z,IXX,IXY,IXZ,
+        IYY,IYZ,IZZ" (and the inertia about it [kg·m²]), each optionally followed by "@LINK" (its frame), or a
+        mapping."""
         if isinstance(value, str) or isinstance(value, (int, float)) and not isinstance(value, bool):
-            numbers = self.per_joint(value, "robot.payload", "a mass > 0 [kg], or mass,x,y,z (centre of mass [m])")
+            text, frame = (value.rsplit("@", 1) if isinstance(value, str) and "@" in value else (value, None))
+            if frame is not None and not frame.strip():
+                self.fail("robot.payload", f"{PAYLOAD_FORM} with a link name after @", value)
+            numbers = self.per_joint(text, "robot.payload", f"numbers: {PAYLOAD_FORM}")
             numbers = numbers if isinstance(numbers, tuple) else (numbers,)
-            if len(numbers) not in (1, 4):
-                self.fail("robot.payload", "a mass [kg], or mass,x,y,z with the centre of mass [m]", value)
-            value = {"mass_kg": numbers[0], "com_m": list(numbers[1:]) or [0.0, 0.0, 0.0]}
+            if len(numbers) not in (1, 4, 10):
+                self.fail("robot.payload", f"{PAYLOAD_FORM} ({len(numbers)} numbers given: 1, 4 or 10 are "
+                          f"needed)", value)
+            value = {"mass_kg": numbers[0], "com_m": list(numbers[1:4]) or [0.0, 0.0, 0.0]}
+            if len(numbers) == 10:
+                value["inertia"] = list(numbers[4:])
+            if frame is not None:
+                value["frame"] = frame.strip()
         if not isinstance(value, Mapping):
             self.fail("robot.payload", "a mapping with mass_kg, com_m, inertia, frame (or the mass alone)", value)
         self.keys(value, _PAYLOAD_KEYS, "robot.payload.")
@@ -643,17 +663,19 @@ class _Reader(Validator):
 
     def path(self, value, base: Path) -> PathSpec:
         if not isinstance(value, Mapping):
-            self.fail("path", "a mapping with one of waypoints_file, waypoints, paper", value)
+            self.fail("path", "a mapping with one of waypoints_file, waypoints, paper, task_space", value)
         self.keys(value, _PATH_KEYS, "path.")
         kinds = [kind for kind in PATH_KINDS if value.get(kind) is not None]
         if len(kinds) != 1:
-            self.fail("path", "exactly one of path.waypoints_file, path.waypoints, path.paper", dict(value))
+            self.fail("path", "exactly one of path.waypoints_file, path.waypoints, path.paper, path.task_space",
+                      dict(value))
         kind = kinds[0]
         if kind == "task_space":
-            raise InvalidJob(f"{self.naming('path.task_space')}: task-space paths are not supported by job files yet; "
-                             f"give joint waypoints (path.waypoints or path.waypoints_file) or a named path "
-                             f"(path.paper).", key="path.task_space", expected="not supported yet",
-                             value=value["task_space"])
+            for other in ("s", "shape"):
+                if value.get(other) is not None:
+                    self.fail(f"path.{other}", f"no {other} with a tool path (its s is the tool's arc length)",
+                              value[other])
+            return PathSpec(kind, task_space=parse_tool_path(value[kind], "path.task_space", self))
         s = self.parameters(value["s"]) if value.get("s") is not None else None
         shape = self.choice(value["shape"], "path.shape", WAYPOINT_SHAPES) if value.get("shape") is not None \
             else "quintic"
