@@ -187,3 +187,24 @@ def test_the_worst_place_of_an_infeasible_arm_lies_in_the_stretch_it_names(tmp_p
     assert err.limit == "torque" and err.joint == 2 and err.excess > 0
     assert err.s_interval[0] <= err.s_worst <= err.s_interval[1]
     assert f"for s in [{err.s_interval[0]:.4f}, {err.s_interval[1]:.4f}]" in str(err)
+
+
+def test_a_sharply_bending_path_keeps_its_limits_between_the_check_points(tmp_path):
+    # the monotone shape bends joint 5 of this xArm7 path sharply before a waypoint; under a B-spline profile its
+    # acceleration was 99.60 % at the check points and 100.12 % between them, which only the exported samples
+    # showed (`pathpacer plan` refused to write them)
+    _, urdf_relative, joints = next(case for case in ALL if case[0] == "xarm7")
+    urdf = pp.robots.example_robot_data(urdf_relative)
+    plain = pp.Robot.from_urdf(urdf, joints=joints)
+    write_joint_limits(tmp_path / "limits.yaml", plain, plain.velocity_limit)
+    robot = pp.Robot.from_urdf(urdf, joints=joints, joint_limits=tmp_path / "limits.yaml")
+    waypoints = [[0.860556, -0.460384, -2.884148, 0.871804, 1.968335, 1.722058, 0.670012],
+                 [1.441969, 0.108296, 2.733641, 2.518007, -3.124386, 1.588258, -2.930568],
+                 [1.442968, -0.655866, 2.281920, 1.952899, -1.258447, 0.537425, -2.963655],
+                 [-2.360698, 0.372036, 0.924819, 2.105144, -0.730875, 1.926208, 3.021178]]
+    path = pp.JointPath.from_waypoints(waypoints, shape="monotone", joint_names=joints)
+    result = pp.plan(path, robot=robot, method="bspline")
+    assert result.report.passed
+    samples = result.sample(0.0005)
+    findings = {f.name: f for f in check_samples(samples, robot, result.limits, tolerance=1e-3)}
+    assert findings["acceleration"].passed, findings["acceleration"]

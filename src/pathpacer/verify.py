@@ -39,6 +39,11 @@ COMPILED_LIMITS = ("velocity", "acceleration", "jerk", "torque")
 STEEP_SHARE = 0.25
 STEEP_POINTS = 24
 REST_QUARTER = 0.25
+#: how far below the repair threshold three neighbouring check points may lie and still bracket a peak above it:
+#: more than PEAK_RISE where the path bends sharply within an interval (a monotone-shape path of xarm7 under a
+#: B-spline profile: 99.60 % at the check points, 100.12 % at the peak between them, which the exported samples
+#: showed); the parabola's vertex decides which of them is evaluated, so the wider reach costs little
+PEAK_REACH = 0.05
 PEAK_SLACK = 1e-5               # a parabola's vertex this far below the threshold is looked at too: its estimate
 # of the peak is off by about that much where the quantity is not quite a parabola
 
@@ -295,7 +300,7 @@ class DenseCheck:
             self.points_per_interval + 2,
             *self._extra, *more,
             tuple(self._sides.get(name) for name in ("velocity", "acceleration", "torque")),
-            (1.0 + repair_above, 1.0 + repair_above - PEAK_RISE, 1.0 + repair_above - PEAK_SLACK, PEAK_RISE), torque)
+            (1.0 + repair_above, 1.0 + repair_above - PEAK_REACH, 1.0 + repair_above - PEAK_SLACK, PEAK_RISE), torque)
         self.__dict__["n_points"] = n_points
         return self._report(profile, tolerance, k, theta, s, dict(zip(names, largest)), violating, n_peaks)
 
@@ -314,7 +319,7 @@ class DenseCheck:
             samples.dq, samples.ddq, samples.dddq, np.ascontiguousarray(at.z, dtype=float),
             np.ascontiguousarray(at.dz, dtype=float), np.ascontiguousarray(at.d2z, dtype=float),
             *(self._sides.get(name) for name in ("velocity", "acceleration", "jerk")), torque,
-            1.0 + repair_above, n_regular, per, 1.0 + repair_above - PEAK_RISE, 1.0 + repair_above - PEAK_SLACK,
+            1.0 + repair_above, n_regular, per, 1.0 + repair_above - PEAK_REACH, 1.0 + repair_above - PEAK_SLACK,
             PEAK_RISE)
         return dict(zip(names, (tuple(np.asarray(a) for a in best) for best in largest))), violating, keys
 
@@ -403,7 +408,7 @@ class DenseCheck:
         at the parabola's vertex, so that a peak between check points is not missed by the interpolation error
         (docs/verification.md). A vertex may lie up to half a spacing either side of
         the middle point, or up to the interval's end from the first and last inner points. Only check points
-        within PEAK_RISE of the threshold can be near such a peak. The same holds for the peaks that may rise
+        within PEAK_REACH of the threshold can be near such a peak. The same holds for the peaks that may rise
         above the largest check point of their limit and joint: they are evaluated too, so that the check's
         maxima agree with a 40× denser check's (benchmarks/check_density.py)."""
         if not ratios:
@@ -415,7 +420,7 @@ class DenseCheck:
         # peaks that may pass the repair threshold, and those that may rise above their limit's largest check
         # point (so that the check's maxima are exact to the parabola's error, not the spacing's)
         largest = ratio.max(axis=(0, 1))
-        near = np.minimum(1.0 + repair_above - PEAK_RISE, largest - PEAK_RISE)
+        near = np.minimum(1.0 + repair_above - PEAK_REACH, largest - PEAK_RISE)
         above = np.minimum(1.0 + repair_above - PEAK_SLACK, largest)
         interval, m, column = np.nonzero(highest > near)  # m + 1: the middle point
         left, middle, right = (ratio[interval, m + shift, column] for shift in range(3))
