@@ -47,3 +47,21 @@ def test_a_frame_jerk_needs_the_bspline_method_and_is_a_key_of_a_jobs_frame_entr
     (limits,) = job.resolve_limits(racer3).frames
     np.testing.assert_array_equal(limits.linear_jerk_axes, [100, 100, 50])
     assert limits.min_linear_jerk_axes == -80
+
+
+def test_check_takes_a_frame_jerk_from_a_file_without_jerks_as_from_one_with_them(racer3):
+    """A ROS JointTrajectory has no qddd: `check` takes the rate of its accelerations, and finds the same largest
+    jerk of the tip as from the file's own qddd column (it said "not checked" and passed)."""
+    from dataclasses import replace
+
+    from pathpacer.check import check_samples
+    limits = pp.Limits(frames=[pp.FrameLimits("ee_link", linear_jerk_axes=200.0, point=TIP)])
+    result = pp.plan(pp.paths.random_joint_path(racer3, seed=3), limits, robot=racer3, method="bspline", grid=60)
+    samples = result.sample(1e-3)
+    findings = [next(f for f in check_samples(s, racer3, limits) if f.name == "linear jerk")
+                for s in (samples, replace(samples, qddd=None))]
+    assert all(f.checked for f in findings) and "the rate of qdd" in findings[1].detail
+    assert findings[1].ratio == pytest.approx(findings[0].ratio, rel=1e-3) and findings[0].ratio > 0.99
+    tight = pp.Limits(frames=[pp.FrameLimits("ee_link", linear_jerk_axes=150.0, point=TIP)])
+    tightened = check_samples(replace(samples, qddd=None), racer3, tight)
+    assert not next(f for f in tightened if f.name == "linear jerk").passed

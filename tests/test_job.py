@@ -258,3 +258,18 @@ def test_a_solver_that_does_not_serve_the_method_is_refused_with_those_that_do(c
     message = str(invalid(job_dict(**changes)))
     for text in named:
         assert text in message, message
+
+
+def test_an_output_that_would_overwrite_an_input_of_the_job_or_another_output_is_refused(tmp_path):
+    (tmp_path / "w.csv").write_text("0,0\n1,0.5\n")
+    job = tmp_path / "job.yaml"
+    job.write_text("robot: planar2\npath: {waypoints_file: w.csv}\noutput: {trajectory: job.yaml}\n")
+    before = job.read_text()
+    with pytest.raises(InvalidJob, match="is the job file, which the job reads") as caught:
+        pp.Job.load(job).run()
+    assert caught.value.key == "output.trajectory" and job.read_text() == before
+    with pytest.raises(InvalidJob, match=r"is its waypoints file \(.*path.waypoints_file\)"):
+        pp.Job.load(job, overrides={"output.trajectory": str(tmp_path / "w.csv")}).run()
+    with pytest.raises(InvalidJob, match="named twice as an output"):
+        pp.Job.load(job, overrides={"output.trajectory": ["t.csv", "./t.csv"]}).run()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["job.yaml", "w.csv"]

@@ -54,8 +54,8 @@ def test_the_tool_runs_its_lines_at_the_speed_limit_and_never_above_it(seam, cap
 def test_a_tool_path_job_gives_itself_back():
     job = pp.Job.load(SEAM)
     again = pp.Job.from_dict(job.to_dict())
-    assert again.path == job.path and again.to_dict() == job.to_dict() and again.path.task_space.blend_m == 0.03 and "tool path through 4 points" in \
-        job.path.describe()
+    assert again.path == job.path and again.to_dict() == job.to_dict() and again.path.task_space.blend_m == 0.03
+    assert "tool path through 4 points" in job.path.describe()
 
 
 @pytest.mark.parametrize("change, key, message", [

@@ -237,24 +237,31 @@ def _bounds(limits, n: int, robot: Robot | None) -> dict:
 
 def _other_kinds(samples: SampledTrajectory, robot, bounds: dict, t, allowed) -> list[Finding]:
     """A finding for each limit kind other than the joint limits of CHECK_ORDER, from its value along the samples'
-    motion (not checked where the motion does not give it: a limit of the dynamics without a robot, a jerk without
-    a qddd column); a kind that can also be had from the positions alone (``from_positions``: a frame point's
-    speed, from the chords between forward-kinematics positions) reports the worse of both."""
+    motion (not checked where the motion does not give it: a limit of the dynamics without a robot; a frame jerk
+    without a qddd column takes the rate of qdd, np.gradient); a kind that can also be had from the positions alone
+    (``from_positions``: a frame point's speed, from the chords between forward-kinematics positions) reports the
+    worse of both."""
     others = [limit for name, limit in as_kinds(bounds).items()
               if not (name in CHECK_ORDER and is_joint_limit(name, limit))]
     if not others:
         return []
     require_path_parameter(others, samples.s, "check")
-    motion = Motion(samples.q, samples.qd, samples.qdd, samples.qddd, robot, travel_direction(samples.qd), samples.s)
+    qddd, kinematics = samples.qddd, "kinematics of q, qd, qdd"
+    if qddd is None:    # a file without jerks (a ROS JointTrajectory): the rate of its accelerations
+        qddd = np.gradient(np.asarray(samples.qdd, dtype=float), t, axis=0)
+    motion = Motion(samples.q, samples.qd, samples.qdd, qddd, robot, travel_direction(samples.qd), samples.s)
     findings = []
     for limit in others:
         values = limit.values(motion)
         if values is None:
-            needs = "a robot model" if limit.needs_robot and robot is None else "a qddd column in the file"
+            needs = "a robot model" if limit.needs_robot and robot is None else "what the samples do not give"
             findings.append(Finding(limit.quantity, 0, 0.0, 0.0, 0.0, 0.0, allowed, f"needs {needs}", checked=False,
                                     label=limit.label(0)))
             continue
-        candidates = [(values, t, samples.s, "kinematics of q, qd, qdd")]
+        third = getattr(limit, "derivatives", 2) >= 3
+        detail = f"{kinematics}, " + ("qddd" if samples.qddd is not None else "the rate of qdd (the file has no "
+                                                                              "qddd)") if third else kinematics
+        candidates = [(values, t, samples.s, detail)]
         chords = limit.from_positions(samples.q, t, samples.s) if hasattr(limit, "from_positions") else None
         if chords is not None and chords[1].size:
             candidates.append((*chords, "forward kinematics of q, between samples"))

@@ -362,11 +362,20 @@ class Job:
         return [file for _, file in parts]
 
     def check_outputs(self):
-        """Fail before planning if an output folder does not exist."""
+        """Fail before planning if an output folder does not exist, or an output would overwrite one of the job's
+        own inputs (the job file, its waypoints, the URDF, the joint_limits.yaml) or another output."""
         files = [("output.trajectory", f) for f in self.output.trajectory]
         if self.output.plot is not None:
             files.append(("output.plot", self.output.plot))
-        for key, file in files:
+        inputs = self._input_files()
+        for i, (key, file) in enumerate(files):
+            if file.resolve() in inputs:
+                raise InvalidJob(f"{self.naming(key)}: {str(file)!r} is {inputs[file.resolve()]}, which the job reads; "
+                                 f"writing the output there would overwrite it: give the output another name.",
+                                 key=key, expected="a file name of its own", value=str(file))
+            if any(earlier.resolve() == file.resolve() for _, earlier in files[:i]):
+                raise InvalidJob(f"{self.naming(key)}: {str(file)!r} is named twice as an output; give each output a "
+                                 f"name of its own.", key=key, expected="a file name of its own", value=str(file))
             if file.is_dir():
                 raise InvalidJob(f"{self.naming(key)}: {str(file)!r} is a folder; give a file name.", key=key,
                                  expected="a file name", value=str(file))
@@ -374,6 +383,16 @@ class Job:
                 raise InvalidJob(f"{self.naming(key)}: the folder {str(file.parent)!r} of {str(file)!r} does not "
                                  f"exist; create it or write elsewhere.", key=key,
                                  expected="a file in an existing folder", value=str(file))
+
+    def _input_files(self) -> dict[Path, str]:
+        """The files the job reads, resolved, and what each is (for the message of an output that would replace
+        one)."""
+        given = [(self.source, "the job file"),
+                 (self.path.waypoints_file, f"its waypoints file ({self.naming('path.waypoints_file')})")]
+        if self.robot is not None:
+            given += [(self.robot.model, f"its URDF ({self.naming('robot.model')})"),
+                      (self.robot.joint_limits, f"its joint_limits.yaml ({self.naming('robot.joint_limits')})")]
+        return {Path(file).resolve(): what for file, what in reversed(given) if file and Path(file).is_file()}
 
     # ----------------------------------------------------------------------------------- writing the job
 
