@@ -102,10 +102,29 @@ def test_the_plot_has_a_panel_per_frame_limit(ur5_plan, capsys):
     assert code == 0 and (ur5_plan / "plot.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_the_tool_point_flag_limits_a_tip_off_the_frames_origin(ur5_plan, capsys):
+    """--tool-point 0,0,0.15: the tip 15 cm along tool0's z at 0.25 m/s by forward kinematics of the exported
+    positions, the flange faster there; check finds the tip at the limit, tool0's origin alone passes at 0.25."""
+    code, _, _ = run(capsys, "plan", "--robot", UR5, "--waypoints", ur5_plan / "W.csv", "--max-tool-speed", 0.25,
+                     "--tool-point", "0,0,0.15", "--out", ur5_plan / "tip.csv", "--quiet")
+    samples = pp.SampledTrajectory.load(ur5_plan / "tip.csv")
+    robot = pp.Robot.from_urdf(UR5)
+    tip, origin = FrameKinematics(robot, "tool0", (0, 0, 0.15)), FrameKinematics(robot, "tool0")
+    speeds = [np.linalg.norm(np.diff(point.positions(samples.q), axis=0), axis=1) / np.diff(samples.t)
+              for point in (tip, origin)]
+    assert code == 0 and 0.25 * (1 - 1e-3) <= speeds[0].max() <= 0.25 * (1 + 1e-3)
+    assert speeds[1].max() > 0.25 * 1.05
+    code, out, _ = run(capsys, "check", ur5_plan / "tip.csv", "--robot", UR5, "--max-tool-speed", 0.25,
+                       "--tool-point", "0,0,0.15")
+    assert code == 0 and "frame 'tool0' at (0, 0, 0.15) m" in out
+    code, _, err = run(capsys, "plan", "--robot", UR5, "--waypoints", ur5_plan / "W.csv", "--tool-point", "0,0,1")
+    assert code == 2 and "--tool-point says where the tool limits apply" in err
+
+
 def test_tool_flags_are_refused_with_a_reason(ur5_plan, capsys):
     waypoints = ur5_plan / "W.csv"
     code, _, err = run(capsys, "plan", "--robot", UR5, "--waypoints", waypoints, "--tool-frame", "tool0")
-    assert code == 2 and "--tool-frame names the frame" in err
+    assert code == 2 and "--tool-frame says where the tool limits apply" in err
     code, _, err = run(capsys, "plan", "--robot", UR5, "--waypoints", waypoints, "--max-tool-speed", 0.2,
                        "--tool-frame", "tool")
     assert code == 2 and "--tool-frame: the robot 'ur5_robot' has no frame 'tool'" in err and "tool0" in err

@@ -42,9 +42,11 @@ EXIT_OK, EXIT_CHECK_FAILED, EXIT_INVALID, EXIT_INFEASIBLE, EXIT_SOLVER = 0, 1, 2
 #: the joint limit kinds' flags by name (their spelling: kinds.JOINT_KINDS), the job key limits.<name>
 LIMIT_FLAGS = {name: kind.spelling.flag for name, kind in JOINT_KINDS.items()}
 #: the flags of the tool frame's Cartesian limits: the frame kinds that have one (kinds.FRAME_KINDS), by their
-#: FrameLimits field, the job key limits.tool.<field>; and the frame they are of
+#: FrameLimits field, the job key limits.tool.<field>; and the frame they are of, and the point in it (a tool tip)
 TOOL_FLAGS = {name: kind.spelling.flag for name, kind in FRAME_KINDS.items() if kind.spelling.flag} | \
-    {"frame": "--tool-frame"}
+    {"frame": "--tool-frame", "point": "--tool-point"}
+#: the tool flags that say where the limits apply, not what they are
+TOOL_PLACE = ("frame", "point")
 #: The job-file key each `pathpacer plan` flag sets (docs/job-file.md lists them too). A new flag of `plan`
 #: needs an entry here and its key in job.py (a limit kind's come from its spelling); its value reaches the job
 #: as the text given (the job validates it).
@@ -109,24 +111,25 @@ def flag_limits(args, n_joints: int, robot=None, names=tuple(LIMIT_FLAGS)) -> Li
         return limits
     naming = Naming(flags={f"limits.tool.{name}": flag for name, flag in TOOL_FLAGS.items()})
     if robot is None:
-        raise InvalidInput(f"{', '.join(TOOL_FLAGS[name] for name in tool if name != 'frame')}: a frame limit needs "
-                           f"the robot model; give --robot NAME_OR_URDF.")
+        flags = ", ".join(TOOL_FLAGS[name] for name in tool if name not in TOOL_PLACE)
+        raise InvalidInput(f"{flags}: a frame limit needs the robot model; give --robot NAME_OR_URDF.")
     frame = parse_frame_spec(tool, "limits.tool", Validator(naming)).resolve(robot, naming)
     return (limits or Limits()).replace(frames=(frame,))
 
 
 def tool_flags(args) -> dict | None:
-    """The --max-tool-* and --tool-frame flags given, by FrameLimits field (None if none); --tool-frame alone is
-    refused (it names the frame those limits are of)."""
+    """The --max-tool-*, --tool-frame and --tool-point flags given, by FrameLimits field (None if none);
+    --tool-frame or --tool-point alone is refused (they say where those limits apply)."""
     given = {name: getattr(args, _dest(flag), None) for name, flag in TOOL_FLAGS.items()}
     given = {name: value for name, value in given.items() if value is not None}
     if not given:
         return None
-    if set(given) == {"frame"}:
+    if set(given) <= set(TOOL_PLACE):
         forms = [f"{kind.spelling.flag} {kind.spelling.metavar} ({kind.unit})" for name, kind in FRAME_KINDS.items()
                  if name in TOOL_FLAGS]
-        raise InvalidInput(f"--tool-frame names the frame of the tool limits: give {', '.join(forms[:-1])} or "
-                           f"{forms[-1]} too.")
+        place = " and ".join(TOOL_FLAGS[name] for name in TOOL_PLACE if name in given)
+        raise InvalidInput(f"{place} {'say' if ' and ' in place else 'says'} where the tool limits apply: give "
+                           f"{', '.join(forms[:-1])} or {forms[-1]} too.")
     return given
 
 
@@ -597,6 +600,9 @@ def _add_limit_flags(parser, command: str):
     tool.add_argument("--tool-frame", metavar="NAME",
                       help=f"the frame these limits are of (default: the last link of the planned chain, e.g. tool0)"
                            f"{key('tool.frame')}")
+    tool.add_argument("--tool-point", metavar="X,Y,Z",
+                      help=f"the point these limits are of, in the frame's own axes [m]: a tool tip or TCP (default: "
+                           f"the frame's origin, 0,0,0){key('tool.point')}")
 
 
 def _add_robot_flags(parser, keys=False):
