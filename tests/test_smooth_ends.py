@@ -202,6 +202,44 @@ def test_stops_along_the_path_rest_with_zero_acceleration_for_their_dwell():
     assert np.all(np.diff(samples.s) >= 0), "a stop is passed, never reversed"
 
 
+def test_a_free_stop_is_checked_from_both_sides():
+    # a stop with a "free" notch is a corner of the stretched path (q̈ steps there, and q⃛ with it); checked and
+    # bounded only from after it, the jerk just before it reached 104.5 % with the plan's check passed
+    # (racer3 case of benchmarks/sweep.py seed 49, free ends and a stop)
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    import sweep
+    case = sweep.Case(
+        seed=49, robot="racer3", friction=True, path_kind="cubic", spline="not-a-knot", knots="random",
+        waypoints=[[0.33020287318515207, 0.6303078161535021, -1.5025203122346649, 0.7813205095376894,
+                    0.9731164796966785, 0.02626071334421124],
+                   [-1.0366238424325414, 1.0578768946530235, -0.3245162942991854, -0.36120722088294543,
+                    0.42920631816789057, 1.2256762592260264],
+                   [0.1824602587168103, -0.5198378468863124, -1.2571398762926576, 0.8196824884360305,
+                    -0.9035074568725373, 0.9946619490988373],
+                   [-0.28447858740156795, -0.494681358709376, -1.3346007843699716, 0.959838063161923,
+                    0.15556469602823683, 1.0474526000103979]],
+        x=[0.0, 0.05575960400618875, 0.37778891210629295, 0.43748643965443], method="bspline", grid=29,
+        limits={"velocity": [2.2633033896298005, 2.3148827740789755, 2.5721902176454314, 3.0865103654386337,
+                             3.0865103654386337, 4.629765548157951],
+                "acceleration": [31.546300192704724, 31.546300192704724, 28.39167017343425, 37.85556023124567,
+                                 37.85556023124567, 56.7833403468685],
+                "torque": [65.28438881926644, 180.62653104119448, 25.176375700499836, 18.709585788951053,
+                           12.213656423718609, 16.529163947195944],
+                "jerk": [665.2623428100522, 665.2623428100522, 598.736108529047, 798.3148113720626,
+                         798.3148113720626, 1197.472217058094]},
+        start_speed=0.0, end_speed=0.0)
+    a, path, limits, kwargs = sweep.build(case)
+    stop = 0.2101416886871859
+    result = pp.plan(path, limits, robot=a.robot, **kwargs, start_acceleration="free", end_acceleration="free",
+                     stops=[stop])
+    samples = result.sample(1e-4)
+    near = np.abs(samples.s - stop) < 0.01
+    assert result.report.passed and near.sum() > 50
+    assert result.limits["jerk"].ratio(samples.qddd[near]).max() <= 1 + result.report.tolerance
+    # what the independent check still sees is the step of q̈ that a free stop is (its finite differences)
+    assert {f.kind for f in sweep.check_plan(a, path, limits, result)} <= {"fd jerk"}
+
+
 def test_stops_at_waypoints_of_from_waypoints():
     path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS)
     result = pp.plan(path, robot=ROBOT, method="linear", grid=100, stops=path.waypoint_s[[1, 2]], dwell_s=0.05)

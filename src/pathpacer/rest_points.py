@@ -156,7 +156,11 @@ class ReparametrisedPath(JointPath):
         return PathSamples(sigma, p.q, p.dq * a, p.ddq * a**2 + p.dq * b, p.dddq * a**3 + 3 * p.ddq * a * b + p.dq * c)
 
     def corners(self) -> np.ndarray:
-        return self.stretch.parameter(self.base.corners())
+        """The base path's corners in σ, and the stops with a "free" notch: φ″ jumps there (the step of q̈ a
+        free rest allows), and so do q̈ and q⃛ of a motion through it, whose limits from before the stop a
+        check from after it would not see (a sweep case: jerk at 104.5 % just before a free stop, the plan's check passed)."""
+        free = np.array([r.kind == FREE and r.before and r.after for r in self.stretch.rest_points], dtype=bool)
+        return np.union1d(self.stretch.parameter(self.base.corners()), self.stretch.sigma[free] if free.size else [])
 
     def _polynomial_pieces(self):
         return None  # q(φ(σ)) is no polynomial in σ: evaluate() composes the base path's
