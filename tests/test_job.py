@@ -212,10 +212,6 @@ def test_a_missing_output_folder_fails_before_planning(tmp_path):
 
 # ------------------------------------------------------------------------------------------- path kinds
 
-def test_task_space_paths_are_reserved_with_a_clear_message():
-    err = invalid(job_dict(path={"task_space": {"frame": "tool0"}}))
-    assert err.key == "path.task_space" and "not supported by job files yet" in str(err)
-
 
 def test_a_named_path_comes_from_pathpacer_paths_and_an_unknown_name_lists_the_known_ones():
     job = pp.Job.from_dict({"robot": "racer3", "path": {"paper": "a"}, "grid": 20})
@@ -233,7 +229,7 @@ def test_every_example_in_the_job_file_docs_is_a_valid_job():
     blocks = [yaml.safe_load(b) for b in re.findall(r"```yaml\n(.*?)```", text, re.S)]
     jobs = [b for b in blocks if isinstance(b, dict) and "path" in b]
     kinds = {pp.Job.from_dict(b).path.kind for b in jobs}
-    assert kinds == {"waypoints_file", "waypoints", "paper"}
+    assert kinds == {"waypoints_file", "waypoints", "paper", "task_space"}
 
 
 def test_the_solver_key_picks_the_backend_and_round_trips(monkeypatch):
@@ -262,3 +258,18 @@ def test_a_solver_that_does_not_serve_the_method_is_refused_with_those_that_do(c
     message = str(invalid(job_dict(**changes)))
     for text in named:
         assert text in message, message
+
+
+def test_an_output_that_would_overwrite_an_input_of_the_job_or_another_output_is_refused(tmp_path):
+    (tmp_path / "w.csv").write_text("0,0\n1,0.5\n")
+    job = tmp_path / "job.yaml"
+    job.write_text("robot: planar2\npath: {waypoints_file: w.csv}\noutput: {trajectory: job.yaml}\n")
+    before = job.read_text()
+    with pytest.raises(InvalidJob, match="is the job file, which the job reads") as caught:
+        pp.Job.load(job).run()
+    assert caught.value.key == "output.trajectory" and job.read_text() == before
+    with pytest.raises(InvalidJob, match=r"is its waypoints file \(.*path.waypoints_file\)"):
+        pp.Job.load(job, overrides={"output.trajectory": str(tmp_path / "w.csv")}).run()
+    with pytest.raises(InvalidJob, match="named twice as an output"):
+        pp.Job.load(job, overrides={"output.trajectory": ["t.csv", "./t.csv"]}).run()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["job.yaml", "w.csv"]

@@ -5,7 +5,9 @@ model: velocity and acceleration against their limits, torque recomputed by inve
 included) against the torque limits, jerk (when asked) from the samples, positions against the robot's
 joint ranges, any other limit kind (a frame point's speed and acceleration: Pinocchio's kinematics on the
 samples' q, qd, qdd, and its speed again from forward kinematics of q alone, between samples), and the
-consistency of the file's columns (qd against the finite-difference derivative of q).
+consistency of the file's columns (qd against the finite-difference derivative of q). Where the samples record
+the robot they were planned for (``SampledTrajectory.robot``), a ``robot`` finding says whether the robot
+checked against is that one (links, planned and locked joints, payloads, gravity, friction).
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ import numpy as np
 from .errors import InvalidInput
 from .kinds import Motion, as_kinds, is_joint_limit, require_path_parameter
 from .limits import UNITS, JointBounds, Limits, against, joint_label, unit
-from .robot import Robot
+from .robot import Robot, setup_differences
 from .trajectory import SampledTrajectory
 
 DEFAULT_TOLERANCE = 1e-3
@@ -95,7 +97,7 @@ def check_samples(samples: SampledTrajectory, robot: Robot | None, limits: Limit
     n = samples.n_joints
     bounds = _bounds(limits, n, robot)
     t = np.asarray(samples.t, dtype=float)
-    findings = []
+    findings = [] if robot is None or not getattr(samples, "robot", None) else [robot_finding(samples.robot, robot)]
     derived = getattr(samples, "derived", ())
     values = {"velocity": (samples.qd, "derived from q: the file has no velocities" if "qd" in derived else ""),
               "acceleration": (samples.qdd, "derived: the file has no accelerations" if "qdd" in derived else "")}
@@ -181,6 +183,20 @@ def travel_direction(qd: np.ndarray) -> np.ndarray:
     return np.where(moving | (source < 0), direction, direction[np.maximum(source, 0), columns])
 
 
+def robot_finding(planned: dict, robot: Robot) -> Finding:
+    """Whether ``robot`` is the robot of the ``planned`` record (``Robot.setup()``): passed if it is, failed
+    with what differs if not."""
+    differences = setup_differences(planned, robot)
+    if differences:
+        return Finding("robot", 0, 1.0, 0.0, 0.0, 0.0, 0.0, "not the robot the trajectory was planned for: "
+                       + "; ".join(differences))
+    setup = robot.setup()
+    parts = [f"{robot.name!r}, {robot.n_joints} joints planned", f"{len(setup['locked'])} locked"]
+    parts += [payload.describe() for payload in robot.payloads]
+    parts.append(f"gravity ({', '.join(f'{g:.6g}' for g in setup['gravity_m_s2'])}) m/s²")
+    return Finding("robot", 0, 0.0, 0.0, 0.0, 0.0, 0.0, "the one planned for: " + ", ".join(parts))
+
+
 def passed(findings: list[Finding]) -> bool:
     return all(f.passed for f in findings)
 
@@ -221,24 +237,31 @@ def _bounds(limits, n: int, robot: Robot | None) -> dict:
 
 def _other_kinds(samples: SampledTrajectory, robot, bounds: dict, t, allowed) -> list[Finding]:
     """A finding for each limit kind other than the joint limits of CHECK_ORDER, from its value along the samples'
-    motion (not checked where the motion does not give it: a limit of the dynamics without a robot, a jerk without
-    a qddd column); a kind that can also be had from the positions alone (``from_positions``: a frame point's
-    speed, from the chords between forward-kinematics positions) reports the worse of both."""
+    motion (not checked where the motion does not give it: a limit of the dynamics without a robot; a frame jerk
+    without a qddd column takes the rate of qdd, np.gradient); a kind that can also be had from the positions alone
+    (``from_positions``: a frame point's speed, from the chords between forward-kinematics positions) reports the
+    worse of both."""
     others = [limit for name, limit in as_kinds(bounds).items()
               if not (name in CHECK_ORDER and is_joint_limit(name, limit))]
     if not others:
         return []
     require_path_parameter(others, samples.s, "check")
-    motion = Motion(samples.q, samples.qd, samples.qdd, samples.qddd, robot, travel_direction(samples.qd), samples.s)
+    qddd, kinematics = samples.qddd, "kinematics of q, qd, qdd"
+    if qddd is None:    # a file without jerks (a ROS JointTrajectory): the rate of its accelerations
+        qddd = np.gradient(np.asarray(samples.qdd, dtype=float), t, axis=0)
+    motion = Motion(samples.q, samples.qd, samples.qdd, qddd, robot, travel_direction(samples.qd), samples.s)
     findings = []
     for limit in others:
         values = limit.values(motion)
         if values is None:
-            needs = "a robot model" if limit.needs_robot and robot is None else "a qddd column in the file"
+            needs = "a robot model" if limit.needs_robot and robot is None else "what the samples do not give"
             findings.append(Finding(limit.quantity, 0, 0.0, 0.0, 0.0, 0.0, allowed, f"needs {needs}", checked=False,
                                     label=limit.label(0)))
             continue
-        candidates = [(values, t, samples.s, "kinematics of q, qd, qdd")]
+        third = getattr(limit, "derivatives", 2) >= 3
+        detail = f"{kinematics}, " + ("qddd" if samples.qddd is not None else "the rate of qdd (the file has no "
+                                                                              "qddd)") if third else kinematics
+        candidates = [(values, t, samples.s, detail)]
         chords = limit.from_positions(samples.q, t, samples.s) if hasattr(limit, "from_positions") else None
         if chords is not None and chords[1].size:
             candidates.append((*chords, "forward kinematics of q, between samples"))
@@ -352,6 +375,8 @@ def format_finding(finding: Finding, joint_names=None, width: int = 13) -> str:
     if not finding.checked:
         return f"  {name} not checked: {finding.detail}"
     verdict = "ok" if finding.passed else "EXCEEDED"
+    if finding.name == "robot":
+        return f"  {name}{'ok' if finding.passed else 'DIFFERENT'}: {finding.detail}"
     where = f"{finding.of(joint_names)} at t = {finding.t_s:.4f} s"
     if finding.name == "consistency":
         return (f"  {name}{100 * finding.ratio:8.3f} %  {where}: qd differs from the derivative of q "
