@@ -138,6 +138,21 @@ def test_continuous_joints_plan_as_angles_without_a_range():
     assert result.report.passed and result.positions.passed
 
 
+
+def test_a_continuous_joint_that_turns_the_long_way_round_gets_a_note_with_the_short_way():
+    # wrapped angles, as a controller logs them: 3.0 then -3.1 rad is planned as -6.1 rad, the long way round
+    robot = pp.Robot.from_urdf(KINOVA_URDF)
+    waypoints = np.array([[3.0, 2.9, 1.3, -2.1, 1.4, 0.0], [-3.1, 3.1, 1.0, -1.5, 1.2, 1.0]])
+    result = pp.plan(pp.JointPath.from_waypoints(waypoints), pp.Limits(acceleration=2.0), robot=robot, grid=30)
+    turns = [note for note in result.notes if "a continuous joint, turns by" in note]
+    assert len(turns) == 1 and "joint 1 (j2s6s200_joint_1)" in turns[0] and "-6.1 rad" in turns[0]
+    assert f"the short way round is {2 * np.pi - 6.1:.4g} rad (waypoint 2 at {3.0 + 2 * np.pi - 6.1:.6g} rad" in turns[0]
+    # where joint 1 stays put, no note
+    short = pp.plan(pp.JointPath.from_waypoints(waypoints * [0, 1, 1, 1, 1, 1]),
+                    pp.Limits(acceleration=2.0), robot=robot, grid=30)
+    assert not [note for note in short.notes if "continuous joint" in note]
+
+
 # ------------------------------------------------------------------------------ per-joint limits
 
 @pytest.mark.parametrize("attribute, quantity, acceleration", [("effort", "torque", None),

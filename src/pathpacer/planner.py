@@ -17,7 +17,7 @@ from .formulations.rows import PointMaps, velocity_caps
 from .kinds import JOINT_KINDS, AtPoints, Motion
 from .limits import JointBounds, Limits, joint_label, units
 from .path import JointPath, take_rows
-from .positions import POSITION_LIMITS, PositionReport, check_positions
+from .positions import POSITION_LIMITS, PositionReport, check_positions, continuous_turns
 from .positions import enforce as enforce_positions
 from .profiles import BSplineProfile, PiecewiseLinearProfile
 from .rest_points import RestPlan, resolve
@@ -206,6 +206,7 @@ def plan(path: JointPath, limits: Limits | None = None, robot: Robot | None = No
         positions = check_positions(path, robot.position_lower, robot.position_upper, robot.joint_names,
                                     robot.joint_kinds)
         notes.extend(enforce_positions(positions, position_limits))
+        notes.extend(continuous_turns(path, robot.joint_kinds, robot.joint_names))
     points_per_interval = None if points_per_interval is None else int(points_per_interval)
     max_repairs = int(max_repairs)
     backend = for_method(method, solver)

@@ -169,3 +169,22 @@ def enforce(report: PositionReport, mode: str) -> list[str]:
                            f"use a path shape that does not overshoot between them (JointPath.from_waypoints(..., "
                            f"shape='monotone')), or pass position_limits='warn' to plan it anyway.")
     return [f"the path leaves the joint ranges (position_limits='warn'): {text}."]
+
+
+def continuous_turns(path: JointPath, kinds, joint_names=None) -> list[str]:
+    """Notes for each continuous joint that turns by more than half a turn between two waypoints of ``path``
+    (``JointPath.from_waypoints``): the angles are taken as given (the long way round, as planned), where a
+    controller's wrapped angles (3.1 then -3.1 rad) may have meant the short way."""
+    if path.waypoint_s is None or not kinds or "continuous" not in kinds:
+        return []
+    q = path.evaluate(np.asarray(path.waypoint_s, dtype=float)).q
+    notes = []
+    for j in (j for j, kind in enumerate(kinds) if kind == "continuous"):
+        turns = np.diff(q[:, j])
+        k = int(np.argmax(np.abs(turns)))
+        if abs(turns[k]) > np.pi:
+            short = (turns[k] + np.pi) % (2 * np.pi) - np.pi
+            notes.append(f"{joint_label(j, joint_names)}, a continuous joint, turns by {turns[k]:.4g} rad between waypoints "
+                         f"{k + 1} and {k + 2}, as its angles are given; the short way round is {short:.4g} rad "
+                         f"(waypoint {k + 2} at {q[k, j] + short:.6g} rad instead of {q[k + 1, j]:.6g}).")
+    return notes
