@@ -84,9 +84,11 @@ def plan(settings, rest, notes: list[str]):
     if not report.passed:
         return None  # the general route repairs it, or raises as asked
     checked = time.perf_counter()
-    trajectory = Trajectory(path, profile, settings.robot, _planner._dwells(rest, profile))
-    return _planner.PlanResult("linear", "safe", Status.OPTIMAL, profile,
-                               report.on_path_parameter(rest.path_parameter, trajectory.real_time), trajectory, bounds,
+    dwells = _planner._dwells(rest, profile)
+    trajectory = Trajectory(path, profile, settings.robot, dwells)
+    if rest.stretch is not None or dwells:  # else the report's s and t are the motion's already
+        report = report.on_path_parameter(rest.path_parameter, trajectory.real_time)
+    return _planner.PlanResult("linear", "safe", Status.OPTIMAL, profile, report, trajectory, bounds,
                                solved - started - solve_s, solve_s, checked - solved,
                                time.perf_counter() - settings.started, grid.size - 1, (), tuple(notes),
                                settings.positions, dict(rest.asked))

@@ -289,7 +289,8 @@ class DenseCheck:
                 return np.ascontiguousarray(robot.inverse_dynamics(q, qd, qdd, motion_direction=direction))
         names = [name for name in UNITS if name in self.need]
         breaks, coef = self._pieces
-        more = (np.ascontiguousarray(x) for x in _joined_points(steep_points(profile), self.near_rest))
+        # (the compiled check sorts them with the peaks and takes each once, as _joined_points)
+        more = (np.concatenate(side) for side in zip(steep_points(profile), self.near_rest))
         k, theta, s, largest, violating, n_peaks, n_points = _core.check_linear(
             breaks, coef, self.path._x_start, self.path._x_length, self.grid, profile.z, profile.node_times,
             self.points_per_interval + 2,
