@@ -240,6 +240,27 @@ def test_a_free_stop_is_checked_from_both_sides():
     assert {f.kind for f in sweep.check_plan(a, path, limits, result)} <= {"fd jerk"}
 
 
+def test_the_stretch_reads_an_end_rest_point_from_the_one_side_it_has():
+    # σ of the rest point at s = 1 came out as 1 − 1e-16 for some stops (1/c + deficits rounds), and σ = 1 was
+    # then read as past it, the free notch mirrored: φ″ and so q̈ at the end of the motion flipped their sign
+    # (29 of these 200 sets of stops; sweep: a UR5 plan's last jerk 101 % just before the end, its check passed)
+    from pathpacer.rest_points import FREE, ZERO, Reparametrisation, RestPoint
+    rng = np.random.default_rng(0)
+    for trial in range(200):
+        kind = FREE if trial % 2 else ZERO
+        stops = [RestPoint(s, kind, True, True) for s in sorted(rng.uniform(0.05, 0.95, rng.integers(0, 3)))]
+        phi = Reparametrisation([RestPoint(0.0, kind, False, True), *stops, RestPoint(1.0, kind, True, False)])
+        _, _, d2, d3 = phi.evaluate(np.array([0.0, 1e-13, 1 - 1e-13, 1.0]))
+        assert phi.sigma[0] == 0.0 and phi.sigma[-1] == 1.0
+        np.testing.assert_allclose(d2[[0, 3]], d2[[1, 2]], rtol=1e-6, atol=1e-6)
+        np.testing.assert_allclose(d3[[0, 3]], d3[[1, 2]], rtol=1e-6, atol=1e-6)
+    path = random_racer3_path(3)
+    result = pp.plan(path, LIMITS, robot=ROBOT, method="bspline", grid=40, start_acceleration="free",
+                     end_acceleration="free", stops=[0.24208245598500208])
+    end = result.trajectory.at_time(result.duration_s - np.array([1e-7, 0.0]))
+    np.testing.assert_allclose(end.qdd[1], end.qdd[0], rtol=1e-3, atol=1e-3)
+
+
 def test_stops_at_waypoints_of_from_waypoints():
     path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS)
     result = pp.plan(path, robot=ROBOT, method="linear", grid=100, stops=path.waypoint_s[[1, 2]], dwell_s=0.05)

@@ -89,6 +89,7 @@ class Reparametrisation:
             if total < 0.5 and np.all(gaps >= needed * delta * (1 + 1e-9)):
                 break
             delta *= 0.8
+        sigma = np.where(s <= 0.0, 0.0, np.where(s >= 1.0, 1.0, sigma))  # the ends exactly (1/c + … rounds)
         self.delta, self.scale, self.sigma, self._s = delta, scale, sigma, s
         self._left_of = np.concatenate([[0.0], np.cumsum(self._unit * (before + after))]) * delta
         self._before, self._after = before.astype(bool), after.astype(bool)
@@ -109,7 +110,9 @@ class Reparametrisation:
         i = np.searchsorted(0.5 * (self.sigma[1:] + self.sigma[:-1]), flat)  # the nearest rest point
         x = flat - self.sigma[i]
         before, after, unit = self._before[i], self._after[i], self._unit[i]
-        side = np.where((x < 0) | ((x == 0) & ~after), -1.0, 1.0)  # at an end point: from the side before it
+        # the side of the rest point σ is on: at an end of the path the one side there is (a σ rounded past an
+        # end rest point must not read the notch mirrored: φ″ of a free end flipped its sign at σ = 1)
+        side = np.where(before & after, np.where(x < 0, -1.0, 1.0), np.where(after, 1.0, -1.0))
         u = np.minimum(np.abs(x) / delta, 1.0)
         integral, g, dg, d2g = _horner(self._coefficients[i], u)
         # the deficit up to σ: the notches wholly to the left, then this one's from its left end
