@@ -51,6 +51,29 @@ def test_the_tool_runs_its_lines_at_the_speed_limit_and_never_above_it(seam, cap
     assert "linear acceleration norm" in capsys.readouterr().out
 
 
+def test_a_point_off_the_frame_follows_the_path_and_the_tool_limits_are_of_it():
+    """path.task_space.point 10 cm along tool0's z (below it, the tool pointing down): the tip, not tool0, runs the
+    lines (FK of the tip within 1e-6 m of them), and limits.tool without a frame limits the tip at 0.25 m/s."""
+    import yaml
+    data = yaml.safe_load(SEAM.read_text())
+    data.pop("output")
+    data["path"]["task_space"]["point"] = [0.0, 0.0, 0.1]
+    data["path"]["task_space"]["points"] = [[x, y, z - 0.1] for x, y, z in data["path"]["task_space"]["points"]]
+    job = pp.Job.from_dict(data)
+    result = job.plan()
+    robot = job.load_robot()
+    (tool,) = job.resolve_limits(robot).frames
+    assert (tool.frame, tool.point) == ("tool0", (0.0, 0.0, 0.1))
+    samples = result.sample(1e-3)
+    spec = job.path.task_space
+    tip = FrameKinematics(robot, "tool0", spec.point).positions(samples.q)
+    geometry = ToolPath.polyline(np.array(spec.points), spec.blend_m)
+    assert np.abs(tip - geometry(samples.s)).max() < 1e-6
+    speed = np.linalg.norm(np.diff(tip, axis=0), axis=1) / np.diff(samples.t)
+    assert 0.25 * (1 - 1e-3) <= speed.max() <= 0.25 * (1 + 1e-3)
+    assert pp.Job.from_dict(job.to_dict()).path == job.path
+
+
 def test_a_tool_path_job_gives_itself_back():
     job = pp.Job.load(SEAM)
     again = pp.Job.from_dict(job.to_dict())
@@ -71,7 +94,8 @@ def test_a_tool_path_job_gives_itself_back():
      "path.task_space", "leaves the reachable workspace at s = "),
     (lambda d: d["path"]["task_space"].update(points=[[0.474, 0.109, 0.432], [0.474, 0.109]]),
      r"path.task_space.points[1]", "three numbers"),
-    (lambda d: d["path"]["task_space"].update(point=[0, 0, 0]), "path.task_space.point", "did you mean"),
+    (lambda d: d["path"]["task_space"].update(blend=0.1), "path.task_space.blend", "did you mean "
+                                                                                   "path.task_space.'blend_m'"),
     (lambda d: d["path"].update(shape="monotone"), "path.shape", "no shape with a tool path"),
 ])
 def test_a_bad_tool_path_names_its_key(change, key, message):

@@ -84,14 +84,10 @@ class FrameKinematics:
             raise InvalidInput(f"frame limits: point of frame {frame!r} must be three finite numbers (x, y, z) [m] "
                                f"in the frame's axes, got {point!r}.")
         self.frame, self.point, self.derivatives = frame, point, int(derivatives)
-        frame_id = model.getFrameId(frame)
         if np.any(point):
-            parent = model.frames[frame_id]
-            model = pinocchio.Model(model)
-            offset = parent.placement * pinocchio.SE3(np.eye(3), point)
-            frame_id = model.addFrame(pinocchio.Frame(f"{frame}+point", parent.parentJoint, frame_id, offset,
-                                                      pinocchio.FrameType.OP_FRAME))
-        self.model, self.frame_id = model, frame_id
+            model = robot.with_frame(f"{frame}+point", frame, point).model
+            frame = f"{frame}+point"
+        self.model, self.frame_id = model, model.getFrameId(frame)
         self.data = model.createData()
         # the planned joints' coordinates in the model's: a continuous joint is a (cos, sin) pair, locked and
         # mimic joints have none of their own

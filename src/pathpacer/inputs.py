@@ -725,7 +725,7 @@ def match_columns(waypoints, names, robot, file, warn: Callable[[str], None]):
 #: frame of the robot at the orientation it has in a seed configuration, turned into a joint path by ``pathpacer.ik``
 #: on the seed's branch; the tool's arc length is the path parameter (s = ℓ / L), so a tool-speed limit gives the
 #: constant-speed stretches a weld or a bead needs (docs/job-file.md)
-TOOL_PATH_KEYS = ("frame", "seed", "points", "blend_m")
+TOOL_PATH_KEYS = ("frame", "point", "seed", "points", "blend_m")
 
 
 @dataclass(frozen=True)
@@ -734,18 +734,27 @@ class ToolPathSpec:
     turn that leaves the line ``blend_m`` [m] before the corner and rejoins it as far after (a number, or one per
     interior point; C⁴, ``taskspace.ToolPath.polyline``); ``seed`` (n,) [rad] where the IK starts (and whose
     branch it keeps) and whose orientation of ``frame`` is held along the path; ``frame`` None: the last link of
-    the planned chain, as for ``limits.tool``."""
+    the planned chain, as for ``limits.tool``; ``point`` (x, y, z) [m] in the frame's axes: what follows the path
+    (a torch tip, a TCP), the frame's origin by default. ``limits.tool`` without a frame of its own limits this
+    point (``tool``)."""
 
     points: tuple[tuple[float, float, float], ...]
     seed: tuple[float, ...]
     blend_m: float | tuple[float, ...] = 0.0
     frame: str | None = None
+    point: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def tool(self, robot) -> tuple[str, tuple[float, float, float]]:
+        """The frame and the point in it that follow the path."""
+        return (self.frame if self.frame is not None else default_frame(robot.model)), self.point
 
     def describe(self) -> str:
         return f"a tool path through {len(self.points)} points" + (f" of frame {self.frame!r}" if self.frame else "")
 
     def plain(self) -> dict:
         out = {"points": plain(self.points), "seed": plain(self.seed), "blend_m": plain(self.blend_m)}
+        if any(self.point):
+            out = {"point": plain(self.point), **out}
         return out if self.frame is None else {"frame": self.frame, **out}
 
     def build(self, robot, naming: Naming | None = None, key: str = "path.task_space"):
@@ -764,7 +773,7 @@ class ToolPathSpec:
                              f"has {robot.n_joints} joints ({', '.join(robot.joint_names)}); give one angle [rad] "
                              f"per joint.", key=key + ".seed", expected=f"{robot.n_joints} values",
                              value=list(self.seed))
-        frame = self.frame if self.frame is not None else default_frame(robot.model)
+        frame, point = self.tool(robot)
         if not robot.model.existFrame(frame):
             raise InvalidJob(f"{naming(key + '.frame')}: the robot {robot.name!r} has no frame {frame!r}; its frames "
                              f"are: {', '.join(frame_names(robot.model))}.", key=key + ".frame",
@@ -776,6 +785,8 @@ class ToolPathSpec:
                              f"the distance before and after the corner where the blend leaves and rejoins the "
                              f"lines.", key=key + ".blend_m", expected="a corner blend [m] > 0",
                              value=plain(self.blend_m))
+        if any(point):    # the IK of the point: a frame of its own on a copy of the model
+            robot, frame = robot.with_frame(f"{frame}+point", frame, point), f"{frame}+point"
         try:
             rotation = frame_pose(robot, self.seed, frame)[1][0]
             tool_path = ToolPath.polyline(np.array(self.points), self.blend_m, ToolOrientation(start=rotation))
@@ -835,7 +846,10 @@ def parse_tool_path(value, key: str, validator: Validator) -> ToolPathSpec:
     frame = None
     if value.get("frame") is not None:
         frame = validator.text(value["frame"], f"{key}.frame", "the name of a frame of the robot model")
-    return ToolPathSpec(tuple(rows), seed, blend, frame)
+    point = (0.0, 0.0, 0.0)
+    if value.get("point") is not None:
+        point = _three_axes(value["point"], f"{key}.point", "the point's offset in the frame [m]", validator, sign=0)
+    return ToolPathSpec(tuple(rows), seed, blend, frame, point)
 
 
 def paper_path(name: str, robot, naming: Naming | None = None, key: str = "path.paper") -> JointPath:

@@ -249,7 +249,17 @@ class Job:
             key = "limits.tool" if self.naming.flag("limits.tool") else "limits.frames"
             raise InvalidJob(f"{self.naming(key)}: a frame limit needs a robot model; give "
                              f"{self.naming.ask('robot.model', 'NAME_OR_URDF')}.", key=key, expected="a robot")
-        return (limits or Limits()).replace(frames=tuple(spec.resolve(robot, self.naming) for spec in self.frames))
+        frames = tuple(spec.resolve(robot, self.naming) for spec in self._frames(robot))
+        return (limits or Limits()).replace(frames=frames)
+
+    def _frames(self, robot) -> tuple:
+        """The frame specs, ``limits.tool`` without a frame of its own limiting what follows a tool path (its frame,
+        and its point unless the tool limits give one)."""
+        if self.path.kind != "task_space":
+            return self.frames
+        frame, point = self.path.task_space.tool(robot)
+        return tuple(replace(spec, frame=frame, point=spec.point if any(spec.point) else point)
+                     if spec.key == "limits.tool" and spec.frame is None else spec for spec in self.frames)
 
     def plan(self, warn: Callable[[str], None] | None = None, progress: Callable[[str], None] | None = None):
         """Plan the job without writing anything; returns the PlanResult. ``progress``: see ``plan()``."""

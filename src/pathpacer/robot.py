@@ -287,6 +287,16 @@ class Robot:
         from .mounting import gravity_in_base
         return self.with_gravity(gravity_in_base(base_rpy))
 
+    def with_frame(self, name: str, frame: str, offset_m) -> "Robot":
+        """A copy whose model has one more frame ``name`` at ``offset_m`` (x, y, z) [m] in the axes of its frame
+        ``frame`` (a tool tip, a TCP): for the kinematics of that point; the dynamics do not change."""
+        model = pinocchio.Model(self.model)
+        parent_id = model.getFrameId(frame)
+        parent = model.frames[parent_id]
+        placement = parent.placement * pinocchio.SE3(np.eye(3), np.asarray(offset_m, dtype=float))
+        model.addFrame(pinocchio.Frame(name, parent.parentJoint, parent_id, placement, pinocchio.FrameType.OP_FRAME))
+        return self._copy(model=model)
+
     def tool_link(self) -> str:
         """The link of the last planned joint in the model's tree order (where a payload goes by default)."""
         last = max(self.model.getJointId(name) for name in self.joint_names)
