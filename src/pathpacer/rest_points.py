@@ -89,6 +89,7 @@ class Reparametrisation:
             if total < 0.5 and np.all(gaps >= needed * delta * (1 + 1e-9)):
                 break
             delta *= 0.8
+        sigma = np.where(s <= 0.0, 0.0, np.where(s >= 1.0, 1.0, sigma))  # the ends exactly (1/c + … rounds)
         self.delta, self.scale, self.sigma, self._s = delta, scale, sigma, s
         self._left_of = np.concatenate([[0.0], np.cumsum(self._unit * (before + after))]) * delta
         self._before, self._after = before.astype(bool), after.astype(bool)
@@ -109,7 +110,9 @@ class Reparametrisation:
         i = np.searchsorted(0.5 * (self.sigma[1:] + self.sigma[:-1]), flat)  # the nearest rest point
         x = flat - self.sigma[i]
         before, after, unit = self._before[i], self._after[i], self._unit[i]
-        side = np.where((x < 0) | ((x == 0) & ~after), -1.0, 1.0)  # at an end point: from the side before it
+        # the side of the rest point σ is on: at an end of the path the one side there is (a σ rounded past an
+        # end rest point must not read the notch mirrored: φ″ of a free end flipped its sign at σ = 1)
+        side = np.where(before & after, np.where(x < 0, -1.0, 1.0), np.where(after, 1.0, -1.0))
         u = np.minimum(np.abs(x) / delta, 1.0)
         integral, g, dg, d2g = _horner(self._coefficients[i], u)
         # the deficit up to σ: the notches wholly to the left, then this one's from its left end
@@ -156,7 +159,11 @@ class ReparametrisedPath(JointPath):
         return PathSamples(sigma, p.q, p.dq * a, p.ddq * a**2 + p.dq * b, p.dddq * a**3 + 3 * p.ddq * a * b + p.dq * c)
 
     def corners(self) -> np.ndarray:
-        return self.stretch.parameter(self.base.corners())
+        """The base path's corners in σ, and the stops with a "free" notch: φ″ jumps there (the step of q̈ a
+        free rest allows), and so do q̈ and q⃛ of a motion through it, whose limits from before the stop a
+        check from after it would not see (a sweep case: jerk at 104.5 % just before a free stop, the plan's check passed)."""
+        free = np.array([r.kind == FREE and r.before and r.after for r in self.stretch.rest_points], dtype=bool)
+        return np.union1d(self.stretch.parameter(self.base.corners()), self.stretch.sigma[free] if free.size else [])
 
     def _polynomial_pieces(self):
         return None  # q(φ(σ)) is no polynomial in σ: evaluate() composes the base path's

@@ -287,6 +287,16 @@ class Robot:
         from .mounting import gravity_in_base
         return self.with_gravity(gravity_in_base(base_rpy))
 
+    def with_frame(self, name: str, frame: str, offset_m) -> "Robot":
+        """A copy whose model has one more frame ``name`` at ``offset_m`` (x, y, z) [m] in the axes of its frame
+        ``frame`` (a tool tip, a TCP): for the kinematics of that point; the dynamics do not change."""
+        model = pinocchio.Model(self.model)
+        parent_id = model.getFrameId(frame)
+        parent = model.frames[parent_id]
+        placement = parent.placement * pinocchio.SE3(np.eye(3), np.asarray(offset_m, dtype=float))
+        model.addFrame(pinocchio.Frame(name, parent.parentJoint, parent_id, placement, pinocchio.FrameType.OP_FRAME))
+        return self._copy(model=model)
+
     def tool_link(self) -> str:
         """The link of the last planned joint in the model's tree order (where a payload goes by default)."""
         last = max(self.model.getJointId(name) for name in self.joint_names)
@@ -298,7 +308,9 @@ class Robot:
         ``pathpacer check`` compares it and loads it back): its ``name``, the mass of its links [kg] without
         payloads (``links_mass_kg``, to tell another robot with the same joint names), the planned ``joints``,
         the ``locked`` joints' positions [rad or m] (mimic followers left out: they follow from their leaders),
-        ``payloads``, ``gravity_m_s2`` in the base frame and friction where it is not zero."""
+        ``payloads``, ``gravity_m_s2`` in the base frame and friction where it is not zero; and, to say so where a
+        check lacks them, its acceleration and jerk limits (``acceleration_limit``, ``jerk_limit`` [rad/s², rad/s³]
+        per joint, None where unset: a URDF has none), which do not make it another robot."""
         links = sum(inertia.mass for inertia in self.model.inertias) - sum(p.mass_kg for p in self.payloads)
         out = {"name": self.name, "links_mass_kg": round(float(links), 9), "joints": list(self.joint_names),
                "locked": {j.name: j.position for j in self.locked
@@ -308,6 +320,9 @@ class Robot:
         for name in ("coulomb_friction", "viscous_friction"):
             if np.any(getattr(self, name)):
                 out[name] = [float(v) for v in getattr(self, name)]
+        for name in ("acceleration_limit", "jerk_limit"):
+            if getattr(self, name) is not None:
+                out[name] = [float(v) if np.isfinite(v) else None for v in getattr(self, name)]
         return out
 
     def describe(self) -> str:
