@@ -203,3 +203,45 @@ def test_a_live_lp_the_simplex_cycles_on_is_solved_by_the_interior_point(monkeyp
     a, path, limits, kwargs = sweep.build(case)
     result = sweep.pp.plan(path, limits, robot=a.robot, **dict(kwargs, end_speed=12930.0))
     assert not sweep.check_plan(a, path, limits, result)
+
+
+def test_the_excess_works_where_the_sequential_scheme_meets_an_infeasible_step_twice():
+    # seed 2308 of benchmarks/sweep.py: UR5 with viscous friction, B-spline z, joint 2's torque limit below
+    # gravity over most of the path. Raised by 1.02 × the excess named (38.32 N·m), the job was infeasible again
+    # (0.076 N·m short): the sequential scheme went on from a feasible point after one infeasible step, and at a
+    # second one gave up; it now goes on from a feasible point up to MAX_RESTARTS times
+    case = sweep.Case(
+        seed=2308, robot="ur5", friction=True, path_kind="cubic", spline="clamped", knots="chord",
+        waypoints=[[-1.1047954938381777, -1.2326782243736618, -0.45954620858353873, 0.4233695023449183,
+                    0.37372618188970425, 0.23634669908819358],
+                   [1.249872663070392, 0.5348350161197668, -0.8268332575548675, -0.9508941880040862,
+                    -0.7724017402892666, -0.3147124984901901],
+                   [0.21939953476468213, 0.13319112371234582, -0.3912634159606851, 1.184670148179171,
+                    0.4040376807496844, -1.0862384014278916],
+                   [-1.3275104891676774, -1.1559145848969543, -0.5494097010541257, 0.7727632974577934,
+                    -0.9097308050874331, -0.8314958041306589],
+                   [-0.6905055429617414, 0.5858431169954134, 0.2028976020163409, 0.14883512400720894,
+                    0.13919173202213714, -0.02618987656139525],
+                   [-0.485848599881349, -0.3377151165859149, 0.5038418438811044, 0.5759833682958329,
+                    0.7203511383145363, -1.1530345439357628],
+                   [-1.3251496406540766, 0.7593266369594892, -0.02492032149064067, 0.2534059179542718,
+                    0.5807893553936899, -0.11176309523379736]],
+        x=[0.0, 3.5084670590824323, 6.328539883608575, 8.78623861952558, 11.264847899606917, 12.930798827572524,
+           14.773431782394393],
+        method="bspline", grid=149,
+        limits={"velocity": [0.506865980040263, 0.3709022446710995, 0.5086155492224779, 0.6045472799525928,
+                             0.6660296347641089, 1.2711137597180358],
+                "acceleration": [16.38435325677876, 16.38435325677876, 16.38435325677876, 16.38435325677876,
+                                 16.38435325677876, 16.38435325677876],
+                "torque": [22.15075275041218, 22.15075275041218, 22.15075275041218, 4.13480718007694,
+                           4.13480718007694, 4.13480718007694]},
+        start_speed=0.0, end_speed=0.0)
+    if "ur5" not in sweep.available_robots():
+        pytest.skip("example-robot-data is not installed")
+    a, path, limits, kwargs = sweep.build(case)
+    with pytest.raises(sweep.pp.Infeasible) as error:
+        sweep.pp.plan(path, limits, robot=a.robot, **kwargs)
+    err = error.value
+    raised = sweep._raised(limits, a.robot, path.n_joints, err.limit, err.joint - 1, 1.02 * err.excess)
+    result = sweep.pp.plan(path, raised, robot=a.robot, **kwargs)
+    assert not sweep.check_plan(a, path, raised, result)

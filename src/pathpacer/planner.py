@@ -42,6 +42,7 @@ CRAWL_SHARE = 1e-6    # an interval crawls if z stays below this share of the pr
 Z_CEILING = 1e8       # the largest z at a node, in the time unit (z of order one): a path speed 1e4 times the usual
 COARSE_SHARE = 0.05   # an infeasible plan on a coarse grid whose limit falls short by at most this is tried finer
 FINE_GRID = 400       # … on at least this many intervals
+MAX_RESTARTS = 3      # a sequential scheme's steps that may go on from a feasible point after an infeasible one
 STALL_FLOOR = 1e-3    # a stall's diagnosis asks what keeps z below this there (in the time unit: z of order one)
 
 
@@ -645,7 +646,7 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
     x_ref = x_reference if sequential else None
     # the scheme's start only gives the first linearisation point: row generation may solve it on the nodes
     coarse = sequential and x_ref is None and family.coarse_start and coarse_start
-    restarted = False  # from a feasible point, after a step whose linearised rows could not all hold
+    restarts = 0  # from a feasible point, after a step whose linearised rows could not all hold
     for step in range(max_iter + 2 if sequential else 1):  # the start (on the nodes, then maybe on every point)
         t1 = time.perf_counter()
         state.say(f"solving {grid_s.size - 1} intervals" + (f", step {step + 1} of the sequential scheme"
@@ -653,9 +654,9 @@ def _solve(path, bounds, unit, family, points, evaluations, state, rest: RestPla
         outcome = engine.solve(batches, x_ref, coarse)
         build_s += time.perf_counter() - t1 - outcome.solve_time_s  # rows built (or generated) on the way
         outcomes.append(outcome)
-        if outcome.status == Status.INFEASIBLE and x_ref is not None and not restarted:
+        if outcome.status == Status.INFEASIBLE and x_ref is not None and restarts < MAX_RESTARTS:
             # the tangents at x_ref may cut off every profile although some keeps the true limits: go on from one
-            restarted = True
+            restarts += 1
             start = feasible_point(lambda x: engine.rows(batches, x), x_ref, col_caps, z_start, z_end)
             if start is not None:
                 x_ref = start
