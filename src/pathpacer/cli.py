@@ -606,7 +606,10 @@ def _add_limit_flags(parser, command: str):
 
 
 def _add_robot_flags(parser, keys=False):
-    group = parser.add_argument_group("the robot from a URDF (joints chosen by name, the rest locked; docs/robots.md)")
+    group = parser.add_argument_group(
+        "the robot from a URDF (joints chosen by name, the rest locked; docs/robots.md)", None if keys else
+        "What no flag gives is taken from the robot the trajectory file records (its planned and locked joints, "
+        "payload, gravity); a check against another robot fails.")
 
     def key(name):
         return f" [robot.{name}]" if keys else ""
