@@ -261,6 +261,25 @@ def test_the_stretch_reads_an_end_rest_point_from_the_one_side_it_has():
     np.testing.assert_allclose(end.qdd[1], end.qdd[0], rtol=1e-3, atol=1e-3)
 
 
+@pytest.mark.parametrize("seed", [1044, 1334])
+def test_random_problems_with_stops_are_checked_close_to_their_rest_points(seed):
+    # benchmarks/stops_sweep.py cases, each plan checked independently of its own report. 1044 (planar2, two
+    # stops 0.003 apart): δ shrank to 0.0018 for every rest point, the start's stretch held 4 check points and q̈
+    # passed its limit between them (100.17 %); 1334 (racer3, free ends and a stop): q′ = 0 at s = 0 left
+    # Coulomb friction out of the torque there, which the motion just after has (101.1 %)
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    import stops_sweep
+    assert stops_sweep.run(seed) == ("plan", stops_sweep.MODES[0 if seed == 1044 else 1], [])
+
+
+def test_a_few_random_problems_with_stops_and_given_end_states_plan_within_their_limits():
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    import stops_sweep
+    outcomes = [stops_sweep.run(seed) for seed in range(40)]
+    assert sum(outcome == "plan" for outcome, _, _ in outcomes) >= 10
+    assert [(seed, o) for seed, o in enumerate(outcomes) if o[2]] == []
+
+
 def test_stops_at_waypoints_of_from_waypoints():
     path = pp.JointPath.from_waypoints(RACER3_WAYPOINTS)
     result = pp.plan(path, robot=ROBOT, method="linear", grid=100, stops=path.waypoint_s[[1, 2]], dwell_s=0.05)

@@ -482,7 +482,16 @@ def near_rest_points(path: JointPath, grid: np.ndarray) -> tuple[np.ndarray, np.
     meets = (grid[1:, None] > low[None, :]) & (grid[:-1, None] < high[None, :])
     intervals = np.flatnonzero(meets.any(axis=1))
     theta = np.arange(1, STEEP_POINTS + 1) / (STEEP_POINTS + 1)
-    return np.repeat(intervals, theta.size), np.tile(theta, intervals.size)
+    # and the stretch itself at δ/STEEP_POINTS apart, however narrow against the grid (δ shrinks where stops are
+    # close: at δ = 0.0018 a start's stretch held 4 of these points, q̈ at 100.17 % between them, the check passed),
+    # and beside each rest point (1e-9 of the path away): q′ = 0 there, so sign q′ leaves Coulomb friction out of
+    # the torque at the point itself, which the motion just after (before) it has (a free start: 101 % there)
+    notch = (stretch.sigma[:, None] + stretch.delta * np.linspace(-1.0, 1.0, 2 * STEEP_POINTS + 1)).ravel()
+    notch = np.concatenate([notch, stretch.sigma - 1e-9, stretch.sigma + 1e-9])
+    notch = notch[(notch > grid[0]) & (notch < grid[-1])]
+    k = np.clip(np.searchsorted(grid, notch, side="right") - 1, 0, grid.size - 2)
+    return (np.concatenate([np.repeat(intervals, theta.size), k]),
+            np.concatenate([np.tile(theta, intervals.size), (notch - grid[k]) / np.diff(grid)[k]]))
 
 
 def _joined_points(*points) -> tuple[np.ndarray, np.ndarray]:
