@@ -45,7 +45,6 @@ def test_path_derivatives_match_finite_differences_of_forward_kinematics(racer3,
     p = {m: kinematics.positions(path(s + m * h)) for m in (-2, -1, 0, 1, 2)}
     dp = (p[-2] - 8 * p[-1] + 8 * p[1] - p[2]) / (12 * h)
     ddp = (-p[-2] + 16 * p[-1] - 30 * p[0] + 16 * p[1] - p[2]) / (12 * h**2)
-    np.testing.assert_allclose(along.position, p[0], atol=1e-12)
     np.testing.assert_allclose(along.dp, dp, atol=1e-9 * np.abs(dp).max())
     np.testing.assert_allclose(along.ddp, ddp, atol=1e-5 * np.abs(ddp).max())
     # the turn rate: log of the rotation from s − h to s + h, in base axes, over 2h
@@ -83,10 +82,11 @@ def test_the_jerk_along_a_motion_is_the_rate_of_its_acceleration(racer3):
 def test_a_point_off_the_frame_moves_with_the_frame(racer3):
     path = random_joint_path(racer3, 3)
     samples = path.evaluate(np.linspace(0, 1, 7))
-    origin = FrameKinematics(racer3, "flange").along_path(samples)
-    tip = FrameKinematics(racer3, "flange", POINT).along_path(samples)
+    origin_kinematics, tip_kinematics = FrameKinematics(racer3, "flange"), FrameKinematics(racer3, "flange", POINT)
+    origin, tip = origin_kinematics.along_path(samples), tip_kinematics.along_path(samples)
     rotation = _rotations(racer3, "flange", samples.q)
-    np.testing.assert_allclose(tip.position, origin.position + rotation @ np.array(POINT), atol=1e-14)
+    np.testing.assert_allclose(tip_kinematics.positions(samples.q),
+                               origin_kinematics.positions(samples.q) + rotation @ np.array(POINT), atol=1e-14)
     np.testing.assert_allclose(tip.dp, origin.dp + np.cross(origin.turn, rotation @ np.array(POINT)), atol=1e-12)
     assert racer3.model.nframes == pp.robots.racer3().model.nframes  # the robot's own model is untouched
 
@@ -104,7 +104,6 @@ def test_motion_along_a_profile_is_the_path_derivatives_times_the_speed(racer3):
     np.testing.assert_allclose(motion.velocity, along.velocity(z), atol=1e-12)
     np.testing.assert_allclose(motion.angular_velocity, along.angular_velocity(z), atol=1e-12)
     np.testing.assert_allclose(motion.acceleration, along.acceleration(z, dz), atol=1e-10)
-    np.testing.assert_allclose(motion.position, along.position, atol=1e-15)
 
 
 def test_one_turning_joint_gives_the_circle_closed_forms():

@@ -30,12 +30,12 @@ JERK_STEP = 1e-4
 
 @dataclass(frozen=True)
 class FramePath:
-    """A frame point along a joint path, at M values of ``s``: ``position`` [m], its s-derivatives ``dp``,
-    ``ddp`` and ``dddp`` [m] (``dddp`` (M, 0) unless asked for: ``FrameKinematics(..., derivatives=3)``), and
-    the frame's turn rate ``turn`` (ω/ṡ) [rad]; each (M, 3) in base axes."""
+    """A frame point along a joint path, at M values of ``s``: its s-derivatives ``dp``, ``ddp`` and ``dddp`` [m]
+    (``dddp`` (M, 0) unless asked for: ``FrameKinematics(..., derivatives=3)``), and the frame's turn rate
+    ``turn`` (ω/ṡ) [rad]; each (M, 3) in base axes. Its positions: ``FrameKinematics.positions`` (rows and checks
+    need none, and they cost as much as the rest)."""
 
     s: np.ndarray
-    position: np.ndarray
     dp: np.ndarray
     ddp: np.ndarray
     turn: np.ndarray
@@ -56,11 +56,10 @@ class FramePath:
 
 @dataclass(frozen=True)
 class FrameMotion:
-    """A frame point along a motion, at M joint states: ``position`` [m], ``velocity`` [m/s], ``acceleration``
-    (classical, p̈) [m/s²] and ``jerk`` (p⃛) [m/s³] of the point (None unless asked for and q⃛ is known), and
-    the frame's ``angular_velocity`` [rad/s]; each (M, 3) in base axes."""
+    """A frame point along a motion, at M joint states: ``velocity`` [m/s], ``acceleration`` (classical, p̈)
+    [m/s²] and ``jerk`` (p⃛) [m/s³] of the point (None unless asked for and q⃛ is known), and the frame's
+    ``angular_velocity`` [rad/s]; each (M, 3) in base axes (positions: ``FrameKinematics.positions``)."""
 
-    position: np.ndarray
     velocity: np.ndarray
     acceleration: np.ndarray
     angular_velocity: np.ndarray
@@ -95,17 +94,17 @@ class FrameKinematics:
 
     def along_path(self, samples) -> FramePath:
         """The point's path derivatives at the M samples of a joint path (``PathSamples``: q, q', q'')."""
-        position, rate, second = self._states(samples.q, samples.dq, samples.ddq)
+        rate, second = self._states(samples.q, samples.dq, samples.ddq)
         third = self._rate_of_acceleration(samples.q, samples.dq, samples.ddq, samples.dddq) \
-            if self.derivatives >= 3 else np.empty((position.shape[0], 0))
-        return FramePath(np.asarray(samples.s, dtype=float), position, rate[:, :3], second[:, :3], rate[:, 3:], third)
+            if self.derivatives >= 3 else np.empty((rate.shape[0], 0))
+        return FramePath(np.asarray(samples.s, dtype=float), rate[:, :3], second[:, :3], rate[:, 3:], third)
 
     def of_motion(self, q, qd, qdd, qddd=None) -> FrameMotion:
         """The point's motion at M joint states q [rad], q̇ [rad/s], q̈ [rad/s²] (and q⃛ [rad/s³], for the jerk),
         each (M, n)."""
-        position, velocity, acceleration = self._states(q, qd, qdd)
+        velocity, acceleration = self._states(q, qd, qdd)
         jerk = self._rate_of_acceleration(q, qd, qdd, qddd) if self.derivatives >= 3 and qddd is not None else None
-        return FrameMotion(position, velocity[:, :3], acceleration[:, :3], velocity[:, 3:], jerk)
+        return FrameMotion(velocity[:, :3], acceleration[:, :3], velocity[:, 3:], jerk)
 
     def positions(self, q) -> np.ndarray:
         """The point's positions (M, 3) [m] at joint positions ``q`` (M, n) [rad]."""
@@ -117,20 +116,19 @@ class FrameKinematics:
         return out
 
     def _states(self, q, v, a):
-        """Position (M, 3), spatial velocity (M, 6) and classical acceleration (M, 6) (linear, then angular) of
-        the point for joint states (q, v, a), one Pinocchio pass each."""
+        """Spatial velocity (M, 6) and classical acceleration (M, 6) (linear, then angular) of the point for joint
+        states (q, v, a), one Pinocchio pass each (the frame's placement is not updated: both read the joint's,
+        and updating it took half the time)."""
         q = self._configuration(np.asarray(q, dtype=float))
         v, a = (self._tangent(np.asarray(x, dtype=float)) for x in (v, a))
         M = q.shape[0]
-        position, velocity, acceleration = np.empty((M, 3)), np.empty((M, 6)), np.empty((M, 6))
+        velocity, acceleration = np.empty((M, 6)), np.empty((M, 6))
         model, data, frame_id = self.model, self.data, self.frame_id
         for i in range(M):
             pinocchio.forwardKinematics(model, data, q[i], v[i], a[i])
-            position[i] = pinocchio.updateFramePlacement(model, data, frame_id).translation
             velocity[i] = pinocchio.getFrameVelocity(model, data, frame_id, _WORLD_ALIGNED).vector
             acceleration[i] = pinocchio.getFrameClassicalAcceleration(model, data, frame_id, _WORLD_ALIGNED).vector
-        return position, velocity, acceleration
-
+        return velocity, acceleration
 
     def _rate_of_acceleration(self, q, v, a, da) -> np.ndarray:
         """The rate (M, 3) of the point's classical acceleration A(q, v, a) along a curve with q' = v, v' = a,
@@ -139,8 +137,8 @@ class FrameKinematics:
         q, v, a, da = (np.asarray(x, dtype=float) for x in (q, v, a, da))
         scale = np.max(np.stack([np.abs(v), np.abs(a) ** 0.5, np.abs(da) ** (1 / 3)]), axis=(0, 2))
         h = (JERK_STEP / np.where(scale > 0, scale, 1.0))[:, None]
-        ahead = self._states(q + h * v, v + h * a, a + h * da)[2][:, :3]
-        behind = self._states(q - h * v, v - h * a, a - h * da)[2][:, :3]
+        ahead = self._states(q + h * v, v + h * a, a + h * da)[1][:, :3]
+        behind = self._states(q - h * v, v - h * a, a - h * da)[1][:, :3]
         return (ahead - behind) / (2.0 * h)
 
 
