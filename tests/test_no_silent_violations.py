@@ -253,6 +253,25 @@ def test_the_velocity_holds_between_check_points_where_z_falls_steeply():
     assert np.max(np.abs(velocity) / limits.velocity) <= 1 + 1e-3
 
 
+def test_the_velocity_holds_inside_an_interval_across_which_z_triples():
+    # sweep seed 3599: z rose from 0.012 to 0.038 across one interval of a socp plan at N = 322; the parabola
+    # through the interval's three check points peaked at 99.6 %, the velocity between them reached 100.26 %
+    robot = pp.robots.planar2()
+    waypoints = np.array([[-1.244008501499154, 1.0582367144461295], [1.075700382842213, 0.8494797307131127],
+                          [-1.212368840048269, -0.17135515343647875], [1.0012542568408185, -0.39992223068860383],
+                          [0.9677946251899776, 1.3011500034779393], [-0.4942779961985204, -0.6762840676138059],
+                          [-1.2384371023972442, 0.1871839008196849]])
+    path = pp.JointPath.from_waypoints(waypoints)
+    limits = pp.Limits(velocity=[0.16676277484238305, 0.22235036645651074],
+                       acceleration=[22.215564391873983, 33.323346587810974])
+    result = pp.plan(path, limits, robot=robot, method="socp", grid=322)
+    s = np.linspace(0.0, 1.0, 1_000_001)
+    k = np.clip(np.searchsorted(result.grid, s, side="right") - 1, 0, result.grid.size - 2)
+    at = result.profile.at_points(k, (s - result.grid[k]) / np.diff(result.grid)[k], with_time=False)
+    velocity = path.evaluate(s).dq * np.sqrt(at.z)[:, None]
+    assert np.max(np.abs(velocity) / limits.velocity) <= 1 + 1e-3
+
+
 def test_the_acceleration_holds_inside_a_spline_segment_shorter_than_the_check_spacing():
     from scipy.interpolate import CubicSpline
     robot = pp.robots.racer3(friction=False)

@@ -35,8 +35,11 @@ STEP_RATE_HZ = 1000.0
 COMPILED_LIMITS = ("velocity", "acceleration", "jerk", "torque")
 #: a z that falls (or rises) by this factor or more across an interval is checked at STEEP_POINTS more points
 #: there: |q'| √z then bends too sharply for the peak search's parabolas (seen: velocity 100.1–100.5 % next to a
-#: node where the LP left z near zero, at N = 88–270, with the check passing)
-STEEP_SHARE = 0.25
+#: node where the LP left z near zero, at N = 88–270, with the check passing; and 100.26 % where z rose by a
+#: factor 3.2 across one interval of a socp plan at N = 322, sweep seed 3599: the parabola through the three
+#: check points there peaked at 99.6 %). The parabola through √z at θ = 0, ½, 1 errs by 0.023 % where z changes
+#: by 1.5× across the interval, 0.12 % at 2×, 0.59 % at 3.15× (measured, z linear): a quarter of the tolerance at 1.5×
+STEEP_SHARE = 2 / 3
 STEEP_POINTS = 24
 REST_QUARTER = 0.25
 #: how far below the repair threshold three neighbouring check points may lie and still bracket a peak above it:
