@@ -6,8 +6,8 @@ Pinocchio model, positions against the ranges).
 
     .venv/bin/python benchmarks/stops_sweep.py [--cases 500] [--seed 0]
 
-A free stop is a step of q̈ that the user asked for: the finite-difference jerk across it (within 2 ms of the
-stop) is counted apart, as expected; every other finding is printed and counted as a violation.
+A free stop is a step of q̈ that the user asked for: the finite-difference jerk across it (within 5 ms of the
+stop, its stencil three steps wide) is counted apart, as expected; every other finding is printed and counted as a violation.
 """
 
 from __future__ import annotations
@@ -62,7 +62,7 @@ def run(seed: int) -> tuple[str, str, list]:
     if kwargs.get("start_acceleration") == "free" and kwargs.get("stops"):
         samples = result.sample(1e-3)
         t_stop = np.interp(kwargs["stops"], samples.s, samples.t)
-        findings = [f for f in findings if not (f.kind == "fd jerk" and np.min(np.abs(t_stop - f.t_s)) <= 2e-3)]
+        findings = [f for f in findings if not (f.kind == "fd jerk" and np.min(np.abs(t_stop - f.t_s)) <= 5e-3)]
     if not result.report.passed:
         findings.append(sweep.Finding("own report failed", 0, 0.0, 0.0, ""))
     return "plan", mode, [(f.kind, f.joint, f.ratio, f.t_s) for f in findings]

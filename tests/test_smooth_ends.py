@@ -261,15 +261,20 @@ def test_the_stretch_reads_an_end_rest_point_from_the_one_side_it_has():
     np.testing.assert_allclose(end.qdd[1], end.qdd[0], rtol=1e-3, atol=1e-3)
 
 
-@pytest.mark.parametrize("seed", [1044, 1334])
-def test_random_problems_with_stops_are_checked_close_to_their_rest_points(seed):
-    # benchmarks/stops_sweep.py cases, each plan checked independently of its own report. 1044 (planar2, two
-    # stops 0.003 apart): δ shrank to 0.0018 for every rest point, the start's stretch held 4 check points and q̈
-    # passed its limit between them (100.17 %); 1334 (racer3, free ends and a stop): q′ = 0 at s = 0 left
-    # Coulomb friction out of the torque there, which the motion just after has (101.1 %)
+@pytest.mark.parametrize("seed, robot, mode", [(1044, "planar2", 0), (1334, "racer3", 1), (956, "ur5", 0),
+                                               (1272, "xarm7", 0), (1497, "z1", 3), (1160, "ur5", 1)])
+def test_random_problems_with_stops_are_checked_close_to_their_rest_points(seed, robot, mode):
+    # benchmarks/stops_sweep.py cases, each plan checked independently of its own report; all passed their own.
+    # 1044 (two stops 0.003 apart): δ shrank to 0.0018 for every rest point, the start's stretch held 4 check
+    # points and q̈ passed its limit between them (100.17 %); 1334 (free ends and a stop): q′ = 0 at s = 0 left
+    # Coulomb friction out of the torque there, which the motion just after has (101.1 %); 956, 1272, 1497, 1160
+    # (close stops, a given start acceleration, free ends on a near-duplicate path): q̈ or q⃛ 100.15 … 100.95 %
+    # at 0.55 δ … δ/120 from a rest point, between check points (now graded towards it, 8 an octave)
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
     import stops_sweep
-    assert stops_sweep.run(seed) == ("plan", stops_sweep.MODES[0 if seed == 1044 else 1], [])
+    if robot not in stops_sweep.sweep.available_robots():
+        pytest.skip("example-robot-data is not installed")
+    assert stops_sweep.run(seed) == ("plan", stops_sweep.MODES[mode], [])
 
 
 def test_a_few_random_problems_with_stops_and_given_end_states_plan_within_their_limits():

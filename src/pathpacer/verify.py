@@ -39,6 +39,10 @@ COMPILED_LIMITS = ("velocity", "acceleration", "jerk", "torque")
 STEEP_SHARE = 0.25
 STEEP_POINTS = 24
 REST_QUARTER = 0.25
+#: distances from a rest point (in δ) of more check points, 8 an octave from δ to 2^-20 δ: its path bends on
+#: the scale of the distance from it (a given start acceleration: jerk 100.30 % at δ/120, between points 2e-3 δ
+#: apart; two close stops: q̈ 100.15 % at 0.55 δ from the end)
+REST_GRADES = 2.0 ** (-np.arange(20 * 8) / 8)
 #: how far below the repair threshold three neighbouring check points may lie and still bracket a peak above it:
 #: more than PEAK_RISE where the path bends sharply within an interval (a monotone-shape path of xarm7 under a
 #: B-spline profile: 99.60 % at the check points, 100.12 % at the peak between them, which the exported samples
@@ -488,7 +492,8 @@ def near_rest_points(path: JointPath, grid: np.ndarray) -> tuple[np.ndarray, np.
     # and beside each rest point (1e-9 of the path away): q′ = 0 there, so sign q′ leaves Coulomb friction out of
     # the torque at the point itself, which the motion just after (before) it has (a free start: 101 % there)
     notch = (stretch.sigma[:, None] + stretch.delta * np.linspace(-1.0, 1.0, 2 * STEEP_POINTS + 1)).ravel()
-    notch = np.concatenate([notch, stretch.sigma - 1e-9, stretch.sigma + 1e-9])
+    graded = (stretch.sigma[:, None] + stretch.delta * np.concatenate([-REST_GRADES, REST_GRADES])).ravel()
+    notch = np.concatenate([notch, graded, stretch.sigma - 1e-9, stretch.sigma + 1e-9])
     notch = notch[(notch > grid[0]) & (notch < grid[-1])]
     k = np.clip(np.searchsorted(grid, notch, side="right") - 1, 0, grid.size - 2)
     return (np.concatenate([np.repeat(intervals, theta.size), k]),
