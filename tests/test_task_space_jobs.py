@@ -74,6 +74,33 @@ def test_a_point_off_the_frame_follows_the_path_and_the_tool_limits_are_of_it():
     assert pp.Job.from_dict(job.to_dict()).path == job.path
 
 
+def test_a_tool_path_stops_at_its_points_a_collinear_one_exactly_a_corner_at_its_blends_middle():
+    """stops: [{waypoint: 2, dwell_s: 0.5}, {waypoint: 3}] on the seam with a point halfway along its first line:
+    the tool rests 0.5 s exactly there (FK of the samples), and comes to rest where the blend of the corner
+    passes closest to it."""
+    import yaml
+    data = yaml.safe_load(SEAM.read_text())
+    data.pop("output")
+    points = data["path"]["task_space"]["points"]
+    middle = [(a + b) / 2 for a, b in zip(points[0], points[1])]
+    data["path"]["task_space"]["points"] = [points[0], middle, *points[1:]]
+    data["stops"] = [{"waypoint": 2, "dwell_s": 0.5}, {"waypoint": 3}]
+    job = pp.Job.from_dict(data)
+    result = job.plan()
+    robot = job.load_robot()
+    samples = result.sample(1e-3)
+    tip = FrameKinematics(robot, "tool0").positions(samples.q)
+    resting = np.linalg.norm(samples.qd, axis=1) < 1e-12
+    at_middle = np.linalg.norm(tip - middle, axis=1) < 1e-9
+    assert np.count_nonzero(resting & at_middle) >= 500 and not np.any(at_middle & ~resting)
+    s = job.build_path(robot).waypoint_s
+    dense = np.linspace(s[1], s[3], 20001)
+    closest = dense[np.argmin(np.linalg.norm(ToolPath.polyline(np.array(job.path.task_space.points), 0.03)(dense)
+                                             - points[1], axis=1))]
+    assert s[2] == pytest.approx(closest, abs=1e-4)
+    assert np.interp(s[2], result.grid, result.z) == pytest.approx(0.0, abs=1e-12)
+
+
 def test_a_tool_path_job_gives_itself_back():
     job = pp.Job.load(SEAM)
     again = pp.Job.from_dict(job.to_dict())

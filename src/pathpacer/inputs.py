@@ -790,11 +790,32 @@ class ToolPathSpec:
         try:
             rotation = frame_pose(robot, self.seed, frame)[1][0]
             tool_path = ToolPath.polyline(np.array(self.points), self.blend_m, ToolOrientation(start=rotation))
-            return solve_path(robot, tool_path, self.seed, IKOptions(frame=frame)).joint_path
+            joint_path = solve_path(robot, tool_path, self.seed, IKOptions(frame=frame)).joint_path
         except InvalidInput as err:
             message = str(err).removeprefix("ToolPath.polyline: ")
             raise InvalidJob(f"{naming(key)}: {message}", key=key, expected="a tool path the robot can follow") \
                 from err
+        joint_path.waypoint_s = _points_s(tool_path, np.array(self.points))   # stops: [{waypoint: k}] at point k
+        return joint_path
+
+
+def _points_s(tool_path, points: np.ndarray) -> np.ndarray:
+    """The s (m,) of each point of a polyline along its tool path: 0 and 1 at the ends, elsewhere where the path
+    comes closest to the point (the point itself between collinear lines, a blend's middle at a corner), found
+    near the point's share of the chord length, then by Newton steps on (p(s) − point)·p'(s) = 0."""
+    chords = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
+    share = chords / chords[-1]
+    s = share.copy()
+    for k in range(1, points.shape[0] - 1):
+        low, high = 0.5 * (share[k - 1] + share[k]), 0.5 * (share[k] + share[k + 1])
+        window = np.linspace(low, high, 201)
+        s[k] = window[np.argmin(np.linalg.norm(tool_path(window) - points[k], axis=1))]
+        for _ in range(4):
+            at = tool_path.evaluate(np.array([s[k]]))
+            offset = at.position_m[0] - points[k]
+            slope = at.dp[0] @ at.dp[0] + offset @ at.ddp[0]
+            s[k] = float(np.clip(s[k] - (offset @ at.dp[0]) / slope, low, high))
+    return s
 
 
 def _first_unblended_corner(points: np.ndarray, blend_m) -> int | None:

@@ -288,9 +288,9 @@ class Job:
                 count = 0 if path.waypoint_s is None else path.waypoint_s.size
                 if count == 0:
                     raise InvalidJob(f"{self.naming(key)}: a stop at a waypoint needs a path through waypoints "
-                                     f"(path.waypoints_file or path.waypoints), not {self.path.describe()}; give "
-                                     f"the stop's path parameter s instead.", key=key, expected="a waypoint path",
-                                     value=stop.waypoint)
+                                     f"(path.waypoints_file, path.waypoints or path.task_space), not "
+                                     f"{self.path.describe()}; give the stop's path parameter s instead.", key=key,
+                                     expected="a waypoint path", value=stop.waypoint)
                 if not 1 < stop.waypoint < count:
                     raise InvalidJob(f"{self.naming(key)}: waypoint {stop.waypoint} is not inside the path, whose "
                                      f"waypoints are 1 to {count}; a stop lies between the first and the last (the "
