@@ -101,6 +101,24 @@ def test_a_tool_path_stops_at_its_points_a_collinear_one_exactly_a_corner_at_its
     assert np.interp(s[2], result.grid, result.z) == pytest.approx(0.0, abs=1e-12)
 
 
+def test_a_tool_path_holds_the_orientation_it_is_given():
+    """rpy: the seed's orientation of tool0 tilted 0.35 rad about the base's x: every sample's tool0 orientation
+    is that rotation (FK of the samples), not the seed's; the job gives it back."""
+    import pinocchio
+    import yaml
+    data = yaml.safe_load(SEAM.read_text())
+    data.pop("output")
+    robot = pp.Job.from_dict(data).load_robot()
+    seed_rotation = frame_pose(robot, data["path"]["task_space"]["seed"], "tool0")[1][0]
+    rpy = pinocchio.rpy.matrixToRpy(seed_rotation) + np.array([0.35, 0.0, 0.0])
+    data["path"]["task_space"]["rpy"] = rpy.tolist()
+    job = pp.Job.from_dict(data)
+    rotations = frame_pose(robot, job.plan().sample(1e-3).q, "tool0")[1]
+    assert np.abs(rotations - pinocchio.rpy.rpyToMatrix(*rpy)).max() < 1e-6
+    assert np.abs(rotations - seed_rotation).max() > 0.3
+    assert pp.Job.from_dict(job.to_dict()).path == job.path
+
+
 def test_a_tool_path_job_gives_itself_back():
     job = pp.Job.load(SEAM)
     again = pp.Job.from_dict(job.to_dict())

@@ -725,7 +725,7 @@ def match_columns(waypoints, names, robot, file, warn: Callable[[str], None]):
 #: frame of the robot at the orientation it has in a seed configuration, turned into a joint path by ``pathpacer.ik``
 #: on the seed's branch; the tool's arc length is the path parameter (s = ℓ / L), so a tool-speed limit gives the
 #: constant-speed stretches a weld or a bead needs (docs/job-file.md)
-TOOL_PATH_KEYS = ("frame", "point", "seed", "points", "blend_m")
+TOOL_PATH_KEYS = ("frame", "point", "seed", "points", "blend_m", "rpy")
 
 
 @dataclass(frozen=True)
@@ -735,14 +735,16 @@ class ToolPathSpec:
     interior point; C⁴, ``taskspace.ToolPath.polyline``); ``seed`` (n,) [rad] where the IK starts (and whose
     branch it keeps) and whose orientation of ``frame`` is held along the path; ``frame`` None: the last link of
     the planned chain, as for ``limits.tool``; ``point`` (x, y, z) [m] in the frame's axes: what follows the path
-    (a torch tip, a TCP), the frame's origin by default. ``limits.tool`` without a frame of its own limits this
-    point (``tool``)."""
+    (a torch tip, a TCP), the frame's origin by default; ``rpy`` (roll, pitch, yaw) [rad] the frame's orientation
+    in the base's axes along the path (R = Rz(yaw) Ry(pitch) Rx(roll)), None: the one it has in the seed.
+    ``limits.tool`` without a frame of its own limits this point (``tool``)."""
 
     points: tuple[tuple[float, float, float], ...]
     seed: tuple[float, ...]
     blend_m: float | tuple[float, ...] = 0.0
     frame: str | None = None
     point: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    rpy: tuple[float, float, float] | None = None
 
     def tool(self, robot) -> tuple[str, tuple[float, float, float]]:
         """The frame and the point in it that follow the path."""
@@ -755,12 +757,16 @@ class ToolPathSpec:
         out = {"points": plain(self.points), "seed": plain(self.seed), "blend_m": plain(self.blend_m)}
         if any(self.point):
             out = {"point": plain(self.point), **out}
+        if self.rpy is not None:
+            out["rpy"] = plain(self.rpy)
         return out if self.frame is None else {"frame": self.frame, **out}
 
     def build(self, robot, naming: Naming | None = None, key: str = "path.task_space"):
         """The joint path of ``robot`` that moves the frame along the tool path (``ik.solve_path``); every failure
         (no robot, a seed of another length, no such frame, a corner without a blend, a point out of reach, a
         singularity on the way) an InvalidJob naming ``key``."""
+        import pinocchio
+
         from .ik import IKOptions, frame_pose, solve_path
         from .taskspace import ToolOrientation, ToolPath
 
@@ -788,7 +794,8 @@ class ToolPathSpec:
         if any(point):    # the IK of the point: a frame of its own on a copy of the model
             robot, frame = robot.with_frame(f"{frame}+point", frame, point), f"{frame}+point"
         try:
-            rotation = frame_pose(robot, self.seed, frame)[1][0]
+            rotation = frame_pose(robot, self.seed, frame)[1][0] if self.rpy is None else \
+                pinocchio.rpy.rpyToMatrix(*self.rpy)
             tool_path = ToolPath.polyline(np.array(self.points), self.blend_m, ToolOrientation(start=rotation))
             joint_path = solve_path(robot, tool_path, self.seed, IKOptions(frame=frame)).joint_path
         except InvalidInput as err:
@@ -870,7 +877,11 @@ def parse_tool_path(value, key: str, validator: Validator) -> ToolPathSpec:
     point = (0.0, 0.0, 0.0)
     if value.get("point") is not None:
         point = _three_axes(value["point"], f"{key}.point", "the point's offset in the frame [m]", validator, sign=0)
-    return ToolPathSpec(tuple(rows), seed, blend, frame, point)
+    rpy = None
+    if value.get("rpy") is not None:
+        rpy = _three_axes(value["rpy"], f"{key}.rpy", "the frame's roll, pitch, yaw [rad] in the base's axes",
+                          validator, sign=0)
+    return ToolPathSpec(tuple(rows), seed, blend, frame, point, rpy)
 
 
 def paper_path(name: str, robot, naming: Naming | None = None, key: str = "path.paper") -> JointPath:
