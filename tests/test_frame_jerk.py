@@ -65,3 +65,20 @@ def test_check_takes_a_frame_jerk_from_a_file_without_jerks_as_from_one_with_the
     tight = pp.Limits(frames=[pp.FrameLimits("ee_link", linear_jerk_axes=150.0, point=TIP)])
     tightened = check_samples(replace(samples, qddd=None), racer3, tight)
     assert not next(f for f in tightened if f.name == "linear jerk").passed
+
+
+def test_the_plot_of_a_file_without_jerks_has_the_frame_jerks_panel_as_from_one_with_them(racer3):
+    from dataclasses import replace
+
+    import matplotlib.pyplot as plt
+
+    from pathpacer.plot import samples_figure
+    limits = pp.Limits(frames=[pp.FrameLimits("ee_link", linear_jerk_axes=200.0, point=TIP)])
+    samples = pp.plan(pp.paths.random_joint_path(racer3, seed=3), limits, robot=racer3, method="bspline",
+                      grid=40).sample(2e-3)
+    titles = []
+    for file in (samples, replace(samples, qddd=None)):
+        fig = samples_figure(file, limits, robot=racer3)
+        titles.append([ax.get_title() for ax in fig.axes if ax.get_title()])
+        plt.close(fig)
+    assert titles[0] == titles[1] and any("linear jerk" in title for title in titles[1])

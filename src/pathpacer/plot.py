@@ -71,10 +71,13 @@ class PanelView:
 
     @classmethod
     def of(cls, samples) -> "PanelView":
-        """The view of a SampledTrajectory (its tau column as the torque; s = 0 where the file has none)."""
+        """The view of a SampledTrajectory (its tau column as the torque; s = 0 where the file has none; without a
+        qddd column, the rate of qdd, as `pathpacer check` takes it for a jerk)."""
         s = samples.s if samples.s is not None else np.zeros_like(samples.t)
         names = samples.joint_names or tuple(f"joint {j + 1}" for j in range(samples.n_joints))
-        return cls(samples.t, s, Motion(samples.q, samples.qd, samples.qdd, samples.qddd, s=s, torque=samples.tau),
+        qddd = samples.qddd if samples.qddd is not None or samples.t.size < 2 else \
+            np.gradient(np.asarray(samples.qdd, dtype=float), samples.t, axis=0)
+        return cls(samples.t, s, Motion(samples.q, samples.qd, samples.qdd, qddd, s=s, torque=samples.tau),
                    tuple(names))
 
     def shade(self, ax, mask, label: str | None = None):
@@ -100,8 +103,8 @@ class PanelView:
 
 def binding_masks(samples, bounds, level: float = BINDING, view: PanelView | None = None) -> dict[str, np.ndarray]:
     """Per imposed limit, the samples (M,) where some joint (or component) is above ``level`` of it (limits the
-    samples hold no values of, such as a jerk without a qddd column, are left out); ``view``: the samples'
-    PanelView, if made already."""
+    samples hold no values of, such as a torque without one, are left out); ``view``: the samples' PanelView, if
+    made already."""
     view = view or PanelView.of(samples)
     masks = {}
     for name, limit in as_kinds(bounds).items():
