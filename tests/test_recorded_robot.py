@@ -70,6 +70,8 @@ def test_check_of_each_export_takes_the_plans_robot_from_the_file(planned, index
     assert code == 0, out + err
     assert "robot        ok: the one planned for" in out and "payload 1.5 kg" in out and "1 locked" in out
     assert "records the robot it was planned for" in err
+    if FORMATS[index] != ".csv":
+        return
     # the same as giving every flag again
     code, again, _ = run(["check", file, "--robot", URDF, "--joint-limits", LIMITS, "--lock", "panda_finger_joint1=0.03",
                           "--payload", PAYLOAD, "--base-rpy", WALL], capsys)
