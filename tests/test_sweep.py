@@ -245,3 +245,38 @@ def test_the_excess_works_where_the_sequential_scheme_meets_an_infeasible_step_t
     raised = sweep._raised(limits, a.robot, path.n_joints, err.limit, err.joint - 1, 1.02 * err.excess)
     result = sweep.pp.plan(path, raised, robot=a.robot, **kwargs)
     assert not sweep.check_plan(a, path, raised, result)
+
+
+
+def test_the_excess_at_a_rest_end_counts_the_friction_of_the_motion_beside_it():
+    # seed 658 of benchmarks/sweep.py: UR5, jerk-limited B-spline z to rest, joint 2's torque limit below gravity.
+    # On the stretched parameter q' = 0 at the rest point, so the rows there left Coulomb friction out (gravity
+    # alone: 47.4 N·m) while the dense check's points beside it count it (50.4 N·m): the excess named (28.31 N·m,
+    # raised by 1.02 ×) was 0.12 N·m short. The rows now take the user's path's direction there: 29 N·m, exactly
+    # what gravity and friction need to hold the end pose
+    case = sweep.Case(
+        seed=658, robot="ur5", friction=True, path_kind="cubic", spline="natural", knots="uniform",
+        waypoints=[[0.10531972253837382, 1.3163390068871268, 1.3100154143822762, 1.411993458257322,
+                    -0.8176445175590696, 1.1286612941993919],
+                   [-0.7281702839626466, -0.03751526668219497, 1.3422505837818024, 0.5303404958889053,
+                    -1.1977978373333675, -1.2567210032157725]],
+        x=[0.0, 8.109080978304231], method="bspline", grid=44,
+        limits={"velocity": [3.409435498187497, 3.409435498187497, 3.409435498187497, 3.463553521968251,
+                             3.463553521968251, 3.463553521968251],
+                "acceleration": [1.3596031669367268, 0.8271740975880979, 1.255487708350813, 0.6519075393733862,
+                                 0.48812418844981414, 0.9429182317166761],
+                "torque": [33.11683541695883, 21.410907368344084, 60.26242313018788, 4.301252281794449,
+                           8.230664873466571, 7.626701346152364],
+                "jerk": [1876.7366192908125, 1876.7366192908125, 1876.7366192908125, 1876.7366192908125,
+                         1876.7366192908125, 1876.7366192908125]},
+        start_speed=0.0, end_speed=0.0)
+    if "ur5" not in sweep.available_robots():
+        pytest.skip("example-robot-data is not installed")
+    a, path, limits, kwargs = sweep.build(case)
+    with pytest.raises(sweep.pp.Infeasible) as error:
+        sweep.pp.plan(path, limits, robot=a.robot, **kwargs)
+    err = error.value
+    assert (err.limit, err.joint) == ("torque", 2) and "exactly what gravity and friction need" in str(err)
+    raised = sweep._raised(limits, a.robot, path.n_joints, err.limit, err.joint - 1, 1.02 * err.excess)
+    result = sweep.pp.plan(path, raised, robot=a.robot, **kwargs)
+    assert not sweep.check_plan(a, path, raised, result)

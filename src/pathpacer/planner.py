@@ -584,7 +584,8 @@ class _Evaluations:
         new = np.setdiff1d(s, self.s)
         if new.size:
             samples = self.path.evaluate(new)
-            dynamics = self.unit.dynamics(self.robot.project(samples)) if self.robot is not None else None
+            dynamics = (self.unit.dynamics(self.robot.project(samples, _travel_direction(self.path, samples)))
+                        if self.robot is not None else None)
             order = np.argsort(np.concatenate([self.s, new]), kind="stable")
             self.s = np.concatenate([self.s, new])[order]
             self.samples = _joined(self.samples, samples, order)
@@ -593,6 +594,17 @@ class _Evaluations:
         index = np.searchsorted(self.s, s)
         return AtPoints(take_rows(self.samples, index), None if self.dynamics is None else take_rows(self.dynamics, index),
                         {k: take_rows(f, index) for k, f in zip(self.kinematics, self.frames)})
+
+
+def _travel_direction(path: JointPath, samples) -> np.ndarray:
+    """q' at ``samples``, but at a rest point of a stretched parameter with zero acceleration (φ′ = φ″ = 0, so
+    q' = q'' = 0 there) the direction of the user's path: Coulomb friction at rest acts against the motion beside
+    it, as in the dense check's points next to it (sweep seed 658: rows without it at a UR5's rest end asked
+    1.4 % too little torque of the raise). At a "free" rest point (φ″ ≠ 0) q'' keeps its own direction."""
+    resting = (samples.dq == 0.0) & (samples.ddq == 0.0)
+    if getattr(path, "stretch", None) is None or not np.any(resting):
+        return samples.dq
+    return np.where(resting, path.base.evaluate(path.stretch.evaluate(samples.s)[0]).dq, samples.dq)
 
 
 def _joined(old, new, order):

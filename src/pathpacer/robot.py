@@ -401,15 +401,17 @@ class Robot:
         direction = np.sign(qd if motion_direction is None else np.asarray(motion_direction, dtype=float))
         return self.rnea(q, qd, qdd) + self.coulomb_friction * direction + self.viscous_friction * qd
 
-    def project(self, samples: PathSamples) -> ProjectedDynamics:
-        """The path-projected dynamics at every sample, from three batched RNEA passes."""
+    def project(self, samples: PathSamples, motion_direction=None) -> ProjectedDynamics:
+        """The path-projected dynamics at every sample, from three batched RNEA passes; Coulomb friction acts
+        against sign(``motion_direction``), by default sign(q')."""
         q, dq, ddq = samples.q, samples.dq, samples.ddq
+        direction = np.sign(dq if motion_direction is None else motion_direction)
         zero = np.zeros_like(q)
         stacked = self.rnea(np.concatenate([q, q, q]), np.concatenate([zero, zero, dq]),
                             np.concatenate([zero, dq, ddq]))
         g, g_plus_mdq, b_plus_g = np.split(stacked, 3)
         return ProjectedDynamics(a=0.5 * (g_plus_mdq - g), b=b_plus_g - g,
-                                 c=g + self.coulomb_friction * np.sign(dq), d=self.viscous_friction * dq)
+                                 c=g + self.coulomb_friction * direction, d=self.viscous_friction * dq)
 
 
 def setup_differences(planned: dict, robot: Robot) -> list[str]:
