@@ -372,3 +372,13 @@ def test_an_unreachable_scheduler_is_a_clear_error():
     from pathpacer.cluster import connect
     with pytest.raises(pp.InvalidInput, match=r"no Dask scheduler answered there within 1 s.*dask scheduler"):
         connect(f"tcp://127.0.0.1:{_free_port()}", timeout_s=1.0)
+
+
+def test_a_frame_limit_that_binds_is_the_worst_limit_without_a_joint():
+    """worst_joint names a joint only for a joint limit: a frame's limit binds with its frame in its name."""
+    jobs = [pp.Job.from_dict(planar_job(limits={"tool": {"linear_speed": 0.05}})),
+            pp.Job.from_dict(planar_job(limits={"velocity": 0.5}))]
+    tool, joint = plan_many(jobs, SerialExecutor())
+    assert tool.ok and tool.worst_limit == "linear speed of frame 'ee_link'" and tool.worst_joint is None
+    assert tool.worst_ratio == pytest.approx(1.0, abs=1e-3)
+    assert joint.worst_limit == "velocity" and isinstance(joint.worst_joint, int)

@@ -35,6 +35,7 @@ from typing import Any, Callable, Iterable, Mapping
 from .batch_store import JobStore, job_key
 from .errors import Infeasible, InvalidInput, MissingDependency, PathpacerError, SolverFailed, VerificationFailed
 from .job import JOB_FORMATS, Job, read_job_file
+from .limits import JointBounds
 from .progress import Progress
 from .sweep import expand
 
@@ -455,9 +456,10 @@ def plan_record(job: Job, write: bool = False) -> tuple[JobRecord, dict[str, byt
                              message=f"internal error ({type(err).__name__}: {err}); this is a pathpacer bug: please "
                                      f"report it with the job file", notes=tuple(notes), **base), {}
     worst = result.report.worst
+    per_joint = worst is not None and isinstance(result.limits.get(worst.limit), JointBounds)  # not a frame's
     return JobRecord("", JobStatus.OK, duration_s=result.duration_s, plan_time_s=result.total_time_s,
                      wall_time_s=time.perf_counter() - started, worst_limit=worst.limit if worst else "",
-                     worst_joint=worst.joint if worst else None, worst_ratio=worst.ratio if worst else _NAN,
+                     worst_joint=worst.joint if per_joint else None, worst_ratio=worst.ratio if worst else _NAN,
                      utilisation={name: check.ratio for name, check in result.report.utilisation().items()},
                      notes=tuple(notes) + tuple(result.notes), **base), files
 
