@@ -21,6 +21,16 @@ def _failures(outcomes):
     return bad
 
 
+def _assert_plans_and_passes(case, **overrides):
+    """Plan a frozen sweep case (with ``overrides`` of its keyword arguments) and judge it by the sweep's own
+    independent check; skipped where the case's robot needs example-robot-data."""
+    if case.robot not in sweep.available_robots():
+        pytest.skip("example-robot-data is not installed")
+    a, path, limits, kwargs = sweep.build(case)
+    result = sweep.pp.plan(path, limits, robot=a.robot, **dict(kwargs, **overrides))
+    assert not sweep.check_plan(a, path, limits, result)
+
+
 def test_a_few_hundred_random_problems_plan_within_their_limits_or_fail_with_the_right_error():
     outcomes = [sweep.run(seed, cross_check=False, largest_grid=80, max_samples=3000) for seed in range(150)]
     summary = sweep.summarise(outcomes)
@@ -144,11 +154,7 @@ def test_an_lp_the_interior_point_method_leaves_unanswered_gets_an_answer():
         limits={"velocity": [0.6018847271519729] * 6, "acceleration": [8.508399547207842] * 6,
                 "jerk": [211.87506325701617] * 6},
         start_speed=0.0, end_speed=0.08212074148931077)
-    if "z1" not in sweep.available_robots():
-        pytest.skip("example-robot-data is not installed")
-    a, path, limits, kwargs = sweep.build(case)
-    result = sweep.pp.plan(path, limits, robot=a.robot, **dict(kwargs, end_speed=83.97))
-    assert not sweep.check_plan(a, path, limits, result)
+    _assert_plans_and_passes(case, end_speed=83.97)
 
 
 def test_a_bspline_start_lp_next_to_a_rest_point_is_bounded():
@@ -172,9 +178,7 @@ def test_a_bspline_start_lp_next_to_a_rest_point_is_bounded():
                 "jerk": [8473.169054552318, 8473.169054552318, 7625.852149097087, 10167.802865462781,
                          10167.802865462781, 15251.704298194174]},
         start_speed=0.0, end_speed=0.0)
-    a, path, limits, kwargs = sweep.build(case)
-    result = sweep.pp.plan(path, limits, robot=a.robot, **kwargs)
-    assert not sweep.check_plan(a, path, limits, result)
+    _assert_plans_and_passes(case)
 
 
 def test_a_live_lp_the_simplex_cycles_on_is_solved_by_the_interior_point(monkeypatch):
@@ -198,11 +202,7 @@ def test_a_live_lp_the_simplex_cycles_on_is_solved_by_the_interior_point(monkeyp
                            21.967809290925814, 26.81051582347656, 14.236446152416665],
                 "jerk": [5303.394306827654] * 7},
         start_speed=0.3301801345222272, end_speed=0.8172735291547386)
-    if "xarm7" not in sweep.available_robots():
-        pytest.skip("example-robot-data is not installed")
-    a, path, limits, kwargs = sweep.build(case)
-    result = sweep.pp.plan(path, limits, robot=a.robot, **dict(kwargs, end_speed=12930.0))
-    assert not sweep.check_plan(a, path, limits, result)
+    _assert_plans_and_passes(case, end_speed=12930.0)
 
 
 def test_the_excess_works_where_the_sequential_scheme_meets_an_infeasible_step_twice():
